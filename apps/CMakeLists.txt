@@ -1,0 +1,4 @@
+add_executable(wflab_cli wflab/main.cpp)
+set_target_properties(wflab_cli PROPERTIES OUTPUT_NAME wflab)
+target_link_libraries(wflab_cli PRIVATE wflab::wflab wflab_warnings CLI11::CLI11
+  nlohmann_json::nlohmann_json)

@@ -1,0 +1,23 @@
+# All dependencies come from Debian's packages (the Makefile installs them if missing).
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(Threads REQUIRED)
+
+# SuiteSparse 5.x on Debian ships no CMake config: locate KLU and its companions directly.
+find_path(SUITESPARSE_INCLUDE_DIR klu.h PATH_SUFFIXES suitesparse REQUIRED)
+foreach(lib klu amd colamd btf suitesparseconfig)
+  find_library(SUITESPARSE_${lib}_LIBRARY ${lib} REQUIRED)
+  list(APPEND SUITESPARSE_LIBRARIES ${SUITESPARSE_${lib}_LIBRARY})
+endforeach()
+add_library(wflab_suitesparse INTERFACE)
+target_include_directories(wflab_suitesparse SYSTEM INTERFACE ${SUITESPARSE_INCLUDE_DIR})
+target_link_libraries(wflab_suitesparse INTERFACE ${SUITESPARSE_LIBRARIES})
+
+if(WFLAB_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+endif()
+if(WFLAB_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+endif()

@@ -1,0 +1,60 @@
+#pragma once
+/// @file Parameters of the WFSim flow model (spec/wfsim-model.md §6). Plain values, SI units,
+/// fixed after construction of a WindFarmModel. Defaults are the paper's benchmark case.
+#include <vector>
+
+namespace wflab::model {
+
+/// Rotor centre of one turbine [m], in domain coordinates (x streamwise from the inflow).
+struct TurbinePosition {
+  double x = 0.0;
+  double y = 0.0;
+};
+
+/// Everything that defines the flow model of one case.
+struct ModelParams {
+  // Domain and mesh (spec §1.1). nx, ny are numbers of grid lines.
+  double length_x = 2518.8;  ///< Lx [m]
+  double length_y = 1558.4;  ///< Ly [m]
+  int nx = 50;               ///< Nx, grid lines in x
+  int ny = 25;               ///< Ny, grid lines in y
+
+  double dt = 1.0;            ///< sampling time h [s]; the discretisation uses tau = h/2 (spec §2.4)
+  bool start_uniform = true;  ///< false: first step is a steady solve (tau = inf, Picard, spec §5.2)
+
+  double rho = 1.2;     ///< air density [kg/m^3]
+  double u_inf = 8.0;   ///< inflow u [m/s]
+  double v_inf = 0.0;   ///< inflow v [m/s]
+  double p_init = 0.0;  ///< initial pressure [Pa]
+
+  double rotor_diameter = 126.4;  ///< D [m], same for all turbines
+  double force_scale = 1.9;       ///< c_f, thrust scaling (spec §4.2)
+  double power_scale = 0.99;      ///< c_p, power scaling (spec §4.3)
+
+  double lm_slope = 0.05;  ///< mixing-length ramp slope [-] (spec §3)
+  double d_lower = 140.0;  ///< start of the mixing-length ramp behind a rotor [m]
+  double d_upper = 1000.0; ///< end of the ramp [m]
+
+  std::vector<TurbinePosition> turbines;  ///< rotor centres, in the order of all per-turbine data
+};
+
+/// Linear-solver backend for the per-step system E X = rhs (spec §2.10).
+enum class LinearSolverKind {
+  klu,       ///< SuiteSparse KLU, direct, symbolic analysis once + numeric refactor per step
+  eigen_lu,  ///< Eigen SparseLU, direct, the cross-check backend
+  gmres,     ///< right-preconditioned GMRES with the block (SIMPLE-type) preconditioner: the fast path
+};
+
+/// How one time step is solved (spec §5.2, WFSim solverSet_default).
+struct SolverOptions {
+  LinearSolverKind linear_solver = LinearSolverKind::gmres;
+  int max_it = 1;          ///< Picard iterations of the first step when start_uniform
+  int max_it_steady = 50;  ///< Picard iterations of the first step when !start_uniform
+  int max_it_dyn = 1;      ///< Picard iterations of every later step
+  double conv_eps = 1e-6;  ///< Picard convergence threshold (spec §5.2 measure)
+  double krylov_rel_tol = 1e-12;  ///< gmres: stop when ||r|| <= tol * ||rhs||
+  int krylov_max_iter = 300;      ///< gmres: iteration cap; exceeding it falls back to KLU
+  int krylov_restart = 60;        ///< gmres: Krylov basis size before a restart
+};
+
+}  // namespace wflab::model
