@@ -1,3 +1,5 @@
 # One line per test file (STYLE §11). Labels: quick (default) and long (excluded from the
 # sanitizer build).
 wflab_add_test(unit/model test_grid)
+wflab_add_test(regression test_paper_early_steps)
+wflab_add_test(regression test_paper_spin_up LABELS long)

@@ -1,1 +1,2 @@
-target_sources(wflab PRIVATE grid.cpp layout.cpp mixing_length.cpp)
+target_sources(wflab PRIVATE grid.cpp layout.cpp mixing_length.cpp turbine.cpp discretization.cpp
+  wind_farm_model.cpp)

@@ -1,0 +1,194 @@
+#include "wflab/model/wind_farm_model.hpp"
+
+#include <cmath>
+#include <sstream>
+#include <string>
+
+#include "wflab/core/error.hpp"
+
+namespace wflab::model {
+
+WindFarmModel::WindFarmModel(const ModelParams& params, const SolverOptions& options)
+    : params_(params),
+      options_(options),
+      grid_(params.length_x, params.length_y, params.nx, params.ny),
+      rotors_(locate_rotors(grid_, params)),
+      disc_(grid_, params, rotors_),
+      solver_(solver::make_linear_solver(options)),
+      solution_(grid_.n()) {
+  solver_->analyze(disc_.matrix(), disc_.blocks());  // symbolic analysis once
+}
+
+WindFarmModel::~WindFarmModel() = default;
+
+std::string_view WindFarmModel::solver_name() const { return solver_->name(); }
+solver::SolveStats WindFarmModel::last_solve_stats() const { return solver_->last_stats(); }
+
+FlowState WindFarmModel::initial_state() const {
+  FlowState s;
+  s.nx = grid_.nx();
+  s.ny = grid_.ny();
+  const auto size = static_cast<std::size_t>(grid_.field_size());
+  s.u.assign(size, params_.u_inf);
+  s.v.assign(size, params_.v_inf);
+  s.p.assign(size, params_.p_init);
+  s.x = gather(s);
+  return s;
+}
+
+Eigen::VectorXd WindFarmModel::gather(const FlowState& s) const {
+  Eigen::VectorXd x(grid_.n());
+  const int nx = grid_.nx();
+  const int ny = grid_.ny();
+  for (int i = 3; i <= nx - 1; ++i)
+    for (int j = 2; j <= ny - 1; ++j) x[grid_.u_unknown(i, j)] = s.u[grid_.field(i, j)];
+  for (int i = 2; i <= nx - 1; ++i)
+    for (int j = 3; j <= ny - 1; ++j) x[grid_.v_unknown(i, j)] = s.v[grid_.field(i, j)];
+  for (int i = 2; i <= nx - 1; ++i)
+    for (int j = 2; j <= ny - 1; ++j)
+      if (const int r = grid_.p_unknown(i, j); r >= 0) x[r] = s.p[grid_.field(i, j)];
+  return x;
+}
+
+void WindFarmModel::scatter(const Eigen::VectorXd& x, FlowState& s) const {
+  const int nx = grid_.nx();
+  const int ny = grid_.ny();
+  for (int i = 3; i <= nx - 1; ++i)
+    for (int j = 2; j <= ny - 1; ++j) s.u[grid_.field(i, j)] = x[grid_.u_unknown(i, j)];
+  for (int i = 2; i <= nx - 1; ++i)
+    for (int j = 3; j <= ny - 1; ++j) s.v[grid_.field(i, j)] = x[grid_.v_unknown(i, j)];
+  // The correct scatter (WFSim misplaces the last column by one cell, spec §5.4).
+  for (int i = 2; i <= nx - 1; ++i)
+    for (int j = 2; j <= ny - 1; ++j)
+      if (const int r = grid_.p_unknown(i, j); r >= 0) s.p[grid_.field(i, j)] = x[r];
+}
+
+void WindFarmModel::update_ghosts(FlowState& s) const {
+  // Spec §5.4, in its order. The inflow columns (u at i = 1, 2; v at I = 1) keep their Dirichlet
+  // values, so the zero-gradient copies skip them.
+  const int nx = grid_.nx();
+  const int ny = grid_.ny();
+  auto f = [&](int i, int j) { return static_cast<std::size_t>(grid_.field(i, j)); };
+  for (int i = 3; i <= nx; ++i) s.u[f(i, 1)] = s.u[f(i, 2)];
+  for (int i = 3; i <= nx; ++i) s.u[f(i, ny)] = s.u[f(i, ny - 1)];
+  for (int j = 1; j <= ny; ++j) s.u[f(nx, j)] = s.u[f(nx - 1, j)];
+  for (int i = 2; i <= nx; ++i) s.v[f(i, 2)] = s.v[f(i, 3)];
+  for (int i = 2; i <= nx; ++i) s.v[f(i, 1)] = s.v[f(i, 2)];
+  for (int i = 2; i <= nx; ++i) s.v[f(i, ny)] = s.v[f(i, ny - 1)];
+  for (int j = 1; j <= ny; ++j) s.v[f(nx, j)] = s.v[f(nx - 1, j)];
+  for (int i = 1; i <= nx; ++i) s.p[f(i, 2)] = s.p[f(i, 3)];
+  for (int i = 1; i <= nx; ++i) s.p[f(i, ny - 1)] = s.p[f(i, ny - 2)];
+  for (int j = 1; j <= ny; ++j) s.p[f(nx - 1, j)] = s.p[f(nx - 2, j)];
+  for (int i = 1; i <= nx; ++i) s.p[f(i, 1)] = s.p[f(i, 2)];
+  for (int i = 1; i <= nx; ++i) s.p[f(i, ny)] = s.p[f(i, ny - 1)];
+  for (int j = 1; j <= ny; ++j) s.p[f(nx, j)] = s.p[f(nx - 1, j)];
+}
+
+TurbineOutputs WindFarmModel::outputs(const FlowState& state, const TurbineCommands& commands) const {
+  TurbineOutputs out;
+  out.power.resize(rotors_.size());
+  out.rotor_u.resize(rotors_.size());
+  for (std::size_t t = 0; t < rotors_.size(); ++t) {
+    const auto e = evaluate_rotor(grid_, state.u, state.v, rotors_[t], commands.ct_prime[t],
+                                  commands.yaw[t], disc_.actuator(), {});
+    out.power[t] = e.power;
+    out.rotor_u[t] = e.rotor_u;
+  }
+  return out;
+}
+
+void WindFarmModel::check_solution(const Eigen::VectorXd& x, const FlowState& state) const {
+  for (int r = 0; r < x.size(); ++r) {
+    if (std::isfinite(x[r])) continue;
+    std::ostringstream where;
+    where << "linear solve: ";
+    if (r < grid_.nu()) {
+      where << "u[" << 3 + r / (grid_.ny() - 2) << "][" << 2 + r % (grid_.ny() - 2) << "]";
+    } else if (r < grid_.nu() + grid_.nv()) {
+      const int q = r - grid_.nu();
+      where << "v[" << 2 + q / (grid_.ny() - 3) << "][" << 3 + q % (grid_.ny() - 3) << "]";
+    } else {
+      where << "p unknown " << r - grid_.nu() - grid_.nv();
+    }
+    throw NumericalError(state.step + 1, state.time_s + params_.dt, where.str(),
+                         "non-finite value " + std::to_string(x[r]));
+  }
+}
+
+TurbineOutputs WindFarmModel::step(FlowState& state, const TurbineCommands& commands) {
+  const std::size_t nt = rotors_.size();
+  if (commands.ct_prime.size() != nt || commands.yaw.size() != nt) {
+    throw ConfigError("commands", std::to_string(commands.ct_prime.size()) + " C'_T and " +
+                                      std::to_string(commands.yaw.size()) + " yaw values",
+                      "one C'_T and one yaw per turbine (" + std::to_string(nt) + ")");
+  }
+  const long k = state.step + 1;
+  const double t_next = state.time_s + params_.dt;
+  for (std::size_t t = 0; t < nt; ++t) {
+    if (!std::isfinite(commands.ct_prime[t]) || !std::isfinite(commands.yaw[t]))
+      throw NumericalError(k, t_next, "commands of turbine " + std::to_string(t + 1),
+                           "non-finite C'_T or yaw");
+  }
+
+  // Power of step k from the state at its start (spec §4.3).
+  TurbineOutputs out = outputs(state, commands);
+  for (std::size_t t = 0; t < nt; ++t) {
+    if (!std::isfinite(out.power[t]))
+      throw NumericalError(k, t_next, "power of turbine " + std::to_string(t + 1),
+                           "non-finite value " + std::to_string(out.power[t]));
+  }
+
+  const bool first = state.step == 0;
+  const bool steady_first = first && !params_.start_uniform;
+  const int max_it = first ? (params_.start_uniform ? options_.max_it : options_.max_it_steady)
+                           : options_.max_it_dyn;
+  // Work on a scratch copy (its buffers are reused from step to step), so a failed step leaves
+  // `state` unchanged.
+  FlowState& work = work_;
+  work = state;
+  if (max_it > 1) {
+    u_time_ = state.u;
+    v_time_ = state.v;
+  }
+  const std::vector<double>& ut = max_it > 1 ? u_time_ : state.u;
+  const std::vector<double>& vt = max_it > 1 ? v_time_ : state.v;
+
+  double eps = INFINITY;
+  double eps_prev = INFINITY;
+  int it = 0;
+  do {
+    ++it;
+    disc_.assemble(work.u, work.v, ut, vt, !steady_first, commands);
+    try {
+      solver_->factorize(disc_.matrix());
+      solution_ = work.x;  // initial guess for iterative backends
+      solver_->solve(disc_.rhs(), solution_);
+    } catch (const solver::LinearSolverFailure& e) {
+      throw NumericalError(k, t_next, "linear solve (" + std::string(solver_->name()) + ")", e.what());
+    }
+    check_solution(solution_, state);
+    // First-step relaxation alpha = 1 - 0.9^it (spec §5.2 item 5); alpha = 1 afterwards.
+    const double alpha = first ? 1.0 - std::pow(0.9, it) : 1.0;
+    if (max_it > 1) {  // convergence measure of spec §5.2, on the relaxed update
+      const int nu = grid_.nu();
+      const int nv = grid_.nv();
+      const double du = alpha * (solution_.head(nu) - work.x.head(nu)).norm();
+      const double dv = alpha * (solution_.segment(nu, nv) - work.x.segment(nu, nv)).norm();
+      eps_prev = eps;
+      eps = std::sqrt(dv + du) / ((grid_.ny() - 2) * (grid_.nx() - 2)) / 2.0;
+    }
+    if (alpha == 1.0)
+      work.x.swap(solution_);
+    else
+      work.x = (1.0 - alpha) * work.x + alpha * solution_;
+    scatter(work.x, work);
+    update_ghosts(work);
+  } while (it < max_it && eps > options_.conv_eps && eps < eps_prev);
+
+  work.time_s = t_next;
+  work.step = k;
+  std::swap(state, work);
+  return out;
+}
+
+}  // namespace wflab::model

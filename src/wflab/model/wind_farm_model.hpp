@@ -1,0 +1,70 @@
+#pragma once
+/// @file The WFSim flow model: advances any compatible FlowState by one time step (STYLE §3).
+#include <memory>
+#include <string_view>
+#include <vector>
+
+#include "wflab/model/discretization.hpp"
+#include "wflab/model/flow_state.hpp"
+#include "wflab/model/grid.hpp"
+#include "wflab/model/layout.hpp"
+#include "wflab/model/model_params.hpp"
+#include "wflab/model/turbine_commands.hpp"
+#include "wflab/solver/linear_solver.hpp"
+
+namespace wflab::model {
+
+/// Grid, rotor cells, fixed sparsity pattern, symbolic factorization and scratch of one case.
+/// Holds no flow state: step() advances the FlowState it is given, so a controller can step
+/// copies of a state with its own model instance.
+class WindFarmModel {
+ public:
+  /// @pre params validated by io/config (rotors inside the equations, grid >= 6 x 6).
+  WindFarmModel(const ModelParams& params, const SolverOptions& options);
+  ~WindFarmModel();
+  WindFarmModel(const WindFarmModel&) = delete;
+  WindFarmModel& operator=(const WindFarmModel&) = delete;
+
+  [[nodiscard]] const ModelParams& params() const noexcept { return params_; }
+  [[nodiscard]] const SolverOptions& solver_options() const noexcept { return options_; }
+  [[nodiscard]] const Grid& grid() const noexcept { return grid_; }
+  [[nodiscard]] const std::vector<RotorCells>& rotors() const noexcept { return rotors_; }
+  [[nodiscard]] std::size_t num_turbines() const noexcept { return rotors_.size(); }
+  [[nodiscard]] const Discretization& discretization() const noexcept { return disc_; }
+  [[nodiscard]] std::string_view solver_name() const;
+  [[nodiscard]] solver::SolveStats last_solve_stats() const;
+
+  /// Uniform initial fields u = u_inf, v = v_inf, p = p_init, t = 0 (spec §5.1).
+  [[nodiscard]] FlowState initial_state() const;
+
+  /// Turbine power and rotor velocity from the fields of `state` with `commands` (spec §4.3).
+  [[nodiscard]] TurbineOutputs outputs(const FlowState& state, const TurbineCommands& commands) const;
+
+  /// One time step k -> k+1 (spec §5.2): returns the powers of step k (from the state at its
+  /// start), then solves, relaxes (first step only), updates the ghosts; state.time_s += h.
+  /// @throws ConfigError if commands do not have one entry per turbine.
+  /// @throws NumericalError (step, time, where) on a non-finite input/output or a failed solve;
+  /// state is then left unchanged.
+  TurbineOutputs step(FlowState& state, const TurbineCommands& commands);
+
+  /// Gathers the unknowns from field arrays into X ordering (p from the p field).
+  [[nodiscard]] Eigen::VectorXd gather(const FlowState& state) const;
+
+ private:
+  void scatter(const Eigen::VectorXd& x, FlowState& state) const;
+  void update_ghosts(FlowState& state) const;
+  void check_solution(const Eigen::VectorXd& x, const FlowState& state) const;
+
+  ModelParams params_;
+  SolverOptions options_;
+  Grid grid_;
+  std::vector<RotorCells> rotors_;
+  Discretization disc_;
+  std::unique_ptr<solver::LinearSolver> solver_;
+  Eigen::VectorXd solution_;      // scratch: X* of the current solve
+  FlowState work_;                // scratch: the state being advanced
+  std::vector<double> u_time_;    // scratch: u^k for Picard iterations > 1
+  std::vector<double> v_time_;
+};
+
+}  // namespace wflab::model

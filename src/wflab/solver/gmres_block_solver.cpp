@@ -1,0 +1,232 @@
+#include "wflab/solver/gmres_block_solver.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "wflab/solver/klu_solver.hpp"
+
+namespace wflab::solver {
+
+namespace {
+// Position of entry (row, col) in a compressed-column matrix, or -1.
+int find_slot(const SparseMatrix& m, int row, int col) {
+  const int* begin = m.innerIndexPtr() + m.outerIndexPtr()[col];
+  const int* end = m.innerIndexPtr() + m.outerIndexPtr()[col + 1];
+  const int* it = std::lower_bound(begin, end, row);
+  if (it == end || *it != row) return -1;
+  return static_cast<int>(it - m.innerIndexPtr());
+}
+}  // namespace
+
+GmresBlockSolver::GmresBlockSolver(const model::SolverOptions& options)
+    : tol_(options.krylov_rel_tol),
+      max_iter_(options.krylov_max_iter),
+      restart_(options.krylov_restart),
+      fallback_(std::make_unique<KluSolver>()) {}
+
+GmresBlockSolver::~GmresBlockSolver() = default;
+
+void GmresBlockSolver::analyze(const SparseMatrix& pattern, const SaddlePointBlocks& blocks) {
+  nvel_ = blocks.n_velocity;
+  npres_ = blocks.n_pressure;
+  const int n = nvel_ + npres_;
+  if (pattern.rows() != n || pattern.cols() != n)
+    throw LinearSolverFailure("gmres: block sizes do not match the matrix");
+
+  diag_slot_.assign(static_cast<std::size_t>(nvel_), -1);
+  using Triplet = Eigen::Triplet<double, int>;
+  std::vector<Triplet> g_trip;
+  std::vector<Triplet> h_trip;
+  for (int c = 0; c < n; ++c) {
+    for (int k = pattern.outerIndexPtr()[c]; k < pattern.outerIndexPtr()[c + 1]; ++k) {
+      const int r = pattern.innerIndexPtr()[k];
+      if (r < nvel_ && c == r) diag_slot_[r] = k;
+      if (r < nvel_ && c >= nvel_) g_trip.emplace_back(r, c - nvel_, 1.0);
+      if (r >= nvel_ && c < nvel_) h_trip.emplace_back(r - nvel_, c, 1.0);
+      if (r >= nvel_ && c >= nvel_)
+        throw LinearSolverFailure("gmres: the pressure block of the matrix must be empty");
+    }
+  }
+  for (int r = 0; r < nvel_; ++r)
+    if (diag_slot_[r] < 0) throw LinearSolverFailure("gmres: velocity row without a diagonal");
+
+  g_.resize(nvel_, npres_);
+  g_.setFromTriplets(g_trip.begin(), g_trip.end());
+  h_.resize(npres_, nvel_);
+  h_.setFromTriplets(h_trip.begin(), h_trip.end());
+  g_from_.clear();
+  for (int q = 0; q < npres_; ++q)
+    for (int k = g_.outerIndexPtr()[q]; k < g_.outerIndexPtr()[q + 1]; ++k)
+      g_from_.push_back(find_slot(pattern, g_.innerIndexPtr()[k], q + nvel_));
+  h_from_.clear();
+  for (int r = 0; r < nvel_; ++r)
+    for (int k = h_.outerIndexPtr()[r]; k < h_.outerIndexPtr()[r + 1]; ++k)
+      h_from_.push_back(find_slot(pattern, h_.innerIndexPtr()[k] + nvel_, r));
+
+  // S = H D⁻¹ G: pattern and the list of products feeding each entry.
+  Eigen::SparseMatrix<double, Eigen::RowMajor, int> g_rows = g_;  // G by rows
+  std::vector<Triplet> s_trip;
+  struct Raw {
+    int p, q, h_slot, g_slot, r;
+  };
+  std::vector<Raw> raw;
+  for (int r = 0; r < nvel_; ++r) {
+    for (int kh = h_.outerIndexPtr()[r]; kh < h_.outerIndexPtr()[r + 1]; ++kh) {
+      const int p = h_.innerIndexPtr()[kh];
+      for (Eigen::SparseMatrix<double, Eigen::RowMajor, int>::InnerIterator it(g_rows, r); it; ++it) {
+        const int q = static_cast<int>(it.col());
+        s_trip.emplace_back(p, q, 1.0);
+        raw.push_back({p, q, find_slot(pattern, p + nvel_, r), find_slot(pattern, r, q + nvel_), r});
+      }
+    }
+  }
+  s_.resize(npres_, npres_);
+  s_.setFromTriplets(s_trip.begin(), s_trip.end());
+  schur_terms_.clear();
+  schur_terms_.reserve(raw.size());
+  for (const auto& t : raw) schur_terms_.push_back({find_slot(s_, t.p, t.q), t.h_slot, t.g_slot, t.r});
+  schur_.analyzePattern(s_);
+
+  fallback_->analyze(pattern, blocks);
+  fallback_factorized_ = false;
+
+  const int m = std::max(2, restart_);
+  basis_.resize(n, m + 1);
+  hess_.resize(m + 1, m);
+  cs_.resize(m);
+  sn_.resize(m);
+  g_rhs_.resize(m + 1);
+  y_.resize(m);
+  w_.resize(n);
+  z_.resize(n);
+  r_.resize(n);
+  tmp_u_.resize(nvel_);
+  tmp_p_.resize(npres_);
+  dinv_.resize(nvel_);
+}
+
+void GmresBlockSolver::factorize(const SparseMatrix& a) {
+  a_ = &a;
+  fallback_factorized_ = false;
+  const double* av = a.valuePtr();
+  for (int r = 0; r < nvel_; ++r) {
+    const double d = av[diag_slot_[r]];
+    if (!(std::abs(d) > 0) || !std::isfinite(d))
+      throw LinearSolverFailure("gmres: zero or non-finite diagonal in velocity row " +
+                                std::to_string(r));
+    dinv_[r] = 1.0 / d;
+  }
+  for (std::size_t k = 0; k < g_from_.size(); ++k) g_.valuePtr()[k] = av[g_from_[k]];
+  for (std::size_t k = 0; k < h_from_.size(); ++k) h_.valuePtr()[k] = av[h_from_[k]];
+  double* sv = s_.valuePtr();
+  std::fill(sv, sv + s_.nonZeros(), 0.0);
+  for (const auto& t : schur_terms_) sv[t.s_slot] += av[t.h_slot] * dinv_[t.vel_row] * av[t.g_slot];
+  schur_.factorize(s_);
+  if (schur_.info() != Eigen::Success) {
+    // An indefinite D makes S indefinite; the direct path still works.
+    fallback_->factorize(a);
+    fallback_factorized_ = true;
+  }
+}
+
+void GmresBlockSolver::apply_preconditioner(const Eigen::VectorXd& r, Eigen::VectorXd& z) {
+  tmp_u_ = dinv_.cwiseProduct(r.head(nvel_));
+  tmp_p_.noalias() = h_ * tmp_u_;
+  tmp_p_ -= r.tail(npres_);
+  z.tail(npres_) = schur_.solve(tmp_p_);
+  z.head(nvel_).noalias() = g_ * z.tail(npres_);
+  z.head(nvel_) = tmp_u_ - dinv_.cwiseProduct(z.head(nvel_));
+}
+
+void GmresBlockSolver::fallback_solve(const Eigen::VectorXd& b, Eigen::VectorXd& x, bool transposed) {
+  if (!fallback_factorized_) {
+    fallback_->factorize(*a_);
+    fallback_factorized_ = true;
+  }
+  if (transposed)
+    fallback_->solve_transposed(b, x);
+  else
+    fallback_->solve(b, x);
+}
+
+void GmresBlockSolver::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) {
+  stats_ = {};
+  const SparseMatrix& a = *a_;
+  const int n = nvel_ + npres_;
+  if (x.size() != n) x.setZero(n);
+  if (fallback_factorized_) {  // the preconditioner could not be built
+    fallback_solve(b, x, false);
+    stats_.fell_back = true;
+    return;
+  }
+  const double bnorm = b.norm();
+  if (bnorm == 0.0) {
+    x.setZero();
+    return;
+  }
+  const double target = tol_ * bnorm;
+  const int m = static_cast<int>(hess_.cols());
+
+  r_.noalias() = b - a * x;
+  double beta = r_.norm();
+  int total = 0;
+  while (beta > target && total < max_iter_) {
+    basis_.col(0) = r_ / beta;
+    g_rhs_.setZero();
+    g_rhs_[0] = beta;
+    int used = 0;
+    for (int j = 0; j < m && total < max_iter_; ++j) {
+      apply_preconditioner(basis_.col(j), z_);
+      w_.noalias() = a * z_;
+      for (int i = 0; i <= j; ++i) {  // modified Gram–Schmidt
+        const double hij = w_.dot(basis_.col(i));
+        hess_(i, j) = hij;
+        w_ -= hij * basis_.col(i);
+      }
+      const double hnext = w_.norm();
+      hess_(j + 1, j) = hnext;
+      if (hnext > 0) basis_.col(j + 1) = w_ / hnext;
+      for (int i = 0; i < j; ++i) {  // previous Givens rotations
+        const double t = cs_[i] * hess_(i, j) + sn_[i] * hess_(i + 1, j);
+        hess_(i + 1, j) = -sn_[i] * hess_(i, j) + cs_[i] * hess_(i + 1, j);
+        hess_(i, j) = t;
+      }
+      const double den = std::hypot(hess_(j, j), hess_(j + 1, j));
+      cs_[j] = hess_(j, j) / den;
+      sn_[j] = hess_(j + 1, j) / den;
+      hess_(j, j) = den;
+      hess_(j + 1, j) = 0.0;
+      g_rhs_[j + 1] = -sn_[j] * g_rhs_[j];
+      g_rhs_[j] = cs_[j] * g_rhs_[j];
+      ++total;
+      used = j + 1;
+      if (std::abs(g_rhs_[j + 1]) <= target || hnext == 0.0) break;
+    }
+    // y = R⁻¹ g, then x += M⁻¹ V y.
+    for (int i = used - 1; i >= 0; --i) {
+      double s = g_rhs_[i];
+      for (int k = i + 1; k < used; ++k) s -= hess_(i, k) * y_[k];
+      y_[i] = s / hess_(i, i);
+    }
+    w_.noalias() = basis_.leftCols(used) * y_.head(used);
+    apply_preconditioner(w_, z_);
+    x += z_;
+    r_.noalias() = b - a * x;
+    beta = r_.norm();
+  }
+  stats_.iterations = total;
+  stats_.rel_residual = beta / bnorm;
+  if (!(beta <= target)) {  // includes NaN
+    fallback_solve(b, x, false);
+    stats_.fell_back = true;
+  }
+}
+
+void GmresBlockSolver::solve_transposed(const Eigen::VectorXd& b, Eigen::VectorXd& x) {
+  stats_ = {};
+  fallback_solve(b, x, true);
+  stats_.fell_back = true;
+}
+
+}  // namespace wflab::solver

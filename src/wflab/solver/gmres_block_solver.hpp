@@ -1,0 +1,74 @@
+#pragma once
+/// @file The fast path: restarted GMRES, right-preconditioned with the SIMPLE-type block
+/// preconditioner of the saddle-point system E = [[F, G], [H, 0]] (spec §2.10), where
+/// F = blkdiag(A_u, A_v), G = [B1; B2], H = [B1ᵀ, 2B2ᵀ]:
+///
+///   P = [[D, G], [H, 0]] with D = diag(F),  applied as  z* = D⁻¹ r_u,
+///   z_p = S⁻¹ (H z* − r_p),  z_u = z* − D⁻¹ G z_p,  with the Schur complement S = H D⁻¹ G
+///   (symmetric positive definite, sparse; Cholesky, symbolic analysis once).
+///
+/// The Krylov iteration starts from the caller's x (the previous step's solution) and stops at
+/// ||b − E x|| <= tol·||b||. If it does not converge in max_iter iterations the system is solved
+/// with KLU instead (recorded in last_stats().fell_back), so a result is always a converged one.
+#include <Eigen/SparseCholesky>
+#include <memory>
+#include <vector>
+
+#include "wflab/model/model_params.hpp"
+#include "wflab/solver/linear_solver.hpp"
+
+namespace wflab::solver {
+
+class KluSolver;
+
+class GmresBlockSolver final : public LinearSolver {
+ public:
+  explicit GmresBlockSolver(const model::SolverOptions& options);
+  ~GmresBlockSolver() override;
+  GmresBlockSolver(const GmresBlockSolver&) = delete;
+  GmresBlockSolver& operator=(const GmresBlockSolver&) = delete;
+
+  void analyze(const SparseMatrix& pattern, const SaddlePointBlocks& blocks) override;
+  void factorize(const SparseMatrix& a) override;
+  void solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) override;
+  /// Transposed solves go to the direct fallback (factorized on demand).
+  void solve_transposed(const Eigen::VectorXd& b, Eigen::VectorXd& x) override;
+  [[nodiscard]] std::string_view name() const override { return "gmres"; }
+  [[nodiscard]] SolveStats last_stats() const override { return stats_; }
+
+ private:
+  void apply_preconditioner(const Eigen::VectorXd& r, Eigen::VectorXd& z);
+  void fallback_solve(const Eigen::VectorXd& b, Eigen::VectorXd& x, bool transposed);
+
+  double tol_;
+  int max_iter_;
+  int restart_;
+  int nvel_ = 0;
+  int npres_ = 0;
+  const SparseMatrix* a_ = nullptr;  // the matrix of the last factorize() (owned by the caller)
+  SparseMatrix g_;                   // G = E[vel, pres] (constant pattern)
+  SparseMatrix h_;                   // H = E[pres, vel]
+  SparseMatrix s_;                   // Schur complement H D⁻¹ G
+  Eigen::VectorXd dinv_;             // 1 / diag(F)
+  Eigen::SimplicialLLT<SparseMatrix, Eigen::Lower, Eigen::AMDOrdering<int>> schur_;
+  std::unique_ptr<KluSolver> fallback_;
+  bool fallback_factorized_ = false;
+  SolveStats stats_;
+  // Assembly plans from the analysed pattern: which value of the matrix feeds which block entry.
+  struct SchurTerm {
+    int s_slot;   // entry of s_
+    int h_slot;   // value of H(p, r) in the matrix
+    int g_slot;   // value of G(r, q) in the matrix
+    int vel_row;  // r
+  };
+  std::vector<int> diag_slot_;  // matrix value of F(r, r), r < nvel
+  std::vector<int> g_from_;     // matrix value of each entry of g_, in g_'s storage order
+  std::vector<int> h_from_;     // matrix value of each entry of h_
+  std::vector<SchurTerm> schur_terms_;
+  // Krylov workspace, allocated once in analyze().
+  Eigen::MatrixXd basis_;
+  Eigen::MatrixXd hess_;
+  Eigen::VectorXd cs_, sn_, g_rhs_, y_, w_, z_, r_, tmp_u_, tmp_p_;
+};
+
+}  // namespace wflab::solver

@@ -1,0 +1,33 @@
+#include "wflab/solver/linear_solver.hpp"
+
+#include "wflab/solver/eigen_sparse_lu.hpp"
+#include "wflab/solver/gmres_block_solver.hpp"
+#include "wflab/solver/klu_solver.hpp"
+
+namespace wflab::solver {
+
+std::unique_ptr<LinearSolver> make_linear_solver(const model::SolverOptions& options) {
+  switch (options.linear_solver) {
+    case model::LinearSolverKind::klu:
+      return std::make_unique<KluSolver>();
+    case model::LinearSolverKind::eigen_lu:
+      return std::make_unique<EigenSparseLuSolver>();
+    case model::LinearSolverKind::gmres:
+      return std::make_unique<GmresBlockSolver>(options);
+  }
+  return nullptr;
+}
+
+std::string_view to_string(model::LinearSolverKind kind) {
+  switch (kind) {
+    case model::LinearSolverKind::klu:
+      return "klu";
+    case model::LinearSolverKind::eigen_lu:
+      return "eigen_lu";
+    case model::LinearSolverKind::gmres:
+      return "gmres";
+  }
+  return "unknown";
+}
+
+}  // namespace wflab::solver
