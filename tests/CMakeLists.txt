@@ -3,3 +3,5 @@
 wflab_add_test(unit/model test_grid)
 wflab_add_test(regression test_paper_early_steps)
 wflab_add_test(regression test_paper_spin_up LABELS long)
+wflab_add_test(unit/model test_turbine)
+wflab_add_test(physics test_flow_physics)
