@@ -1,0 +1,66 @@
+#pragma once
+/// @file Atomic output files (STYLE §6): write to a temporary file in the target's folder, flush,
+/// fsync, then rename over the target. A crash or an error never leaves a complete-looking half
+/// file under the target name: readers see either the old content or the new one.
+///
+/// The temporary file is named `.<name>.tmp.<pid>.<k>` (k = 0, 1, ... the first name that does
+/// not exist yet, created with O_EXCL), so concurrent writers never share a temporary file and
+/// stale ones left by a killed process are skipped rather than reused.
+#include <filesystem>
+#include <iosfwd>
+#include <memory>
+#include <string_view>
+
+namespace wflab {
+
+/// Writes `contents` to `path` atomically: temporary file in the same folder, write, fsync,
+/// rename over `path` (replacing an existing file). The new file gets mode 0666 minus the umask.
+///
+/// @throws ConfigError (key "output file", value = `path`, allowed = the step that failed and the
+///         OS error, e.g. "No such file or directory") if the folder is missing or not writable,
+///         the disk is full, or `path` is an existing folder. The temporary file is removed.
+void write_file_atomically(const std::filesystem::path& path, std::string_view contents);
+
+/// Streaming variant of write_file_atomically() for files too large to build in memory:
+///
+///     AtomicFileWriter w(path);   // creates the temporary file
+///     w.stream() << ...;          // write
+///     w.commit();                 // flush, fsync, rename over path
+///
+/// Destroying the writer without a successful commit() removes the temporary file and leaves
+/// `path` untouched (absent, or with its old content). Not thread-safe; movable, not copyable.
+class AtomicFileWriter {
+ public:
+  /// Creates the temporary file next to `path`.
+  /// @throws ConfigError (key "output file", value = `path`) if the temporary file cannot be
+  ///         created (missing or unwritable folder, `path` without a file name, ...).
+  explicit AtomicFileWriter(const std::filesystem::path& path);
+  /// Removes the temporary file unless commit() succeeded. Never throws.
+  ~AtomicFileWriter();
+  AtomicFileWriter(AtomicFileWriter&&) noexcept;
+  AtomicFileWriter& operator=(AtomicFileWriter&&) noexcept;
+  AtomicFileWriter(const AtomicFileWriter&) = delete;
+  AtomicFileWriter& operator=(const AtomicFileWriter&) = delete;
+
+  /// The stream writing into the temporary file (binary: no newline translation). Write errors
+  /// set the stream's badbit and are reported by commit().
+  /// @pre the writer is open (not moved from, commit() not called yet).
+  [[nodiscard]] std::ostream& stream();
+
+  /// Flushes, fsyncs and closes the temporary file, then renames it over the target.
+  /// Afterwards the writer is closed whether or not this succeeded.
+  /// @pre the writer is open (commit() may be called only once).
+  /// @throws ConfigError (key "output file", value = target path, allowed = the failed step and
+  ///         the OS error) if any write, the fsync or the rename failed; the temporary file is
+  ///         removed and the target is left untouched.
+  void commit();
+
+  /// The target path given to the constructor.
+  [[nodiscard]] const std::filesystem::path& path() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace wflab
