@@ -2,3 +2,4 @@
 # sanitizer build).
 wflab_add_test(unit/model test_grid)
 wflab_add_test(unit/core test_atomic_file)
+wflab_add_test(unit/io test_checkpoint)
