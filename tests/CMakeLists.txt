@@ -3,3 +3,4 @@
 wflab_add_test(unit/model test_grid)
 wflab_add_test(unit/core test_atomic_file)
 wflab_add_test(unit/io test_checkpoint)
+wflab_add_test(unit/io test_output)
