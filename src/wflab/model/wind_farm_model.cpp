@@ -16,7 +16,12 @@ WindFarmModel::WindFarmModel(const ModelParams& params, const SolverOptions& opt
       disc_(grid_, params, rotors_),
       solver_(solver::make_linear_solver(options)),
       solution_(grid_.n()) {
-  solver_->analyze(disc_.matrix(), disc_.blocks());  // symbolic analysis once
+  // Symbolic analysis once, with E of the uniform initial flow as the reference matrix (E does
+  // not depend on the commands, which enter only the right-hand side).
+  const FlowState s0 = initial_state();
+  disc_.assemble(s0.u, s0.v, s0.u, s0.v, true,
+                 TurbineCommands::uniform(rotors_.size(), 0.0, 0.0));
+  solver_->analyze(disc_.matrix(), disc_.blocks());
 }
 
 WindFarmModel::~WindFarmModel() = default;

@@ -107,8 +107,16 @@ void GmresBlockSolver::analyze(const SparseMatrix& pattern, const SaddlePointBlo
 }
 
 void GmresBlockSolver::factorize(const SparseMatrix& a) {
+  // Only record the matrix: the preconditioner is built in solve(), and only if the initial
+  // guess does not already meet the tolerance (at a steady state it does). The result of a
+  // solve thus depends on (A, b, x0) alone, never on earlier steps.
   a_ = &a;
   fallback_factorized_ = false;
+  preconditioner_ready_ = false;
+}
+
+void GmresBlockSolver::build_preconditioner() {
+  const SparseMatrix& a = *a_;
   const double* av = a.valuePtr();
   for (int r = 0; r < nvel_; ++r) {
     const double d = av[diag_slot_[r]];
@@ -123,11 +131,7 @@ void GmresBlockSolver::factorize(const SparseMatrix& a) {
   std::fill(sv, sv + s_.nonZeros(), 0.0);
   for (const auto& t : schur_terms_) sv[t.s_slot] += av[t.h_slot] * dinv_[t.vel_row] * av[t.g_slot];
   schur_.factorize(s_);
-  if (schur_.info() != Eigen::Success) {
-    // An indefinite D makes S indefinite; the direct path still works.
-    fallback_->factorize(a);
-    fallback_factorized_ = true;
-  }
+  preconditioner_ready_ = schur_.info() == Eigen::Success;
 }
 
 void GmresBlockSolver::apply_preconditioner(const Eigen::VectorXd& r, Eigen::VectorXd& z) {
@@ -155,11 +159,6 @@ void GmresBlockSolver::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) {
   const SparseMatrix& a = *a_;
   const int n = nvel_ + npres_;
   if (x.size() != n) x.setZero(n);
-  if (fallback_factorized_) {  // the preconditioner could not be built
-    fallback_solve(b, x, false);
-    stats_.fell_back = true;
-    return;
-  }
   const double bnorm = b.norm();
   if (bnorm == 0.0) {
     x.setZero();
@@ -171,6 +170,14 @@ void GmresBlockSolver::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) {
   r_.noalias() = b - a * x;
   double beta = r_.norm();
   int total = 0;
+  if (beta > target && !preconditioner_ready_) {
+    build_preconditioner();
+    if (!preconditioner_ready_) {  // S not positive definite (indefinite D): direct path
+      fallback_solve(b, x, false);
+      stats_.fell_back = true;
+      return;
+    }
+  }
   while (beta > target && total < max_iter_) {
     basis_.col(0) = r_ / beta;
     g_rhs_.setZero();

@@ -29,12 +29,16 @@ class GmresBlockSolver final : public LinearSolver {
   GmresBlockSolver& operator=(const GmresBlockSolver&) = delete;
 
   void analyze(const SparseMatrix& pattern, const SaddlePointBlocks& blocks) override;
+  /// Records A (which must outlive the following solves); the preconditioner is set up lazily.
   void factorize(const SparseMatrix& a) override;
   void solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) override;
   /// Transposed solves go to the direct fallback (factorized on demand).
   void solve_transposed(const Eigen::VectorXd& b, Eigen::VectorXd& x) override;
   [[nodiscard]] std::string_view name() const override { return "gmres"; }
   [[nodiscard]] SolveStats last_stats() const override { return stats_; }
+  /// Builds D⁻¹, S = H D⁻¹ G and its Cholesky factor for the recorded matrix (solve() calls it
+  /// when needed; public for benchmarks). @throws LinearSolverFailure on a zero diagonal.
+  void build_preconditioner();
 
  private:
   void apply_preconditioner(const Eigen::VectorXd& r, Eigen::VectorXd& z);
@@ -53,6 +57,7 @@ class GmresBlockSolver final : public LinearSolver {
   Eigen::SimplicialLLT<SparseMatrix, Eigen::Lower, Eigen::AMDOrdering<int>> schur_;
   std::unique_ptr<KluSolver> fallback_;
   bool fallback_factorized_ = false;
+  bool preconditioner_ready_ = false;
   SolveStats stats_;
   // Assembly plans from the analysed pattern: which value of the matrix feeds which block entry.
   struct SchurTerm {

@@ -10,71 +10,89 @@ namespace wflab::solver {
 struct KluSolver::Impl {
   klu_common common{};
   klu_symbolic* symbolic = nullptr;
-  klu_numeric* numeric = nullptr;
+  klu_numeric* reference = nullptr;  // refactored with the reference pivots
+  klu_numeric* fresh = nullptr;      // a full factorization, when the reference pivots fail
+  klu_numeric* active = nullptr;     // the factorization the solves use
   int n = 0;
-  Eigen::VectorXd work;
 
   Impl() { klu_defaults(&common); }
   ~Impl() {
-    if (numeric) klu_free_numeric(&numeric, &common);
+    free_numeric(reference);
+    free_numeric(fresh);
     if (symbolic) klu_free_symbolic(&symbolic, &common);
+  }
+  void free_numeric(klu_numeric*& num) {
+    if (num) klu_free_numeric(&num, &common);
+    num = nullptr;
+  }
+  // Full factorization with its own pivots. klu takes non-const pointers but does not modify them.
+  klu_numeric* factor(const SparseMatrix& a) {
+    auto& m = const_cast<SparseMatrix&>(a);
+    klu_numeric* num = klu_factor(m.outerIndexPtr(), m.innerIndexPtr(), m.valuePtr(), symbolic, &common);
+    if (!num || common.status != KLU_OK) {
+      free_numeric(num);
+      throw LinearSolverFailure("KLU factorization failed: matrix is singular (status " +
+                                std::to_string(common.status) + ")");
+    }
+    check_rcond(num);
+    return num;
+  }
+  bool healthy(klu_numeric* num) {
+    return klu_rcond(symbolic, num, &common) == 1 && std::isfinite(common.rcond) && common.rcond > 1e-12;
+  }
+  void check_rcond(klu_numeric*& num) {
+    if (klu_rcond(symbolic, num, &common) != 1 || !(common.rcond > 0) || !std::isfinite(common.rcond)) {
+      const double rc = common.rcond;
+      free_numeric(num);
+      throw LinearSolverFailure("KLU factorization is singular (rcond = " + std::to_string(rc) + ")");
+    }
   }
 };
 
-KluSolver::KluSolver() : impl_(std::make_unique<Impl>()) {}
+KluSolver::KluSolver(bool reuse_pivots) : impl_(std::make_unique<Impl>()), reuse_pivots_(reuse_pivots) {}
 KluSolver::~KluSolver() = default;
 
-void KluSolver::analyze(const SparseMatrix& pattern, const SaddlePointBlocks& /*blocks*/) {
+void KluSolver::analyze(const SparseMatrix& reference, const SaddlePointBlocks& /*blocks*/) {
   auto& s = *impl_;
-  if (s.numeric) klu_free_numeric(&s.numeric, &s.common);
+  s.free_numeric(s.reference);
+  s.free_numeric(s.fresh);
+  s.active = nullptr;
   if (s.symbolic) klu_free_symbolic(&s.symbolic, &s.common);
-  s.n = static_cast<int>(pattern.rows());
-  // klu_analyze takes non-const pointers but does not modify them.
-  auto& m = const_cast<SparseMatrix&>(pattern);
+  s.n = static_cast<int>(reference.rows());
+  auto& m = const_cast<SparseMatrix&>(reference);
   s.symbolic = klu_analyze(s.n, m.outerIndexPtr(), m.innerIndexPtr(), &s.common);
-  if (!s.symbolic) throw LinearSolverFailure("KLU symbolic analysis failed (status " +
-                                             std::to_string(s.common.status) + ")");
-  s.work.resize(s.n);
+  if (!s.symbolic)
+    throw LinearSolverFailure("KLU symbolic analysis failed (status " + std::to_string(s.common.status) + ")");
+  if (reuse_pivots_) s.reference = s.factor(reference);
 }
 
 void KluSolver::factorize(const SparseMatrix& a) {
   auto& s = *impl_;
-  auto& m = const_cast<SparseMatrix&>(a);
-  bool ok = false;
-  if (s.numeric) {
-    // Refactor keeps the pivot sequence; accept it only while the pivots stay healthy.
-    ok = klu_refactor(m.outerIndexPtr(), m.innerIndexPtr(), m.valuePtr(), s.symbolic, s.numeric,
-                      &s.common) == 1 &&
-         klu_rcond(s.symbolic, s.numeric, &s.common) == 1 && s.common.rcond > 1e-12 &&
-         std::isfinite(s.common.rcond);
-    if (!ok) klu_free_numeric(&s.numeric, &s.common);
-  }
-  if (!ok) {
-    s.numeric = klu_factor(m.outerIndexPtr(), m.innerIndexPtr(), m.valuePtr(), s.symbolic, &s.common);
-    if (!s.numeric || s.common.status != KLU_OK) {
-      if (s.numeric) klu_free_numeric(&s.numeric, &s.common);
-      throw LinearSolverFailure("KLU factorization failed: matrix is singular (status " +
-                                std::to_string(s.common.status) + ")");
-    }
-    klu_rcond(s.symbolic, s.numeric, &s.common);
-    if (!(s.common.rcond > 0) || !std::isfinite(s.common.rcond)) {
-      throw LinearSolverFailure("KLU factorization is singular (rcond = " +
-                                std::to_string(s.common.rcond) + ")");
+  s.free_numeric(s.fresh);
+  if (reuse_pivots_) {
+    auto& m = const_cast<SparseMatrix&>(a);
+    if (klu_refactor(m.outerIndexPtr(), m.innerIndexPtr(), m.valuePtr(), s.symbolic, s.reference,
+                     &s.common) == 1 &&
+        s.healthy(s.reference)) {
+      s.active = s.reference;
+      return;
     }
   }
+  s.fresh = s.factor(a);
+  s.active = s.fresh;
 }
 
 void KluSolver::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) {
   auto& s = *impl_;
   x = b;
-  if (klu_solve(s.symbolic, s.numeric, s.n, 1, x.data(), &s.common) != 1)
+  if (klu_solve(s.symbolic, s.active, s.n, 1, x.data(), &s.common) != 1)
     throw LinearSolverFailure("KLU solve failed (status " + std::to_string(s.common.status) + ")");
 }
 
 void KluSolver::solve_transposed(const Eigen::VectorXd& b, Eigen::VectorXd& x) {
   auto& s = *impl_;
   x = b;
-  if (klu_tsolve(s.symbolic, s.numeric, s.n, 1, x.data(), &s.common) != 1)
+  if (klu_tsolve(s.symbolic, s.active, s.n, 1, x.data(), &s.common) != 1)
     throw LinearSolverFailure("KLU transposed solve failed (status " +
                               std::to_string(s.common.status) + ")");
 }

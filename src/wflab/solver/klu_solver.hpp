@@ -1,6 +1,13 @@
 #pragma once
-/// @file SuiteSparse KLU backend: AMD ordering + BTF, symbolic analysis once, klu_refactor per
-/// step (same pivot sequence), with a full klu_factor when the refactored pivots get poor.
+/// @file SuiteSparse KLU backend: AMD ordering + BTF, symbolic analysis once.
+///
+/// With reuse_pivots (the default) the pivot sequence is chosen once, by a full factorization
+/// of the reference matrix given to analyze(), and every later matrix is refactored with it
+/// (klu_refactor, about 4x faster than klu_factor here). If a refactorization's pivots degrade
+/// (rcond < 1e-12) that one matrix is factorized afresh, and the next one again tries the
+/// reference pivots. A solve therefore depends only on the reference and the matrix itself,
+/// never on earlier steps, so a run restarted from a checkpoint continues bit-identically.
+/// Without reuse_pivots every matrix gets a full klu_factor.
 #include <memory>
 
 #include "wflab/solver/linear_solver.hpp"
@@ -9,7 +16,7 @@ namespace wflab::solver {
 
 class KluSolver final : public LinearSolver {
  public:
-  KluSolver();
+  explicit KluSolver(bool reuse_pivots = true);
   ~KluSolver() override;
   KluSolver(const KluSolver&) = delete;
   KluSolver& operator=(const KluSolver&) = delete;
@@ -23,6 +30,7 @@ class KluSolver final : public LinearSolver {
  private:
   struct Impl;  // keeps klu.h out of this header (STYLE §8)
   std::unique_ptr<Impl> impl_;
+  bool reuse_pivots_;
 };
 
 }  // namespace wflab::solver

@@ -38,8 +38,11 @@ struct SolveStats {
 class LinearSolver {
  public:
   virtual ~LinearSolver() = default;
-  /// Symbolic analysis of the sparsity pattern; called once. Later matrices keep this pattern.
-  virtual void analyze(const SparseMatrix& pattern, const SaddlePointBlocks& blocks) = 0;
+  /// Symbolic analysis of the sparsity pattern of `reference`; called once, later matrices keep
+  /// this pattern. A backend that fixes its pivot sequence once (KLU) chooses it from the values
+  /// of `reference`, so the reference must be a valid (non-singular) matrix of the problem.
+  /// @throws LinearSolverFailure if the analysis fails.
+  virtual void analyze(const SparseMatrix& reference, const SaddlePointBlocks& blocks) = 0;
   /// Numeric factorization (or preconditioner set-up) of a matrix with the analysed pattern.
   /// @throws LinearSolverFailure if the matrix is numerically singular.
   virtual void factorize(const SparseMatrix& a) = 0;
