@@ -9,6 +9,7 @@ namespace wflab::model {
 struct TurbinePosition {
   double x = 0.0;
   double y = 0.0;
+  friend bool operator==(const TurbinePosition&, const TurbinePosition&) = default;
 };
 
 /// Everything that defines the flow model of one case.
@@ -36,6 +37,9 @@ struct ModelParams {
   double d_upper = 1000.0; ///< end of the ramp [m]
 
   std::vector<TurbinePosition> turbines;  ///< rotor centres, in the order of all per-turbine data
+
+  /// Exact, member-wise (a config read back from its own YAML must compare equal).
+  friend bool operator==(const ModelParams&, const ModelParams&) = default;
 };
 
 /// Linear-solver backend for the per-step system E X = rhs (spec §2.10).
@@ -55,6 +59,9 @@ struct SolverOptions {
   double krylov_rel_tol = 1e-12;  ///< gmres: stop when ||r|| <= tol * ||rhs||
   int krylov_max_iter = 300;      ///< gmres: iteration cap; exceeding it falls back to KLU
   int krylov_restart = 60;        ///< gmres: Krylov basis size before a restart
+
+  /// Exact, member-wise.
+  friend bool operator==(const SolverOptions&, const SolverOptions&) = default;
 };
 
 }  // namespace wflab::model
