@@ -1,1 +1,1 @@
-target_sources(wflab PRIVATE)
+target_sources(wflab PRIVATE suggest.cpp)
