@@ -1,8 +1,9 @@
 add_library(wflab)
 add_library(wflab::wflab ALIAS wflab)
 target_include_directories(wflab PUBLIC ${CMAKE_SOURCE_DIR}/src)
-target_link_libraries(wflab PUBLIC Eigen3::Eigen PRIVATE wflab_warnings wflab_suitesparse
-  yaml-cpp nlohmann_json::nlohmann_json Threads::Threads)
+# nlohmann_json is public: io/case_json.hpp returns nlohmann::json (yaml-cpp stays private).
+target_link_libraries(wflab PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE wflab_warnings
+  wflab_suitesparse yaml-cpp Threads::Threads)
 target_compile_definitions(wflab PRIVATE WFLAB_GIT_COMMIT="${WFLAB_GIT_COMMIT}")
 
 add_subdirectory(core)

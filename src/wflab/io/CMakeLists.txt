@@ -1,1 +1,1 @@
-target_sources(wflab PRIVATE suggest.cpp)
+target_sources(wflab PRIVATE case_config.cpp case_json.cpp case_schema.cpp suggest.cpp)

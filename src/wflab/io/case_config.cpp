@@ -1,0 +1,843 @@
+#include "wflab/io/case_config.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <optional>
+#include <set>
+#include <sstream>
+#include <utility>
+
+#include "wflab/io/case_schema.hpp"
+#include "wflab/io/suggest.hpp"
+#include "wflab/model/grid.hpp"
+#include "wflab/model/layout.hpp"
+
+namespace wflab::io {
+
+using detail::FieldKind;
+using detail::FieldSpec;
+using detail::format_real;
+using model::LinearSolverKind;
+
+std::string_view to_string(LinearSolverKind kind) {
+  switch (kind) {
+    case LinearSolverKind::klu: return "klu";
+    case LinearSolverKind::eigen_lu: return "eigen_lu";
+    case LinearSolverKind::gmres: return "gmres";
+  }
+  return "";
+}
+
+const std::vector<std::string>& linear_solver_names() {
+  static const std::vector<std::string> names{"klu", "eigen_lu", "gmres"};
+  return names;
+}
+
+namespace {
+
+// Grid and layout index with int and the system has about 3*nx*ny unknowns; far beyond any
+// 2-D wind-farm case, and it keeps the validation's own Grid small.
+constexpr long long kMaxCells = 10'000'000;
+
+std::optional<LinearSolverKind> linear_solver_from_name(std::string_view name) {
+  for (LinearSolverKind k :
+       {LinearSolverKind::klu, LinearSolverKind::eigen_lu, LinearSolverKind::gmres}) {
+    if (to_string(k) == name) return k;
+  }
+  return std::nullopt;
+}
+
+// Derived quantities (dx, allowed ranges) in messages: 6 significant digits are plenty.
+std::string fmt(double x) {
+  std::ostringstream os;
+  os.precision(6);
+  os << x;
+  return os.str();
+}
+
+std::string turbine_path(std::size_t t) { return "farm.turbines[" + std::to_string(t) + "]"; }
+
+std::string with_reason(const FieldSpec& f, const std::string& rule) {
+  std::string s(f.what);
+  s += ' ';
+  s += rule;
+  if (!f.why.empty()) {
+    s += " (";
+    s += f.why;
+    s += ')';
+  }
+  return s;
+}
+
+// The numeric value of a real or integer row; nullopt for booleans and enums.
+std::optional<double> numeric_value(const CaseConfig& c, const FieldSpec& f) {
+  struct Visitor {
+    const CaseConfig& c;
+    std::optional<double> operator()(double model::ModelParams::*p) const { return c.model.*p; }
+    std::optional<double> operator()(int model::ModelParams::*p) const { return c.model.*p; }
+    std::optional<double> operator()(bool model::ModelParams::*) const { return std::nullopt; }
+    std::optional<double> operator()(double model::SolverOptions::*p) const { return c.solver.*p; }
+    std::optional<double> operator()(int model::SolverOptions::*p) const { return c.solver.*p; }
+    std::optional<double> operator()(LinearSolverKind model::SolverOptions::*) const {
+      return std::nullopt;
+    }
+  };
+  return std::visit(Visitor{c}, f.member);
+}
+
+// The value of any row as the YAML writer spells it.
+std::string value_text(const CaseConfig& c, const FieldSpec& f) {
+  struct Visitor {
+    const CaseConfig& c;
+    std::string operator()(double model::ModelParams::*p) const { return format_real(c.model.*p); }
+    std::string operator()(int model::ModelParams::*p) const { return std::to_string(c.model.*p); }
+    std::string operator()(bool model::ModelParams::*p) const {
+      return c.model.*p ? "true" : "false";
+    }
+    std::string operator()(double model::SolverOptions::*p) const {
+      return format_real(c.solver.*p);
+    }
+    std::string operator()(int model::SolverOptions::*p) const {
+      return std::to_string(c.solver.*p);
+    }
+    std::string operator()(LinearSolverKind model::SolverOptions::*p) const {
+      return std::string(to_string(c.solver.*p));
+    }
+  };
+  return std::visit(Visitor{c}, f.member);
+}
+
+// What the YAML reader learnt besides the values: each scalar's text as written (so messages
+// quote the user's spelling), and the keys whose value could not be used (missing, wrong type,
+// duplicate). The value checks skip those: the problem is reported already, and the default
+// standing in for it must not be judged.
+struct Provenance {
+  std::map<std::string, std::string> written;
+  std::set<std::string> unusable;
+};
+
+// ---------------------------------------------------------------------------------------------
+// Rules on the typed values (check_case), shared by the YAML path.
+
+class CaseChecker {
+ public:
+  CaseChecker(const CaseConfig& c, const Provenance* prov) : c_(c), prov_(prov) {}
+
+  std::vector<ConfigIssue> run() {
+    if (usable("name") && c_.name.empty()) add("name", "\"\"", "case name: must not be empty");
+    check_fields();
+    check_ramp();
+    check_grid_size();
+    check_turbines();
+    return std::move(issues_);
+  }
+
+ private:
+  const CaseConfig& c_;
+  const Provenance* prov_;
+  std::vector<ConfigIssue> issues_;
+  std::set<std::string> good_;  // rows that passed their own checks
+
+  [[nodiscard]] bool usable(const std::string& key) const {
+    return prov_ == nullptr || prov_->unusable.count(key) == 0;
+  }
+  [[nodiscard]] std::string text(const std::string& key, const std::string& fallback) const {
+    if (prov_ != nullptr) {
+      const auto it = prov_->written.find(key);
+      if (it != prov_->written.end()) return it->second;
+    }
+    return fallback;
+  }
+  [[nodiscard]] bool good(const std::string& key) const { return good_.count(key) != 0; }
+  void add(std::string key, std::string value, std::string allowed) {
+    issues_.push_back({std::move(key), std::move(value), std::move(allowed)});
+  }
+
+  void check_fields() {
+    for (const auto& f : detail::case_fields()) {
+      const std::string path = f.path();
+      if (!usable(path)) continue;
+      const auto v = numeric_value(c_, f);
+      if (!v) {
+        // A typed config can hold an enum value cast from an out-of-range integer.
+        if (f.kind() == FieldKind::linear_solver && to_string(c_.solver.linear_solver).empty()) {
+          add(path, std::to_string(static_cast<int>(c_.solver.linear_solver)),
+              "one of " + join_names(linear_solver_names()));
+          continue;
+        }
+        good_.insert(path);
+        continue;
+      }
+      if (!std::isfinite(*v)) {
+        add(path, text(path, value_text(c_, f)), std::string(f.what) + ": must be a finite number");
+      } else if (!detail::within_bounds(f, *v)) {
+        add(path, text(path, value_text(c_, f)), with_reason(f, detail::bound_text(f)));
+      } else {
+        good_.insert(path);
+      }
+    }
+  }
+
+  void check_ramp() {
+    const std::string lo = "turbulence.d_lower_m";
+    const std::string hi = "turbulence.d_upper_m";
+    if (!good(lo) || !good(hi) || c_.model.d_lower < c_.model.d_upper) return;
+    add(lo, text(lo, format_real(c_.model.d_lower)),
+        "start of the mixing-length ramp must be below turbulence.d_upper_m = " +
+            text(hi, format_real(c_.model.d_upper)) + " m");
+    good_.erase(lo);
+    good_.erase(hi);
+  }
+
+  void check_grid_size() {
+    if (!good("domain.nx") || !good("domain.ny")) return;
+    const long long cells = static_cast<long long>(c_.model.nx) * c_.model.ny;
+    if (cells <= kMaxCells) return;
+    add("domain",
+        "nx = " + text("domain.nx", std::to_string(c_.model.nx)) +
+            ", ny = " + text("domain.ny", std::to_string(c_.model.ny)),
+        "grid too large: nx*ny = " + std::to_string(cells) + " grid points, at most " +
+            std::to_string(kMaxCells) + " are supported");
+    good_.erase("domain.nx");
+    good_.erase("domain.ny");
+  }
+
+  void check_turbines() {
+    const auto& m = c_.model;
+    const auto& ts = m.turbines;
+    if (!usable("farm.turbines")) return;
+    std::vector<bool> placed(ts.size(), false);
+    for (std::size_t t = 0; t < ts.size(); ++t) {
+      const bool x_ok = check_coordinate(t, ".x_m", ts[t].x, "domain.length_x_m", m.length_x, "Lx");
+      const bool y_ok = check_coordinate(t, ".y_m", ts[t].y, "domain.length_y_m", m.length_y, "Ly");
+      placed[t] = x_ok && y_ok;
+    }
+
+    const bool grid_ok = good("domain.length_x_m") && good("domain.length_y_m") &&
+                         good("domain.nx") && good("domain.ny");
+    if (!grid_ok || !good("turbine.diameter_m") || ts.empty()) return;
+
+    const model::Grid grid(m.length_x, m.length_y, m.nx, m.ny);
+    const double d = m.rotor_diameter;
+    if (d < grid.dy()) {
+      const auto ny_needed = static_cast<long long>(std::ceil(m.length_y / d)) + 1;
+      add("turbine.diameter_m", text("turbine.diameter_m", format_real(d)),
+          "rotor diameter D = " + fmt(d) + " m covers less than one cell (dy = " + fmt(grid.dy()) +
+              " m): refine ny to at least " + std::to_string(ny_needed) +
+              " or use a larger diameter");
+    }
+
+    std::vector<std::pair<std::size_t, model::RotorCells>> fitted;
+    for (std::size_t t = 0; t < ts.size(); ++t) {
+      if (!placed[t]) continue;
+      const auto cells = model::locate_rotor(grid, ts[t], d);
+      const bool col_ok = check_column(t, grid, cells);
+      const bool rows_ok = check_rows(t, grid, cells, d);
+      if (col_ok && rows_ok) fitted.emplace_back(t, cells);
+    }
+    check_overlaps(fitted);
+  }
+
+  // Finite and inside [0, L]; reports and returns false otherwise.
+  bool check_coordinate(std::size_t t, const char* suffix, double value,
+                        const std::string& length_key, double length, const char* length_symbol) {
+    const std::string key = turbine_path(t) + suffix;
+    if (!usable(key)) return false;
+    const std::string written = text(key, format_real(value));
+    const std::string axis = suffix[1] == 'x' ? "x" : "y";
+    if (!std::isfinite(value)) {
+      add(key, written, "turbine " + axis + " position [m]: must be a finite number");
+      return false;
+    }
+    if (!good(length_key)) return false;
+    if (value < 0.0 || value > length) {
+      add(key, written,
+          "turbine " + axis + " position is outside the domain [0, " + fmt(length) + "] m (" +
+              length_symbol + " = " + length_key + ")");
+      return false;
+    }
+    return true;
+  }
+
+  bool check_column(std::size_t t, const model::Grid& grid, const model::RotorCells& cells) {
+    const int nx = grid.nx();
+    if (cells.column >= 3 && cells.column + 2 <= nx - 1) return true;
+    const std::string key = turbine_path(t) + ".x_m";
+    // i_t = argmin |X_i - x| with ties to the smaller i: i_t >= 3 <=> x > 1.5 dx and
+    // i_t <= nx - 3 <=> x <= (nx - 3.5) dx.
+    const double lo = 1.5 * grid.dx();
+    const double hi = (nx - 3.5) * grid.dx();
+    add(key, text(key, format_real(c_.model.turbines[t].x)),
+        "turbine column i_t = " + std::to_string(cells.column) + " must be in 3.." +
+            std::to_string(nx - 3) +
+            " (the thrust acts on the u unknowns of column i_t >= 3, the lateral force on v "
+            "columns "
+            "i_t..i_t+2 <= nx-1): x_m must be in (" +
+            fmt(lo) + ", " + fmt(hi) + "] m on this grid (dx = " + fmt(grid.dx()) + " m)");
+    return false;
+  }
+
+  bool check_rows(std::size_t t, const model::Grid& grid, const model::RotorCells& cells,
+                  double d) {
+    const int ny = grid.ny();
+    if (cells.j_lo >= 2 && cells.j_hi + 1 <= ny - 1) return true;
+    const std::string key = turbine_path(t) + ".y_m";
+    // J_lo >= 2 <=> y - D/2 > 0.5 dy; J_hi <= ny - 2 <=> y + D/2 <= (ny - 2.5) dy (ties to the
+    // smaller index).
+    const double lo = 0.5 * grid.dy() + d / 2;
+    const double hi = (ny - 2.5) * grid.dy() - d / 2;
+    std::string where = lo < hi ? "y_m must be in (" + fmt(lo) + ", " + fmt(hi) +
+                                      "] m for D = " + fmt(d) +
+                                      " m on this grid (dy = " + fmt(grid.dy()) + " m)"
+                                : "no y fits: the rotor (D = " + fmt(d) +
+                                      " m) is too large for this grid; increase length_y_m or ny";
+    add(key, text(key, format_real(c_.model.turbines[t].y)),
+        "rotor rows J_lo..J_hi = " + std::to_string(cells.j_lo) + ".." +
+            std::to_string(cells.j_hi) +
+            " must satisfy J_lo >= 2 and J_hi + 1 <= ny-1 = " + std::to_string(ny - 1) +
+            " (the rotor's u rows must be unknowns and it uses v rows J_lo+1..J_hi+1): " + where);
+    return false;
+  }
+
+  static bool overlap(int a_lo, int a_hi, int b_lo, int b_hi) {
+    return a_lo <= a_hi && b_lo <= b_hi && a_lo <= b_hi && b_lo <= a_hi;
+  }
+  static std::string range(int lo, int hi) {
+    return std::to_string(lo) + ".." + std::to_string(hi);
+  }
+
+  void check_overlaps(const std::vector<std::pair<std::size_t, model::RotorCells>>& fitted) {
+    for (std::size_t ib = 0; ib < fitted.size(); ++ib) {
+      for (std::size_t ia = 0; ia < ib; ++ia) {
+        const auto& [ta, a] = fitted[ia];
+        const auto& [tb, b] = fitted[ib];
+        std::string shared;
+        if (a.column == b.column && overlap(a.j_lo, a.j_hi, b.j_lo, b.j_hi)) {
+          shared = "both apply thrust to u column " + std::to_string(a.column) +
+                   " with rotor rows " + range(a.j_lo, a.j_hi) + " and " + range(b.j_lo, b.j_hi);
+        } else if (std::abs(a.column - b.column) <= 2 &&
+                   overlap(a.j_lo + 1, a.j_hi, b.j_lo + 1, b.j_hi)) {
+          shared = "their lateral forces share cells: v columns " + range(a.column, a.column + 2) +
+                   " and " + range(b.column, b.column + 2) + ", rows " + range(a.j_lo + 1, a.j_hi) +
+                   " and " + range(b.j_lo + 1, b.j_hi);
+        }
+        if (shared.empty()) continue;
+        add(turbine_path(tb), position_text(tb),
+            "shares forcing cells with " + turbine_path(ta) + " = " + position_text(ta) + ": " +
+                shared +
+                "; the later turbine would overwrite the earlier one's forcing: move them apart or "
+                "refine "
+                "the grid");
+      }
+    }
+  }
+
+  [[nodiscard]] std::string position_text(std::size_t t) const {
+    const auto& p = c_.model.turbines[t];
+    const std::string k = turbine_path(t);
+    return "{x_m: " + text(k + ".x_m", format_real(p.x)) +
+           ", y_m: " + text(k + ".y_m", format_real(p.y)) + "}";
+  }
+};
+
+// ---------------------------------------------------------------------------------------------
+// YAML -> CaseConfig
+
+std::string quoted(const std::string& s) { return "\"" + s + "\""; }
+
+bool is_quoted(const YAML::Node& n) { return n.Tag() == "!"; }
+
+// Plain scalars and explicit !!int / !!float tags may be numbers; quoted or !!str ones may not.
+bool may_be_number(const YAML::Node& n) {
+  return n.Tag() == "?" || n.Tag() == "tag:yaml.org,2002:int" ||
+         n.Tag() == "tag:yaml.org,2002:float";
+}
+
+std::string as_written(const YAML::Node& n) {
+  switch (n.Type()) {
+    case YAML::NodeType::Scalar: return is_quoted(n) ? quoted(n.Scalar()) : n.Scalar();
+    case YAML::NodeType::Sequence:
+    case YAML::NodeType::Map: {
+      YAML::Emitter e;
+      e.SetMapFormat(YAML::Flow);
+      e.SetSeqFormat(YAML::Flow);
+      e << n;
+      std::string s = e.c_str();
+      constexpr std::size_t kMax = 60;
+      if (s.size() > kMax) s = s.substr(0, kMax) + "...";
+      return s;
+    }
+    default: return "";
+  }
+}
+
+std::string kind_of(const YAML::Node& n) {
+  switch (n.Type()) {
+    case YAML::NodeType::Sequence: return "a list";
+    case YAML::NodeType::Map: return "a mapping";
+    case YAML::NodeType::Null: return "nothing";
+    default: return is_quoted(n) ? "a string" : "a scalar";
+  }
+}
+
+// YAML core-schema style decimal reals; from_chars also takes "inf"/"nan", which the callers
+// then reject as non-finite.
+bool parse_real(std::string_view s, double& out) {
+  if (s.starts_with('+')) s.remove_prefix(1);
+  if (s.empty() || s.front() == '+') return false;
+  const auto res = std::from_chars(s.data(), s.data() + s.size(), out, std::chars_format::general);
+  return res.ec == std::errc{} && res.ptr == s.data() + s.size();
+}
+
+bool is_integer_text(std::string_view s) {
+  if (s.starts_with('+') || s.starts_with('-')) s.remove_prefix(1);
+  return !s.empty() &&
+         std::all_of(s.begin(), s.end(), [](char ch) { return ch >= '0' && ch <= '9'; });
+}
+
+bool is_yaml_special_real(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(),
+                 [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
+  return s == ".inf" || s == "+.inf" || s == "-.inf" || s == ".nan";
+}
+
+class CaseReader {
+ public:
+  explicit CaseReader(std::string source) : source_(std::move(source)) {}
+
+  CaseConfig read(const YAML::Node& root) {
+    CaseConfig c;
+    c.name = default_name();
+    check_keys(root, "", detail::root_keys(), "at the top level");
+    if (const YAML::Node n = root["name"]; n) {
+      if (auto s = read_string(n, "name", "case name")) c.name = *s;
+    }
+    for (const auto& s : detail::case_sections()) read_section(root, s, c);
+    read_farm(root, c);
+    return c;
+  }
+
+  [[nodiscard]] std::vector<ConfigIssue>& issues() { return issues_; }
+  [[nodiscard]] const Provenance& provenance() const { return prov_; }
+
+ private:
+  std::string source_;
+  std::vector<ConfigIssue> issues_;
+  Provenance prov_;
+
+  void add(std::string key, std::string value, std::string allowed) {
+    prov_.unusable.insert(key);
+    issues_.push_back({std::move(key), std::move(value), std::move(allowed)});
+  }
+
+  [[nodiscard]] std::string default_name() const {
+    std::string stem = std::filesystem::path(source_).stem().string();
+    return stem.empty() ? "unnamed" : stem;
+  }
+
+  // Unknown, duplicate and non-scalar keys of a mapping.
+  void check_keys(const YAML::Node& map, const std::string& path,
+                  const std::vector<std::string>& allowed, const std::string& where) {
+    std::set<std::string> seen;
+    const std::string full_prefix = path.empty() ? "" : path + ".";
+    for (auto it = map.begin(); it != map.end(); ++it) {
+      const YAML::Node key = it->first;
+      if (!key.IsScalar()) {
+        add(path.empty() ? source_ : path, as_written(key),
+            "a key must be a plain name (allowed " + where + ": " + join_names(allowed) + ")");
+        continue;
+      }
+      const std::string name = key.Scalar();
+      const std::string full = full_prefix + name;
+      if (std::find(allowed.begin(), allowed.end(), name) == allowed.end()) {
+        const std::string hint = did_you_mean(name, allowed);
+        add(full, as_written(it->second),
+            "unknown key" + (hint.empty() ? "" : "; " + hint) + " (allowed " + where + ": " +
+                join_names(allowed) + ")");
+      } else if (!seen.insert(name).second) {
+        add(full, as_written(it->second), "duplicate key: each key may be given only once");
+      }
+    }
+  }
+
+  // Returns true if n holds a usable scalar; otherwise reports why not.
+  bool expect_scalar(const YAML::Node& n, const std::string& path, std::string_view what,
+                     std::string_view expected) {
+    if (n.IsNull()) {
+      add(path, "",
+          std::string(what) + ": the key has no value; expected " + std::string(expected));
+      return false;
+    }
+    if (!n.IsScalar()) {
+      add(path, as_written(n),
+          std::string(what) + ": expected " + std::string(expected) + ", got " + kind_of(n));
+      return false;
+    }
+    prov_.written[path] = as_written(n);
+    return true;
+  }
+
+  std::optional<double> read_real(const YAML::Node& n, const std::string& path,
+                                  std::string_view what) {
+    if (!expect_scalar(n, path, what, "a number")) return std::nullopt;
+    const std::string w = as_written(n);
+    if (!may_be_number(n)) {
+      add(path, w, std::string(what) + ": expected a number, got a string (remove the quotes)");
+      return std::nullopt;
+    }
+    double v = 0.0;
+    if (!parse_real(n.Scalar(), v)) {
+      add(path, w,
+          std::string(what) + (is_yaml_special_real(n.Scalar()) ? ": must be a finite number"
+                                                                : ": expected a number"));
+      return std::nullopt;
+    }
+    if (!std::isfinite(v)) {
+      add(path, w, std::string(what) + ": must be a finite number");
+      return std::nullopt;
+    }
+    return v;
+  }
+
+  std::optional<int> read_int(const YAML::Node& n, const std::string& path, std::string_view what) {
+    if (!expect_scalar(n, path, what, "an integer")) return std::nullopt;
+    const std::string w = as_written(n);
+    if (!may_be_number(n)) {
+      add(path, w, std::string(what) + ": expected an integer, got a string (remove the quotes)");
+      return std::nullopt;
+    }
+    std::string_view s = n.Scalar();
+    if (!is_integer_text(s)) {
+      double v = 0.0;
+      if (parse_real(s, v) && std::isfinite(v)) {
+        add(path, w,
+            std::string(what) + ": expected an integer, got a non-integer number" +
+                (v == std::trunc(v) && std::abs(v) < 1e15
+                     ? " (write " + std::to_string(static_cast<long long>(v)) + ")"
+                     : ""));
+      } else {
+        add(path, w, std::string(what) + ": expected an integer");
+      }
+      return std::nullopt;
+    }
+    if (s.starts_with('+')) s.remove_prefix(1);
+    long long v = 0;
+    const auto res = std::from_chars(s.data(), s.data() + s.size(), v);
+    if (res.ec != std::errc{} || v > std::numeric_limits<int>::max() ||
+        v < std::numeric_limits<int>::min()) {
+      add(path, w,
+          std::string(what) + ": integer out of range (at most " +
+              std::to_string(std::numeric_limits<int>::max()) + ")");
+      return std::nullopt;
+    }
+    return static_cast<int>(v);
+  }
+
+  std::optional<bool> read_bool(const YAML::Node& n, const std::string& path,
+                                std::string_view what) {
+    if (!expect_scalar(n, path, what, "true or false")) return std::nullopt;
+    const std::string w = as_written(n);
+    const std::string& s = n.Scalar();
+    if (!is_quoted(n)) {
+      if (s == "true" || s == "True" || s == "TRUE") return true;
+      if (s == "false" || s == "False" || s == "FALSE") return false;
+    }
+    add(path, w,
+        std::string(what) + ": expected true or false" +
+            (is_quoted(n) ? ", got a string (remove the quotes)" : ""));
+    return std::nullopt;
+  }
+
+  std::optional<std::string> read_string(const YAML::Node& n, const std::string& path,
+                                         std::string_view what) {
+    if (!expect_scalar(n, path, what, "a string")) return std::nullopt;
+    return n.Scalar();
+  }
+
+  void read_field(const YAML::Node& n, const FieldSpec& f, CaseConfig& c) {
+    const std::string path = f.path();
+    struct Visitor {
+      CaseReader& r;
+      const YAML::Node& n;
+      const std::string& path;
+      const FieldSpec& f;
+      CaseConfig& c;
+      void operator()(double model::ModelParams::*p) const {
+        if (auto v = r.read_real(n, path, f.what)) c.model.*p = *v;
+      }
+      void operator()(int model::ModelParams::*p) const {
+        if (auto v = r.read_int(n, path, f.what)) c.model.*p = *v;
+      }
+      void operator()(bool model::ModelParams::*p) const {
+        if (auto v = r.read_bool(n, path, f.what)) c.model.*p = *v;
+      }
+      void operator()(double model::SolverOptions::*p) const {
+        if (auto v = r.read_real(n, path, f.what)) c.solver.*p = *v;
+      }
+      void operator()(int model::SolverOptions::*p) const {
+        if (auto v = r.read_int(n, path, f.what)) c.solver.*p = *v;
+      }
+      void operator()(LinearSolverKind model::SolverOptions::*p) const {
+        const auto s = r.read_string(n, path, f.what);
+        if (!s) return;
+        if (const auto k = linear_solver_from_name(*s)) {
+          c.solver.*p = *k;
+          return;
+        }
+        const std::string hint = did_you_mean(*s, linear_solver_names());
+        r.add(path, as_written(n),
+              std::string(f.what) + ": one of " + join_names(linear_solver_names()) +
+                  (hint.empty() ? "" : "; " + hint));
+      }
+    };
+    std::visit(Visitor{*this, n, path, f, c}, f.member);
+  }
+
+  void mark_section_unusable(std::string_view section) {
+    for (const auto& f : detail::case_fields()) {
+      if (f.section == section) prov_.unusable.insert(f.path());
+    }
+  }
+
+  [[nodiscard]] static std::string required_keys(std::string_view section) {
+    std::vector<std::string> keys;
+    for (const auto& f : detail::case_fields()) {
+      if (f.section == section && f.required) keys.emplace_back(f.key);
+    }
+    return join_names(keys);
+  }
+
+  void read_section(const YAML::Node& root, const detail::SectionSpec& s, CaseConfig& c) {
+    const std::string name(s.name);
+    const YAML::Node node = root[name];
+    const std::vector<std::string> keys = detail::section_keys(s.name);
+    if (!node) {
+      if (detail::section_required(s.name)) {
+        add(name, "",
+            "required section (" + std::string(s.what) + ") is missing; it needs " +
+                required_keys(s.name));
+      }
+      mark_section_unusable(s.name);
+      return;
+    }
+    if (!node.IsMap()) {
+      add(name, as_written(node),
+          std::string(s.what) + ": expected a mapping with keys " + join_names(keys) + ", got " +
+              kind_of(node));
+      mark_section_unusable(s.name);
+      return;
+    }
+    check_keys(node, name, keys, "in " + name);
+    for (const auto& f : detail::case_fields()) {
+      if (f.section != s.name) continue;
+      const YAML::Node v = node[std::string(f.key)];
+      if (!v) {
+        if (f.required) add(f.path(), "", std::string(f.what) + ": required key is missing");
+        continue;
+      }
+      read_field(v, f, c);
+    }
+  }
+
+  void read_farm(const YAML::Node& root, CaseConfig& c) {
+    const std::string list_key = "farm.turbines";
+    const std::string list_what = "the list of turbines, one {x_m: .., y_m: ..} each ([] for none)";
+    const YAML::Node farm = root["farm"];
+    if (!farm) {
+      add("farm", "", "required section (wind farm) is missing; it needs turbines: " + list_what);
+      prov_.unusable.insert(list_key);
+      return;
+    }
+    if (!farm.IsMap()) {
+      add("farm", as_written(farm),
+          "wind farm: expected a mapping with key turbines, got " + kind_of(farm));
+      prov_.unusable.insert(list_key);
+      return;
+    }
+    check_keys(farm, "farm", {"turbines"}, "in farm");
+    const YAML::Node list = farm["turbines"];
+    if (!list) {
+      add(list_key, "", "required key is missing: " + list_what);
+      return;
+    }
+    if (!list.IsSequence()) {
+      add(list_key, as_written(list),
+          (list.IsNull() ? std::string("the key has no value; expected ")
+                         : std::string("expected ")) +
+              list_what + (list.IsNull() ? "" : ", got " + kind_of(list)));
+      return;
+    }
+    for (std::size_t t = 0; t < list.size(); ++t) {
+      const YAML::Node entry = list[t];
+      const std::string path = turbine_path(t);
+      model::TurbinePosition pos;
+      if (!entry.IsMap()) {
+        add(path, as_written(entry),
+            "a turbine: expected a mapping {x_m: .., y_m: ..}, got " + kind_of(entry));
+        prov_.unusable.insert(path + ".x_m");
+        prov_.unusable.insert(path + ".y_m");
+      } else {
+        check_keys(entry, path, detail::turbine_keys(), "in a turbine");
+        read_coordinate(entry, path + ".x_m", "turbine x position [m]", pos.x);
+        read_coordinate(entry, path + ".y_m", "turbine y position [m]", pos.y);
+      }
+      c.model.turbines.push_back(pos);
+    }
+  }
+
+  void read_coordinate(const YAML::Node& entry, const std::string& path, std::string_view what,
+                       double& out) {
+    const std::string key = path.substr(path.rfind('.') + 1);
+    const YAML::Node n = entry[key];
+    if (!n) {
+      add(path, "", std::string(what) + ": required key is missing");
+      return;
+    }
+    if (auto v = read_real(n, path, what)) out = *v;
+  }
+};
+
+// Issues grouped as the file reads: by top-level key in schema order (unknown top-level keys and
+// file-level problems first), turbines by index; stable, so each group keeps its own order.
+void sort_issues(std::vector<ConfigIssue>& issues) {
+  const auto& roots = detail::root_keys();
+  const auto rank = [&](const std::string& key) {
+    const std::string head = key.substr(0, key.find_first_of(".["));
+    const auto it = std::find(roots.begin(), roots.end(), head);
+    const long root = it == roots.end() ? -1 : static_cast<long>(it - roots.begin());
+    long turbine = -1;
+    const std::string prefix = "farm.turbines[";
+    if (key.starts_with(prefix)) turbine = std::strtol(key.c_str() + prefix.size(), nullptr, 10);
+    return std::pair{root, turbine};
+  };
+  std::stable_sort(issues.begin(), issues.end(), [&](const ConfigIssue& a, const ConfigIssue& b) {
+    return rank(a.key) < rank(b.key);
+  });
+}
+
+std::string yaml_double_quoted(const std::string& s) {
+  std::string out = "\"";
+  for (const char ch : s) {
+    const auto u = static_cast<unsigned char>(ch);
+    if (ch == '"' || ch == '\\') {
+      out += '\\';
+      out += ch;
+    } else if (u < 0x20 || u == 0x7f) {
+      static const char* hex = "0123456789ABCDEF";
+      out += "\\x";
+      out += hex[u >> 4];
+      out += hex[u & 0xf];
+    } else {
+      out += ch;
+    }
+  }
+  return out + "\"";
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+
+std::vector<ConfigIssue> check_case(const CaseConfig& config) {
+  return CaseChecker(config, nullptr).run();
+}
+
+void validate_case(const CaseConfig& config) {
+  auto issues = check_case(config);
+  if (!issues.empty()) throw ConfigError(std::move(issues));
+}
+
+CaseConfig parse_case_yaml(const std::string& text, const std::string& source_name) {
+  std::vector<YAML::Node> docs;
+  try {
+    docs = YAML::LoadAll(text);
+  } catch (const YAML::Exception& e) {
+    std::string where;
+    if (!e.mark.is_null()) {
+      where = " at line " + std::to_string(e.mark.line + 1) + ", column " +
+              std::to_string(e.mark.column + 1);
+    }
+    throw ConfigError(source_name, "", "not valid YAML: " + e.msg + where);
+  }
+  if (docs.size() > 1) {
+    throw ConfigError(
+        source_name, "",
+        "holds " + std::to_string(docs.size()) + " YAML documents; a case file holds exactly one");
+  }
+  if (docs.empty() || docs.front().IsNull()) {
+    throw ConfigError(source_name, "",
+                      "the document is empty; a case needs at least the sections domain, inflow, "
+                      "turbine and farm");
+  }
+  const YAML::Node& root = docs.front();
+  if (!root.IsMap()) {
+    throw ConfigError(source_name, as_written(root),
+                      "a case is a mapping with the keys " + join_names(detail::root_keys()) +
+                          ", got " + kind_of(root));
+  }
+
+  CaseReader reader(source_name);
+  CaseConfig config;
+  try {
+    config = reader.read(root);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(source_name, "", std::string("could not be read: ") + e.what());
+  }
+  auto& issues = reader.issues();
+  auto more = CaseChecker(config, &reader.provenance()).run();
+  issues.insert(issues.end(), std::make_move_iterator(more.begin()),
+                std::make_move_iterator(more.end()));
+  if (!issues.empty()) {
+    sort_issues(issues);
+    throw ConfigError(std::move(issues));
+  }
+  return config;
+}
+
+CaseConfig load_case_file(const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::file_status st = fs::status(path, ec);
+  if (!fs::exists(st)) throw ConfigError(path, "", "no such case file");
+  if (fs::is_directory(st))
+    throw ConfigError(path, "", "is a directory, expected a YAML case file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ConfigError(path, "", "the case file cannot be opened for reading");
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw ConfigError(path, "", "the case file could not be read");
+  return parse_case_yaml(text.str(), path);
+}
+
+std::string case_to_yaml(const CaseConfig& config) {
+  std::string out = "# wflab case, resolved: every parameter written out, defaults included.\n";
+  out += "name: " + yaml_double_quoted(config.name) + "\n";
+  for (const auto& s : detail::case_sections()) {
+    out += std::string(s.name) + ":\n";
+    for (const auto& f : detail::case_fields()) {
+      if (f.section == s.name)
+        out += "  " + std::string(f.key) + ": " + value_text(config, f) + "\n";
+    }
+  }
+  out += "farm:\n";
+  if (config.model.turbines.empty()) {
+    out += "  turbines: []\n";
+  } else {
+    out += "  turbines:\n";
+    for (const auto& t : config.model.turbines) {
+      out += "    - {x_m: " + format_real(t.x) + ", y_m: " + format_real(t.y) + "}\n";
+    }
+  }
+  return out;
+}
+
+}  // namespace wflab::io

@@ -1,0 +1,32 @@
+#include "wflab/io/case_json.hpp"
+
+#include <string>
+
+#include "wflab/io/case_schema.hpp"
+
+namespace wflab::io {
+
+nlohmann::json case_to_json(const CaseConfig& config) {
+  struct Value {
+    const CaseConfig& c;
+    nlohmann::json operator()(double model::ModelParams::*p) const { return c.model.*p; }
+    nlohmann::json operator()(int model::ModelParams::*p) const { return c.model.*p; }
+    nlohmann::json operator()(bool model::ModelParams::*p) const { return c.model.*p; }
+    nlohmann::json operator()(double model::SolverOptions::*p) const { return c.solver.*p; }
+    nlohmann::json operator()(int model::SolverOptions::*p) const { return c.solver.*p; }
+    nlohmann::json operator()(model::LinearSolverKind model::SolverOptions::*p) const {
+      return std::string(to_string(c.solver.*p));
+    }
+  };
+  nlohmann::json j;
+  j["name"] = config.name;
+  for (const auto& f : detail::case_fields()) {
+    j[std::string(f.section)][std::string(f.key)] = std::visit(Value{config}, f.member);
+  }
+  nlohmann::json turbines = nlohmann::json::array();
+  for (const auto& t : config.model.turbines) turbines.push_back({{"x_m", t.x}, {"y_m", t.y}});
+  j["farm"]["turbines"] = std::move(turbines);
+  return j;
+}
+
+}  // namespace wflab::io

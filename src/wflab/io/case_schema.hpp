@@ -1,0 +1,77 @@
+#pragma once
+/// @file The case-file schema as a table (internal to io/): one row per scalar parameter, naming
+/// its YAML section and key, the struct member it fills, whether it is required, its allowed
+/// range and a description. The YAML reader, the YAML and JSON writers and the validation all
+/// walk this one table, so a key cannot be readable but not written, or written but unchecked.
+/// The turbine list (farm.turbines) is not a scalar and is handled by each of them directly.
+#include <string>
+#include <string_view>
+#include <variant>
+#include <vector>
+
+#include "wflab/model/model_params.hpp"
+
+namespace wflab::io::detail {
+
+/// Which CaseConfig member a row fills.
+using FieldMember =
+    std::variant<double model::ModelParams::*, int model::ModelParams::*,
+                 bool model::ModelParams::*, double model::SolverOptions::*,
+                 int model::SolverOptions::*, model::LinearSolverKind model::SolverOptions::*>;
+
+enum class FieldKind { real, integer, boolean, linear_solver };
+
+/// How a bound applies: none, strict (> or <) or inclusive (>= or <=).
+enum class Bound { none, strict, inclusive };
+
+struct FieldSpec {
+  std::string_view section;  ///< "domain"
+  std::string_view key;      ///< "nx"
+  FieldMember member;
+  bool required = false;
+  std::string_view what;  ///< description with symbol and unit, for messages
+  Bound lo_bound = Bound::none;
+  double lo = 0.0;
+  Bound hi_bound = Bound::none;
+  double hi = 0.0;
+  std::string_view why;  ///< why the bound exists, "" if obvious
+
+  [[nodiscard]] FieldKind kind() const;
+  [[nodiscard]] std::string path() const;  ///< "domain.nx"
+};
+
+/// One YAML section (a mapping under the root) in the order the writers emit them.
+struct SectionSpec {
+  std::string_view name;
+  std::string_view what;
+};
+
+/// Every scalar parameter, grouped by section in file order.
+[[nodiscard]] const std::vector<FieldSpec>& case_fields();
+
+/// The sections holding case_fields(), in file order (farm is not among them).
+[[nodiscard]] const std::vector<SectionSpec>& case_sections();
+
+/// The keys of one section, in file order.
+[[nodiscard]] std::vector<std::string> section_keys(std::string_view section);
+
+/// True if the section has at least one required key.
+[[nodiscard]] bool section_required(std::string_view section);
+
+/// Keys of the top-level mapping, in file order.
+[[nodiscard]] const std::vector<std::string>& root_keys();
+
+/// Keys of one turbine entry of farm.turbines.
+[[nodiscard]] const std::vector<std::string>& turbine_keys();
+
+/// Shortest decimal text that reads back to exactly x, with ".0" added to integral values so
+/// a reader sees a real number ("8.0", "2518.8", "1e-06").
+[[nodiscard]] std::string format_real(double x);
+
+/// "must be > 0", "must be in (0, 1)", ... for the row's bounds ("" if unbounded).
+[[nodiscard]] std::string bound_text(const FieldSpec& f);
+
+/// True if x satisfies the row's bounds.
+[[nodiscard]] bool within_bounds(const FieldSpec& f, double x);
+
+}  // namespace wflab::io::detail
