@@ -54,7 +54,8 @@ struct CaseConfig {
 /// where an integer is expected, a bool other than true/false, non-finite numbers), duplicate
 /// and missing required keys, and every rule of check_case are all collected first and then
 /// reported together, each as a ConfigIssue naming the key path ("farm.turbines[4].x_m"), the
-/// value as written and what is allowed.
+/// value as written and what is allowed. Issues are listed by top-level key in schema order,
+/// turbines by index.
 /// @throws ConfigError with all problems found, or naming `source_name` if the text is not valid
 ///   YAML (with line and column) or holds more than one document.
 [[nodiscard]] CaseConfig parse_case_yaml(const std::string& text, const std::string& source_name);

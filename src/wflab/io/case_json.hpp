@@ -9,8 +9,10 @@
 namespace wflab::io {
 
 /// The configuration with every default filled in, in the same layout and key names as the YAML
-/// case file ({"name", "domain": {"length_x_m", ...}, ..., "farm": {"turbines": [{"x_m",
-/// "y_m"}]}}). Since JSON is YAML, parse_case_yaml(case_to_json(c).dump(), ...) reads it back to c.
+/// case file: {"name", "domain": {"length_x_m", ...}, ..., "farm": {"turbines": [{"x_m", "y_m"}]}}.
+/// Keys inside an object come out sorted (nlohmann::json); a non-finite real (only possible in a
+/// config that fails check_case) becomes null. Since JSON is YAML,
+/// parse_case_yaml(case_to_json(c).dump(), ...) reads a valid config back to c.
 [[nodiscard]] nlohmann::json case_to_json(const CaseConfig& config);
 
 }  // namespace wflab::io
