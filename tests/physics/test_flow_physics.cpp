@@ -41,8 +41,8 @@ TEST(FlowPhysics, FreeStreamIsPreservedWithoutTurbines) {
     double du = 0, dv = 0;
     for (double x : s.u) du = std::max(du, std::abs(x - p.u_inf));
     for (double x : s.v) dv = std::max(dv, std::abs(x - p.v_inf));
-    EXPECT_LT(du, 1e-11 * p.u_inf) << solver::to_string(kind);
-    EXPECT_LT(dv, 1e-11 * p.u_inf) << solver::to_string(kind);
+    EXPECT_LT(du, 1e-11 * p.u_inf) << model::to_string(kind);
+    EXPECT_LT(dv, 1e-11 * p.u_inf) << model::to_string(kind);
   }
 }
 

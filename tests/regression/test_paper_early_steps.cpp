@@ -29,6 +29,6 @@ INSTANTIATE_TEST_SUITE_P(Backends, PaperGreedy,
                          ::testing::Values(model::LinearSolverKind::klu, model::LinearSolverKind::eigen_lu,
                                            model::LinearSolverKind::gmres),
                          [](const auto& param_info) {
-                           return std::string(solver::to_string(param_info.param));
+                           return std::string(model::to_string(param_info.param));
                          });
 

@@ -1,3 +1,2 @@
-target_sources(wflab PRIVATE checkpoint.cpp output.cpp)
-# io/output.hpp takes an nlohmann::json (json_fwd.hpp), so users of the library need its headers.
-target_link_libraries(wflab PUBLIC nlohmann_json::nlohmann_json)
+target_sources(wflab PRIVATE case_config.cpp case_json.cpp case_schema.cpp suggest.cpp checkpoint.cpp
+  output.cpp)

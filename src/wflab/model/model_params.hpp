@@ -1,6 +1,8 @@
 #pragma once
 /// @file Parameters of the WFSim flow model (spec/wfsim-model.md §6). Plain values, SI units,
 /// fixed after construction of a WindFarmModel. Defaults are the paper's benchmark case.
+#include <string>
+#include <string_view>
 #include <vector>
 
 namespace wflab::model {
@@ -9,6 +11,7 @@ namespace wflab::model {
 struct TurbinePosition {
   double x = 0.0;
   double y = 0.0;
+  friend bool operator==(const TurbinePosition&, const TurbinePosition&) = default;
 };
 
 /// Everything that defines the flow model of one case.
@@ -36,6 +39,9 @@ struct ModelParams {
   double d_upper = 1000.0; ///< end of the ramp [m]
 
   std::vector<TurbinePosition> turbines;  ///< rotor centres, in the order of all per-turbine data
+
+  /// Exact, member-wise (a config read back from its own YAML must compare equal).
+  friend bool operator==(const ModelParams&, const ModelParams&) = default;
 };
 
 /// Linear-solver backend for the per-step system E X = rhs (spec §2.10).
@@ -44,6 +50,11 @@ enum class LinearSolverKind {
   eigen_lu,  ///< Eigen SparseLU, direct, the cross-check backend
   gmres,     ///< right-preconditioned GMRES with the block (SIMPLE-type) preconditioner: the fast path
 };
+
+/// Config name of a backend: "klu", "eigen_lu", "gmres".
+[[nodiscard]] std::string_view to_string(LinearSolverKind kind);
+/// Every backend name, in enum order.
+[[nodiscard]] const std::vector<std::string>& linear_solver_names();
 
 /// How one time step is solved (spec §5.2, WFSim solverSet_default).
 struct SolverOptions {
@@ -55,6 +66,9 @@ struct SolverOptions {
   double krylov_rel_tol = 1e-12;  ///< gmres: stop when ||r|| <= tol * ||rhs||
   int krylov_max_iter = 300;      ///< gmres: iteration cap; exceeding it falls back to KLU
   int krylov_restart = 60;        ///< gmres: Krylov basis size before a restart
+
+  /// Exact, member-wise.
+  friend bool operator==(const SolverOptions&, const SolverOptions&) = default;
 };
 
 }  // namespace wflab::model

@@ -18,16 +18,4 @@ std::unique_ptr<LinearSolver> make_linear_solver(const model::SolverOptions& opt
   return nullptr;
 }
 
-std::string_view to_string(model::LinearSolverKind kind) {
-  switch (kind) {
-    case model::LinearSolverKind::klu:
-      return "klu";
-    case model::LinearSolverKind::eigen_lu:
-      return "eigen_lu";
-    case model::LinearSolverKind::gmres:
-      return "gmres";
-  }
-  return "unknown";
-}
-
 }  // namespace wflab::solver

@@ -58,7 +58,4 @@ class LinearSolver {
 /// The backend selected by options.linear_solver.
 [[nodiscard]] std::unique_ptr<LinearSolver> make_linear_solver(const model::SolverOptions& options);
 
-/// Config name of a backend ("klu", "eigen_lu", "gmres").
-[[nodiscard]] std::string_view to_string(model::LinearSolverKind kind);
-
 }  // namespace wflab::solver
