@@ -1,1 +1,65 @@
-int main() { return 0; }
+// wflab command-line interface (CLI11). Exit codes: 0 ok, 2 bad input, 3 numerical failure.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <exception>
+
+#include "commands.hpp"
+#include "wflab/core/error.hpp"
+
+namespace {
+constexpr int kExitBadInput = 2;
+constexpr int kExitNumerical = 3;
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace wflab;
+  CLI::App app{"wflab: dynamic wind-farm flow simulation (WFSim model) and closed-loop control"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "wflab 0.1.0");
+
+  cli::RunOptions run;
+  auto* run_cmd = app.add_subcommand("run", "Simulate a case with constant or scheduled turbine inputs");
+  run_cmd->add_option("--case", run.case_file, "Case file (YAML)")->required();
+  run_cmd->add_option("--duration", run.duration_s, "Simulated time [s]")->required();
+  run_cmd->add_option("--out", run.out_dir, "Output folder (created if missing)")->required();
+  run_cmd->add_option("--ct", run.ct, "C'_T of every turbine, or a comma list (one per turbine); default 2");
+  run_cmd->add_option("--yaw", run.yaw_deg, "Yaw [deg] of every turbine, or a comma list; default 0");
+  run_cmd->add_option("--inputs", run.inputs,
+                      "Input schedule CSV: t_s,CT_1..CT_N,yaw_1_deg..yaw_N_deg (each row holds from its t_s)");
+  run_cmd->add_option("--save-state", run.save_state, "Write the final flow state (checkpoint) to FILE");
+  run_cmd->add_option("--load-state", run.load_state, "Start from a checkpoint (time continues from it)");
+  run_cmd->add_option("--linear-solver", run.linear_solver, "Override solver.linear_solver: klu, eigen_lu, gmres");
+  run_cmd->add_flag("--quiet", run.quiet, "No progress or summary line on stderr");
+
+  std::string check_file;
+  auto* check_cmd = app.add_subcommand("check-config", "Validate a case file and print its grid and turbine cells");
+  check_cmd->add_option("file", check_file, "Case file (YAML)")->required();
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return kExitBadInput;
+  }
+
+  try {
+    if (*run_cmd) return cli::run_command(run);
+    if (*check_cmd) return cli::check_config_command(check_file);
+  } catch (const ConfigError& e) {
+    std::fprintf(stderr, "wflab: error: %s\n", e.what());
+    return kExitBadInput;
+  } catch (const NumericalError& e) {
+    std::fprintf(stderr, "wflab: %s\nNo results were written.\n", e.what());
+    return kExitNumerical;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "wflab: internal error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

@@ -4,9 +4,13 @@ target_include_directories(wflab PUBLIC ${CMAKE_SOURCE_DIR}/src)
 # nlohmann_json is public: io/case_json.hpp returns nlohmann::json (yaml-cpp stays private).
 target_link_libraries(wflab PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE wflab_warnings
   wflab_suitesparse yaml-cpp Threads::Threads)
-target_compile_definitions(wflab PRIVATE WFLAB_GIT_COMMIT="${WFLAB_GIT_COMMIT}")
+target_sources(wflab PRIVATE ${WFLAB_GIT_VERSION_CPP})
+add_dependencies(wflab wflab_git_version)
+target_compile_definitions(wflab PRIVATE WFLAB_BUILD_TYPE="${CMAKE_BUILD_TYPE}"
+  WFLAB_COMPILER="${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}")
 
 add_subdirectory(core)
 add_subdirectory(model)
 add_subdirectory(solver)
 add_subdirectory(io)
+add_subdirectory(harness)

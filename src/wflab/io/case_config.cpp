@@ -2,6 +2,8 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "wflab/io/checkpoint.hpp"
+
 #include <algorithm>
 #include <cctype>
 #include <charconv>
@@ -824,6 +826,17 @@ std::string case_to_yaml(const CaseConfig& config) {
     }
   }
   return out;
+}
+
+}  // namespace wflab::io
+
+namespace wflab::io {
+
+std::uint64_t physics_fingerprint(const model::ModelParams& params) {
+  CaseConfig c;
+  c.name = "fingerprint";
+  c.model = params;
+  return fingerprint_bytes(case_to_yaml(c));
 }
 
 }  // namespace wflab::io

@@ -23,6 +23,7 @@
 /// source name ("cases/paper_3x3.yaml" -> "paper_3x3").
 ///
 /// Nothing below io/ sees YAML: the result is plain typed structs.
+#include <cstdint>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -83,5 +84,13 @@ void validate_case(const CaseConfig& config);
 /// The configuration as a complete YAML document (every key written, defaults included, reals
 /// in shortest round-trip form) that parse_case_yaml reads back to an equal CaseConfig.
 [[nodiscard]] std::string case_to_yaml(const CaseConfig& config);
+
+}  // namespace wflab::io
+
+namespace wflab::io {
+
+/// Fingerprint of the physics of a case (grid, constants, layout; not its name or solver
+/// settings): a checkpoint made for one case is refused by another.
+[[nodiscard]] std::uint64_t physics_fingerprint(const model::ModelParams& params);
 
 }  // namespace wflab::io

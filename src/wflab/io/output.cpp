@@ -63,7 +63,6 @@ void TimeseriesRecorder::record(double t_s, const model::TurbineOutputs& out,
   WFLAB_DEMAND(out.power.size() == n && out.rotor_u.size() == n);
   WFLAB_DEMAND(cmd.ct_prime.size() == n && cmd.yaw.size() == n);
   WFLAB_DEMAND(extra.size() == extra_columns_.size());
-  values_.reserve(values_.size() + n_columns());
   values_.push_back(t_s);
   values_.push_back(out.total_power());
   values_.insert(values_.end(), out.power.begin(), out.power.end());

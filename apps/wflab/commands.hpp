@@ -1,0 +1,25 @@
+#pragma once
+// The CLI's subcommands. Each returns the process exit code; errors are thrown as
+// ConfigError (exit 2) or NumericalError (exit 3) and mapped in main.cpp.
+#include <optional>
+#include <string>
+
+namespace wflab::cli {
+
+struct RunOptions {
+  std::string case_file;
+  double duration_s = 0;
+  std::string out_dir;
+  std::optional<std::string> ct;        // "--ct" text
+  std::optional<std::string> yaw_deg;   // "--yaw" text
+  std::optional<std::string> inputs;    // "--inputs" CSV
+  std::optional<std::string> save_state;
+  std::optional<std::string> load_state;
+  std::optional<std::string> linear_solver;  // override of solver.linear_solver
+  bool quiet = false;
+};
+
+int run_command(const RunOptions& options);
+int check_config_command(const std::string& case_file);
+
+}  // namespace wflab::cli

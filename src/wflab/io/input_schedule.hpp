@@ -1,0 +1,36 @@
+#pragma once
+/// @file Open-loop turbine inputs: constants or a piecewise-constant schedule from CSV.
+#include <string>
+#include <vector>
+
+#include "wflab/model/turbine_commands.hpp"
+
+namespace wflab::io {
+
+/// Piecewise-constant inputs: row r holds from times[r] on (until the next row).
+struct InputSchedule {
+  std::vector<double> times_s;                   ///< strictly increasing [s]
+  std::vector<model::TurbineCommands> commands;  ///< yaw in rad
+  /// The commands that hold at time t_s (the last row with times_s <= t_s).
+  /// @pre t_s >= times_s.front()
+  [[nodiscard]] const model::TurbineCommands& at(double t_s) const;
+};
+
+/// Parses a list option such as "2" (every turbine) or "2,1.5,2" (one per turbine) into n values.
+/// @throws ConfigError naming `key` if the text is not numbers, or has neither 1 nor n entries.
+[[nodiscard]] std::vector<double> parse_per_turbine_list(const std::string& key, const std::string& text,
+                                                         std::size_t n);
+
+/// Constant inputs from --ct and --yaw (degrees) text, as a one-row schedule from t = -inf.
+/// @throws ConfigError if a value is malformed or out of range (C'_T in [0, 10], |yaw| < 90 deg).
+[[nodiscard]] InputSchedule constant_inputs(const std::string& ct_text, const std::string& yaw_deg_text,
+                                            std::size_t n_turbines);
+
+/// Reads a schedule CSV with header `t_s,CT_1..CT_N,yaw_1_deg..yaw_N_deg` (yaw in degrees);
+/// each row holds from its t_s on; the first row must start at or before start_time_s.
+/// @throws ConfigError naming the file, line and column for any malformed, missing or
+/// out-of-range entry, a wrong header, or times that are not strictly increasing.
+[[nodiscard]] InputSchedule read_input_schedule(const std::string& path, std::size_t n_turbines,
+                                                double start_time_s);
+
+}  // namespace wflab::io
