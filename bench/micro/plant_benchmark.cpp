@@ -50,11 +50,18 @@ void BM_PlantStep_Greedy_EigenLu(benchmark::State& st) { plant_step(st, LinearSo
 // A fresh transient: the whole 6000 s spin-up from uniform flow, reported per step.
 void BM_SpinUp6000_Gmres(benchmark::State& st) {
   model::WindFarmModel m(test_support::paper_params(), test_support::solver_options(LinearSolverKind::gmres));
+  long iters = 0, solves_with_iterations = 0;
   for (auto _ : st) {
     auto s = m.initial_state();
-    for (int k = 0; k < 6000; ++k) m.step(s, greedy());
+    for (int k = 0; k < 6000; ++k) {
+      m.step(s, greedy());
+      iters += m.last_solve_stats().iterations;
+      solves_with_iterations += m.last_solve_stats().iterations > 0;
+    }
     benchmark::DoNotOptimize(s.u.data());
   }
+  st.counters["krylov_it_per_step"] = static_cast<double>(iters) / (6000.0 * static_cast<double>(st.iterations()));
+  st.counters["steps_iterating"] = static_cast<double>(solves_with_iterations) / static_cast<double>(st.iterations());
   st.counters["s_per_step"] = benchmark::Counter(6000.0 * static_cast<double>(st.iterations()),
                                                  benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
@@ -131,6 +138,29 @@ void gmres_solve(benchmark::State& st, bool warm) {
   }
   st.counters["krylov_it"] = g.last_stats().iterations;
 }
+void BM_PreconditionerApply(benchmark::State& st) {
+  auto a = assembled_greedy();
+  solver::GmresBlockSolver g(test_support::solver_options(LinearSolverKind::gmres));
+  g.analyze(a.d->matrix(), a.d->blocks());
+  g.factorize(a.d->matrix());
+  g.build_preconditioner();
+  Eigen::VectorXd z(a.d->rhs().size());
+  for (auto _ : st) {
+    g.apply_preconditioner(a.d->rhs(), z);
+    benchmark::DoNotOptimize(z.data());
+  }
+  st.counters["nnz_L"] = static_cast<double>(g.schur_factor_nonzeros());
+}
+
+void BM_MatVec(benchmark::State& st) {
+  auto a = assembled_greedy();
+  Eigen::VectorXd y(a.d->rhs().size());
+  for (auto _ : st) {
+    y.noalias() = a.d->matrix() * a.d->rhs();
+    benchmark::DoNotOptimize(y.data());
+  }
+}
+
 void BM_GmresSolve_Cold(benchmark::State& st) { gmres_solve(st, false); }
 void BM_GmresSolve_Warm(benchmark::State& st) { gmres_solve(st, true); }
 
@@ -159,6 +189,8 @@ BENCHMARK(BM_KluFactor)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_KluRefactor)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_KluSolve)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_GmresSetup)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_PreconditionerApply)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_MatVec)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_GmresSolve_Cold)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_GmresSolve_Warm)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_GridScaling_Gmres)->Arg(50)->Arg(100)->Arg(200)->Arg(400)->Unit(benchmark::kMillisecond);

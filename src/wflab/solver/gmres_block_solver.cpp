@@ -27,7 +27,8 @@ GmresBlockSolver::GmresBlockSolver(const model::SolverOptions& options)
 
 GmresBlockSolver::~GmresBlockSolver() = default;
 
-void GmresBlockSolver::analyze(const SparseMatrix& pattern, const SaddlePointBlocks& blocks) {
+void GmresBlockSolver::analyze(const SparseMatrix& reference, const SaddlePointBlocks& blocks) {
+  const SparseMatrix& pattern = reference;
   nvel_ = blocks.n_velocity;
   npres_ = blocks.n_pressure;
   const int n = nvel_ + npres_;
@@ -104,6 +105,11 @@ void GmresBlockSolver::analyze(const SparseMatrix& pattern, const SaddlePointBlo
   tmp_u_.resize(nvel_);
   tmp_p_.resize(npres_);
   dinv_.resize(nvel_);
+  a_ = &pattern;
+  build_schur_ = true;
+  build_preconditioner();
+  build_schur_ = false;
+  if (!preconditioner_ready_) throw LinearSolverFailure("gmres: Schur complement of the reference matrix is not positive definite");
 }
 
 void GmresBlockSolver::factorize(const SparseMatrix& a) {
@@ -127,6 +133,10 @@ void GmresBlockSolver::build_preconditioner() {
   }
   for (std::size_t k = 0; k < g_from_.size(); ++k) g_.valuePtr()[k] = av[g_from_[k]];
   for (std::size_t k = 0; k < h_from_.size(); ++k) h_.valuePtr()[k] = av[h_from_[k]];
+  if (!build_schur_) {
+    preconditioner_ready_ = true;
+    return;
+  }
   double* sv = s_.valuePtr();
   std::fill(sv, sv + s_.nonZeros(), 0.0);
   for (const auto& t : schur_terms_) sv[t.s_slot] += av[t.h_slot] * dinv_[t.vel_row] * av[t.g_slot];
@@ -141,6 +151,10 @@ void GmresBlockSolver::apply_preconditioner(const Eigen::VectorXd& r, Eigen::Vec
   z.tail(npres_) = schur_.solve(tmp_p_);
   z.head(nvel_).noalias() = g_ * z.tail(npres_);
   z.head(nvel_) = tmp_u_ - dinv_.cwiseProduct(z.head(nvel_));
+}
+
+long GmresBlockSolver::schur_factor_nonzeros() const {
+  return static_cast<long>(schur_.matrixL().nestedExpression().nonZeros());
 }
 
 void GmresBlockSolver::fallback_solve(const Eigen::VectorXd& b, Eigen::VectorXd& x, bool transposed) {

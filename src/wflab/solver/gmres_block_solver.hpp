@@ -1,15 +1,21 @@
 #pragma once
-/// @file The fast path: restarted GMRES, right-preconditioned with the SIMPLE-type block
+/// @file The fast path: restarted GMRES, right-preconditioned with a SIMPLE-type block
 /// preconditioner of the saddle-point system E = [[F, G], [H, 0]] (spec §2.10), where
 /// F = blkdiag(A_u, A_v), G = [B1; B2], H = [B1ᵀ, 2B2ᵀ]:
 ///
-///   P = [[D, G], [H, 0]] with D = diag(F),  applied as  z* = D⁻¹ r_u,
-///   z_p = S⁻¹ (H z* − r_p),  z_u = z* − D⁻¹ G z_p,  with the Schur complement S = H D⁻¹ G
-///   (symmetric positive definite, sparse; Cholesky, symbolic analysis once).
+///   z* = D⁻¹ r_u,   z_p = S_ref⁻¹ (H z* − r_p),   z_u = z* − D⁻¹ G z_p,
+///
+/// with D = diag(F) of the current matrix and S_ref = H D_ref⁻¹ G the Schur complement of the
+/// reference matrix given to analyze() (symmetric positive definite; Cholesky with AMD, factored
+/// once). The time term ρΔxΔy/τ dominates D, so D changes little from step to step and S_ref
+/// stays a close approximation; per step only D⁻¹ is recomputed. The preconditioner depends
+/// only on the reference and the current matrix, never on earlier steps (a run resumed from a
+/// checkpoint is bit-identical to an uninterrupted one).
 ///
 /// The Krylov iteration starts from the caller's x (the previous step's solution) and stops at
-/// ||b − E x|| <= tol·||b||. If it does not converge in max_iter iterations the system is solved
-/// with KLU instead (recorded in last_stats().fell_back), so a result is always a converged one.
+/// ||b − E x|| <= tol·||b|| (the true residual, checked after each restart cycle). If it does not
+/// converge in max_iter iterations the system is solved with KLU instead (recorded in
+/// last_stats().fell_back), so every result is a converged one.
 #include <Eigen/SparseCholesky>
 #include <memory>
 #include <vector>
@@ -36,12 +42,17 @@ class GmresBlockSolver final : public LinearSolver {
   void solve_transposed(const Eigen::VectorXd& b, Eigen::VectorXd& x) override;
   [[nodiscard]] std::string_view name() const override { return "gmres"; }
   [[nodiscard]] SolveStats last_stats() const override { return stats_; }
-  /// Builds D⁻¹, S = H D⁻¹ G and its Cholesky factor for the recorded matrix (solve() calls it
-  /// when needed; public for benchmarks). @throws LinearSolverFailure on a zero diagonal.
+  /// Builds D⁻¹ for the recorded matrix (and, inside analyze(), S_ref and its Cholesky factor);
+  /// solve() calls it when needed; public for benchmarks.
+  /// @throws LinearSolverFailure on a zero or non-finite diagonal.
   void build_preconditioner();
+  /// z = P⁻¹ r with the SIMPLE-type block preconditioner (public for benchmarks).
+  /// @pre build_preconditioner() was called for the current matrix.
+  void apply_preconditioner(const Eigen::VectorXd& r, Eigen::VectorXd& z);
+  /// Number of nonzeros of the Cholesky factor of the Schur complement.
+  [[nodiscard]] long schur_factor_nonzeros() const;
 
  private:
-  void apply_preconditioner(const Eigen::VectorXd& r, Eigen::VectorXd& z);
   void fallback_solve(const Eigen::VectorXd& b, Eigen::VectorXd& x, bool transposed);
 
   double tol_;
@@ -52,12 +63,13 @@ class GmresBlockSolver final : public LinearSolver {
   const SparseMatrix* a_ = nullptr;  // the matrix of the last factorize() (owned by the caller)
   SparseMatrix g_;                   // G = E[vel, pres] (constant pattern)
   SparseMatrix h_;                   // H = E[pres, vel]
-  SparseMatrix s_;                   // Schur complement H D⁻¹ G
+  SparseMatrix s_;                   // reference Schur complement H D_ref⁻¹ G
   Eigen::VectorXd dinv_;             // 1 / diag(F)
   Eigen::SimplicialLLT<SparseMatrix, Eigen::Lower, Eigen::AMDOrdering<int>> schur_;
   std::unique_ptr<KluSolver> fallback_;
   bool fallback_factorized_ = false;
   bool preconditioner_ready_ = false;
+  bool build_schur_ = false;  // true only while analyze() builds S_ref
   SolveStats stats_;
   // Assembly plans from the analysed pattern: which value of the matrix feeds which block entry.
   struct SchurTerm {
