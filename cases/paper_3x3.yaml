@@ -11,7 +11,7 @@ inflow: {u_ms: 8.0, v_ms: 0.0, p_init_pa: 0.0}
 turbine: {diameter_m: 126.4, force_scale: 1.9, power_scale: 0.99}
 turbulence: {lm_slope: 0.05, d_lower_m: 140.0, d_upper_m: 1000.0}
 solver: {linear_solver: gmres, max_it: 1, max_it_steady: 50, max_it_dyn: 1, conv_eps: 1.0e-6,
-         krylov_rel_tol: 1.0e-12, krylov_max_iter: 300, krylov_restart: 60}
+         krylov_rel_tol: 1.0e-13, krylov_max_iter: 300, krylov_restart: 60}
 farm:
   turbines:                       # grid cells (spec §6): column i_t, rotor rows R_t
     - {x_m: 404.8, y_m: 1158.4}   # T1: 9, 18..20

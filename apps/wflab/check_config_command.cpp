@@ -1,14 +1,26 @@
 #include <cstdio>
 
 #include "commands.hpp"
+#include "wflab/core/error.hpp"
 #include "wflab/io/case_config.hpp"
 #include "wflab/model/grid.hpp"
 #include "wflab/model/layout.hpp"
 
 namespace wflab::cli {
 
+io::CaseConfig load_case(const std::string& case_file) {
+  try {
+    return io::load_case_file(case_file);
+  } catch (const ConfigError& e) {
+    std::vector<ConfigIssue> issues = e.issues();
+    for (auto& i : issues)
+      if (i.key.find(case_file) == std::string::npos) i.key = case_file + ": " + i.key;
+    throw ConfigError(std::move(issues));
+  }
+}
+
 int check_config_command(const std::string& case_file) {
-  const io::CaseConfig c = io::load_case_file(case_file);
+  const io::CaseConfig c = load_case(case_file);
   const model::Grid g(c.model.length_x, c.model.length_y, c.model.nx, c.model.ny);
   std::printf("%s: ok (case '%s')\n", case_file.c_str(), c.name.c_str());
   std::printf("  grid %d x %d, dx = %.4g m, dy = %.4g m, %d unknowns (u %d, v %d, p %d)\n", g.nx(),

@@ -4,6 +4,8 @@
 #include <optional>
 #include <string>
 
+#include "wflab/io/case_config.hpp"
+
 namespace wflab::cli {
 
 struct RunOptions {
@@ -20,6 +22,9 @@ struct RunOptions {
 };
 
 int run_command(const RunOptions& options);
+/// load_case_file, with the file's path in front of every validation issue's key.
+/// @throws ConfigError
+[[nodiscard]] io::CaseConfig load_case(const std::string& case_file);
 int check_config_command(const std::string& case_file);
 
 }  // namespace wflab::cli

@@ -47,7 +47,7 @@ nlohmann::json commands_json(const model::TurbineCommands& c) {
 
 int run_command(const RunOptions& o) {
   // Everything the user gave is checked before anything is written.
-  io::CaseConfig config = io::load_case_file(o.case_file);
+  io::CaseConfig config = load_case(o.case_file);
   if (o.linear_solver) {
     const auto& names = model::linear_solver_names();
     const auto it = std::find(names.begin(), names.end(), *o.linear_solver);

@@ -165,16 +165,33 @@ void BM_GmresSolve_Cold(benchmark::State& st) { gmres_solve(st, false); }
 void BM_GmresSolve_Warm(benchmark::State& st) { gmres_solve(st, true); }
 
 // Step time against grid size on the paper domain: nx x ny = 50x25 ... 400x200, from the state
-// after 100 greedy steps (the wakes are forming, a transient).
+// after 30 greedy steps (the wakes are forming: a transient, the hard case for the iterative path). The state is made once per grid
+// with the fast path and shared by every backend and repetition.
+const model::FlowState& scaling_state(const model::ModelParams& p) {
+  static std::map<int, model::FlowState> cache;
+  auto it = cache.find(p.nx);
+  if (it != cache.end()) return it->second;
+  model::WindFarmModel m(p, test_support::solver_options(LinearSolverKind::gmres));
+  auto s = m.initial_state();
+  for (int k = 0; k < 30; ++k) m.step(s, greedy());
+  return cache.emplace(p.nx, std::move(s)).first->second;
+}
+
 void grid_scaling(benchmark::State& st, LinearSolverKind kind) {
   auto p = test_support::paper_params();
   p.nx = static_cast<int>(st.range(0));
   p.ny = static_cast<int>(st.range(0) / 2);
   model::WindFarmModel m(p, test_support::solver_options(kind));
-  auto s = m.initial_state();
-  for (int k = 0; k < 100; ++k) m.step(s, greedy());
-  for (auto _ : st) m.step(s, greedy());
+  const model::FlowState& start = scaling_state(p);
+  auto s = start;
+  for (auto _ : st) {
+    st.PauseTiming();
+    s = start;  // every iteration is the same step
+    st.ResumeTiming();
+    m.step(s, greedy());
+  }
   st.counters["n"] = m.grid().n();
+  st.counters["krylov_it"] = m.last_solve_stats().iterations;
 }
 void BM_GridScaling_Gmres(benchmark::State& st) { grid_scaling(st, LinearSolverKind::gmres); }
 void BM_GridScaling_Klu(benchmark::State& st) { grid_scaling(st, LinearSolverKind::klu); }
@@ -193,7 +210,7 @@ BENCHMARK(BM_PreconditionerApply)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_MatVec)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_GmresSolve_Cold)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_GmresSolve_Warm)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_GridScaling_Gmres)->Arg(50)->Arg(100)->Arg(200)->Arg(400)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_GridScaling_Klu)->Arg(50)->Arg(100)->Arg(200)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_GridScaling_Gmres)->Arg(50)->Arg(100)->Arg(200)->Arg(400)->Unit(benchmark::kMillisecond)->MinTime(0.2);
+BENCHMARK(BM_GridScaling_Klu)->Arg(50)->Arg(100)->Arg(200)->Unit(benchmark::kMillisecond)->MinTime(0.2);
 
 BENCHMARK_MAIN();

@@ -63,7 +63,7 @@ struct SolverOptions {
   int max_it_steady = 50;  ///< Picard iterations of the first step when !start_uniform
   int max_it_dyn = 1;      ///< Picard iterations of every later step
   double conv_eps = 1e-6;  ///< Picard convergence threshold (spec §5.2 measure)
-  double krylov_rel_tol = 1e-12;  ///< gmres: stop when ||r|| <= tol * ||rhs||
+  double krylov_rel_tol = 1e-13;  ///< gmres: stop when ||r|| <= tol * ||rhs||
   int krylov_max_iter = 300;      ///< gmres: iteration cap; exceeding it falls back to KLU
   int krylov_restart = 60;        ///< gmres: Krylov basis size before a restart
 

@@ -102,20 +102,40 @@ TurbineOutputs WindFarmModel::outputs(const FlowState& state, const TurbineComma
   return out;
 }
 
+void WindFarmModel::check_system(long k, double t_next) const {
+  // A vanishing or non-finite central coefficient means the scheme broke down (e.g. reversed
+  // flow through a rotor): report where, before a solver reports a singular matrix.
+  const auto& a = disc_.matrix();
+  const auto& b = disc_.rhs();
+  for (int r = 0; r < grid_.nu() + grid_.nv(); ++r) {
+    const double d = a.coeff(r, r);
+    if (std::isfinite(d) && d > 0.0 && std::isfinite(b[r])) continue;
+    std::ostringstream where;
+    where << (r < grid_.nu() ? "u" : "v") << " momentum equation at " << unknown_name(r);
+    std::ostringstream detail;
+    detail << "central coefficient a_P = " << d << ", right-hand side " << b[r]
+           << " (the upwind scheme needs a_P > 0; the flow has likely reversed or diverged)";
+    throw NumericalError(k, t_next, where.str(), detail.str());
+  }
+}
+
+std::string WindFarmModel::unknown_name(int r) const {
+  std::ostringstream os;
+  if (r < grid_.nu()) {
+    os << "u[" << 3 + r / (grid_.ny() - 2) << "][" << 2 + r % (grid_.ny() - 2) << "]";
+  } else if (r < grid_.nu() + grid_.nv()) {
+    const int q = r - grid_.nu();
+    os << "v[" << 2 + q / (grid_.ny() - 3) << "][" << 3 + q % (grid_.ny() - 3) << "]";
+  } else {
+    os << "p unknown " << r - grid_.nu() - grid_.nv();
+  }
+  return os.str();
+}
+
 void WindFarmModel::check_solution(const Eigen::VectorXd& x, const FlowState& state) const {
   for (int r = 0; r < x.size(); ++r) {
     if (std::isfinite(x[r])) continue;
-    std::ostringstream where;
-    where << "linear solve: ";
-    if (r < grid_.nu()) {
-      where << "u[" << 3 + r / (grid_.ny() - 2) << "][" << 2 + r % (grid_.ny() - 2) << "]";
-    } else if (r < grid_.nu() + grid_.nv()) {
-      const int q = r - grid_.nu();
-      where << "v[" << 2 + q / (grid_.ny() - 3) << "][" << 3 + q % (grid_.ny() - 3) << "]";
-    } else {
-      where << "p unknown " << r - grid_.nu() - grid_.nv();
-    }
-    throw NumericalError(state.step + 1, state.time_s + params_.dt, where.str(),
+    throw NumericalError(state.step + 1, state.time_s + params_.dt, "linear solve: " + unknown_name(r),
                          "non-finite value " + std::to_string(x[r]));
   }
 }
@@ -164,6 +184,7 @@ TurbineOutputs WindFarmModel::step(FlowState& state, const TurbineCommands& comm
   do {
     ++it;
     disc_.assemble(work.u, work.v, ut, vt, !steady_first, commands);
+    check_system(k, t_next);
     try {
       solver_->factorize(disc_.matrix());
       solution_ = work.x;  // initial guess for iterative backends

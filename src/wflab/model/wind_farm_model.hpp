@@ -1,6 +1,7 @@
 #pragma once
 /// @file The WFSim flow model: advances any compatible FlowState by one time step (STYLE §3).
 #include <memory>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -53,7 +54,9 @@ class WindFarmModel {
  private:
   void scatter(const Eigen::VectorXd& x, FlowState& state) const;
   void update_ghosts(FlowState& state) const;
+  void check_system(long k, double t_next) const;
   void check_solution(const Eigen::VectorXd& x, const FlowState& state) const;
+  [[nodiscard]] std::string unknown_name(int r) const;
 
   ModelParams params_;
   SolverOptions options_;

@@ -1,0 +1,249 @@
+// The CLI as a user meets it: every documented bad input gives exit code 2 and a message that
+// names the key and the value, and writes nothing; a numerical failure gives exit code 3 and no
+// results; a good run writes parseable outputs.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+namespace fs = std::filesystem;
+
+namespace {
+struct Result {
+  int code;
+  std::string output;  // stdout + stderr
+};
+
+Result run_cli(const std::string& args) {
+  const std::string cmd = std::string(WFLAB_CLI) + " " + args + " 2>&1";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf{};
+  while (pipe && std::fgets(buf.data(), buf.size(), pipe)) out += buf.data();
+  const int status = pipe ? pclose(pipe) : -1;
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+std::string repo(const std::string& rel) { return std::string(WFLAB_SOURCE_DIR) + "/" + rel; }
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("wflab_cli_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+  std::string write(const std::string& name, const std::string& text) const {
+    std::ofstream(path(name)) << text;
+    return path(name);
+  }
+  // A small two-turbine case: quick to run.
+  std::string small_case(const std::string& extra_turbine_lines = "") const {
+    return write("case.yaml", "name: small\n"
+                              "domain: {length_x_m: 1500, length_y_m: 800, nx: 30, ny: 16}\n"
+                              "inflow: {u_ms: 8.0}\n"
+                              "turbine: {diameter_m: 100}\n"
+                              "solver: {linear_solver: gmres}\n"
+                              "farm:\n  turbines:\n    - {x_m: 300, y_m: 420}\n    - {x_m: 800, y_m: 380}\n" +
+                                  extra_turbine_lines);
+  }
+  // Asserts a bad-input failure: exit 2, the message names every fragment, no output folder.
+  void expect_bad_input(const std::string& args, const std::vector<std::string>& fragments) {
+    const std::string out = path("out");
+    const Result r = run_cli(args + " --out " + out);
+    EXPECT_EQ(r.code, 2) << r.output;
+    for (const auto& f : fragments) EXPECT_NE(r.output.find(f), std::string::npos) << "missing '" << f << "' in:\n" << r.output;
+    EXPECT_FALSE(fs::exists(out)) << "bad input must write nothing";
+  }
+  fs::path dir_;
+};
+
+std::string case_with(const std::string& from, const std::string& to) {
+  std::ifstream in(repo("cases/paper_3x3.yaml"));
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::string s = ss.str();
+  const auto pos = s.find(from);
+  EXPECT_NE(pos, std::string::npos) << from;
+  if (pos != std::string::npos) s.replace(pos, from.size(), to);
+  return s;
+}
+}  // namespace
+
+TEST_F(Cli, GoodRunWritesEveryOutput) {
+  const auto c = small_case();
+  const Result r = run_cli("run --case " + c + " --duration 20 --out " + path("out") + " --ct 2,1.5 --yaw 0,10");
+  ASSERT_EQ(r.code, 0) << r.output;
+  std::ifstream ts(path("out/timeseries.csv"));
+  std::string header, line;
+  std::getline(ts, header);
+  EXPECT_EQ(header, "t_s,P_total_W,P_1_W,P_2_W,U_1_ms,U_2_ms,CT_1,CT_2,yaw_1_deg,yaw_2_deg");
+  int rows = 0;
+  std::string first;
+  while (std::getline(ts, line)) {
+    if (rows == 0) first = line;
+    ++rows;
+  }
+  EXPECT_EQ(rows, 20);
+  EXPECT_EQ(first.substr(0, 2), "1,");
+  EXPECT_NE(first.find(",2,1.5,0,10"), std::string::npos) << first;
+  const auto summary = nlohmann::json::parse(std::ifstream(path("out/summary.json")));
+  EXPECT_EQ(summary["solver_backend"], "gmres");
+  EXPECT_EQ(summary["run"]["steps"], 20);
+  EXPECT_EQ(summary["final"]["P_W"].size(), 2u);
+  EXPECT_EQ(summary["case"]["farm"]["turbines"].size(), 2u);
+  EXPECT_TRUE(summary["wflab"].contains("git_commit"));
+  EXPECT_GT(summary["timing"]["median_step_s"].get<double>(), 0.0);
+  std::ifstream fields(path("out/fields.csv"));
+  std::getline(fields, header);
+  EXPECT_EQ(header, "i,j,x_m,y_m,u_ms,v_ms");
+  int frows = 0;
+  while (std::getline(fields, line)) ++frows;
+  EXPECT_EQ(frows, 30 * 16);
+  for (const auto& e : fs::directory_iterator(path("out")))
+    EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << "temp file left: " << e.path();
+}
+
+TEST_F(Cli, SaveAndLoadStateContinuesTheRunBitIdentically) {
+  const auto c = small_case();
+  ASSERT_EQ(run_cli("run --case " + c + " --duration 40 --out " + path("full")).code, 0);
+  ASSERT_EQ(run_cli("run --case " + c + " --duration 25 --out " + path("a") + " --save-state " + path("s.ckp")).code, 0);
+  const Result r = run_cli("run --case " + c + " --duration 15 --out " + path("b") + " --load-state " + path("s.ckp"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  auto lines = [](const std::string& f) {
+    std::ifstream in(f);
+    std::vector<std::string> v;
+    std::string l;
+    while (std::getline(in, l)) v.push_back(l);
+    return v;
+  };
+  const auto full = lines(path("full/timeseries.csv"));
+  const auto b = lines(path("b/timeseries.csv"));
+  ASSERT_EQ(b.size(), 16u);
+  EXPECT_EQ(b[1].substr(0, 3), "26,");  // time continues from the checkpoint
+  for (std::size_t k = 1; k < b.size(); ++k) EXPECT_EQ(b[k], full[25 + k]) << "row " << k;
+  EXPECT_EQ(lines(path("b/fields.csv")), lines(path("full/fields.csv")));
+}
+
+TEST_F(Cli, InputScheduleHoldsEachRowFromItsTime) {
+  const auto c = small_case();
+  const auto s = write("in.csv", "t_s,CT_1,CT_2,yaw_1_deg,yaw_2_deg\n0,2,2,0,0\n5,1,1.5,10,-5\n");
+  const Result r = run_cli("run --case " + c + " --duration 8 --inputs " + s + " --out " + path("out"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  std::ifstream ts(path("out/timeseries.csv"));
+  std::string line;
+  std::vector<std::string> rows;
+  while (std::getline(ts, line)) rows.push_back(line);
+  ASSERT_EQ(rows.size(), 9u);
+  // Step k runs from t = k-1 to k: steps 1..5 use row t = 0, steps 6.. use row t = 5.
+  EXPECT_NE(rows[5].find(",2,2,0,0"), std::string::npos) << rows[5];
+  EXPECT_NE(rows[6].find(",1,1.5,10,-5"), std::string::npos) << rows[6];
+}
+
+TEST_F(Cli, CheckConfigAcceptsThePaperCase) {
+  const Result r = run_cli("check-config " + repo("cases/paper_3x3.yaml"));
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("3239 unknowns"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("T9 at (1663.9, 391.9) m: column 33, rotor rows 6..8"), std::string::npos) << r.output;
+}
+
+TEST_F(Cli, BadCaseFilesAreRefusedWithKeyAndValue) {
+  struct Bad {
+    std::string from, to;
+    std::vector<std::string> fragments;
+  };
+  const std::vector<Bad> cases = {
+      {"nx: 50", "nxx: 50", {"bad.yaml: domain.nxx", "did you mean", "nx"}},                  // unknown key
+      {"nx: 50", "nx: fifty", {"domain.nx", "fifty"}},                               // wrong type
+      {"diameter_m: 126.4, ", "", {"turbine.diameter_m"}},                            // missing key
+      {"nx: 50", "nx: 4", {"domain.nx", "4"}},                                        // grid too small
+      {"density_kg_m3: 1.2", "density_kg_m3: -1.2", {"air.density_kg_m3", "-1.2"}},   // out of range
+      {"{x_m: 1663.9, y_m: 391.9}", "{x_m: 5200, y_m: 391.9}", {"farm.turbines[8].x_m", "5200"}},  // outside
+      {"diameter_m: 126.4", "diameter_m: 20", {"diameter", "20"}},                   // rotor < one cell
+      {"{x_m: 1663.9, y_m: 391.9}", "{x_m: 1668.8, y_m: 1150.3}", {"farm.turbines[8]", "farm.turbines[6]"}},  // same cells
+      {"nx: 50", "nx: [50", {"bad.yaml", "not valid YAML", "line 7"}},                                                 // does not parse
+  };
+  for (const auto& b : cases) {
+    const auto f = write("bad.yaml", case_with(b.from, b.to));
+    SCOPED_TRACE(b.to);
+    expect_bad_input("run --case " + f + " --duration 10", b.fragments);
+    const Result r = run_cli("check-config " + f);
+    EXPECT_EQ(r.code, 2) << r.output;
+  }
+}
+
+TEST_F(Cli, SeveralProblemsAreReportedTogether) {
+  auto text = case_with("nx: 50", "nx: 4");
+  const auto pos = text.find("density_kg_m3: 1.2");
+  text.replace(pos, 18, "density: 1.2");
+  const auto f = write("bad.yaml", text);
+  expect_bad_input("run --case " + f + " --duration 10", {"domain.nx", "air.density", "did you mean"});
+}
+
+TEST_F(Cli, BadCommandLinesAreRefused) {
+  const auto c = small_case();
+  expect_bad_input("run --case " + path("missing.yaml") + " --duration 10", {"missing.yaml"});
+  expect_bad_input("run --case " + c + " --duration -5", {"--duration", "-5"});
+  expect_bad_input("run --case " + c + " --duration 2.5", {"--duration", "2.5"});
+  expect_bad_input("run --case " + c + " --duration 10 --ct 2,2,2", {"--ct", "2,2,2", "2"});
+  expect_bad_input("run --case " + c + " --duration 10 --ct abc", {"--ct", "abc"});
+  expect_bad_input("run --case " + c + " --duration 10 --ct 11", {"--ct", "11"});
+  expect_bad_input("run --case " + c + " --duration 10 --yaw 95", {"--yaw", "95"});
+  expect_bad_input("run --case " + c + " --duration 10 --linear-solver kluu", {"--linear-solver", "kluu", "klu"});
+  const auto s = write("in.csv", "t_s,CT_1,CT_2,yaw_1_deg,yaw_2_deg\n0,2,2,0,0\n");
+  expect_bad_input("run --case " + c + " --duration 10 --inputs " + s + " --ct 2", {"--inputs", "not both"});
+  EXPECT_EQ(run_cli("run --duration 10 --out " + path("o2")).code, 2);  // --case missing
+  EXPECT_EQ(run_cli("frobnicate").code, 2);
+  EXPECT_EQ(run_cli("--help").code, 0);
+}
+
+TEST_F(Cli, BadInputSchedulesAreRefused) {
+  const auto c = small_case();
+  const std::string hdr = "t_s,CT_1,CT_2,yaw_1_deg,yaw_2_deg\n";
+  expect_bad_input("run --case " + c + " --duration 10 --inputs " + write("a.csv", "t,CT_1\n0,2\n"), {"header", "t_s,CT_1,CT_2"});
+  expect_bad_input("run --case " + c + " --duration 10 --inputs " + write("b.csv", hdr + "0,2,2,0,0\n0,2,2,0,0\n"), {"line 3", "t_s"});
+  expect_bad_input("run --case " + c + " --duration 10 --inputs " + write("c.csv", hdr + "0,2,x,0,0\n"), {"line 2", "CT_2", "x"});
+  expect_bad_input("run --case " + c + " --duration 10 --inputs " + write("d.csv", hdr + "3,2,2,0,0\n"), {"start time"});
+  expect_bad_input("run --case " + c + " --duration 10 --inputs " + write("e.csv", hdr + "0,2,2,0\n"), {"line 2", "5"});
+}
+
+TEST_F(Cli, BadCheckpointsAreRefused) {
+  const auto c = small_case();
+  ASSERT_EQ(run_cli("run --case " + c + " --duration 5 --out " + path("a") + " --save-state " + path("s.ckp")).code, 0);
+  // Corrupt one byte in the middle.
+  {
+    std::fstream f(path("s.ckp"), std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(200);
+    f.put('\x5a');
+  }
+  expect_bad_input("run --case " + c + " --duration 5 --load-state " + path("s.ckp"), {"--load-state", "s.ckp", "checksum"});
+  // Truncated.
+  ASSERT_EQ(run_cli("run --case " + c + " --duration 5 --out " + path("b") + " --save-state " + path("t.ckp")).code, 0);
+  fs::resize_file(path("t.ckp"), 100);
+  expect_bad_input("run --case " + c + " --duration 5 --load-state " + path("t.ckp"), {"--load-state", "truncated"});
+  // Made for another grid.
+  expect_bad_input("run --case " + repo("cases/paper_3x3.yaml") + " --duration 5 --load-state " + path("a/../s.ckp"),
+                   {"--load-state"});
+  ASSERT_EQ(run_cli("run --case " + c + " --duration 5 --out " + path("c") + " --save-state " + path("g.ckp")).code, 0);
+  expect_bad_input("run --case " + repo("cases/paper_3x3.yaml") + " --duration 5 --load-state " + path("g.ckp"),
+                   {"--load-state", "30x16", "50x25"});
+  expect_bad_input("run --case " + c + " --duration 5 --load-state " + c, {"--load-state", "case.yaml"});
+}
+
+TEST_F(Cli, NumericalFailureExitsWithCode3AndWritesNoResults) {
+  // C'_T = 10 reverses the flow through the rotors until the upwind scheme breaks down.
+  const Result r = run_cli("run --case " + repo("cases/paper_3x3.yaml") + " --duration 1000 --ct 10 --out " + path("out"));
+  EXPECT_EQ(r.code, 3) << r.output;
+  EXPECT_NE(r.output.find("numerical failure at step"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("momentum equation at u["), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(path("out/timeseries.csv")));
+  EXPECT_FALSE(fs::exists(path("out/summary.json")));
+}
