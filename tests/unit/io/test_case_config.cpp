@@ -137,7 +137,7 @@ TEST(CaseConfig, PaperCaseHasEveryValueOfSpecSection6) {
   EXPECT_EQ(c.solver.max_it_steady, 50);
   EXPECT_EQ(c.solver.max_it_dyn, 1);
   EXPECT_EQ(c.solver.conv_eps, 1e-6);
-  EXPECT_EQ(c.solver.krylov_rel_tol, 1e-12);
+  EXPECT_EQ(c.solver.krylov_rel_tol, 1e-13);
   EXPECT_EQ(c.solver.krylov_max_iter, 300);
   EXPECT_EQ(c.solver.krylov_restart, 60);
 
