@@ -3,6 +3,7 @@
 wflab_add_test(unit/core test_atomic_file)
 wflab_add_test(unit/model test_grid)
 wflab_add_test(unit/model test_turbine)
+wflab_add_test(unit/model test_wind_farm_model)
 wflab_add_test(unit/io test_case_config)
 wflab_add_test(unit/io test_checkpoint)
 wflab_add_test(unit/io test_output)

@@ -4,6 +4,7 @@
 #include <sstream>
 #include <string>
 
+#include "wflab/core/assert.hpp"
 #include "wflab/core/error.hpp"
 
 namespace wflab::model {
@@ -87,6 +88,19 @@ void WindFarmModel::update_ghosts(FlowState& s) const {
   for (int i = 1; i <= nx; ++i) s.p[f(i, 1)] = s.p[f(i, 2)];
   for (int i = 1; i <= nx; ++i) s.p[f(i, ny)] = s.p[f(i, ny - 1)];
   for (int j = 1; j <= ny; ++j) s.p[f(nx, j)] = s.p[f(nx - 1, j)];
+}
+
+void WindFarmModel::fields_from_solution(FlowState& s) const {
+  scatter(s.x, s);
+  update_ghosts(s);
+}
+
+FlowState WindFarmModel::state_from_vector(const Eigen::VectorXd& x) const {
+  WFLAB_DEMAND(x.size() == grid_.n());
+  FlowState s = initial_state();
+  s.x = x;
+  fields_from_solution(s);
+  return s;
 }
 
 TurbineOutputs WindFarmModel::outputs(const FlowState& state, const TurbineCommands& commands) const {
@@ -186,8 +200,7 @@ TurbineOutputs WindFarmModel::step(FlowState& state, const TurbineCommands& comm
       work.x.swap(solution_);
     else
       work.x = (1.0 - alpha) * work.x + alpha * solution_;
-    scatter(work.x, work);
-    update_ghosts(work);
+    fields_from_solution(work);
   } while (it < max_it && eps > options_.conv_eps && eps < eps_prev);
 
   work.time_s = t_next;

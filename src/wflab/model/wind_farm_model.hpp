@@ -47,12 +47,24 @@ class WindFarmModel {
   /// state is then left unchanged.
   TurbineOutputs step(FlowState& state, const TurbineCommands& commands);
 
-  /// Gathers the unknowns from field arrays into X ordering (p from the p field).
+  /// Gathers the unknowns from field arrays into X ordering (p from the p field, which the ghost
+  /// update has partly overwritten: this is not the solution vector, see FlowState::x).
   [[nodiscard]] Eigen::VectorXd gather(const FlowState& state) const;
+
+  /// The state whose solution vector is x (spec §1.3 ordering): x scattered into the
+  /// uniform-inflow fields of initial_state(), then the ghost update of spec §5.4 — exactly what
+  /// step() does with the solution of a solve — and FlowState::x = x. So residuals and Jacobians
+  /// can be evaluated as functions of X (controllers.md §0.3). time_s and step are those of the
+  /// initial state (0); set step > 0 before stepping it unless the first-step relaxation of
+  /// spec §5.2 is wanted.
+  /// @pre x.size() == grid().n().
+  [[nodiscard]] FlowState state_from_vector(const Eigen::VectorXd& x) const;
 
  private:
   void scatter(const Eigen::VectorXd& x, FlowState& state) const;
   void update_ghosts(FlowState& state) const;
+  /// Fields from state.x: scatter, then ghost update (the inflow entries are left as they are).
+  void fields_from_solution(FlowState& state) const;
   void check_solution(const Eigen::VectorXd& x, const FlowState& state) const;
 
   ModelParams params_;
