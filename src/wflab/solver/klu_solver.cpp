@@ -89,6 +89,14 @@ void KluSolver::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) {
     throw LinearSolverFailure("KLU solve failed (status " + std::to_string(s.common.status) + ")");
 }
 
+void KluSolver::solve_in_place(Eigen::MatrixXd& b) {
+  auto& s = *impl_;
+  if (b.rows() != s.n) throw LinearSolverFailure("KLU solve: right-hand sides have the wrong number of rows");
+  if (b.cols() == 0) return;
+  if (klu_solve(s.symbolic, s.active, s.n, static_cast<int>(b.cols()), b.data(), &s.common) != 1)
+    throw LinearSolverFailure("KLU solve failed (status " + std::to_string(s.common.status) + ")");
+}
+
 void KluSolver::solve_transposed(const Eigen::VectorXd& b, Eigen::VectorXd& x) {
   auto& s = *impl_;
   x = b;

@@ -25,6 +25,11 @@ class KluSolver final : public LinearSolver {
   void factorize(const SparseMatrix& a) override;
   void solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) override;
   void solve_transposed(const Eigen::VectorXd& b, Eigen::VectorXd& x) override;
+  /// Solves A X = B for all columns of B at once with the last factorization (KLU's blocked
+  /// solve, faster than one solve() per column), in place: on entry `b` holds B (n rows), on
+  /// exit X. For the forward SFO sensitivity K Z = [b_ct b_yaw] (controllers.md §1.2).
+  /// @throws LinearSolverFailure if the solve fails.
+  void solve_in_place(Eigen::MatrixXd& b);
   [[nodiscard]] std::string_view name() const override { return "klu"; }
 
  private:
