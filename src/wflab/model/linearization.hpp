@@ -65,6 +65,9 @@ namespace wflab::model {
 
 class WindFarmModel;
 
+/// The Jacobians of the file comment for one case (grid, parameters, rotor cells): patterns
+/// built once, values assembled at any state and inputs. Like WindFarmModel it holds no flow
+/// state, only scratch, so a controller keeps one next to its own model instance.
 class Linearization {
  public:
   /// Patterns for this grid, parameters and rotor cells (the same preconditions as
@@ -109,7 +112,7 @@ class Linearization {
   [[nodiscard]] const solver::SparseMatrix& input_matrix() const noexcept { return input_.matrix; }
 
   /// C = ∂P/∂X (N × n) and D = ∂P/∂q (N × 2N, yaw per radian) of the plant's power (spec §4.3):
-  /// D(t, t) = P_t / C'_T,t, D(t, N + t) = −3 tan(γ_t) P_t.
+  /// D(t, t) = P_t / C'_T,t, D(t, N + t) = −3 tan(γ_t) P_t (both computed without dividing).
   void assemble_power_jacobians(const FlowState& at, const TurbineCommands& commands);
   [[nodiscard]] const solver::SparseMatrix& power_state_jacobian() const noexcept { return power_.matrix; }
   [[nodiscard]] const Eigen::MatrixXd& power_input_jacobian() const noexcept { return power_input_; }
