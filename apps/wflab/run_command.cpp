@@ -52,8 +52,9 @@ int run_command(const RunOptions& o) {
     const auto& names = model::linear_solver_names();
     const auto it = std::find(names.begin(), names.end(), *o.linear_solver);
     if (it == names.end()) {
+      const std::string hint = io::did_you_mean(*o.linear_solver, names);
       throw ConfigError("--linear-solver", *o.linear_solver,
-                        "one of " + io::join_names(names) + io::did_you_mean(*o.linear_solver, names));
+                        "one of " + io::join_names(names) + (hint.empty() ? "" : "; " + hint));
     }
     config.solver.linear_solver = static_cast<model::LinearSolverKind>(it - names.begin());
   }
