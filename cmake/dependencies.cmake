@@ -7,7 +7,7 @@ find_package(Threads REQUIRED)
 
 # SuiteSparse 5.x on Debian ships no CMake config: locate KLU and its companions directly.
 find_path(SUITESPARSE_INCLUDE_DIR klu.h PATH_SUFFIXES suitesparse REQUIRED)
-foreach(lib klu amd colamd btf suitesparseconfig)
+foreach(lib klu umfpack amd colamd btf suitesparseconfig)
   find_library(SUITESPARSE_${lib}_LIBRARY ${lib} REQUIRED)
   list(APPEND SUITESPARSE_LIBRARIES ${SUITESPARSE_${lib}_LIBRARY})
 endforeach()

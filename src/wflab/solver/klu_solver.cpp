@@ -1,9 +1,11 @@
 #include "wflab/solver/klu_solver.hpp"
 
 #include <klu.h>
+#include <umfpack.h>
 
 #include <cmath>
 #include <string>
+#include <vector>
 
 namespace wflab::solver {
 
@@ -49,7 +51,35 @@ struct KluSolver::Impl {
   }
 };
 
-KluSolver::KluSolver(bool reuse_pivots) : impl_(std::make_unique<Impl>()), reuse_pivots_(reuse_pivots) {}
+namespace {
+// Row permutation P and column permutation Q of one UMFPACK LU of `a` (P A Q = L U).
+void umfpack_permutations(const SparseMatrix& a, std::vector<int>& p, std::vector<int>& q) {
+  const int n = static_cast<int>(a.rows());
+  double control[UMFPACK_CONTROL];
+  double info[UMFPACK_INFO];
+  umfpack_di_defaults(control);
+  void* symbolic = nullptr;
+  void* numeric = nullptr;
+  int status = umfpack_di_symbolic(n, n, a.outerIndexPtr(), a.innerIndexPtr(), a.valuePtr(), &symbolic, control, info);
+  if (status == UMFPACK_OK)
+    status = umfpack_di_numeric(a.outerIndexPtr(), a.innerIndexPtr(), a.valuePtr(), symbolic, &numeric, control, info);
+  p.assign(static_cast<std::size_t>(n), 0);
+  q.assign(static_cast<std::size_t>(n), 0);
+  int do_recip = 0;
+  if (status == UMFPACK_OK)
+    status = umfpack_di_get_numeric(nullptr, nullptr, nullptr, nullptr, nullptr, nullptr, p.data(), q.data(), nullptr,
+                                    &do_recip, nullptr, numeric);
+  if (numeric) umfpack_di_free_numeric(&numeric);
+  if (symbolic) umfpack_di_free_symbolic(&symbolic);
+  if (status != UMFPACK_OK)
+    throw LinearSolverFailure("UMFPACK ordering of the reference matrix failed (status " + std::to_string(status) + ")");
+}
+}  // namespace
+
+KluSolver::KluSolver(bool reuse_pivots) : KluSolver(KluOptions{.reuse_pivots = reuse_pivots}) {}
+KluSolver::KluSolver(const KluOptions& options) : impl_(std::make_unique<Impl>()), options_(options) {
+  impl_->common.scale = options.scaling == KluOptions::Scaling::max ? 2 : -1;
+}
 KluSolver::~KluSolver() = default;
 
 void KluSolver::analyze(const SparseMatrix& reference, const SaddlePointBlocks& /*blocks*/) {
@@ -60,16 +90,23 @@ void KluSolver::analyze(const SparseMatrix& reference, const SaddlePointBlocks& 
   if (s.symbolic) klu_free_symbolic(&s.symbolic, &s.common);
   s.n = static_cast<int>(reference.rows());
   auto& m = const_cast<SparseMatrix&>(reference);
-  s.symbolic = klu_analyze(s.n, m.outerIndexPtr(), m.innerIndexPtr(), &s.common);
+  if (options_.ordering == KluOptions::Ordering::umfpack) {
+    std::vector<int> p;
+    std::vector<int> q;
+    umfpack_permutations(reference, p, q);
+    s.symbolic = klu_analyze_given(s.n, m.outerIndexPtr(), m.innerIndexPtr(), p.data(), q.data(), &s.common);
+  } else {
+    s.symbolic = klu_analyze(s.n, m.outerIndexPtr(), m.innerIndexPtr(), &s.common);
+  }
   if (!s.symbolic)
     throw LinearSolverFailure("KLU symbolic analysis failed (status " + std::to_string(s.common.status) + ")");
-  if (reuse_pivots_) s.reference = s.factor(reference);
+  if (options_.reuse_pivots) s.reference = s.factor(reference);
 }
 
 void KluSolver::factorize(const SparseMatrix& a) {
   auto& s = *impl_;
   s.free_numeric(s.fresh);
-  if (reuse_pivots_) {
+  if (options_.reuse_pivots) {
     auto& m = const_cast<SparseMatrix&>(a);
     if (klu_refactor(m.outerIndexPtr(), m.innerIndexPtr(), m.valuePtr(), s.symbolic, s.reference,
                      &s.common) == 1 &&

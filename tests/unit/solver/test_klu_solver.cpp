@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <cmath>
 #include <random>
 #include <string>
 #include <vector>
@@ -65,4 +66,32 @@ TEST(KluSolver, BlockedSolveRejectsTheWrongNumberOfRows) {
   } catch (const solver::LinearSolverFailure& e) {
     EXPECT_NE(std::string(e.what()).find("wrong number of rows"), std::string::npos);
   }
+}
+
+TEST(KluSolver, UmfpackOrderingWithoutScalingSolvesTheSameSystems) {
+  const int n = 60;
+  const auto a = test_matrix(n);
+  const Eigen::MatrixXd dense(a);
+  const Eigen::PartialPivLU<Eigen::MatrixXd> lu(dense);
+  const Eigen::MatrixXd b = Eigen::MatrixXd::Random(n, 5);
+  solver::KluOptions o;
+  o.ordering = solver::KluOptions::Ordering::umfpack;
+  o.scaling = solver::KluOptions::Scaling::none;
+  solver::KluSolver klu(o);
+  klu.analyze(a, {});
+  // A second matrix with the same pattern is refactored with the reference's pivots.
+  solver::SparseMatrix a2 = a;
+  for (int k = 0; k < a2.nonZeros(); ++k) a2.valuePtr()[k] *= 1.0 + 0.01 * std::sin(k);
+  klu.factorize(a2);
+  Eigen::MatrixXd x = b;
+  klu.solve_in_place(x);
+  const Eigen::MatrixXd dense2(a2);
+  EXPECT_LT((dense2 * x - b).cwiseAbs().maxCoeff(), 1e-12);
+  Eigen::VectorXd xt(n);
+  klu.solve_transposed(b.col(1), xt);
+  EXPECT_LT((dense2.transpose() * xt - b.col(1)).cwiseAbs().maxCoeff(), 1e-12);
+  klu.factorize(a);
+  x = b;
+  klu.solve_in_place(x);
+  EXPECT_LT((x - lu.solve(b)).cwiseAbs().maxCoeff(), 1e-12);
 }
