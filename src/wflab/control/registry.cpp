@@ -5,6 +5,7 @@
 
 #include "wflab/control/fixed.hpp"
 #include "wflab/control/greedy.hpp"
+#include "wflab/control/sfo.hpp"
 #include "wflab/io/suggest.hpp"
 
 namespace wflab::control {
@@ -22,6 +23,7 @@ const std::vector<std::pair<std::string, Factory>>& registry() {
   static const std::vector<std::pair<std::string, Factory>> r = {
       {"greedy", factory<Greedy>()},
       {"fixed", factory<Fixed>()},
+      {"sfo", factory<Sfo>()},
   };
   return r;
 }

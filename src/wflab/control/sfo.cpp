@@ -1,0 +1,229 @@
+#include "wflab/control/sfo.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <sstream>
+
+#include "wflab/core/assert.hpp"
+#include "wflab/core/error.hpp"
+#include "wflab/model/wind_farm_model.hpp"
+
+namespace wflab::control {
+
+namespace {
+constexpr double kDegPerRad = 180.0 / std::numbers::pi;
+constexpr double kRadPerDeg = std::numbers::pi / 180.0;
+
+const std::vector<std::string>& solve_names() {
+  static const std::vector<std::string> n = {"forward", "adjoint"};
+  return n;
+}
+const std::vector<std::string>& output_names() {
+  static const std::vector<std::string> n = {"exact", "simplified"};
+  return n;
+}
+
+// The value as the user wrote it, or the default formatted.
+template <class T>
+std::string value_text(const Settings& s, const std::string& key, T v) {
+  if (const auto it = s.values().find(key); it != s.values().end()) return it->second;
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
+
+// Range checks of every field, recorded in `s` (which finish() then throws).
+void check(const SfoConfig& c, Settings& s) {
+  if (!(c.p_ref_w > 0)) s.add_issue("p_ref_w", value_text(s, "p_ref_w", c.p_ref_w), "a positive power [W]");
+  if (!(c.mu >= 0)) s.add_issue("mu", value_text(s, "mu", c.mu), "a weight >= 0");
+  if (!(c.mu_yaw_per_deg2 >= 0))
+    s.add_issue("mu_yaw_per_deg2", value_text(s, "mu_yaw_per_deg2", c.mu_yaw_per_deg2), "a weight >= 0 [1/deg^2]");
+  if (!(c.step_ct >= 0)) s.add_issue("step_ct", value_text(s, "step_ct", c.step_ct), "a step size >= 0");
+  if (!(c.step_yaw_deg >= 0))
+    s.add_issue("step_yaw_deg", value_text(s, "step_yaw_deg", c.step_yaw_deg), "a step size >= 0 [deg^2]");
+  if (c.plant_steps_per_update < 1)
+    s.add_issue("plant_steps_per_update", value_text(s, "plant_steps_per_update", c.plant_steps_per_update),
+                "an integer >= 1");
+  if (c.relinearize_every < 1)
+    s.add_issue("relinearize_every", value_text(s, "relinearize_every", c.relinearize_every), "an integer >= 1");
+}
+
+SfoConfig read(Settings& s) {
+  SfoConfig c;
+  c.p_ref_w = s.get_double("p_ref_w", c.p_ref_w);
+  c.mu = s.get_double("mu", c.mu);
+  c.mu_yaw_per_deg2 = s.get_double("mu_yaw_per_deg2", c.mu_yaw_per_deg2);
+  c.step_ct = s.get_double("step_ct", c.step_ct);
+  c.step_yaw_deg = s.get_double("step_yaw_deg", c.step_yaw_deg);
+  c.plant_steps_per_update = s.get_int("plant_steps_per_update", c.plant_steps_per_update);
+  c.relinearize_every = s.get_int("relinearize_every", c.relinearize_every);
+  c.sensitivity_solve = s.get_choice("sensitivity_solve", "forward", solve_names()) == "adjoint"
+                            ? SensitivitySolve::adjoint
+                            : SensitivitySolve::forward;
+  c.output_jacobian = s.get_choice("output_jacobian", "exact", output_names()) == "simplified"
+                          ? model::OutputJacobian::simplified
+                          : model::OutputJacobian::exact;
+  check(c, s);
+  return c;
+}
+
+SfoConfig checked(const SfoConfig& c) {
+  Settings s("sfo");
+  check(c, s);
+  s.finish();
+  return c;
+}
+}  // namespace
+
+std::string_view to_string(SensitivitySolve s) { return s == SensitivitySolve::adjoint ? "adjoint" : "forward"; }
+std::string_view to_string(model::OutputJacobian o) {
+  return o == model::OutputJacobian::simplified ? "simplified" : "exact";
+}
+
+SfoCoefficients SfoCoefficients::from_config(const SfoConfig& c) {
+  SfoCoefficients k;
+  k.p_ref_w = c.p_ref_w;
+  k.mu = c.mu;
+  k.mu_yaw = c.mu_yaw_per_deg2 * kDegPerRad * kDegPerRad;
+  k.step_ct = c.step_ct;
+  k.step_yaw = c.step_yaw_deg * kRadPerDeg * kRadPerDeg;
+  k.plant_steps_per_update = c.plant_steps_per_update;
+  k.relinearize_every = c.relinearize_every;
+  k.sensitivity_solve = c.sensitivity_solve;
+  k.output_jacobian = c.output_jacobian;
+  return k;
+}
+
+SfoConfig SfoCoefficients::to_config() const {
+  SfoConfig c;
+  c.p_ref_w = p_ref_w;
+  c.mu = mu;
+  c.mu_yaw_per_deg2 = mu_yaw * kRadPerDeg * kRadPerDeg;
+  c.step_ct = step_ct;
+  c.step_yaw_deg = step_yaw * kDegPerRad * kDegPerRad;
+  c.plant_steps_per_update = plant_steps_per_update;
+  c.relinearize_every = relinearize_every;
+  c.sensitivity_solve = sensitivity_solve;
+  c.output_jacobian = output_jacobian;
+  return c;
+}
+
+Sfo::Sfo(Settings& settings) : config_(read(settings)), coef_(SfoCoefficients::from_config(config_)) {}
+Sfo::Sfo(const SfoConfig& config) : config_(checked(config)), coef_(SfoCoefficients::from_config(config_)) {}
+Sfo::Sfo(const SfoCoefficients& coefficients) : config_(checked(coefficients.to_config())), coef_(coefficients) {}
+Sfo::~Sfo() = default;
+
+void Sfo::reset(const ControlSetup& setup) {
+  const std::size_t n = setup.n_turbines;
+  const std::size_t in_model = setup.model_params.turbines.size();
+  const std::size_t n_ct = setup.initial_commands.ct_prime.size();
+  const std::size_t n_yaw = setup.initial_commands.yaw.size();
+  std::vector<ConfigIssue> issues;
+  if (n == 0 || in_model != n || n_ct != n || n_yaw != n)
+    issues.push_back({"sfo.n_turbines", std::to_string(n),
+                      "at least one turbine, and the same number as the model (" + std::to_string(in_model) +
+                          " turbines) and the initial commands (" + std::to_string(n_ct) + " C'_T, " +
+                          std::to_string(n_yaw) + " yaw values)"});
+  if (!issues.empty()) throw ConfigError(std::move(issues));
+
+  setup_ = setup;
+  model_ = std::make_unique<model::WindFarmModel>(setup.model_params, setup.solver_options);
+  sensitivity_ = std::make_unique<model::SteadySensitivity>(*model_, coef_.output_jacobian);
+  commands_ = setup.initial_commands;
+  project_onto_bounds(commands_, setup.bounds);
+  calls_ = 0;
+  updates_ = 0;
+  s_sum_ = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(2 * n));
+  s_per_deg_.resize(0, 0);
+  last_cost_ = 0.0;
+  last_power_ = 0.0;
+  last_updated_ = false;
+  last_relinearized_ = false;
+  last_solves_ = 0;
+}
+
+double Sfo::cost(const model::TurbineCommands& q, double p_total) const {
+  const double e = (p_total - coef_.p_ref_w) / coef_.p_ref_w;
+  double j = e * e;
+  for (double c : q.ct_prime) j += coef_.mu * c * c;
+  for (double g : q.yaw) j += coef_.mu_yaw * g * g;
+  return j;
+}
+
+model::TurbineCommands Sfo::update(const Measurements& m) {
+  WFLAB_DEMAND(sensitivity_ != nullptr);
+  WFLAB_DEMAND(m.flow_estimate != nullptr && m.applied != nullptr);
+  const std::size_t n = setup_.n_turbines;
+  WFLAB_DEMAND(m.power_w.size() == n && m.applied->ct_prime.size() == n && m.applied->yaw.size() == n);
+  const model::TurbineCommands& applied = *m.applied;  // q_{k−1}
+  last_power_ = m.total_power_w();                     // P_{k−1}
+  last_cost_ = cost(applied, last_power_);
+  last_relinearized_ = false;
+  last_solves_ = 0;
+  last_updated_ = calls_ % coef_.plant_steps_per_update == 0;
+  ++calls_;
+  if (!last_updated_) return commands_;
+
+  if (updates_ % coef_.relinearize_every == 0) {
+    try {
+      sensitivity_->linearize(*m.flow_estimate, applied);
+      if (coef_.sensitivity_solve == SensitivitySolve::forward) {
+        const Eigen::MatrixXd& s = sensitivity_->forward();
+        s_sum_ = s.colwise().sum().transpose();
+        s_per_deg_ = s;
+        s_per_deg_.rightCols(static_cast<Eigen::Index>(n)) *= kRadPerDeg;
+      } else {
+        s_sum_ = sensitivity_->adjoint(Eigen::VectorXd::Ones(static_cast<Eigen::Index>(n)));
+      }
+    } catch (const solver::LinearSolverFailure& e) {
+      throw NumericalError(m.k + 1, m.t_s, "SFO sensitivity (KLU factorization of K = dF_ss/dX)", e.what());
+    }
+    last_relinearized_ = true;
+    last_solves_ = sensitivity_->linear_solves();
+  }
+  ++updates_;
+
+  // Eq. (1.3): one projected gradient step from q_{k−1}, ∇_y J = c 1 with the measured power.
+  const double c = 2.0 * (last_power_ - coef_.p_ref_w) / (coef_.p_ref_w * coef_.p_ref_w);
+  const Bounds& b = setup_.bounds;
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto ii = static_cast<Eigen::Index>(i);
+    const double nu = applied.ct_prime[i];
+    const double gamma = applied.yaw[i];
+    const double g_nu = 2.0 * coef_.mu * nu + c * s_sum_[ii];
+    const double g_gamma = 2.0 * coef_.mu_yaw * gamma + c * s_sum_[static_cast<Eigen::Index>(n) + ii];
+    commands_.ct_prime[i] = std::clamp(nu - coef_.step_ct * g_nu, b.ct_min, b.ct_max);
+    commands_.yaw[i] = std::clamp(gamma - coef_.step_yaw * g_gamma, b.yaw_min, b.yaw_max);
+  }
+  return commands_;
+}
+
+std::vector<std::string> Sfo::signal_names() const { return {"J", "P_total_w", "max_abs_yaw_deg"}; }
+
+void Sfo::signals(std::span<double> out) const {
+  WFLAB_DEMAND(out.size() == 3);
+  double max_yaw = 0.0;
+  for (double g : commands_.yaw) max_yaw = std::max(max_yaw, std::abs(g));
+  out[0] = last_cost_;
+  out[1] = last_power_;
+  out[2] = max_yaw * kDegPerRad;
+}
+
+nlohmann::json Sfo::stats() const {
+  return {{"updated", last_updated_}, {"relinearized", last_relinearized_}, {"linear_solves", last_solves_}};
+}
+
+nlohmann::json Sfo::config_json() const {
+  return {{"p_ref_w", config_.p_ref_w},
+          {"mu", config_.mu},
+          {"mu_yaw_per_deg2", config_.mu_yaw_per_deg2},
+          {"step_ct", config_.step_ct},
+          {"step_yaw_deg", config_.step_yaw_deg},
+          {"plant_steps_per_update", config_.plant_steps_per_update},
+          {"relinearize_every", config_.relinearize_every},
+          {"sensitivity_solve", std::string(to_string(config_.sensitivity_solve))},
+          {"output_jacobian", std::string(to_string(config_.output_jacobian))}};
+}
+
+}  // namespace wflab::control

@@ -1,0 +1,346 @@
+// SFO (controllers.md §1): forward and adjoint sensitivities agree, the projection keeps the
+// commands in the box, a degree configuration is the radian one to round-off (§0.2), the update
+// and relinearisation rates, and every bad setting is refused naming key and value.
+//
+// Small case: 20 × 12 grid, three turbines (the case of tests/physics/test_linearization.cpp),
+// spun up 150 steps with yawed inputs, so the flow is non-uniform and asymmetric.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <string>
+
+#include "../../support/closed_loop.hpp"
+#include "wflab/control/registry.hpp"
+#include "wflab/control/sfo.hpp"
+#include "wflab/core/error.hpp"
+#include "wflab/model/sensitivity.hpp"
+#include "wflab/model/wind_farm_model.hpp"
+
+using namespace wflab;
+using control::Sfo;
+using control::SfoCoefficients;
+using control::SfoConfig;
+using model::TurbineCommands;
+
+namespace {
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+model::ModelParams small_case() {
+  model::ModelParams p;
+  p.length_x = 1900;  // dx = dy = 100 m
+  p.length_y = 1100;
+  p.nx = 20;
+  p.ny = 12;
+  p.rotor_diameter = 250;
+  p.turbines = {{400, 455}, {1000, 700}, {1000, 300}};
+  return p;
+}
+
+model::SolverOptions klu() {
+  model::SolverOptions o;
+  o.linear_solver = model::LinearSolverKind::klu;
+  return o;
+}
+
+TurbineCommands spin_up_commands() { return {{2.0, 1.6, 1.2}, {10 * kDeg, -6 * kDeg, 0.0}}; }
+
+// The small case after 150 steps, with the powers of the last step: the start of every loop.
+struct Start {
+  Start() : plant(small_case(), klu()), state(plant.initial_state()), applied(spin_up_commands()) {
+    for (int k = 0; k < 150; ++k) power = plant.step(state, applied).power;
+  }
+  model::WindFarmModel plant;
+  model::FlowState state;
+  TurbineCommands applied;
+  std::vector<double> power;
+};
+
+control::ControlSetup setup_for(const TurbineCommands& initial) {
+  control::ControlSetup s;
+  s.n_turbines = 3;
+  s.initial_commands = initial;
+  s.model_params = small_case();
+  s.solver_options = klu();
+  return s;
+}
+
+double rel_diff(const Eigen::VectorXd& a, const Eigen::VectorXd& b) { return (a - b).norm() / b.norm(); }
+
+// Runs `steps` closed-loop calls from a fresh Start; returns every command, flattened.
+std::vector<double> trajectory(control::Controller& c, long steps, const TurbineCommands& initial) {
+  Start s;
+  s.applied = initial;
+  const auto setup = setup_for(initial);
+  c.reset(setup);
+  std::vector<double> out;
+  test_support::run_closed_loop(s.plant, s.state, c, setup, s.power, s.applied, steps, [&](const auto& st) {
+    out.insert(out.end(), st.commands->ct_prime.begin(), st.commands->ct_prime.end());
+    out.insert(out.end(), st.commands->yaw.begin(), st.commands->yaw.end());
+  });
+  return out;
+}
+
+std::string message_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "(nothing thrown)";
+}
+
+control::Settings settings(std::initializer_list<std::pair<std::string, std::string>> kv) {
+  control::Settings s("sfo");
+  for (const auto& [k, v] : kv) s.set(k, v);
+  return s;
+}
+}  // namespace
+
+TEST(SteadySensitivity, ForwardColumnSumsEqualTheAdjointToRoundOff) {
+  Start s;
+  for (auto output : {model::OutputJacobian::exact, model::OutputJacobian::simplified}) {
+    model::SteadySensitivity sens(s.plant, output);
+    sens.linearize(s.state, s.applied);
+    const Eigen::MatrixXd forward = sens.forward();
+    EXPECT_EQ(sens.linear_solves(), 6);
+    const Eigen::VectorXd w = Eigen::Vector3d(1.0, -0.3, 2.5);
+    const Eigen::VectorXd adjoint_w = sens.adjoint(w);
+    EXPECT_LT(rel_diff(forward.transpose() * w, adjoint_w), 1e-10);
+    const Eigen::VectorXd adjoint_1 = sens.adjoint(Eigen::Vector3d::Ones());
+    EXPECT_LT(rel_diff(forward.colwise().sum().transpose(), adjoint_1), 1e-10) << control::to_string(output);
+  }
+}
+
+TEST(SteadySensitivity, SimplifiedOutputJacobiansDifferentiateTheSurrogatePower) {
+  // P̃_t = c_p ½ρA C'_T (ū_t cos γ_t)³ with ū_t the rotor mean of u (controllers.md §0.3).
+  Start s;
+  model::SteadySensitivity sens(s.plant, model::OutputJacobian::simplified);
+  sens.linearize(s.state, s.applied);
+  const auto& g = s.plant.grid();
+  const auto& a = s.plant.discretization().actuator();
+  auto surrogate = [&](const Eigen::VectorXd& x, const TurbineCommands& q) {
+    Eigen::VectorXd p(3);
+    for (int t = 0; t < 3; ++t) {
+      const auto& c = s.plant.rotors()[static_cast<std::size_t>(t)];
+      double ubar = 0;
+      for (int j = c.j_lo; j <= c.j_hi; ++j) ubar += x[g.u_unknown(c.column, j)] / c.count();
+      const double ue = ubar * std::cos(q.yaw[static_cast<std::size_t>(t)]);
+      p[t] = a.power_scale * 0.5 * a.rho * a.area() * q.ct_prime[static_cast<std::size_t>(t)] * ue * ue * ue;
+    }
+    return p;
+  };
+  const double h = 1e-5;
+  const Eigen::VectorXd dx = Eigen::VectorXd::Random(s.state.x.size());
+  const Eigen::VectorXd fd_x = (surrogate(s.state.x + h * dx, s.applied) - surrogate(s.state.x - h * dx, s.applied)) / (2 * h);
+  EXPECT_LT(rel_diff(fd_x, sens.output_state_jacobian() * dx), 1e-7);
+  for (int col = 0; col < 6; ++col) {
+    TurbineCommands up = s.applied, down = s.applied;
+    auto& v_up = col < 3 ? up.ct_prime : up.yaw;
+    auto& v_down = col < 3 ? down.ct_prime : down.yaw;
+    v_up[static_cast<std::size_t>(col % 3)] += h;
+    v_down[static_cast<std::size_t>(col % 3)] -= h;
+    const Eigen::VectorXd fd_q = (surrogate(s.state.x, up) - surrogate(s.state.x, down)) / (2 * h);
+    // (T3 is not yawed: its yaw column is 0, so compare against the size of D.)
+    EXPECT_LT((fd_q - sens.output_input_jacobian().col(col)).norm(), 1e-7 * sens.output_input_jacobian().norm())
+        << "column " << col;
+  }
+}
+
+TEST(Sfo, ForwardAndAdjointModesGiveTheSameTrajectory) {
+  SfoConfig c;
+  c.step_yaw_deg = 300;  // large, so that the yaw moves visibly in 40 steps
+  Sfo forward(c);
+  c.sensitivity_solve = control::SensitivitySolve::adjoint;
+  Sfo adjoint(c);
+  const auto a = trajectory(forward, 40, spin_up_commands());
+  const auto b = trajectory(adjoint, 40, spin_up_commands());
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) EXPECT_NEAR(a[i], b[i], 1e-10 * std::max(1.0, std::abs(b[i])));
+  EXPECT_GT(std::abs(b.back() - spin_up_commands().yaw.back()), 1e-4);
+}
+
+TEST(Sfo, ProjectionKeepsCommandsOnTheBoundWhenTheGradientPushesOut) {
+  // C'_T at its lower bound with a large regulariser (pushes C'_T down) and yaw at +30° with
+  // P_ref far below the power (J then asks for less power, i.e. more yaw): both stay exactly on
+  // their bound, every step.
+  SfoConfig c;
+  c.mu = 1.0;
+  c.p_ref_w = 1e3;
+  c.mu_yaw_per_deg2 = 0.0;
+  c.step_yaw_deg = 1e4;
+  Sfo sfo(c);
+  Start s;
+  const control::Bounds b;
+  s.applied = TurbineCommands::uniform(3, b.ct_min, b.yaw_max);
+  const auto setup = setup_for(s.applied);
+  sfo.reset(setup);
+  control::Measurements m;
+  m.power_w = s.power;
+  m.applied = &s.applied;
+  m.flow_estimate = &s.state;
+  const TurbineCommands q = sfo.update(m);
+  // The unprojected step (eq. 1.3 without Π) leaves the box for every C'_T and some yaws; those
+  // land exactly on the bound.
+  const Eigen::VectorXd g = sfo.sensitivity_sum();
+  const auto& k = sfo.coefficients();
+  const double p = s.power[0] + s.power[1] + s.power[2];
+  const double cy = 2.0 * (p - k.p_ref_w) / (k.p_ref_w * k.p_ref_w);
+  int yaws_out = 0;
+  for (std::size_t i = 0; i < 3; ++i) {
+    const auto ii = static_cast<Eigen::Index>(i);
+    const double ct_free = b.ct_min - k.step_ct * (2 * k.mu * b.ct_min + cy * g[ii]);
+    const double yaw_free = b.yaw_max - k.step_yaw * (2 * k.mu_yaw * b.yaw_max + cy * g[3 + ii]);
+    EXPECT_LT(ct_free, b.ct_min);
+    EXPECT_EQ(q.ct_prime[i], b.ct_min);
+    if (yaw_free > b.yaw_max) {
+      ++yaws_out;
+      EXPECT_EQ(q.yaw[i], b.yaw_max);
+    }
+    EXPECT_LE(q.yaw[i], b.yaw_max);
+    EXPECT_GE(q.yaw[i], b.yaw_min);
+  }
+  EXPECT_GE(yaws_out, 1);
+  std::vector<double> power = s.power;
+  TurbineCommands applied = s.applied;
+  sfo.reset(setup);
+  test_support::run_closed_loop(s.plant, s.state, sfo, setup, power, applied, 30, [&](const auto& st) {
+    for (std::size_t i = 0; i < 3; ++i) {
+      EXPECT_EQ(st.commands->ct_prime[i], b.ct_min);
+      EXPECT_GE(st.commands->yaw[i], b.yaw_min);
+      EXPECT_LE(st.commands->yaw[i], b.yaw_max);
+    }
+  });
+}
+
+TEST(Sfo, DegreeConfigurationEqualsTheRadianCoefficientsToRoundOff) {
+  // controllers.md §0.2: μ_γ,rad = μ_γ (180/π)², α_γ,rad = α_γ (π/180)². The radian
+  // coefficients are computed here independently (division instead of multiplication).
+  SfoConfig deg;
+  deg.step_yaw_deg = 200;
+  deg.mu_yaw_per_deg2 = 4e-4;
+  Sfo from_degrees(deg);
+  SfoCoefficients rad;
+  rad.p_ref_w = deg.p_ref_w;
+  rad.mu = deg.mu;
+  rad.step_ct = deg.step_ct;
+  rad.mu_yaw = 4e-4 / (kDeg * kDeg);
+  rad.step_yaw = 200 / (180.0 / std::numbers::pi) / (180.0 / std::numbers::pi);
+  Sfo from_radians(rad);
+  const auto a = trajectory(from_degrees, 300, spin_up_commands());
+  const auto b = trajectory(from_radians, 300, spin_up_commands());
+  ASSERT_EQ(a.size(), b.size());
+  double max_rel = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) max_rel = std::max(max_rel, std::abs(a[i] - b[i]) / std::max(1e-3, std::abs(b[i])));
+  EXPECT_LT(max_rel, 1e-9);
+  // The yaw did move (so the test exercises the yaw coefficients).
+  EXPECT_GT(std::abs(a[a.size() - 3] - spin_up_commands().yaw[0]), 1e-3);
+  // And the config written out is the degree one.
+  EXPECT_NEAR(from_radians.config_json()["step_yaw_deg"].get<double>(), 200.0, 1e-12);
+  EXPECT_NEAR(from_radians.config_json()["mu_yaw_per_deg2"].get<double>(), 4e-4, 1e-18);
+}
+
+TEST(Sfo, UpdatesEveryTStepsAndRelinearizesEveryMUpdates) {
+  SfoConfig c;
+  c.plant_steps_per_update = 2;
+  c.relinearize_every = 3;
+  c.step_yaw_deg = 300;
+  Sfo sfo(c);
+  Start s;
+  const auto setup = setup_for(s.applied);
+  sfo.reset(setup);
+  std::vector<double> power = s.power;
+  TurbineCommands applied = s.applied;
+  TurbineCommands previous = applied;
+  Eigen::VectorXd frozen;
+  test_support::run_closed_loop(s.plant, s.state, sfo, setup, power, applied, 14, [&](const auto& st) {
+    const auto stats = sfo.stats();
+    const bool update = st.k % 2 == 0;
+    const bool relin = st.k % 6 == 0;
+    EXPECT_EQ(stats["updated"].get<bool>(), update) << st.k;
+    EXPECT_EQ(stats["relinearized"].get<bool>(), relin) << st.k;
+    EXPECT_EQ(stats["linear_solves"].get<int>(), relin ? 6 : 0) << st.k;
+    if (!update) {
+      EXPECT_EQ(st.commands->yaw, previous.yaw) << "held at call " << st.k;
+    }
+    if (relin) frozen = sfo.sensitivity_sum();
+    EXPECT_EQ(sfo.sensitivity_sum(), frozen) << "S frozen between refreshes, call " << st.k;
+    previous = *st.commands;
+  });
+}
+
+TEST(Sfo, SignalsAreTheCostThePowerAndTheLargestYaw) {
+  SfoConfig c;
+  Sfo sfo(c);
+  Start s;
+  sfo.reset(setup_for(s.applied));
+  control::Measurements m;
+  m.power_w = s.power;
+  m.applied = &s.applied;
+  m.flow_estimate = &s.state;
+  const TurbineCommands q = sfo.update(m);
+  ASSERT_EQ(sfo.signal_names(), (std::vector<std::string>{"J", "P_total_w", "max_abs_yaw_deg"}));
+  double sig[3];
+  sfo.signals(sig);
+  const double p = s.power[0] + s.power[1] + s.power[2];
+  double j = std::pow((p - c.p_ref_w) / c.p_ref_w, 2);
+  for (std::size_t i = 0; i < 3; ++i)
+    j += c.mu * std::pow(s.applied.ct_prime[i], 2) + c.mu_yaw_per_deg2 * std::pow(s.applied.yaw[i] / kDeg, 2);
+  EXPECT_NEAR(sig[0], j, 1e-14 * j);
+  EXPECT_DOUBLE_EQ(sig[1], p);
+  EXPECT_NEAR(sig[2], std::max({std::abs(q.yaw[0]), std::abs(q.yaw[1]), std::abs(q.yaw[2])}) / kDeg, 1e-12);
+}
+
+TEST(Sfo, RegistryBuildsItAndConfigJsonHasEveryField) {
+  auto c = control::make_controller("sfo", settings({{"step_yaw_deg", "30"}, {"sensitivity_solve", "adjoint"},
+                                                     {"output_jacobian", "simplified"}, {"relinearize_every", "10"}}));
+  EXPECT_EQ(c->name(), "sfo");
+  EXPECT_TRUE(c->needs_flow_estimate());
+  const auto j = c->config_json();
+  EXPECT_EQ(j.size(), 9u);
+  EXPECT_EQ(j["p_ref_w"].get<double>(), 18e6);
+  EXPECT_EQ(j["mu"].get<double>(), 2.8e-3);
+  EXPECT_EQ(j["mu_yaw_per_deg2"].get<double>(), 1.5e-5);
+  EXPECT_EQ(j["step_ct"].get<double>(), 0.3);
+  EXPECT_EQ(j["step_yaw_deg"].get<double>(), 30.0);
+  EXPECT_EQ(j["plant_steps_per_update"].get<long>(), 1);
+  EXPECT_EQ(j["relinearize_every"].get<long>(), 10);
+  EXPECT_EQ(j["sensitivity_solve"].get<std::string>(), "adjoint");
+  EXPECT_EQ(j["output_jacobian"].get<std::string>(), "simplified");
+}
+
+TEST(Sfo, RefusesAnUnknownKeyNamingIt) {
+  const std::string msg = message_of([] { (void)control::make_controller("sfo", settings({{"step_yaw", "3"}})); });
+  EXPECT_NE(msg.find("sfo.step_yaw"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("step_yaw_deg"), std::string::npos) << "did you mean: " << msg;
+}
+
+TEST(Sfo, RefusesBadValuesNamingKeyAndValue) {
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {"step_ct", "-0.1"},          {"step_yaw_deg", "-3"},       {"p_ref_w", "0"},
+      {"mu", "-1e-3"},              {"mu_yaw_per_deg2", "-2e-5"}, {"plant_steps_per_update", "0"},
+      {"relinearize_every", "-2"},  {"sensitivity_solve", "backward"}, {"output_jacobian", "approximate"},
+      {"step_ct", "fast"},          {"relinearize_every", "2.5"}};
+  for (const auto& [key, value] : bad) {
+    const std::string msg = message_of([&] { (void)control::make_controller("sfo", settings({{key, value}})); });
+    EXPECT_NE(msg.find("sfo." + key), std::string::npos) << msg;
+    EXPECT_NE(msg.find(value), std::string::npos) << msg;
+  }
+  SfoConfig c;
+  c.step_ct = -1;
+  const std::string msg = message_of([&] { Sfo s(c); });
+  EXPECT_NE(msg.find("sfo.step_ct"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("-1"), std::string::npos) << msg;
+}
+
+TEST(Sfo, RefusesASetupWithTheWrongNumberOfTurbines) {
+  Sfo sfo{SfoConfig{}};
+  auto setup = setup_for(spin_up_commands());
+  setup.n_turbines = 2;
+  std::string msg = message_of([&] { sfo.reset(setup); });
+  EXPECT_NE(msg.find("sfo.n_turbines = 2"), std::string::npos) << msg;
+  setup = setup_for(TurbineCommands::uniform(4, 2.0, 0.0));
+  msg = message_of([&] { sfo.reset(setup); });
+  EXPECT_NE(msg.find("sfo.n_turbines"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("4 C'_T"), std::string::npos) << msg;
+}
