@@ -1,0 +1,99 @@
+// SFO in closed loop on the paper case from the greedy state (controllers.md §1.3, §4): the
+// common start X_spin (6000 s of greedy, gmres), then one SFO call per 1-s step with the perfect
+// estimator, following the timeline of controllers.md §0.1 (tests/support/closed_loop.hpp).
+//
+// * after 3000 s with the defaults the farm produces more than greedy, inputs in bounds;
+// * with step_yaw_deg = 30 it reaches the reference fixed point of controllers.md §1.3
+//   (P = 15.472 MW, from an independent implementation) within 0.5 %.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numeric>
+
+#include "../support/closed_loop.hpp"
+#include "../support/paper_case.hpp"
+#include "wflab/control/sfo.hpp"
+
+using namespace wflab;
+
+namespace {
+struct Spin {
+  Spin()
+      : plant(test_support::paper_params(), test_support::solver_options(model::LinearSolverKind::gmres)),
+        state(plant.initial_state()),
+        greedy(model::TurbineCommands::uniform(9, 2.0, 0.0)) {
+    for (int k = 0; k < 6000; ++k) power = plant.step(state, greedy).power;
+  }
+  model::WindFarmModel plant;
+  model::FlowState state;
+  model::TurbineCommands greedy;
+  std::vector<double> power;
+  [[nodiscard]] double total() const { return std::accumulate(power.begin(), power.end(), 0.0); }
+};
+const Spin& spin() {
+  static const Spin s;
+  return s;
+}
+
+control::ControlSetup setup() {
+  control::ControlSetup s;
+  s.n_turbines = 9;
+  s.initial_commands = spin().greedy;
+  s.model_params = test_support::paper_params();
+  s.solver_options = test_support::solver_options(model::LinearSolverKind::gmres);
+  return s;
+}
+
+struct SfoRun {
+  double mean_last_100_s = 0;
+  model::TurbineCommands final_commands;
+  bool in_bounds = true;
+};
+
+SfoRun run_sfo(const control::SfoConfig& config, long steps) {
+  model::WindFarmModel plant(test_support::paper_params(), test_support::solver_options(model::LinearSolverKind::gmres));
+  model::FlowState state = spin().state;
+  std::vector<double> power = spin().power;
+  model::TurbineCommands applied = spin().greedy;
+  control::Sfo sfo(config);
+  const auto s = setup();
+  sfo.reset(s);
+  SfoRun r;
+  double sum = 0;
+  test_support::run_closed_loop(plant, state, sfo, s, power, applied, steps, [&](const test_support::LoopStep& st) {
+    if (st.k >= steps - 100) sum += st.total_power_w;
+    for (std::size_t i = 0; i < 9; ++i) {
+      const double c = st.commands->ct_prime[i], y = st.commands->yaw[i];
+      r.in_bounds = r.in_bounds && c >= s.bounds.ct_min && c <= s.bounds.ct_max && y >= s.bounds.yaw_min &&
+                    y <= s.bounds.yaw_max;
+    }
+  });
+  r.mean_last_100_s = sum / 100.0;
+  r.final_commands = applied;
+  return r;
+}
+}  // namespace
+
+TEST(SfoPaperCaseLong, BeatsGreedyAfter3000sWithTheDefaults) {
+  control::SfoConfig c;
+  c.sensitivity_solve = control::SensitivitySolve::adjoint;  // the same trajectory, cheaper
+  const SfoRun r = run_sfo(c, 3000);
+  const double greedy = spin().total();
+  EXPECT_NEAR(greedy, 7.6853e6, 1e3);  // controllers.md §4 / wfsim-model.md §7.2
+  EXPECT_GT(r.mean_last_100_s, greedy * 1.05) << r.mean_last_100_s;
+  EXPECT_TRUE(r.in_bounds);
+}
+
+TEST(SfoPaperCaseLong, ReachesTheReferenceFixedPointWithYawStep30) {
+  // controllers.md §1.3: α_γ = 30 converges in ≈ 3.3·10³ updates to P = 15.472 MW.
+  control::SfoConfig c;
+  c.step_yaw_deg = 30;
+  c.sensitivity_solve = control::SensitivitySolve::adjoint;
+  const SfoRun r = run_sfo(c, 5000);
+  EXPECT_NEAR(r.mean_last_100_s, 15.472e6, 0.005 * 15.472e6) << r.mean_last_100_s;
+  EXPECT_TRUE(r.in_bounds);
+  // T2 and T3 on the +30° bound, every yaw positive (the reference point's shape).
+  EXPECT_EQ(r.final_commands.yaw[1], setup().bounds.yaw_max);
+  EXPECT_EQ(r.final_commands.yaw[2], setup().bounds.yaw_max);
+  for (double y : r.final_commands.yaw) EXPECT_GT(y, 0.0);
+}
