@@ -3,6 +3,7 @@
 // ConfigError (exit 2) or NumericalError (exit 3) and mapped in main.cpp.
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "wflab/io/case_config.hpp"
 
@@ -18,6 +19,10 @@ struct RunOptions {
   std::optional<std::string> save_state;
   std::optional<std::string> load_state;
   std::optional<std::string> linear_solver;  // override of solver.linear_solver
+  std::optional<std::string> controller;
+  std::optional<std::string> controller_config;
+  std::vector<std::string> set;             // --set key=value
+  std::string estimator = "perfect";
   bool quiet = false;
 };
 

@@ -29,6 +29,11 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--save-state", run.save_state, "Write the final flow state (checkpoint) to FILE");
   run_cmd->add_option("--load-state", run.load_state, "Start from a checkpoint (time continues from it)");
   run_cmd->add_option("--linear-solver", run.linear_solver, "Override solver.linear_solver: klu, eigen_lu, gmres");
+  run_cmd->add_option("--controller", run.controller,
+                      "Close the loop with a registered controller (greedy, fixed, sfo, esc, ampc_rti, ...)");
+  run_cmd->add_option("--controller-config", run.controller_config, "Controller settings (YAML)");
+  run_cmd->add_option("--set", run.set, "Override one controller setting: key=value (repeatable)");
+  run_cmd->add_option("--estimator", run.estimator, "Flow estimator for model-based controllers (perfect)");
   run_cmd->add_flag("--quiet", run.quiet, "No progress or summary line on stderr");
 
   std::string check_file;

@@ -85,7 +85,7 @@ TEST_F(Cli, GoodRunWritesEveryOutput) {
   std::ifstream ts(path("out/timeseries.csv"));
   std::string header, line;
   std::getline(ts, header);
-  EXPECT_EQ(header, "t_s,P_total_W,P_1_W,P_2_W,U_1_ms,U_2_ms,CT_1,CT_2,yaw_1_deg,yaw_2_deg");
+  EXPECT_EQ(header, "t_s,P_total_W,P_1_W,P_2_W,U_1_ms,U_2_ms,CT_1,CT_2,yaw_1_deg,yaw_2_deg,update_s");
   int rows = 0;
   std::string first;
   while (std::getline(ts, line)) {
@@ -94,7 +94,7 @@ TEST_F(Cli, GoodRunWritesEveryOutput) {
   }
   EXPECT_EQ(rows, 20);
   EXPECT_EQ(first.substr(0, 2), "1,");
-  EXPECT_NE(first.find(",2,1.5,0,10"), std::string::npos) << first;
+  EXPECT_NE(first.find(",2,1.5,0,10,"), std::string::npos) << first;
   const auto summary = nlohmann::json::parse(std::ifstream(path("out/summary.json")));
   EXPECT_EQ(summary["solver_backend"], "gmres");
   EXPECT_EQ(summary["run"]["steps"], 20);
@@ -118,11 +118,11 @@ TEST_F(Cli, SaveAndLoadStateContinuesTheRunBitIdentically) {
   ASSERT_EQ(run_cli("run --case " + c + " --duration 25 --out " + path("a") + " --save-state " + path("s.ckp")).code, 0);
   const Result r = run_cli("run --case " + c + " --duration 15 --out " + path("b") + " --load-state " + path("s.ckp"));
   ASSERT_EQ(r.code, 0) << r.output;
-  auto lines = [](const std::string& f) {
+  auto lines = [](const std::string& f) {  // without the last column (update_s: a wall time)
     std::ifstream in(f);
     std::vector<std::string> v;
     std::string l;
-    while (std::getline(in, l)) v.push_back(l);
+    while (std::getline(in, l)) v.push_back(f.find("timeseries") != std::string::npos ? l.substr(0, l.rfind(',')) : l);
     return v;
   };
   const auto full = lines(path("full/timeseries.csv"));
@@ -144,8 +144,8 @@ TEST_F(Cli, InputScheduleHoldsEachRowFromItsTime) {
   while (std::getline(ts, line)) rows.push_back(line);
   ASSERT_EQ(rows.size(), 9u);
   // Step k runs from t = k-1 to k: steps 1..5 use row t = 0, steps 6.. use row t = 5.
-  EXPECT_NE(rows[5].find(",2,2,0,0"), std::string::npos) << rows[5];
-  EXPECT_NE(rows[6].find(",1,1.5,10,-5"), std::string::npos) << rows[6];
+  EXPECT_NE(rows[5].find(",2,2,0,0,"), std::string::npos) << rows[5];
+  EXPECT_NE(rows[6].find(",1,1.5,10,-5,"), std::string::npos) << rows[6];
 }
 
 TEST_F(Cli, CheckConfigAcceptsThePaperCase) {
@@ -246,4 +246,25 @@ TEST_F(Cli, NumericalFailureExitsWithCode3AndWritesNoResults) {
   EXPECT_NE(r.output.find("momentum equation at u["), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(path("out/timeseries.csv")));
   EXPECT_FALSE(fs::exists(path("out/summary.json")));
+}
+
+TEST_F(Cli, ControllersAreChosenByNameAndConfiguredStrictly) {
+  const auto c = small_case();
+  expect_bad_input("run --case " + c + " --duration 10 --controller gredy", {"--controller", "gredy", "greedy", "fixed"});
+  expect_bad_input("run --case " + c + " --duration 10 --controller greedy --set ct_prim=2",
+                   {"greedy.ct_prim = 2", "did you mean 'ct_prime'"});
+  expect_bad_input("run --case " + c + " --duration 10 --controller greedy --set ct_prime", {"--set", "key=value"});
+  const auto cfg = write("greedy.yaml", "greedy:\n  ct_prim: 2\n");
+  expect_bad_input("run --case " + c + " --duration 10 --controller greedy --controller-config " + cfg, {"greedy.ct_prim"});
+  expect_bad_input("run --case " + c + " --duration 10 --controller greedy --estimator perfekt", {"estimator", "perfekt"});
+  const Result r = run_cli("run --case " + c + " --duration 30 --controller greedy --set greedy.ct_prime=1.8 --out " + path("g"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto s = nlohmann::json::parse(std::ifstream(path("g/summary.json")));
+  EXPECT_EQ(s["controller"]["name"], "greedy");
+  EXPECT_EQ(s["controller"]["config"]["ct_prime"], 1.8);
+  EXPECT_EQ(s["controller"]["estimator"], "perfect");
+  for (const char* key : {"gain_pct", "update_s_median", "update_s_mean", "update_s_max", "settle_s",
+                          "cumulative_update_s_to_settle", "R_max", "R_final"})
+    EXPECT_TRUE(s["metrics"].contains(key)) << key;
+  EXPECT_TRUE(s["bounds"].contains("max_abs_yaw_deg"));
 }

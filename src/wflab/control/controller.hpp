@@ -50,6 +50,15 @@ struct Measurements {
   }
 };
 
+/// How a controller's results are averaged for the metrics (controllers.md §5): the final power
+/// is the mean over the last final_window_steps; settling uses a moving average of
+/// settle_average_steps. Dithering controllers (ESC) need windows of a dither period.
+struct MetricsHint {
+  long final_window_steps = 100;
+  long settle_average_steps = 1;
+  std::vector<long> extra_final_windows;
+};
+
 class Controller {
  public:
   virtual ~Controller() = default;
@@ -68,6 +77,10 @@ class Controller {
   virtual void signals(std::span<double> out) const { (void)out; }
   /// Counters of the last update() (linear solves, iterations, ...), for the timeseries/summary.
   [[nodiscard]] virtual nlohmann::json stats() const { return nlohmann::json::object(); }
+  /// Averaging windows for this controller's metrics.
+  [[nodiscard]] virtual MetricsHint metrics_hint() const { return {}; }
+  /// Threads update() uses (reported with its timing).
+  [[nodiscard]] virtual int threads() const { return 1; }
   /// The full resolved configuration (every field, defaults included, units in the names).
   [[nodiscard]] virtual nlohmann::json config_json() const = 0;
 };

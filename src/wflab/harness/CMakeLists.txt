@@ -1,1 +1,1 @@
-target_sources(wflab PRIVATE open_loop.cpp)
+target_sources(wflab PRIVATE estimator.cpp closed_loop.cpp metrics.cpp)

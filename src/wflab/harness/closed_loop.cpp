@@ -1,0 +1,91 @@
+#include "wflab/harness/closed_loop.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "wflab/core/error.hpp"
+#include "wflab/core/timer.hpp"
+
+namespace wflab::harness {
+
+std::vector<std::string> extra_columns(const control::Controller& controller) {
+  std::vector<std::string> cols{"update_s"};
+  for (auto& s : controller.signal_names()) cols.push_back(s);
+  return cols;
+}
+
+namespace {
+// Clips q onto the bounds; counts the entries that were outside and records the ones on a bound.
+void enforce_bounds(model::TurbineCommands& q, const control::Bounds& b, ClosedLoopRecord& rec) {
+  for (std::size_t t = 0; t < q.ct_prime.size(); ++t) {
+    double& c = q.ct_prime[t];
+    if (c < b.ct_min || c > b.ct_max) ++rec.violations_ct;
+    c = std::clamp(c, b.ct_min, b.ct_max);
+    if (c == b.ct_min || c == b.ct_max) ++rec.at_bound_ct[t];
+    double& y = q.yaw[t];
+    if (y < b.yaw_min || y > b.yaw_max) ++rec.violations_yaw;
+    y = std::clamp(y, b.yaw_min, b.yaw_max);
+    if (y == b.yaw_min || y == b.yaw_max) ++rec.at_bound_yaw[t];
+    rec.max_abs_yaw_rad = std::max(rec.max_abs_yaw_rad, std::abs(y));
+  }
+}
+}  // namespace
+
+ClosedLoopRecord run_closed_loop(model::WindFarmModel& plant, model::FlowState& state,
+                                 control::Controller& controller, Estimator& estimator,
+                                 const control::ControlSetup& setup, long steps,
+                                 io::TimeseriesRecorder& recorder, const ProgressCallback& progress) {
+  const std::size_t n = plant.num_turbines();
+  ClosedLoopRecord rec;
+  rec.at_bound_ct.assign(n, 0);
+  rec.at_bound_yaw.assign(n, 0);
+  for (auto* v : {&rec.t_s, &rec.p_total_w, &rec.update_s, &rec.plant_step_s}) v->reserve(static_cast<std::size_t>(steps));
+  const auto names = extra_columns(controller);
+  std::vector<double> extra(names.size(), 0.0);
+
+  model::TurbineCommands prev = setup.initial_commands;
+  model::TurbineOutputs out = plant.outputs(state, prev);  // P_{-1}
+  const bool wants_estimate = controller.needs_flow_estimate();
+  for (long k = 0; k < steps; ++k) {
+    control::Measurements m;
+    m.k = k;
+    m.t_s = state.time_s;
+    m.power_w = out.power;
+    m.applied = &prev;
+    m.flow_estimate = wants_estimate ? &estimator.estimate(state) : nullptr;
+
+    const Stopwatch sw;
+    model::TurbineCommands q = controller.update(m);
+    const double update_s = sw.seconds();
+
+    if (q.ct_prime.size() != n || q.yaw.size() != n) {
+      throw ConfigError("controller " + std::string(controller.name()), std::to_string(q.ct_prime.size()) + " commands",
+                        "one C'_T and one yaw per turbine (" + std::to_string(n) + ")");
+    }
+    for (std::size_t t = 0; t < n; ++t) {
+      if (!std::isfinite(q.ct_prime[t]) || !std::isfinite(q.yaw[t]))
+        throw NumericalError(state.step + 1, state.time_s + plant.params().dt,
+                             "controller " + std::string(controller.name()) + ", turbine " + std::to_string(t + 1),
+                             "non-finite command");
+    }
+    enforce_bounds(q, setup.bounds, rec);
+
+    const Stopwatch ps;
+    out = plant.step(state, q);
+    rec.plant_step_s.push_back(ps.seconds());
+    rec.t_s.push_back(state.time_s);
+    rec.p_total_w.push_back(out.total_power());
+    rec.update_s.push_back(update_s);
+    extra[0] = update_s;
+    controller.signals(std::span<double>(extra).subspan(1));
+    recorder.record(state.time_s, out, q, extra);
+    prev = std::move(q);
+    if (progress) progress(k + 1, steps, out);
+  }
+  rec.last = out;
+  rec.last_commands = prev;
+  return rec;
+}
+
+}  // namespace wflab::harness

@@ -1,0 +1,190 @@
+// The harness: timeline of controllers.md §0.1, bounds enforcement, timing, errors.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "wflab/control/registry.hpp"
+#include "wflab/core/error.hpp"
+#include "wflab/harness/closed_loop.hpp"
+#include "wflab/harness/metrics.hpp"
+
+using namespace wflab;
+
+namespace {
+model::ModelParams small_case() {
+  model::ModelParams p;
+  p.length_x = 1500;
+  p.length_y = 800;
+  p.nx = 30;
+  p.ny = 16;
+  p.rotor_diameter = 100;
+  p.turbines = {{300, 420}, {800, 380}};
+  return p;
+}
+
+// Records what it was given; returns a scripted command.
+class Probe final : public control::Controller {
+ public:
+  std::vector<std::vector<double>> seen_power;
+  std::vector<std::vector<double>> seen_applied_ct;
+  std::vector<double> seen_t;
+  bool saw_estimate = false;
+  model::TurbineCommands next = model::TurbineCommands::uniform(2, 2.0, 0.0);
+  bool wants_estimate = true;
+  std::string_view name() const override { return "probe"; }
+  bool needs_flow_estimate() const override { return wants_estimate; }
+  void reset(const control::ControlSetup&) override {}
+  model::TurbineCommands update(const control::Measurements& m) override {
+    seen_power.emplace_back(m.power_w.begin(), m.power_w.end());
+    seen_applied_ct.push_back(m.applied->ct_prime);
+    seen_t.push_back(m.t_s);
+    saw_estimate = m.flow_estimate != nullptr;
+    return next;
+  }
+  std::vector<std::string> signal_names() const override { return {"probe_signal"}; }
+  void signals(std::span<double> out) const override { out[0] = 42.0; }
+  nlohmann::json config_json() const override { return {}; }
+};
+
+control::ControlSetup setup_for(const model::ModelParams& p) {
+  control::ControlSetup s;
+  s.n_turbines = p.turbines.size();
+  s.initial_commands = model::TurbineCommands::uniform(s.n_turbines, 2.0, 0.0);
+  s.model_params = p;
+  return s;
+}
+}  // namespace
+
+TEST(ClosedLoop, ControllerSeesLastStepsPowerAndAppliedInputs) {
+  const auto p = small_case();
+  model::WindFarmModel plant(p, {});
+  auto state = plant.initial_state();
+  Probe probe;
+  probe.next = model::TurbineCommands::uniform(2, 1.5, 0.1);
+  harness::Estimator est("perfect");
+  const auto setup = setup_for(p);
+  io::TimeseriesRecorder rec(2, harness::extra_columns(probe));
+  const auto r = harness::run_closed_loop(plant, state, probe, est, setup, 5, rec);
+  ASSERT_EQ(probe.seen_power.size(), 5u);
+  // Call 0: P_{-1} = P(X_0, q_{-1}) (uniform flow, greedy inputs); q_{-1} = the initial commands.
+  model::WindFarmModel ref(p, {});
+  const auto p0 = ref.outputs(ref.initial_state(), setup.initial_commands);
+  EXPECT_EQ(probe.seen_power[0], p0.power);
+  EXPECT_EQ(probe.seen_applied_ct[0], setup.initial_commands.ct_prime);
+  EXPECT_EQ(probe.seen_t[0], 0.0);
+  // Call k: P_{k-1}, the power of the step just completed, and q_{k-1}.
+  for (std::size_t k = 1; k < 5; ++k) {
+    EXPECT_EQ(probe.seen_t[k], static_cast<double>(k));
+    EXPECT_EQ(probe.seen_applied_ct[k], probe.next.ct_prime);
+    EXPECT_DOUBLE_EQ(probe.seen_power[k][0] + probe.seen_power[k][1], r.p_total_w[k - 1]);
+  }
+  EXPECT_TRUE(probe.saw_estimate);
+  EXPECT_EQ(rec.n_rows(), 5u);
+  EXPECT_EQ(rec.column_names().back(), "probe_signal");
+  EXPECT_EQ(rec.row(0).back(), 42.0);
+  EXPECT_GE(r.update_s[0], 0.0);
+}
+
+TEST(ClosedLoop, NoEstimateUnlessAsked) {
+  const auto p = small_case();
+  model::WindFarmModel plant(p, {});
+  auto state = plant.initial_state();
+  Probe probe;
+  probe.wants_estimate = false;
+  harness::Estimator est("perfect");
+  io::TimeseriesRecorder rec(2, harness::extra_columns(probe));
+  harness::run_closed_loop(plant, state, probe, est, setup_for(p), 2, rec);
+  EXPECT_FALSE(probe.saw_estimate);
+}
+
+TEST(ClosedLoop, HarnessClipsOutOfBoundsCommandsAndCountsThem) {
+  const auto p = small_case();
+  model::WindFarmModel plant(p, {});
+  auto state = plant.initial_state();
+  Probe probe;
+  probe.next.ct_prime = {3.0, 0.1};
+  probe.next.yaw = {1.0, -1.0};  // rad, beyond ±30 deg
+  harness::Estimator est("perfect");
+  io::TimeseriesRecorder rec(2, harness::extra_columns(probe));
+  const auto r = harness::run_closed_loop(plant, state, probe, est, setup_for(p), 3, rec);
+  EXPECT_EQ(r.violations_ct, 6);
+  EXPECT_EQ(r.violations_yaw, 6);
+  EXPECT_EQ(r.last_commands.ct_prime, (std::vector<double>{2.5, 0.5}));
+  EXPECT_NEAR(r.max_abs_yaw_rad, 30.0 * M_PI / 180.0, 1e-15);
+  EXPECT_EQ(r.at_bound_yaw[0], 3);
+  EXPECT_EQ(rec.row(2)[6], 2.5);  // CT_1 column holds the applied (clipped) value
+}
+
+TEST(ClosedLoop, NonFiniteOrMissingCommandsAreErrors) {
+  const auto p = small_case();
+  model::WindFarmModel plant(p, {});
+  harness::Estimator est("perfect");
+  {
+    auto state = plant.initial_state();
+    Probe probe;
+    probe.next.ct_prime[1] = std::numeric_limits<double>::quiet_NaN();
+    io::TimeseriesRecorder rec(2, harness::extra_columns(probe));
+    EXPECT_THROW(harness::run_closed_loop(plant, state, probe, est, setup_for(p), 1, rec), NumericalError);
+  }
+  {
+    auto state = plant.initial_state();
+    Probe probe;
+    probe.next = model::TurbineCommands::uniform(3, 2.0, 0.0);
+    io::TimeseriesRecorder rec(2, harness::extra_columns(probe));
+    EXPECT_THROW(harness::run_closed_loop(plant, state, probe, est, setup_for(p), 1, rec), ConfigError);
+  }
+}
+
+TEST(Estimator, UnknownNameListsTheKnownOnes) {
+  try {
+    harness::Estimator e("perfekt");
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("perfekt"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("perfect"), std::string::npos);
+  }
+}
+
+TEST(Registry, UnknownControllerListsEveryRegisteredOne) {
+  try {
+    (void)control::make_controller("gredy", control::Settings("gredy"));
+    FAIL();
+  } catch (const ConfigError& e) {
+    const std::string msg = e.what();
+    for (const auto& n : control::controller_names()) EXPECT_NE(msg.find(n), std::string::npos) << n;
+    EXPECT_NE(msg.find("did you mean 'greedy'"), std::string::npos) << msg;
+  }
+}
+
+TEST(Registry, UnknownOrMalformedControllerKeysAreRefused) {
+  control::Settings s("greedy");
+  s.set("ct_prim", "2");
+  s.set("ct_prime", "two");
+  try {
+    (void)control::make_controller("greedy", s);
+    FAIL();
+  } catch (const ConfigError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("greedy.ct_prim = 2"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("did you mean 'ct_prime'"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("greedy.ct_prime = two"), std::string::npos) << msg;
+  }
+}
+
+TEST(Metrics, GainSettlingAndRealTimeRatioOfAKnownSeries) {
+  // P rises linearly from 100 to 200 over steps 1..100, then stays at 200; greedy stays 100.
+  std::vector<double> p, g(300, 100.0), upd(300, 0.5);
+  for (int k = 1; k <= 300; ++k) p.push_back(k <= 100 ? 100.0 + k : 200.0);
+  harness::MetricsOptions o;
+  const auto m = harness::compute_metrics(p, upd, g, o);
+  EXPECT_DOUBLE_EQ(m.gain_pct, 100.0);
+  // 2 % band of the gained 100 W: |P - 200| <= 2 from P = 198, i.e. step 98 on; k_s = 97.
+  EXPECT_EQ(m.settling[0].k_s, 97);
+  EXPECT_DOUBLE_EQ(m.settling[0].settle_s, 97.0);
+  EXPECT_DOUBLE_EQ(m.settling[0].cumulative_update_s, 97 * 0.5);
+  EXPECT_TRUE(m.settling[0].settled);
+  EXPECT_DOUBLE_EQ(m.r_max, 0.5);
+  EXPECT_DOUBLE_EQ(m.r_final, 0.5);
+  EXPECT_DOUBLE_EQ(m.update_s_median, 0.5);
+}
