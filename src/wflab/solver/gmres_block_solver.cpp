@@ -153,6 +153,31 @@ void GmresBlockSolver::apply_preconditioner(const Eigen::VectorXd& r, Eigen::Vec
   z.head(nvel_) = tmp_u_ - dinv_.cwiseProduct(z.head(nvel_));
 }
 
+void GmresBlockSolver::apply_transposed_preconditioner(const Eigen::VectorXd& r, Eigen::VectorXd& z) {
+  // Pᵀ = [[D, Hᵀ], [Gᵀ, 0]]: the same SIMPLE steps with G and H exchanged; its Schur complement
+  // Gᵀ D⁻¹ Hᵀ = (H D⁻¹ G)ᵀ is S_ref again (symmetric), so the one Cholesky factor serves both.
+  tmp_u_ = dinv_.cwiseProduct(r.head(nvel_));
+  tmp_p_.noalias() = g_.transpose() * tmp_u_;
+  tmp_p_ -= r.tail(npres_);
+  z.tail(npres_) = schur_.solve(tmp_p_);
+  z.head(nvel_).noalias() = h_.transpose() * z.tail(npres_);
+  z.head(nvel_) = tmp_u_ - dinv_.cwiseProduct(z.head(nvel_));
+}
+
+void GmresBlockSolver::precondition(const Eigen::VectorXd& r, Eigen::VectorXd& z, bool transposed) {
+  if (transposed)
+    apply_transposed_preconditioner(r, z);
+  else
+    apply_preconditioner(r, z);
+}
+
+void GmresBlockSolver::multiply(const SparseMatrix& a, const Eigen::VectorXd& x, Eigen::VectorXd& y, bool transposed) {
+  if (transposed)
+    y.noalias() = a.transpose() * x;
+  else
+    y.noalias() = a * x;
+}
+
 long GmresBlockSolver::schur_factor_nonzeros() const {
   return static_cast<long>(schur_.matrixL().nestedExpression().nonZeros());
 }
@@ -168,7 +193,7 @@ void GmresBlockSolver::fallback_solve(const Eigen::VectorXd& b, Eigen::VectorXd&
     fallback_->solve(b, x);
 }
 
-void GmresBlockSolver::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) {
+void GmresBlockSolver::krylov_solve(const Eigen::VectorXd& b, Eigen::VectorXd& x, bool transposed) {
   stats_ = {};
   const SparseMatrix& a = *a_;
   const int n = nvel_ + npres_;
@@ -181,13 +206,14 @@ void GmresBlockSolver::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) {
   const double target = tol_ * bnorm;
   const int m = static_cast<int>(hess_.cols());
 
-  r_.noalias() = b - a * x;
+  multiply(a, x, r_, transposed);
+  r_ = b - r_;
   double beta = r_.norm();
   int total = 0;
   if (beta > target && !preconditioner_ready_) {
     build_preconditioner();
     if (!preconditioner_ready_) {  // S not positive definite (indefinite D): direct path
-      fallback_solve(b, x, false);
+      fallback_solve(b, x, transposed);
       stats_.fell_back = true;
       return;
     }
@@ -198,8 +224,8 @@ void GmresBlockSolver::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) {
     g_rhs_[0] = beta;
     int used = 0;
     for (int j = 0; j < m && total < max_iter_; ++j) {
-      apply_preconditioner(basis_.col(j), z_);
-      w_.noalias() = a * z_;
+      precondition(basis_.col(j), z_, transposed);
+      multiply(a, z_, w_, transposed);
       for (int i = 0; i <= j; ++i) {  // modified Gram–Schmidt
         const double hij = w_.dot(basis_.col(i));
         hess_(i, j) = hij;
@@ -231,23 +257,22 @@ void GmresBlockSolver::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) {
       y_[i] = s / hess_(i, i);
     }
     w_.noalias() = basis_.leftCols(used) * y_.head(used);
-    apply_preconditioner(w_, z_);
+    precondition(w_, z_, transposed);
     x += z_;
-    r_.noalias() = b - a * x;
+    multiply(a, x, r_, transposed);
+  r_ = b - r_;
     beta = r_.norm();
   }
   stats_.iterations = total;
   stats_.rel_residual = beta / bnorm;
   if (!(beta <= target)) {  // includes NaN
-    fallback_solve(b, x, false);
+    fallback_solve(b, x, transposed);
     stats_.fell_back = true;
   }
 }
 
-void GmresBlockSolver::solve_transposed(const Eigen::VectorXd& b, Eigen::VectorXd& x) {
-  stats_ = {};
-  fallback_solve(b, x, true);
-  stats_.fell_back = true;
-}
+void GmresBlockSolver::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) { krylov_solve(b, x, false); }
+
+void GmresBlockSolver::solve_transposed(const Eigen::VectorXd& b, Eigen::VectorXd& x) { krylov_solve(b, x, true); }
 
 }  // namespace wflab::solver

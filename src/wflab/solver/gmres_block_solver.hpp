@@ -38,7 +38,7 @@ class GmresBlockSolver final : public LinearSolver {
   /// Records A (which must outlive the following solves); the preconditioner is set up lazily.
   void factorize(const SparseMatrix& a) override;
   void solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) override;
-  /// Transposed solves go to the direct fallback (factorized on demand).
+  /// GMRES on Aᵀ with the transposed preconditioner (same S_ref factor); x is the initial guess.
   void solve_transposed(const Eigen::VectorXd& b, Eigen::VectorXd& x) override;
   [[nodiscard]] std::string_view name() const override { return "gmres"; }
   [[nodiscard]] SolveStats last_stats() const override { return stats_; }
@@ -54,6 +54,10 @@ class GmresBlockSolver final : public LinearSolver {
 
  private:
   void fallback_solve(const Eigen::VectorXd& b, Eigen::VectorXd& x, bool transposed);
+  void krylov_solve(const Eigen::VectorXd& b, Eigen::VectorXd& x, bool transposed);
+  void apply_transposed_preconditioner(const Eigen::VectorXd& r, Eigen::VectorXd& z);
+  void precondition(const Eigen::VectorXd& r, Eigen::VectorXd& z, bool transposed);
+  static void multiply(const SparseMatrix& a, const Eigen::VectorXd& x, Eigen::VectorXd& y, bool transposed);
 
   double tol_;
   int max_iter_;

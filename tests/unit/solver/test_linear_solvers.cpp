@@ -1,0 +1,48 @@
+// Every backend solves E x = b and Eᵀ x = b for a developed-flow matrix of the paper case.
+#include <gtest/gtest.h>
+
+#include "../../support/paper_case.hpp"
+#include "wflab/model/wind_farm_model.hpp"
+#include "wflab/solver/eigen_sparse_lu.hpp"
+#include "wflab/solver/gmres_block_solver.hpp"
+#include "wflab/solver/klu_solver.hpp"
+
+using namespace wflab;
+
+namespace {
+struct System {
+  model::ModelParams params = test_support::paper_params();
+  model::WindFarmModel model{params, test_support::solver_options(model::LinearSolverKind::klu)};
+  model::Discretization disc{model.grid(), params, model.rotors()};
+  Eigen::VectorXd b, bt;  // b = E x_true, bt = Eᵀ y_true with O(1) x_true, y_true
+  System() {
+    auto s = model.initial_state();
+    const auto cmd = model::TurbineCommands::uniform(9, 2.0, 0.1);
+    for (int k = 0; k < 150; ++k) model.step(s, cmd);  // wakes forming: a non-trivial matrix
+    disc.assemble(s.u, s.v, s.u, s.v, true, cmd);
+    const Eigen::VectorXd truth = Eigen::VectorXd::LinSpaced(disc.matrix().rows(), -1.0, 2.0).array().sin() + 1.5;
+    b = disc.matrix() * truth;
+    bt = disc.matrix().transpose() * truth;
+  }
+};
+}  // namespace
+
+TEST(LinearSolvers, AllBackendsSolveTheSystemAndItsTranspose) {
+  System sys;
+  const auto& a = sys.disc.matrix();
+  solver::KluSolver klu;
+  solver::EigenSparseLuSolver lu;
+  solver::GmresBlockSolver gmres(test_support::solver_options(model::LinearSolverKind::gmres));
+  for (solver::LinearSolver* s : std::initializer_list<solver::LinearSolver*>{&klu, &lu, &gmres}) {
+    s->analyze(a, sys.disc.blocks());
+    s->factorize(a);
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(a.rows());
+    s->solve(sys.b, x);
+    EXPECT_LT((a * x - sys.b).norm(), 1e-11 * sys.b.norm()) << s->name();
+    Eigen::VectorXd y = Eigen::VectorXd::Zero(a.rows());
+    s->solve_transposed(sys.bt, y);
+    EXPECT_LT((a.transpose() * y - sys.bt).norm(), 1e-11 * sys.bt.norm()) << s->name() << " transposed";
+    EXPECT_FALSE(s->last_stats().fell_back) << s->name();
+  }
+  EXPECT_GT(gmres.last_stats().iterations, 0);
+}
