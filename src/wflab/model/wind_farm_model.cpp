@@ -103,6 +103,21 @@ FlowState WindFarmModel::state_from_vector(const Eigen::VectorXd& x) const {
   return s;
 }
 
+void WindFarmModel::solve_transposed(const FlowState& at, const Eigen::VectorXd& rhs, Eigen::VectorXd& x) {
+  if (zero_commands_.ct_prime.size() != rotors_.size())
+    zero_commands_ = TurbineCommands::uniform(rotors_.size(), 0.0, 0.0);
+  disc_.assemble(at.u, at.v, at.u, at.v, true, zero_commands_);
+  try {
+    solver_->factorize(disc_.matrix());
+    solver_->solve_transposed(rhs, x);
+  } catch (const solver::LinearSolverFailure& e) {
+    throw NumericalError(at.step, at.time_s, "transposed linear solve (" + std::string(solver_->name()) + ")", e.what());
+  }
+  for (int r = 0; r < x.size(); ++r)
+    if (!std::isfinite(x[r]))
+      throw NumericalError(at.step, at.time_s, "transposed linear solve: " + unknown_name(r), "non-finite value");
+}
+
 TurbineOutputs WindFarmModel::outputs(const FlowState& state, const TurbineCommands& commands) const {
   TurbineOutputs out;
   out.power.resize(rotors_.size());

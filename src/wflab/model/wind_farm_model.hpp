@@ -48,6 +48,11 @@ class WindFarmModel {
   /// state is then left unchanged.
   TurbineOutputs step(FlowState& state, const TurbineCommands& commands);
 
+  /// Solves E(at)ᵀ x = rhs with this model's linear solver (adjoints, controllers.md §2.2); x is
+  /// the initial guess on entry (used by the iterative backend). E depends only on the fields.
+  /// @throws NumericalError if the solve fails.
+  void solve_transposed(const FlowState& at, const Eigen::VectorXd& rhs, Eigen::VectorXd& x);
+
   /// Gathers the unknowns from field arrays into X ordering (p from the p field, which the ghost
   /// update has partly overwritten: this is not the solution vector, see FlowState::x).
   [[nodiscard]] Eigen::VectorXd gather(const FlowState& state) const;
@@ -80,6 +85,7 @@ class WindFarmModel {
   FlowState work_;                // scratch: the state being advanced
   std::vector<double> u_time_;    // scratch: u^k for Picard iterations > 1
   std::vector<double> v_time_;
+  TurbineCommands zero_commands_;  // E does not depend on the commands
 };
 
 }  // namespace wflab::model

@@ -1,0 +1,64 @@
+#pragma once
+/// @file Prediction over a horizon and the adjoint gradient of the cumulative farm power
+/// (controllers.md §2.1–2.2), with the controller's own model instance.
+///
+///   X_0 = X̂,  E(X_j) X_{j+1} = A X_j + b(X_j, q_j),   𝒥(Q) = Σ_{j=0}^{Np-1} Σ_i P_i(X_j, q_j)
+///
+/// Adjoint (one transposed solve per step), with 𝒜_j = 𝒜(X_j, q_j; Y = X_{j+1}) (eq. 0.4):
+///   ψ_{Np} = 0;  E(X_{j-1})ᵀ ψ_j = C_jᵀ 1 + 𝒜_jᵀ ψ_{j+1},  j = Np-1 .. 1;
+///   ∂𝒥/∂q_j = D_jᵀ 1 + B_jᵀ ψ_{j+1},  j = 0 .. Np-1.
+#include <span>
+#include <vector>
+
+#include "wflab/model/flow_state.hpp"
+#include "wflab/model/linearization.hpp"
+#include "wflab/model/model_params.hpp"
+#include "wflab/model/turbine_commands.hpp"
+#include "wflab/model/wind_farm_model.hpp"
+
+namespace wflab::model {
+
+/// Variants of the adjoint (controllers.md §2.2).
+struct AdjointOptions {
+  /// J_E at Y = X_{j+1} (exact gradient of the discrete map) or at Y = X_j (WFSim's cheaper
+  /// linearisation; exact only to O(|X_{j+1} - X_j|)).
+  bool convective_jacobian_at_next_state = true;
+  /// false: the exact recursion above. true: the paper author's pairing of the power derivative
+  /// at the state entering the step, C_{j-1}ᵀ 1, with 𝒜_j (a one-step index shift; for
+  /// reproducing the author's numbers only).
+  bool author_indexing = false;
+};
+
+class HorizonPredictor {
+ public:
+  HorizonPredictor(const ModelParams& params, const SolverOptions& options);
+
+  [[nodiscard]] std::size_t num_turbines() const { return model_.num_turbines(); }
+  [[nodiscard]] const WindFarmModel& model() const { return model_; }
+
+  /// 𝒥(Q) [W·step] from x0 over Q.size() steps. Needs Q.size() - 1 linear solves (the last
+  /// state's power needs no solve). With store = true the trajectory X_0..X_{Np-1} is kept for
+  /// gradient(). The first step of a state that has never been stepped is not relaxed here
+  /// (unlike the plant's very first step, spec §5.2): predictions start from developed flows.
+  /// @throws NumericalError from the model.
+  double simulate(const FlowState& x0, std::span<const TurbineCommands> q, bool store);
+
+  /// ∂𝒥/∂q_j for the trajectory of the last simulate(store = true) with the same Q:
+  /// grad[j] = (∂/∂C'_T,1..N, ∂/∂yaw_1..N [per rad]).
+  void gradient(std::span<const TurbineCommands> q, const AdjointOptions& options,
+                std::vector<Eigen::VectorXd>& grad);
+
+  /// Linear solves since construction (forward and transposed).
+  [[nodiscard]] long linear_solves() const noexcept { return solves_; }
+
+ private:
+  WindFarmModel model_;
+  Linearization lin_;
+  std::vector<FlowState> traj_;  // X_0 .. X_{Np-1}
+  std::size_t stored_ = 0;
+  FlowState work_;
+  Eigen::VectorXd psi_next_, psi_, rhs_, ones_;
+  long solves_ = 0;
+};
+
+}  // namespace wflab::model
