@@ -1,24 +1,25 @@
 // SFO on the paper case from the greedy state (controllers.md §1.3, §4, §5): spin-up 6000 s of
-// greedy (gmres), then SFO in closed loop with the perfect estimator, one call per 1-s step,
-// following the timeline of controllers.md §0.1. Prints the metrics of §5 and the transient
-// of §1.3 (dip, bound hits, final inputs) and optionally writes the per-step record as CSV.
+// greedy (gmres), then SFO in closed loop with the perfect estimator, one call per 1-s step, run
+// by the harness (timeline of controllers.md §0.1). Prints the metrics of §5 and the transient
+// of §1.3 (dip, bound hits, final inputs) and optionally writes the harness's timeseries CSV.
 //
 //   build/bin/sfo_closed_loop [--duration 10000] [--step-yaw-deg 10] [--relinearize-every 1]
 //                             [--solve forward|adjoint] [--output exact|simplified] [--csv file]
 //
-// The timed part is Sfo::update() only (controllers.md §5 "t_k^comp").
+// The timed part is Sfo::update() only (the harness's timer, controllers.md §5 "t_k^comp").
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <fstream>
 #include <numeric>
 #include <string>
 #include <vector>
 
 #include "support/paper_case.hpp"
 #include "wflab/control/sfo.hpp"
+#include "wflab/harness/closed_loop.hpp"
+#include "wflab/harness/metrics.hpp"
 #include "wflab/model/wind_farm_model.hpp"
 
 using namespace wflab;
@@ -57,11 +58,11 @@ int main(int argc, char** argv) {
   model::WindFarmModel plant(params, options);
   model::FlowState state = plant.initial_state();
   const std::size_t n = params.turbines.size();
-  model::TurbineCommands applied = model::TurbineCommands::uniform(n, 2.0, 0.0);
+  const model::TurbineCommands greedy = model::TurbineCommands::uniform(n, 2.0, 0.0);
   std::vector<double> power;
   double p_prev = 0, p_last = 0;
   for (int k = 0; k < 6000; ++k) {
-    power = plant.step(state, applied).power;
+    power = plant.step(state, greedy).power;
     p_prev = p_last;
     p_last = std::accumulate(power.begin(), power.end(), 0.0);
   }
@@ -72,57 +73,47 @@ int main(int argc, char** argv) {
   control::Sfo sfo(config);
   control::ControlSetup setup;
   setup.n_turbines = n;
-  setup.initial_commands = applied;
+  setup.initial_commands = greedy;
   setup.model_params = params;
   setup.solver_options = options;
   sfo.reset(setup);
 
-  std::ofstream out;
-  if (!csv.empty()) {
-    out.open(csv);
-    out << "t_s,P_total_w,J,t_comp_s";
-    for (std::size_t i = 0; i < n; ++i) out << ",ct_" << i + 1;
-    for (std::size_t i = 0; i < n; ++i) out << ",yaw_" << i + 1 << "_deg";
-    out << "\n";
-  }
-  std::vector<double> p_hist, t_comp, t_refresh, t_reuse, j_hist;
-  double max_yaw = 0;
-  long ct_at_upper = 0;
-  long first_yaw_bound = -1;
-  std::vector<long> ct_bound_steps(n, 0);
-  for (long k = 0; k < duration; ++k) {
-    control::Measurements m;
-    m.k = k;
-    m.t_s = static_cast<double>(k);
-    m.power_w = power;
-    m.applied = &applied;
-    m.flow_estimate = &state;
-    const auto t0 = std::chrono::steady_clock::now();
-    model::TurbineCommands q = sfo.update(m);
-    const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    control::project_onto_bounds(q, setup.bounds);
+  std::vector<double> j_hist;
+  std::vector<char> refreshed;
+  harness::Estimator estimator("perfect");
+  io::TimeseriesRecorder rec(n, harness::extra_columns(sfo));
+  const auto record = harness::run_closed_loop(plant, state, sfo, estimator, setup, duration, rec, [&](long, long, const auto&) {
     double sig[3];
     sfo.signals(sig);
     j_hist.push_back(sig[0]);
-    t_comp.push_back(dt);
-    (sfo.stats()["relinearized"].get<bool>() ? t_refresh : t_reuse).push_back(dt);
-    power = plant.step(state, q).power;
-    applied = q;
-    const double p = std::accumulate(power.begin(), power.end(), 0.0);
-    p_hist.push_back(p);
+    refreshed.push_back(sfo.stats()["relinearized"].get<bool>() ? 1 : 0);
+  });
+  if (!csv.empty()) rec.write_csv(csv);
+  const std::vector<double>& p_hist = record.p_total_w;
+  const std::vector<double>& t_comp = record.update_s;
+  std::vector<double> t_refresh, t_reuse;
+  for (std::size_t k = 0; k < t_comp.size(); ++k) (refreshed[k] ? t_refresh : t_reuse).push_back(t_comp[k]);
+  const double max_yaw = record.max_abs_yaw_rad * kDeg;
+  long first_yaw_bound = -1;
+  long ct_at_upper = 0;
+  std::vector<long> ct_bound_steps(n, 0);
+  for (std::size_t k = 0; k < rec.n_rows(); ++k) {
+    const auto row = rec.row(k);
+    bool any = false;
     for (std::size_t i = 0; i < n; ++i) {
-      max_yaw = std::max(max_yaw, std::abs(q.yaw[i]) * kDeg);
-      if (q.ct_prime[i] >= setup.bounds.ct_max) ++ct_bound_steps[i];
-      if (first_yaw_bound < 0 && std::abs(q.yaw[i]) >= setup.bounds.yaw_max) first_yaw_bound = k;
+      if (row[2 + 2 * n + i] >= setup.bounds.ct_max) {
+        ++ct_bound_steps[i];
+        any = true;
+      }
+      if (first_yaw_bound < 0 && std::abs(row[2 + 3 * n + i]) >= setup.bounds.yaw_max * kDeg - 1e-9)
+        first_yaw_bound = static_cast<long>(k);
     }
-    if (std::any_of(q.ct_prime.begin(), q.ct_prime.end(), [&](double c) { return c >= setup.bounds.ct_max; })) ++ct_at_upper;
-    if (out) {
-      out << k << "," << p << "," << sig[0] << "," << dt;
-      for (double c : q.ct_prime) out << "," << c;
-      for (double y : q.yaw) out << "," << y * kDeg;
-      out << "\n";
-    }
+    ct_at_upper += any ? 1 : 0;
   }
+  const model::TurbineCommands& applied = record.last_commands;
+  harness::MetricsOptions mo;
+  const auto metrics = harness::compute_metrics(p_hist, t_comp, std::vector<double>(p_hist.size(), p_greedy), mo);
+  std::printf("harness metrics: %s\n", metrics.to_json().dump().c_str());
 
   const long w = std::min<long>(100, duration);
   const double p_final = std::accumulate(p_hist.end() - w, p_hist.end(), 0.0) / static_cast<double>(w);

@@ -1,6 +1,6 @@
 // SFO in closed loop on the paper case from the greedy state (controllers.md §1.3, §4): the
 // common start X_spin (6000 s of greedy, gmres), then one SFO call per 1-s step with the perfect
-// estimator, following the timeline of controllers.md §0.1 (tests/support/closed_loop.hpp).
+// estimator, run by the harness (timeline of controllers.md §0.1).
 //
 // * after 3000 s with the defaults the farm produces more than greedy, inputs in bounds;
 // * with step_yaw_deg = 30 it reaches the reference fixed point of controllers.md §1.3
@@ -10,9 +10,9 @@
 #include <cmath>
 #include <numeric>
 
-#include "../support/closed_loop.hpp"
 #include "../support/paper_case.hpp"
 #include "wflab/control/sfo.hpp"
+#include "wflab/harness/closed_loop.hpp"
 
 using namespace wflab;
 
@@ -53,24 +53,17 @@ struct SfoRun {
 SfoRun run_sfo(const control::SfoConfig& config, long steps) {
   model::WindFarmModel plant(test_support::paper_params(), test_support::solver_options(model::LinearSolverKind::gmres));
   model::FlowState state = spin().state;
-  std::vector<double> power = spin().power;
-  model::TurbineCommands applied = spin().greedy;
   control::Sfo sfo(config);
   const auto s = setup();
   sfo.reset(s);
-  SfoRun r;
-  double sum = 0;
-  test_support::run_closed_loop(plant, state, sfo, s, power, applied, steps, [&](const test_support::LoopStep& st) {
-    if (st.k >= steps - 100) sum += st.total_power_w;
-    for (std::size_t i = 0; i < 9; ++i) {
-      const double c = st.commands->ct_prime[i], y = st.commands->yaw[i];
-      r.in_bounds = r.in_bounds && c >= s.bounds.ct_min && c <= s.bounds.ct_max && y >= s.bounds.yaw_min &&
-                    y <= s.bounds.yaw_max;
-    }
-  });
-  r.mean_last_100_s = sum / 100.0;
-  r.final_commands = applied;
-  return r;
+  harness::Estimator est("perfect");
+  io::TimeseriesRecorder rec(9, harness::extra_columns(sfo));
+  const auto r = harness::run_closed_loop(plant, state, sfo, est, s, steps, rec);
+  SfoRun out;
+  out.mean_last_100_s = std::accumulate(r.p_total_w.end() - 100, r.p_total_w.end(), 0.0) / 100.0;
+  out.final_commands = r.last_commands;
+  out.in_bounds = r.violations_ct == 0 && r.violations_yaw == 0;
+  return out;
 }
 }  // namespace
 

@@ -10,10 +10,10 @@
 #include <numbers>
 #include <string>
 
-#include "../../support/closed_loop.hpp"
 #include "wflab/control/registry.hpp"
 #include "wflab/control/sfo.hpp"
 #include "wflab/core/error.hpp"
+#include "wflab/harness/closed_loop.hpp"
 #include "wflab/model/sensitivity.hpp"
 #include "wflab/model/wind_farm_model.hpp"
 
@@ -67,17 +67,30 @@ control::ControlSetup setup_for(const TurbineCommands& initial) {
 
 double rel_diff(const Eigen::VectorXd& a, const Eigen::VectorXd& b) { return (a - b).norm() / b.norm(); }
 
-// Runs `steps` closed-loop calls from a fresh Start; returns every command, flattened.
+// The commands q_0, q_1, … of a harness run (controllers.md §0.1, perfect estimator), from the
+// recorder's CT_i and yaw_i_deg columns: per row N C'_T then N yaw [rad].
+std::vector<std::vector<double>> recorded_commands(const io::TimeseriesRecorder& rec, std::size_t n) {
+  std::vector<std::vector<double>> out;
+  for (std::size_t k = 0; k < rec.n_rows(); ++k) {
+    const auto row = rec.row(k);
+    std::vector<double> q(row.begin() + static_cast<long>(2 + 2 * n), row.begin() + static_cast<long>(2 + 4 * n));
+    for (std::size_t i = n; i < 2 * n; ++i) q[i] *= kDeg;
+    out.push_back(std::move(q));
+  }
+  return out;
+}
+
+// Runs `steps` closed-loop calls with the harness from a fresh Start; returns every command,
+// flattened.
 std::vector<double> trajectory(control::Controller& c, long steps, const TurbineCommands& initial) {
   Start s;
-  s.applied = initial;
   const auto setup = setup_for(initial);
   c.reset(setup);
+  harness::Estimator est("perfect");
+  io::TimeseriesRecorder rec(3, harness::extra_columns(c));
+  (void)harness::run_closed_loop(s.plant, s.state, c, est, setup, steps, rec);
   std::vector<double> out;
-  test_support::run_closed_loop(s.plant, s.state, c, setup, s.power, s.applied, steps, [&](const auto& st) {
-    out.insert(out.end(), st.commands->ct_prime.begin(), st.commands->ct_prime.end());
-    out.insert(out.end(), st.commands->yaw.begin(), st.commands->yaw.end());
-  });
+  for (const auto& q : recorded_commands(rec, 3)) out.insert(out.end(), q.begin(), q.end());
   return out;
 }
 
@@ -201,16 +214,20 @@ TEST(Sfo, ProjectionKeepsCommandsOnTheBoundWhenTheGradientPushesOut) {
     EXPECT_GE(q.yaw[i], b.yaw_min);
   }
   EXPECT_GE(yaws_out, 1);
-  std::vector<double> power = s.power;
-  TurbineCommands applied = s.applied;
+  // In closed loop: never outside the box (the harness clips nothing), C'_T on its bound all along.
   sfo.reset(setup);
-  test_support::run_closed_loop(s.plant, s.state, sfo, setup, power, applied, 30, [&](const auto& st) {
+  harness::Estimator est("perfect");
+  io::TimeseriesRecorder rec(3, harness::extra_columns(sfo));
+  const auto r = harness::run_closed_loop(s.plant, s.state, sfo, est, setup, 30, rec);
+  EXPECT_EQ(r.violations_ct, 0);
+  EXPECT_EQ(r.violations_yaw, 0);
+  for (const auto& cmd : recorded_commands(rec, 3)) {
     for (std::size_t i = 0; i < 3; ++i) {
-      EXPECT_EQ(st.commands->ct_prime[i], b.ct_min);
-      EXPECT_GE(st.commands->yaw[i], b.yaw_min);
-      EXPECT_LE(st.commands->yaw[i], b.yaw_max);
+      EXPECT_EQ(cmd[i], b.ct_min);
+      EXPECT_GE(cmd[3 + i], b.yaw_min - 1e-15);  // (yaw recorded in degrees, converted back)
+      EXPECT_LE(cmd[3 + i], b.yaw_max + 1e-15);
     }
-  });
+  }
 }
 
 TEST(Sfo, DegreeConfigurationEqualsTheRadianCoefficientsToRoundOff) {
@@ -249,24 +266,29 @@ TEST(Sfo, UpdatesEveryTStepsAndRelinearizesEveryMUpdates) {
   Start s;
   const auto setup = setup_for(s.applied);
   sfo.reset(setup);
-  std::vector<double> power = s.power;
-  TurbineCommands applied = s.applied;
-  TurbineCommands previous = applied;
-  Eigen::VectorXd frozen;
-  test_support::run_closed_loop(s.plant, s.state, sfo, setup, power, applied, 14, [&](const auto& st) {
-    const auto stats = sfo.stats();
-    const bool update = st.k % 2 == 0;
-    const bool relin = st.k % 6 == 0;
-    EXPECT_EQ(stats["updated"].get<bool>(), update) << st.k;
-    EXPECT_EQ(stats["relinearized"].get<bool>(), relin) << st.k;
-    EXPECT_EQ(stats["linear_solves"].get<int>(), relin ? 6 : 0) << st.k;
-    if (!update) {
-      EXPECT_EQ(st.commands->yaw, previous.yaw) << "held at call " << st.k;
-    }
-    if (relin) frozen = sfo.sensitivity_sum();
-    EXPECT_EQ(sfo.sensitivity_sum(), frozen) << "S frozen between refreshes, call " << st.k;
-    previous = *st.commands;
+  // The progress callback runs after every step, i.e. after the update of that step's command.
+  std::vector<nlohmann::json> stats;
+  std::vector<Eigen::VectorXd> sums;
+  harness::Estimator est("perfect");
+  io::TimeseriesRecorder rec(3, harness::extra_columns(sfo));
+  (void)harness::run_closed_loop(s.plant, s.state, sfo, est, setup, 14, rec, [&](long, long, const auto&) {
+    stats.push_back(sfo.stats());
+    sums.push_back(sfo.sensitivity_sum());
   });
+  const auto commands = recorded_commands(rec, 3);
+  ASSERT_EQ(stats.size(), 14u);
+  for (std::size_t k = 0; k < 14; ++k) {
+    const bool update = k % 2 == 0;
+    const bool relin = k % 6 == 0;
+    EXPECT_EQ(stats[k]["updated"].get<bool>(), update) << k;
+    EXPECT_EQ(stats[k]["relinearized"].get<bool>(), relin) << k;
+    EXPECT_EQ(stats[k]["linear_solves"].get<int>(), relin ? 6 : 0) << k;
+    if (!update) {
+      EXPECT_EQ(commands[k], commands[k - 1]) << "held at call " << k;
+    }
+    EXPECT_EQ(sums[k], sums[k - k % 6]) << "S frozen between refreshes, call " << k;
+  }
+  EXPECT_NE(sums[0], sums[6]);
 }
 
 TEST(Sfo, SignalsAreTheCostThePowerAndTheLargestYaw) {
