@@ -366,3 +366,17 @@ TEST(Sfo, RefusesASetupWithTheWrongNumberOfTurbines) {
   EXPECT_NE(msg.find("sfo.n_turbines"), std::string::npos) << msg;
   EXPECT_NE(msg.find("4 C'_T"), std::string::npos) << msg;
 }
+
+TEST(Sfo, TwoRunsOfTheSameCaseAreBitIdentical) {
+  // The pivots of K are fixed by the first K of a run, so a rerun (and a fresh controller after
+  // reset) repeats every command exactly.
+  SfoConfig c;
+  c.step_yaw_deg = 300;
+  Sfo a(c);
+  const auto first = trajectory(a, 30, spin_up_commands());
+  const auto again = trajectory(a, 30, spin_up_commands());  // the same object after reset()
+  Sfo b(c);
+  const auto other = trajectory(b, 30, spin_up_commands());
+  EXPECT_EQ(first, again);
+  EXPECT_EQ(first, other);
+}
