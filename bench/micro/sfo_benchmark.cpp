@@ -6,6 +6,7 @@
 //
 // * BM_SfoUpdate/forward, /adjoint: relinearize_every = 1, a fresh linearisation every call.
 // * BM_SfoUpdateAmortized/M: relinearize_every = M (the time per call averaged over M calls).
+// * BM_SfoUpdateAdjointRefined/R: fresh linearisation every call, K factorized every R calls.
 // * BM_RefactorK/<ordering>/<scaling>: the factorization of K alone with each KluOptions.
 #include <benchmark/benchmark.h>
 
@@ -76,6 +77,16 @@ void BM_SfoUpdateAmortized(benchmark::State& st, control::SensitivitySolve solve
   run_updates(st, c);
 }
 
+// Fresh K, B, C, D every call, but K factorized only every R-th call; in between the adjoint
+// Kᵀλ = Cᵀ1 by refinement with the last factorization (model::AdjointRefinement). The same
+// measurements every call, so the warm start is the exact previous λ: the best case.
+void BM_SfoUpdateAdjointRefined(benchmark::State& st) {
+  control::SfoConfig c;
+  c.sensitivity_solve = control::SensitivitySolve::adjoint;
+  c.adjoint_refactor_every = st.range(0);
+  run_updates(st, c);
+}
+
 void BM_SfoUpdateSimplifiedOutputs(benchmark::State& st) {
   control::SfoConfig c;
   c.output_jacobian = model::OutputJacobian::simplified;
@@ -117,6 +128,7 @@ using Ordering = solver::KluOptions::Ordering;
 using Scaling = solver::KluOptions::Scaling;
 BENCHMARK_CAPTURE(BM_SfoUpdate, forward, SensitivitySolve::forward)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_SfoUpdate, adjoint, SensitivitySolve::adjoint)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SfoUpdateAdjointRefined)->Arg(10)->Iterations(200)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SfoUpdateSimplifiedOutputs)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_SfoUpdateAmortized, forward, SensitivitySolve::forward)->Arg(10)->Iterations(200)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_SfoUpdateAmortized, adjoint, SensitivitySolve::adjoint)->Arg(10)->Iterations(200)->Unit(benchmark::kMillisecond);

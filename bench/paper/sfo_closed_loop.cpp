@@ -4,7 +4,8 @@
 // of §1.3 (dip, bound hits, final inputs) and optionally writes the harness's timeseries CSV.
 //
 //   build/bin/sfo_closed_loop [--duration 10000] [--step-yaw-deg 10] [--relinearize-every 1]
-//                             [--solve forward|adjoint] [--output exact|simplified] [--csv file]
+//                             [--solve forward|adjoint] [--adjoint-refactor-every 1]
+//                             [--output exact|simplified] [--csv file]
 //
 // The timed part is Sfo::update() only (the harness's timer, controllers.md §5 "t_k^comp").
 #include <algorithm>
@@ -44,6 +45,7 @@ int main(int argc, char** argv) {
     else if (a == "--step-yaw-deg") config.step_yaw_deg = std::stod(v);
     else if (a == "--step-ct") config.step_ct = std::stod(v);
     else if (a == "--relinearize-every") config.relinearize_every = std::stol(v);
+    else if (a == "--adjoint-refactor-every") config.adjoint_refactor_every = std::stol(v);
     else if (a == "--solve") config.sensitivity_solve = v == "adjoint" ? control::SensitivitySolve::adjoint : control::SensitivitySolve::forward;
     else if (a == "--output") config.output_jacobian = v == "simplified" ? model::OutputJacobian::simplified : model::OutputJacobian::exact;
     else if (a == "--csv") csv = v;
@@ -80,13 +82,17 @@ int main(int argc, char** argv) {
 
   std::vector<double> j_hist;
   std::vector<char> refreshed;
+  long solves = 0, factorizations = 0;
   harness::Estimator estimator("perfect");
   io::TimeseriesRecorder rec(n, harness::extra_columns(sfo));
   const auto record = harness::run_closed_loop(plant, state, sfo, estimator, setup, duration, rec, [&](long, long, const auto&) {
     double sig[3];
     sfo.signals(sig);
     j_hist.push_back(sig[0]);
-    refreshed.push_back(sfo.stats()["relinearized"].get<bool>() ? 1 : 0);
+    const auto stats = sfo.stats();
+    refreshed.push_back(stats["relinearized"].get<bool>() ? 1 : 0);
+    solves += stats["linear_solves"].get<long>();
+    factorizations += stats["factorized"].get<bool>() ? 1 : 0;
   });
   if (!csv.empty()) rec.write_csv(csv);
   const std::vector<double>& p_hist = record.p_total_w;
@@ -161,5 +167,7 @@ int main(int argc, char** argv) {
               1e3 * sum_t / static_cast<double>(duration), 1e3 * median(t_comp),
               1e3 * *std::max_element(t_comp.begin(), t_comp.end()), 1e3 * median(t_refresh), t_refresh.size(),
               1e3 * median(t_reuse), t_reuse.size(), sum_t, sum_t / static_cast<double>(duration));
+  std::printf("linear solves per call %.2f, factorizations of K %ld\n", static_cast<double>(solves) / static_cast<double>(duration),
+              factorizations);
   return 0;
 }

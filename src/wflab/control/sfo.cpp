@@ -47,6 +47,12 @@ void check(const SfoConfig& c, Settings& s) {
                 "an integer >= 1");
   if (c.relinearize_every < 1)
     s.add_issue("relinearize_every", value_text(s, "relinearize_every", c.relinearize_every), "an integer >= 1");
+  if (c.adjoint_refactor_every < 1 || c.adjoint_refactor_every > 1000000)
+    s.add_issue("adjoint_refactor_every", value_text(s, "adjoint_refactor_every", c.adjoint_refactor_every),
+                "an integer in [1, 1000000]");
+  else if (c.adjoint_refactor_every > 1 && c.sensitivity_solve != SensitivitySolve::adjoint)
+    s.add_issue("adjoint_refactor_every", value_text(s, "adjoint_refactor_every", c.adjoint_refactor_every),
+                "1 unless sensitivity_solve = adjoint (the forward mode factorizes every K)");
 }
 
 SfoConfig read(Settings& s) {
@@ -64,6 +70,7 @@ SfoConfig read(Settings& s) {
   c.output_jacobian = s.get_choice("output_jacobian", "exact", output_names()) == "simplified"
                           ? model::OutputJacobian::simplified
                           : model::OutputJacobian::exact;
+  c.adjoint_refactor_every = s.get_int("adjoint_refactor_every", c.adjoint_refactor_every);
   check(c, s);
   return c;
 }
@@ -92,6 +99,7 @@ SfoCoefficients SfoCoefficients::from_config(const SfoConfig& c) {
   k.relinearize_every = c.relinearize_every;
   k.sensitivity_solve = c.sensitivity_solve;
   k.output_jacobian = c.output_jacobian;
+  k.adjoint_refactor_every = c.adjoint_refactor_every;
   return k;
 }
 
@@ -106,6 +114,7 @@ SfoConfig SfoCoefficients::to_config() const {
   c.relinearize_every = relinearize_every;
   c.sensitivity_solve = sensitivity_solve;
   c.output_jacobian = output_jacobian;
+  c.adjoint_refactor_every = adjoint_refactor_every;
   return c;
 }
 
@@ -129,7 +138,9 @@ void Sfo::reset(const ControlSetup& setup) {
 
   setup_ = setup;
   model_ = std::make_unique<model::WindFarmModel>(setup.model_params, setup.solver_options);
-  sensitivity_ = std::make_unique<model::SteadySensitivity>(*model_, coef_.output_jacobian);
+  model::AdjointRefinement refinement;
+  refinement.refactor_every = static_cast<int>(coef_.adjoint_refactor_every);
+  sensitivity_ = std::make_unique<model::SteadySensitivity>(*model_, coef_.output_jacobian, refinement);
   commands_ = setup.initial_commands;
   project_onto_bounds(commands_, setup.bounds);
   calls_ = 0;
@@ -140,6 +151,7 @@ void Sfo::reset(const ControlSetup& setup) {
   last_power_ = 0.0;
   last_updated_ = false;
   last_relinearized_ = false;
+  last_factorized_ = false;
   last_solves_ = 0;
 }
 
@@ -160,6 +172,7 @@ model::TurbineCommands Sfo::update(const Measurements& m) {
   last_power_ = m.total_power_w();                     // P_{k−1}
   last_cost_ = cost(applied, last_power_);
   last_relinearized_ = false;
+  last_factorized_ = false;
   last_solves_ = 0;
   last_updated_ = calls_ % coef_.plant_steps_per_update == 0;
   ++calls_;
@@ -180,6 +193,7 @@ model::TurbineCommands Sfo::update(const Measurements& m) {
       throw NumericalError(m.k + 1, m.t_s, "SFO sensitivity (KLU factorization of K = dF_ss/dX)", e.what());
     }
     last_relinearized_ = true;
+    last_factorized_ = sensitivity_->factorized();
     last_solves_ = sensitivity_->linear_solves();
   }
   ++updates_;
@@ -211,7 +225,10 @@ void Sfo::signals(std::span<double> out) const {
 }
 
 nlohmann::json Sfo::stats() const {
-  return {{"updated", last_updated_}, {"relinearized", last_relinearized_}, {"linear_solves", last_solves_}};
+  return {{"updated", last_updated_},
+          {"relinearized", last_relinearized_},
+          {"factorized", last_factorized_},
+          {"linear_solves", last_solves_}};
 }
 
 nlohmann::json Sfo::config_json() const {
@@ -223,7 +240,8 @@ nlohmann::json Sfo::config_json() const {
           {"plant_steps_per_update", config_.plant_steps_per_update},
           {"relinearize_every", config_.relinearize_every},
           {"sensitivity_solve", std::string(to_string(config_.sensitivity_solve))},
-          {"output_jacobian", std::string(to_string(config_.output_jacobian))}};
+          {"output_jacobian", std::string(to_string(config_.output_jacobian))},
+          {"adjoint_refactor_every", config_.adjoint_refactor_every}};
 }
 
 }  // namespace wflab::control

@@ -58,6 +58,12 @@ struct SfoConfig {
   long relinearize_every = 1;       ///< M: fresh S every M updates (>= 1; 1 = the benchmark)
   SensitivitySolve sensitivity_solve = SensitivitySolve::forward;
   model::OutputJacobian output_jacobian = model::OutputJacobian::exact;
+  /// Extension (not in controllers.md): with sensitivity_solve = adjoint, factorize K only at
+  /// every R-th relinearisation and solve Kᵀλ = Cᵀ1 in between by iterative refinement with the
+  /// last factorization, warm-started from the previous λ (model::AdjointRefinement, relative
+  /// residual 1e-12). S stays fresh; only the solver is reused. 1 = a direct solve every time
+  /// (the default, history-free). Must be 1 with forward.
+  long adjoint_refactor_every = 1;
 };
 
 /// The same settings with every yaw quantity in radians: what the update law uses.
@@ -71,6 +77,7 @@ struct SfoCoefficients {
   long relinearize_every = 1;
   SensitivitySolve sensitivity_solve = SensitivitySolve::forward;
   model::OutputJacobian output_jacobian = model::OutputJacobian::exact;
+  long adjoint_refactor_every = 1;
 
   /// μ_γ,rad = μ_γ (180/π)², α_γ,rad = α_γ (π/180)² (controllers.md §0.2); the rest copied.
   [[nodiscard]] static SfoCoefficients from_config(const SfoConfig& config);
@@ -109,7 +116,7 @@ class Sfo final : public Controller {
   /// "max_abs_yaw_deg" (of the returned command).
   [[nodiscard]] std::vector<std::string> signal_names() const override;
   void signals(std::span<double> out) const override;
-  /// {"updated", "relinearized", "linear_solves"} of the last call.
+  /// {"updated", "relinearized", "factorized", "linear_solves"} of the last call.
   [[nodiscard]] nlohmann::json stats() const override;
   /// Every SfoConfig field (degree-based names).
   [[nodiscard]] nlohmann::json config_json() const override;
@@ -138,6 +145,7 @@ class Sfo final : public Controller {
   double last_power_ = 0.0;
   bool last_updated_ = false;
   bool last_relinearized_ = false;
+  bool last_factorized_ = false;
   int last_solves_ = 0;
 };
 

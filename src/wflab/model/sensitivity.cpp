@@ -20,13 +20,16 @@ solver::KluOptions sensitivity_klu_options() {
 }
 }  // namespace
 
-SteadySensitivity::SteadySensitivity(const WindFarmModel& model, OutputJacobian output)
+SteadySensitivity::SteadySensitivity(const WindFarmModel& model, OutputJacobian output,
+                                     const AdjointRefinement& refinement)
     : lin_(model),
       output_(output),
       rotors_(model.rotors()),
       power_coefficient_(model.discretization().actuator().power_scale * 0.5 *
                          model.discretization().actuator().rho * model.discretization().actuator().area()),
-      klu_(std::make_unique<solver::KluSolver>(sensitivity_klu_options())) {
+      klu_(std::make_unique<solver::KluSolver>(sensitivity_klu_options())),
+      refinement_(refinement) {
+  WFLAB_DEMAND(refinement_.refactor_every >= 1 && refinement_.max_steps >= 1);
   const Grid& g = model.grid();
   const int nt = lin_.num_turbines();
   std::vector<Eigen::Triplet<double, int>> t;
@@ -47,6 +50,8 @@ SteadySensitivity::SteadySensitivity(const WindFarmModel& model, OutputJacobian 
   s_.resize(nt, 2 * nt);
   rhs_.resize(lin_.size());
   lambda_.resize(lin_.size());
+  residual_.resize(lin_.size());
+  correction_.resize(lin_.size());
   stw_.resize(2 * nt);
 }
 
@@ -88,17 +93,41 @@ void SteadySensitivity::linearize(const FlowState& at, const TurbineCommands& co
   lin_.assemble_steady_linearization(at, commands);
   if (output_ == OutputJacobian::simplified) assemble_simplified_outputs(at, commands);
   linearized_ = false;
+  current_factorized_ = false;
+  solves_ = 0;
+  ++factor_age_;
+  if (!analyzed_ || factor_age_ >= refinement_.refactor_every) factorize_current();
+  linearized_ = true;
+}
+
+void SteadySensitivity::factorize_current() {
   if (!analyzed_) {
     klu_->analyze(lin_.steady_jacobian(), {});
     analyzed_ = true;
   }
   klu_->factorize(lin_.steady_jacobian());
-  linearized_ = true;
-  solves_ = 0;
+  current_factorized_ = true;
+  factor_age_ = 0;
+}
+
+bool SteadySensitivity::refine_adjoint() {
+  const double target = refinement_.tol * rhs_.norm();
+  for (int step = 0; step < refinement_.max_steps; ++step) {
+    residual_ = rhs_;
+    residual_.noalias() -= lin_.steady_jacobian().transpose() * lambda_;
+    if (residual_.norm() <= target) return true;
+    klu_->solve_transposed(residual_, correction_);
+    lambda_ += correction_;
+    ++solves_;
+  }
+  residual_ = rhs_;
+  residual_.noalias() -= lin_.steady_jacobian().transpose() * lambda_;
+  return residual_.norm() <= target;
 }
 
 const Eigen::MatrixXd& SteadySensitivity::forward() {
   WFLAB_DEMAND(linearized_);
+  if (!current_factorized_) factorize_current();
   z_ = lin_.input_matrix();
   klu_->solve_in_place(z_);
   solves_ += static_cast<int>(z_.cols());
@@ -111,8 +140,12 @@ const Eigen::VectorXd& SteadySensitivity::adjoint(const Eigen::VectorXd& w) {
   WFLAB_DEMAND(linearized_);
   WFLAB_DEMAND(w.size() == lin_.num_turbines());
   rhs_.noalias() = output_state_jacobian().transpose() * w;
-  klu_->solve_transposed(rhs_, lambda_);
-  solves_ += 1;
+  if (current_factorized_ || !have_lambda_ || !refine_adjoint()) {
+    if (!current_factorized_) factorize_current();
+    klu_->solve_transposed(rhs_, lambda_);
+    solves_ += 1;
+  }
+  have_lambda_ = true;
   stw_.noalias() = lin_.input_matrix().transpose() * lambda_;
   stw_.noalias() += output_input_jacobian().transpose() * w;
   return stw_;

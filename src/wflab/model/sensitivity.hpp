@@ -46,13 +46,28 @@ enum class OutputJacobian {
   simplified,
 };
 
+/// How often K is factorized for adjoint solves (an extension, not in controllers.md).
+struct AdjointRefinement {
+  /// 1: every linearize() factorizes its K (exact, history-free: the default). R > 1: K is
+  /// factorized at every R-th linearize(); in between adjoint() solves Kᵀλ = Cᵀw by iterative
+  /// refinement, λ ← λ + K_f⁻ᵀ (Cᵀw − Kᵀλ) with the last factorized K_f, warm-started from the
+  /// previous λ, until ‖Cᵀw − Kᵀλ‖ <= tol ‖Cᵀw‖; if that takes more than max_steps the current
+  /// K is factorized and solved directly (and becomes K_f). The result then depends on the
+  /// previous calls, at the level of tol (deterministic: a rerun repeats it bit for bit).
+  /// forward() always factorizes the current K.
+  int refactor_every = 1;
+  double tol = 1e-12;
+  int max_steps = 25;
+};
+
 /// S = C K⁻¹ B + D for one case: owns the Linearization and the factorization of K.
 /// Not thread-safe; holds no flow state.
 class SteadySensitivity {
  public:
   /// For the grid, parameters and rotor cells of `model` (the controller's own instance; only
   /// its geometry is used, it is never stepped).
-  explicit SteadySensitivity(const WindFarmModel& model, OutputJacobian output = OutputJacobian::exact);
+  explicit SteadySensitivity(const WindFarmModel& model, OutputJacobian output = OutputJacobian::exact,
+                             const AdjointRefinement& refinement = {});
   ~SteadySensitivity();
   SteadySensitivity(const SteadySensitivity&) = delete;
   SteadySensitivity& operator=(const SteadySensitivity&) = delete;
@@ -73,8 +88,11 @@ class SteadySensitivity {
   /// @pre linearize() was called, w.size() == N. @throws solver::LinearSolverFailure.
   const Eigen::VectorXd& adjoint(const Eigen::VectorXd& w);
 
-  /// Right-hand sides solved with K or Kᵀ since the last linearize() (forward: 2N, adjoint: 1).
+  /// Right-hand sides solved with K or Kᵀ (or a refinement's K_f⁻ᵀ) since the last linearize()
+  /// (forward: 2N, adjoint: 1, or the number of refinement steps).
   [[nodiscard]] int linear_solves() const noexcept { return solves_; }
+  /// Whether the last linearize() (or a solve since) factorized its K.
+  [[nodiscard]] bool factorized() const noexcept { return current_factorized_; }
 
   /// The pieces at the last linearize() point: K, B (yaw per radian), and the C, D in use
   /// (exact or simplified).
@@ -85,6 +103,10 @@ class SteadySensitivity {
 
  private:
   void assemble_simplified_outputs(const FlowState& at, const TurbineCommands& commands);
+  void factorize_current();
+  /// Iterative refinement of lambda_ for Kᵀλ = rhs_ with the last factorization; false if it
+  /// did not converge in refinement_.max_steps.
+  bool refine_adjoint();
 
   Linearization lin_;
   OutputJacobian output_;
@@ -92,8 +114,12 @@ class SteadySensitivity {
   std::vector<int> rotor_u_unknowns_;  // u unknowns of the rotor cells, turbine by turbine
   double power_coefficient_;           // c_p ½ρA [kg/m]
   std::unique_ptr<solver::KluSolver> klu_;
+  AdjointRefinement refinement_;
   bool analyzed_ = false;
   bool linearized_ = false;
+  bool current_factorized_ = false;  // the factorization is of the current K
+  bool have_lambda_ = false;         // lambda_ holds a previous adjoint solution (warm start)
+  int factor_age_ = 0;               // linearize() calls since the factorization in use
   int solves_ = 0;
   solver::SparseMatrix c_simplified_;  // N × n, pattern = rotor u cells
   Eigen::MatrixXd d_simplified_;       // N × 2N
@@ -101,6 +127,8 @@ class SteadySensitivity {
   Eigen::MatrixXd s_;                  // S (N × 2N)
   Eigen::VectorXd rhs_;                // Cᵀ w (n)
   Eigen::VectorXd lambda_;             // K⁻ᵀ Cᵀ w (n)
+  Eigen::VectorXd residual_;           // refinement scratch (n)
+  Eigen::VectorXd correction_;         // refinement scratch (n)
   Eigen::VectorXd stw_;                // Sᵀ w (2N)
 };
 

@@ -319,7 +319,8 @@ TEST(Sfo, RegistryBuildsItAndConfigJsonHasEveryField) {
   EXPECT_EQ(c->name(), "sfo");
   EXPECT_TRUE(c->needs_flow_estimate());
   const auto j = c->config_json();
-  EXPECT_EQ(j.size(), 9u);
+  EXPECT_EQ(j.size(), 10u);
+  EXPECT_EQ(j["adjoint_refactor_every"].get<long>(), 1);
   EXPECT_EQ(j["p_ref_w"].get<double>(), 18e6);
   EXPECT_EQ(j["mu"].get<double>(), 2.8e-3);
   EXPECT_EQ(j["mu_yaw_per_deg2"].get<double>(), 1.5e-5);
@@ -342,7 +343,7 @@ TEST(Sfo, RefusesBadValuesNamingKeyAndValue) {
       {"step_ct", "-0.1"},          {"step_yaw_deg", "-3"},       {"p_ref_w", "0"},
       {"mu", "-1e-3"},              {"mu_yaw_per_deg2", "-2e-5"}, {"plant_steps_per_update", "0"},
       {"relinearize_every", "-2"},  {"sensitivity_solve", "backward"}, {"output_jacobian", "approximate"},
-      {"step_ct", "fast"},          {"relinearize_every", "2.5"}};
+      {"step_ct", "fast"},          {"relinearize_every", "2.5"}, {"adjoint_refactor_every", "0"}};
   for (const auto& [key, value] : bad) {
     const std::string msg = message_of([&] { (void)control::make_controller("sfo", settings({{key, value}})); });
     EXPECT_NE(msg.find("sfo." + key), std::string::npos) << msg;
@@ -379,4 +380,38 @@ TEST(Sfo, TwoRunsOfTheSameCaseAreBitIdentical) {
   const auto other = trajectory(b, 30, spin_up_commands());
   EXPECT_EQ(first, again);
   EXPECT_EQ(first, other);
+}
+
+TEST(Sfo, AdjointRefinementBetweenFactorizationsGivesTheDirectTrajectory) {
+  // adjoint_refactor_every = 10: K factorized at calls 0, 10, 20, ...; in between Kᵀλ = Cᵀ1 by
+  // refinement with the last factorization, warm-started, to a 1e-12 relative residual.
+  SfoConfig c;
+  c.step_yaw_deg = 300;
+  c.sensitivity_solve = control::SensitivitySolve::adjoint;
+  Sfo direct(c);
+  c.adjoint_refactor_every = 10;
+  Sfo refined(c);
+  const auto a = trajectory(direct, 40, spin_up_commands());
+  Start s;
+  const auto setup = setup_for(spin_up_commands());
+  refined.reset(setup);
+  std::vector<nlohmann::json> stats;
+  harness::Estimator est("perfect");
+  io::TimeseriesRecorder rec(3, harness::extra_columns(refined));
+  (void)harness::run_closed_loop(s.plant, s.state, refined, est, setup, 40, rec,
+                                 [&](long, long, const auto&) { stats.push_back(refined.stats()); });
+  std::vector<double> b;
+  for (const auto& q : recorded_commands(rec, 3)) b.insert(b.end(), q.begin(), q.end());
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) EXPECT_NEAR(a[i], b[i], 1e-10 * std::max(1.0, std::abs(a[i])));
+  for (std::size_t k = 0; k < stats.size(); ++k) {
+    EXPECT_EQ(stats[k]["factorized"].get<bool>(), k % 10 == 0) << k;
+    if (k % 10 != 0) {
+      EXPECT_GE(stats[k]["linear_solves"].get<int>(), 1) << k;
+    }
+  }
+  const std::string msg = message_of([] {
+    (void)control::make_controller("sfo", settings({{"adjoint_refactor_every", "5"}}));  // forward
+  });
+  EXPECT_NE(msg.find("sfo.adjoint_refactor_every = 5"), std::string::npos) << msg;
 }
