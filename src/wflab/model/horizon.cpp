@@ -11,10 +11,13 @@ HorizonPredictor::HorizonPredictor(const ModelParams& params, const SolverOption
   ones_ = Eigen::VectorXd::Ones(static_cast<Eigen::Index>(model_.num_turbines()));
 }
 
-double HorizonPredictor::simulate(const FlowState& x0, std::span<const TurbineCommands> q, bool store) {
+double HorizonPredictor::simulate(const FlowState& x0, std::span<const TurbineCommands> q, bool store,
+                                  const std::vector<Eigen::VectorXd>* guesses) {
   const std::size_t np = q.size();
   WFLAB_DEMAND(np >= 1);
+  WFLAB_DEMAND(!guesses || guesses->size() + 1 >= np);
   if (store && traj_.size() < np) traj_.resize(np);
+  solutions_.resize(np - 1);
   work_ = x0;
   if (work_.step == 0) work_.step = 1;  // no first-step relaxation inside a prediction
   double total = 0.0;
@@ -23,8 +26,10 @@ double HorizonPredictor::simulate(const FlowState& x0, std::span<const TurbineCo
     if (j + 1 == np) {
       total += model_.outputs(work_, q[j]).total_power();
     } else {
-      total += model_.step(work_, q[j]).total_power();
+      total += model_.step(work_, q[j], guesses ? &(*guesses)[j] : nullptr).total_power();
+      solutions_[j] = work_.x;
       ++solves_;
+      krylov_ += model_.last_solve_stats().iterations;
     }
   }
   stored_ = store ? np : 0;
@@ -40,6 +45,8 @@ void HorizonPredictor::gradient(std::span<const TurbineCommands> q, const Adjoin
   grad.resize(np);
   psi_next_.setZero(n);  // ψ_{j+1}, starting with ψ_{Np} = 0
   if (psi_.size() != n) psi_.setZero(n);
+  const bool have_warm = psi_store_.size() == np;
+  if (!have_warm) psi_store_.assign(np, Eigen::VectorXd::Zero(n));
   for (std::size_t jj = np; jj-- > 0;) {
     const FlowState& xj = traj_[jj];
     // ∂𝒥/∂q_j = D_jᵀ 1 + B_jᵀ ψ_{j+1}.
@@ -55,12 +62,22 @@ void HorizonPredictor::gradient(std::span<const TurbineCommands> q, const Adjoin
       const FlowState& y = o.convective_jacobian_at_next_state ? traj_[jj + 1] : xj;
       rhs_.noalias() += lin_.assemble_state_matrix(xj, q[jj], y.x).transpose() * psi_next_;
     }
-    psi_ = psi_next_;  // warm start from the later adjoint (the adjoint varies slowly along j)
+    // Warm start: the previous call's ψ_j (shifted), else the later adjoint ψ_{j+1}.
+    psi_ = have_warm ? psi_store_[jj] : psi_next_;
     model_.solve_transposed(traj_[jj - 1], rhs_, psi_);
     ++solves_;
+    krylov_ += model_.last_solve_stats().iterations;
+    psi_store_[jj] = psi_;
     psi_next_.swap(psi_);
   }
   (void)nt;
+}
+
+void HorizonPredictor::shift_adjoint_warm_start(std::size_t shift) {
+  if (psi_store_.empty() || shift == 0) return;
+  const std::size_t r = std::min(shift, psi_store_.size());
+  std::rotate(psi_store_.begin(), psi_store_.begin() + static_cast<std::ptrdiff_t>(r), psi_store_.end());
+  for (std::size_t j = psi_store_.size() - r; j < psi_store_.size(); ++j) psi_store_[j] = psi_store_[psi_store_.size() - r - 1];
 }
 
 }  // namespace wflab::model

@@ -40,16 +40,27 @@ class HorizonPredictor {
   /// state's power needs no solve). With store = true the trajectory X_0..X_{Np-1} is kept for
   /// gradient(). The first step of a state that has never been stepped is not relaxed here
   /// (unlike the plant's very first step, spec §5.2): predictions start from developed flows.
+  /// guesses (optional, >= Q.size() - 1 entries): initial guesses for the solves, guesses[j] for
+  /// the solve of step j (X_{j+1}); only the iterative backend uses them, and the result is a
+  /// converged solve either way. solutions() afterwards holds X_1..X_{Np-1} of this simulation.
   /// @throws NumericalError from the model.
-  double simulate(const FlowState& x0, std::span<const TurbineCommands> q, bool store);
+  double simulate(const FlowState& x0, std::span<const TurbineCommands> q, bool store,
+                  const std::vector<Eigen::VectorXd>* guesses = nullptr);
+  /// The solutions of the last simulate(): solutions()[j] = X_{j+1}.
+  [[nodiscard]] const std::vector<Eigen::VectorXd>& solutions() const { return solutions_; }
 
   /// ∂𝒥/∂q_j for the trajectory of the last simulate(store = true) with the same Q:
   /// grad[j] = (∂/∂C'_T,1..N, ∂/∂yaw_1..N [per rad]).
   void gradient(std::span<const TurbineCommands> q, const AdjointOptions& options,
                 std::vector<Eigen::VectorXd>& grad);
 
+  /// Warm starts for the next gradient(): ψ_j of the last gradient shifted by `shift` steps.
+  void shift_adjoint_warm_start(std::size_t shift);
+
   /// Linear solves since construction (forward and transposed).
   [[nodiscard]] long linear_solves() const noexcept { return solves_; }
+  /// Krylov iterations since construction (iterative backend), forward and transposed.
+  [[nodiscard]] long krylov_iterations() const noexcept { return krylov_; }
 
  private:
   WindFarmModel model_;
@@ -57,8 +68,11 @@ class HorizonPredictor {
   std::vector<FlowState> traj_;  // X_0 .. X_{Np-1}
   std::size_t stored_ = 0;
   FlowState work_;
+  std::vector<Eigen::VectorXd> solutions_;
+  std::vector<Eigen::VectorXd> psi_store_;  // ψ_1..ψ_{Np-1} of the last gradient, warm starts of the next
   Eigen::VectorXd psi_next_, psi_, rhs_, ones_;
   long solves_ = 0;
+  long krylov_ = 0;
 };
 
 }  // namespace wflab::model

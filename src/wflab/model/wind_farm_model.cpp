@@ -169,7 +169,8 @@ void WindFarmModel::check_solution(const Eigen::VectorXd& x, const FlowState& st
   }
 }
 
-TurbineOutputs WindFarmModel::step(FlowState& state, const TurbineCommands& commands) {
+TurbineOutputs WindFarmModel::step(FlowState& state, const TurbineCommands& commands,
+                                   const Eigen::VectorXd* initial_guess) {
   const std::size_t nt = rotors_.size();
   if (commands.ct_prime.size() != nt || commands.yaw.size() != nt) {
     throw ConfigError("commands", std::to_string(commands.ct_prime.size()) + " C'_T and " +
@@ -216,7 +217,7 @@ TurbineOutputs WindFarmModel::step(FlowState& state, const TurbineCommands& comm
     check_system(k, t_next);
     try {
       solver_->factorize(disc_.matrix());
-      solution_ = work.x;  // initial guess for iterative backends
+      solution_ = (initial_guess && it == 1) ? *initial_guess : work.x;  // for iterative backends
       solver_->solve(disc_.rhs(), solution_);
     } catch (const solver::LinearSolverFailure& e) {
       throw NumericalError(k, t_next, "linear solve (" + std::string(solver_->name()) + ")", e.what());

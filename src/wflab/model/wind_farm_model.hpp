@@ -46,7 +46,10 @@ class WindFarmModel {
   /// @throws ConfigError if commands do not have one entry per turbine.
   /// @throws NumericalError (step, time, where) on a non-finite input/output or a failed solve;
   /// state is then left unchanged.
-  TurbineOutputs step(FlowState& state, const TurbineCommands& commands);
+  /// @param initial_guess if given, the iterative backend starts from it instead of state.x
+  /// (a prediction warm-started from a nearby trajectory); direct backends ignore it.
+  TurbineOutputs step(FlowState& state, const TurbineCommands& commands,
+                      const Eigen::VectorXd* initial_guess = nullptr);
 
   /// Solves E(at)ᵀ x = rhs with this model's linear solver (adjoints, controllers.md §2.2); x is
   /// the initial guess on entry (used by the iterative backend). E depends only on the fields.

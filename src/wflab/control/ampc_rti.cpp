@@ -1,0 +1,281 @@
+#include "wflab/control/ampc_rti.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <thread>
+
+#include "wflab/core/timer.hpp"
+
+namespace wflab::control {
+
+namespace {
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+double max_abs(const std::vector<Eigen::VectorXd>& g, Eigen::Index from, Eigen::Index count) {
+  double m = 0;
+  for (const auto& v : g) m = std::max(m, v.segment(from, count).cwiseAbs().maxCoeff());
+  return m;
+}
+}  // namespace
+
+AmpcRti::AmpcRti(Settings& s) {
+  auto& c = config_;
+  c.horizon_steps = s.get_int("horizon_steps", c.horizon_steps);
+  c.control_horizon_steps = s.get_int("control_horizon_steps", c.control_horizon_steps);
+  c.receding_steps = s.get_int("receding_steps", c.receding_steps);
+  c.step_rule = s.get_choice("step_rule", c.step_rule, {"line_search", "fixed"});
+  c.init_step_ct = s.get_double("init_step_ct", c.init_step_ct);
+  c.init_step_yaw_deg = s.get_double("init_step_yaw_deg", c.init_step_yaw_deg);
+  c.max_trials = s.get_int("max_trials", c.max_trials);
+  c.dp_norm = s.get_double("dp_norm", c.dp_norm);
+  c.adjoint_indexing = s.get_choice("adjoint_indexing", c.adjoint_indexing, {"exact", "author"});
+  c.convective_jacobian_at = s.get_choice("convective_jacobian_at", c.convective_jacobian_at, {"next_state", "same_state"});
+  c.fixed_step_ct = s.get_double("fixed_step_ct", c.fixed_step_ct);
+  c.fixed_step_yaw_deg = s.get_double("fixed_step_yaw_deg", c.fixed_step_yaw_deg);
+  c.threads = s.get_int("threads", c.threads);
+  auto str = [](auto v) { return std::to_string(v); };
+  if (c.horizon_steps < 1) s.add_issue("horizon_steps", str(c.horizon_steps), "an integer >= 1 (N_p)");
+  if (c.control_horizon_steps < 1 || c.control_horizon_steps > c.horizon_steps)
+    s.add_issue("control_horizon_steps", str(c.control_horizon_steps), "an integer in [1, horizon_steps] (N_c <= N_p)");
+  if (c.receding_steps < 1 || c.receding_steps > c.control_horizon_steps)
+    s.add_issue("receding_steps", str(c.receding_steps), "an integer in [1, control_horizon_steps]");
+  if (!(c.init_step_ct >= 0)) s.add_issue("init_step_ct", str(c.init_step_ct), "a step >= 0 (0 keeps C'_T fixed)");
+  if (!(c.init_step_yaw_deg >= 0)) s.add_issue("init_step_yaw_deg", str(c.init_step_yaw_deg), "a step in degrees >= 0");
+  if (c.max_trials < 2) s.add_issue("max_trials", str(c.max_trials), "an integer >= 2 (the line search compares consecutive trials)");
+  if (!(c.dp_norm >= 0)) s.add_issue("dp_norm", str(c.dp_norm), "a relative change >= 0 (0 disables the shortcut)");
+  if (!(c.fixed_step_ct >= 0)) s.add_issue("fixed_step_ct", str(c.fixed_step_ct), "a step >= 0");
+  if (!(c.fixed_step_yaw_deg >= 0)) s.add_issue("fixed_step_yaw_deg", str(c.fixed_step_yaw_deg), "a step in degrees >= 0");
+  if (c.threads < 1 || c.threads > 2) s.add_issue("threads", str(c.threads), "1 or 2");
+  adjoint_.author_indexing = c.adjoint_indexing == "author";
+  adjoint_.convective_jacobian_at_next_state = c.convective_jacobian_at == "next_state";
+}
+
+AmpcRti::~AmpcRti() = default;
+
+void AmpcRti::reset(const ControlSetup& setup) {
+  setup_ = setup;
+  workers_.clear();
+  for (long w = 0; w < config_.threads; ++w)
+    workers_.push_back(std::make_unique<model::HorizonPredictor>(setup.model_params, setup.solver_options));
+  if (workers_.front()->num_turbines() != setup.n_turbines)
+    throw ConfigError("ampc_rti", std::to_string(setup.n_turbines) + " turbines",
+                      "a case whose model has the controller's number of turbines (" +
+                          std::to_string(workers_.front()->num_turbines()) + ")");
+  // [BENCH] §4.1: the sequence starts greedy (the inputs held before t = 0).
+  seq_.assign(static_cast<std::size_t>(config_.control_horizon_steps), setup.initial_commands);
+  project_onto_bounds(seq_.front(), setup.bounds);
+  for (auto& q : seq_) q = seq_.front();
+  full_.assign(workers_.size(), {});
+  first_ = true;
+  since_optimise_ = 0;
+  apply_index_ = 0;
+  prev_base_ = 0;
+}
+
+void AmpcRti::shift(std::vector<model::TurbineCommands>& seq, long nr) {
+  const auto r = static_cast<std::size_t>(std::min<long>(nr, static_cast<long>(seq.size())));
+  std::rotate(seq.begin(), seq.begin() + static_cast<std::ptrdiff_t>(r), seq.end());
+  const model::TurbineCommands last = seq[seq.size() - 1 - r];
+  for (std::size_t j = seq.size() - r; j < seq.size(); ++j) seq[j] = last;
+}
+
+void AmpcRti::expand(const std::vector<model::TurbineCommands>& decision,
+                     std::vector<model::TurbineCommands>& full) const {
+  full.resize(static_cast<std::size_t>(config_.horizon_steps));
+  for (std::size_t j = 0; j < full.size(); ++j) full[j] = decision[std::min(j, decision.size() - 1)];
+}
+
+double AmpcRti::evaluate(std::size_t worker, const model::FlowState& x0,
+                         const std::vector<model::TurbineCommands>& decision) {
+  expand(decision, full_[worker]);
+  return workers_[worker]->simulate(x0, full_[worker], false, &base_solutions_);
+}
+
+void AmpcRti::trial_sequence(double alpha_ct, double alpha_yaw, std::vector<model::TurbineCommands>& out) const {
+  out = seq_;
+  const std::size_t nt = setup_.n_turbines;
+  for (std::size_t j = 0; j < out.size(); ++j) {
+    for (std::size_t t = 0; t < nt; ++t) {
+      out[j].ct_prime[t] += alpha_ct * grad_[j][static_cast<Eigen::Index>(t)];
+      out[j].yaw[t] += alpha_yaw * grad_[j][static_cast<Eigen::Index>(nt + t)] * kDeg;  // step in deg
+    }
+    project_onto_bounds(out[j], setup_.bounds);
+  }
+}
+
+void AmpcRti::optimise(const model::FlowState& x0) {
+  stats_ = {};
+  const long solves0 = [&] {
+    long s = 0;
+    for (auto& w : workers_) s += w->linear_solves();
+    return s;
+  }();
+  const auto nt = static_cast<Eigen::Index>(setup_.n_turbines);
+  const std::size_t nc = seq_.size();
+
+  // Base prediction of the shifted sequence and its adjoint gradient.
+  const long k0 = workers_[0]->krylov_iterations();
+  Stopwatch sw;
+  expand(seq_, full_[0]);
+  // Warm starts from the previous base prediction, one step later (it was made one step ago).
+  const bool warm = base_solutions_.size() + 1 == full_[0].size();
+  if (warm && since_optimise_ > 0) {
+    const std::size_t r = std::min<std::size_t>(static_cast<std::size_t>(config_.receding_steps), base_solutions_.size());
+    std::rotate(base_solutions_.begin(), base_solutions_.begin() + static_cast<std::ptrdiff_t>(r), base_solutions_.end());
+    for (std::size_t j = base_solutions_.size() - r; j < base_solutions_.size(); ++j)
+      base_solutions_[j] = base_solutions_[base_solutions_.size() - r - 1];
+    workers_[0]->shift_adjoint_warm_start(r);
+  }
+  const double j0 = workers_[0]->simulate(x0, full_[0], true, warm ? &base_solutions_ : nullptr);
+  base_solutions_ = workers_[0]->solutions();
+  stats_.krylov_forward = workers_[0]->krylov_iterations() - k0;
+  stats_.forward_s = sw.seconds();
+  stats_.forward_simulations = 1;
+  stats_.horizon_power = j0;
+  sw.restart();
+  workers_[0]->gradient(full_[0], adjoint_, grad_full_);
+  grad_.resize(nc);
+  for (std::size_t j = 0; j < nc; ++j) grad_[j] = grad_full_[j];
+  for (std::size_t j = nc; j < grad_full_.size(); ++j) grad_[nc - 1] += grad_full_[j];  // q_j = q_{Nc-1}
+  for (auto& g : grad_) g.tail(nt) *= kDeg;  // yaw gradient per degree (controllers.md §0.2)
+  stats_.adjoint_s = sw.seconds();
+  stats_.krylov_adjoint = workers_[0]->krylov_iterations() - k0 - stats_.krylov_forward;
+  sw.restart();
+
+  const bool shortcut = config_.dp_norm > 0 && !first_ && std::abs(j0 - prev_base_) <= config_.dp_norm * std::abs(prev_base_);
+  prev_base_ = j0;
+  std::vector<model::TurbineCommands> accepted;
+  double accepted_power = j0;
+  if (shortcut) {
+    alpha_ct_ = alpha_ct0_;
+    alpha_yaw_ = alpha_yaw0_;
+  } else {
+    // Gradient projection for the normalisation: drop components pushing out of the box.
+    std::vector<Eigen::VectorXd> gp = grad_;
+    const auto& b = setup_.bounds;
+    constexpr double eps = 1e-9;
+    for (std::size_t j = 0; j < nc; ++j) {
+      for (Eigen::Index t = 0; t < nt; ++t) {
+        const double c = seq_[j].ct_prime[static_cast<std::size_t>(t)];
+        if ((c >= b.ct_max - eps && gp[j][t] > 0) || (c <= b.ct_min + eps && gp[j][t] < 0)) gp[j][t] = 0;
+        const double y = seq_[j].yaw[static_cast<std::size_t>(t)];
+        if ((y >= b.yaw_max - eps && gp[j][nt + t] > 0) || (y <= b.yaw_min + eps && gp[j][nt + t] < 0)) gp[j][nt + t] = 0;
+      }
+    }
+    const double gmax_ct = max_abs(gp, 0, nt);
+    const double gmax_yaw = max_abs(gp, nt, nt);
+    if (config_.step_rule == "fixed") {
+      trial_sequence(gmax_ct > 0 ? config_.fixed_step_ct / gmax_ct : 0.0,
+                     gmax_yaw > 0 ? config_.fixed_step_yaw_deg / gmax_yaw : 0.0, accepted);
+      stats_.accepted_trial = 1;
+    } else {
+      if (first_) {
+        alpha_ct0_ = gmax_ct > 0 ? config_.init_step_ct / gmax_ct : 0.0;
+        alpha_yaw0_ = gmax_yaw > 0 ? config_.init_step_yaw_deg / gmax_yaw : 0.0;
+        alpha_ct_ = alpha_ct0_;
+        alpha_yaw_ = alpha_yaw0_;
+      }
+      const double a_ct = 8.0 * alpha_ct_;
+      const double a_yaw = 8.0 * alpha_yaw_;
+      const long m_max = config_.max_trials;
+      std::vector<std::vector<model::TurbineCommands>> q(static_cast<std::size_t>(m_max) + 1);
+      std::vector<double> jm(static_cast<std::size_t>(m_max) + 1, 0.0);
+      jm[0] = j0;
+      long stop = 0;        // m at which the rule stopped (0: ran out of trials)
+      long evaluated = 0;   // trials simulated (speculative ones included)
+      const std::size_t width = workers_.size();
+      for (long m = 1; m <= m_max && stop == 0; m += static_cast<long>(width)) {
+        // Trials m, m+1 (one per worker) concurrently; each is an independent prediction.
+        const long last = std::min<long>(m + static_cast<long>(width) - 1, m_max);
+        for (long t = m; t <= last; ++t) {
+          const double f = std::ldexp(1.0, static_cast<int>(-t));
+          trial_sequence(a_ct * f, a_yaw * f, q[static_cast<std::size_t>(t)]);
+        }
+        std::vector<std::thread> pool;
+        for (long t = m + 1; t <= last; ++t)
+          pool.emplace_back([&, t] {
+            jm[static_cast<std::size_t>(t)] = evaluate(static_cast<std::size_t>(t - m), x0, q[static_cast<std::size_t>(t)]);
+          });
+        jm[static_cast<std::size_t>(m)] = evaluate(0, x0, q[static_cast<std::size_t>(m)]);
+        for (auto& th : pool) th.join();
+        evaluated += last - m + 1;
+        for (long t = m; t <= last; ++t) {
+          stats_.trials = t;
+          const auto ut = static_cast<std::size_t>(t);
+          if (t >= 2 && jm[ut - 1] > j0 && jm[ut] < jm[ut - 1]) {
+            stop = t;
+            break;
+          }
+        }
+      }
+      const long l = stats_.trials;
+      alpha_ct_ = a_ct * std::ldexp(1.0, static_cast<int>(-l));  // the last trial's α
+      alpha_yaw_ = a_yaw * std::ldexp(1.0, static_cast<int>(-l));
+      stats_.forward_simulations += evaluated;
+      if (stop > 0) {
+        accepted = std::move(q[static_cast<std::size_t>(stop - 1)]);
+        accepted_power = jm[static_cast<std::size_t>(stop - 1)];
+        stats_.accepted_trial = stop - 1;
+      } else if (jm[static_cast<std::size_t>(m_max)] > j0) {
+        accepted = std::move(q[static_cast<std::size_t>(m_max)]);
+        accepted_power = jm[static_cast<std::size_t>(m_max)];
+        stats_.accepted_trial = m_max;
+      }
+    }
+    first_ = false;
+  }
+  if (!accepted.empty()) seq_ = std::move(accepted);
+  stats_.accepted_power = accepted_power;
+  stats_.line_search_s = sw.seconds();
+  long solves = 0;
+  for (auto& w : workers_) solves += w->linear_solves();
+  stats_.linear_solves = solves - solves0;
+}
+
+model::TurbineCommands AmpcRti::update(const Measurements& m) {
+  if (since_optimise_ % config_.receding_steps == 0) {
+    if (since_optimise_ > 0) shift(seq_, config_.receding_steps);
+    optimise(*m.flow_estimate);
+    apply_index_ = 0;
+  } else {
+    ++apply_index_;
+    stats_ = {};
+  }
+  ++since_optimise_;
+  model::TurbineCommands q = seq_[apply_index_];
+  project_onto_bounds(q, setup_.bounds);
+  return q;
+}
+
+std::vector<std::string> AmpcRti::signal_names() const {
+  return {"horizon_power_Wstep", "accepted_power_Wstep", "trials", "accepted_trial", "forward_simulations",
+          "linear_solves", "forward_s", "adjoint_s", "line_search_s", "krylov_forward", "krylov_adjoint"};
+}
+
+void AmpcRti::signals(std::span<double> out) const {
+  const auto& s = stats_;
+  const double v[] = {s.horizon_power, s.accepted_power, static_cast<double>(s.trials),
+                      static_cast<double>(s.accepted_trial), static_cast<double>(s.forward_simulations),
+                      static_cast<double>(s.linear_solves), s.forward_s, s.adjoint_s, s.line_search_s,
+                      static_cast<double>(s.krylov_forward), static_cast<double>(s.krylov_adjoint)};
+  std::copy(v, v + std::min<std::size_t>(out.size(), std::size(v)), out.begin());
+}
+
+nlohmann::json AmpcRti::stats() const {
+  const auto& s = stats_;
+  return {{"forward_simulations", s.forward_simulations}, {"trials", s.trials}, {"linear_solves", s.linear_solves},
+          {"accepted_trial", s.accepted_trial}, {"horizon_power_Wstep", s.horizon_power},
+          {"forward_s", s.forward_s}, {"adjoint_s", s.adjoint_s}, {"line_search_s", s.line_search_s}};
+}
+
+nlohmann::json AmpcRti::config_json() const {
+  const auto& c = config_;
+  return {{"horizon_steps", c.horizon_steps}, {"control_horizon_steps", c.control_horizon_steps},
+          {"receding_steps", c.receding_steps}, {"step_rule", c.step_rule}, {"init_step_ct", c.init_step_ct},
+          {"init_step_yaw_deg", c.init_step_yaw_deg}, {"max_trials", c.max_trials}, {"dp_norm", c.dp_norm},
+          {"adjoint_indexing", c.adjoint_indexing}, {"convective_jacobian_at", c.convective_jacobian_at},
+          {"fixed_step_ct", c.fixed_step_ct}, {"fixed_step_yaw_deg", c.fixed_step_yaw_deg}, {"threads", c.threads}};
+}
+
+}  // namespace wflab::control

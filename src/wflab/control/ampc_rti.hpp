@@ -1,0 +1,89 @@
+#pragma once
+/// @file Adjoint economic MPC with real-time iteration (controllers.md §2; [BENCH] §3.2).
+///
+/// At every update: shift the stored input sequence (§2.4), predict the horizon with the
+/// controller's own model from the flow estimate, get the adjoint gradient of the cumulative
+/// power (§2.2), then one projected-gradient step with the author's halving line search (§2.3),
+/// and apply the first input. One RTI iteration per sampling step.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "wflab/control/controller.hpp"
+#include "wflab/control/settings.hpp"
+#include "wflab/model/horizon.hpp"
+
+namespace wflab::control {
+
+struct AmpcRtiConfig {
+  long horizon_steps = 200;          ///< N_p
+  long control_horizon_steps = 200;  ///< N_c <= N_p; q_j = q_{Nc-1} beyond
+  long receding_steps = 1;           ///< N_r: inputs applied per optimisation
+  std::string step_rule = "line_search";  ///< line_search (the author's) | fixed
+  double init_step_ct = 1.0;         ///< δ_ν: first C'_T step [-]
+  double init_step_yaw_deg = 10.0;   ///< δ_γ: first yaw step [deg]
+  long max_trials = 20;              ///< m_max
+  double dp_norm = 0.0;              ///< author's no-change shortcut (relative); 0 = off
+  std::string adjoint_indexing = "exact";            ///< exact | author
+  std::string convective_jacobian_at = "next_state"; ///< next_state | same_state
+  double fixed_step_ct = 0.05;       ///< step_rule fixed: C'_T step [-]
+  double fixed_step_yaw_deg = 0.5;   ///< step_rule fixed: yaw step [deg]
+  long threads = 2;                  ///< line-search trials evaluated concurrently (1 or 2)
+};
+
+/// Counters of one update (stats()).
+struct AmpcRtiStats {
+  long forward_simulations = 0;
+  long trials = 0;            ///< L
+  long linear_solves = 0;
+  long accepted_trial = 0;    ///< m of the accepted sequence, 0 = no change
+  double horizon_power = 0;   ///< 𝒥_0 of the shifted sequence [W·step]
+  double accepted_power = 0;  ///< 𝒥 of the accepted sequence
+  double forward_s = 0, adjoint_s = 0, line_search_s = 0;
+  long krylov_forward = 0, krylov_adjoint = 0;  ///< Krylov iterations of the base prediction / adjoint
+};
+
+class AmpcRti final : public Controller {
+ public:
+  explicit AmpcRti(Settings& settings);
+  ~AmpcRti() override;
+  [[nodiscard]] std::string_view name() const override { return "ampc_rti"; }
+  [[nodiscard]] bool needs_flow_estimate() const override { return true; }
+  void reset(const ControlSetup& setup) override;
+  model::TurbineCommands update(const Measurements& m) override;
+  [[nodiscard]] std::vector<std::string> signal_names() const override;
+  void signals(std::span<double> out) const override;
+  [[nodiscard]] nlohmann::json stats() const override;
+  [[nodiscard]] nlohmann::json config_json() const override;
+  [[nodiscard]] int threads() const override { return static_cast<int>(config_.threads); }
+
+  /// The stored decision sequence (N_c entries), for tests.
+  [[nodiscard]] const std::vector<model::TurbineCommands>& sequence() const { return seq_; }
+  /// Drops the first N_r inputs and repeats the last N_r times (§2.4).
+  static void shift(std::vector<model::TurbineCommands>& seq, long receding_steps);
+  [[nodiscard]] const AmpcRtiStats& last_stats() const { return stats_; }
+
+ private:
+  void optimise(const model::FlowState& x0);
+  void expand(const std::vector<model::TurbineCommands>& decision, std::vector<model::TurbineCommands>& full) const;
+  double evaluate(std::size_t worker, const model::FlowState& x0, const std::vector<model::TurbineCommands>& decision);
+  void trial_sequence(double alpha_ct, double alpha_yaw, std::vector<model::TurbineCommands>& out) const;
+
+  AmpcRtiConfig config_;
+  model::AdjointOptions adjoint_;
+  ControlSetup setup_;
+  std::vector<std::unique_ptr<model::HorizonPredictor>> workers_;  // one per thread
+  std::vector<model::TurbineCommands> seq_;                        // decision sequence q_0..q_{Nc-1}
+  std::vector<std::vector<model::TurbineCommands>> full_;          // per worker: expanded to N_p
+  std::vector<Eigen::VectorXd> grad_full_;
+  std::vector<Eigen::VectorXd> base_solutions_;  // X_1..X_{Np-1} of the base prediction: warm starts
+  std::vector<Eigen::VectorXd> grad_;                              // per decision variable (yaw per deg)
+  double alpha_ct_ = 0, alpha_yaw_ = 0, alpha_ct0_ = 0, alpha_yaw0_ = 0;
+  bool first_ = true;
+  double prev_base_ = 0;
+  long since_optimise_ = 0;
+  std::size_t apply_index_ = 0;
+  AmpcRtiStats stats_;
+};
+
+}  // namespace wflab::control
