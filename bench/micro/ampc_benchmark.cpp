@@ -1,0 +1,59 @@
+// One AMPC-RTI update of the paper case (N_p = N_c = 200, N_r = 1) from the greedy steady state:
+// the median over the first updates of a closed loop (the plant step is not timed).
+//   build/bin/ampc_benchmark --benchmark_repetitions=3
+#include <benchmark/benchmark.h>
+
+#include "support/paper_case.hpp"
+#include "wflab/control/registry.hpp"
+#include "wflab/harness/closed_loop.hpp"
+
+using namespace wflab;
+
+namespace {
+const model::FlowState& greedy_state() {
+  static const model::FlowState s = [] {
+    model::WindFarmModel m(test_support::paper_params(), test_support::solver_options(model::LinearSolverKind::gmres));
+    auto st = m.initial_state();
+    for (int k = 0; k < 6000; ++k) m.step(st, model::TurbineCommands::uniform(9, 2.0, 0.0));
+    return st;
+  }();
+  return s;
+}
+
+void BM_AmpcRtiUpdate(benchmark::State& st) {
+  const auto p = test_support::paper_params();
+  control::Settings s("ampc_rti");
+  s.set("threads", std::to_string(st.range(0)));
+  auto c = control::make_controller("ampc_rti", s);
+  control::ControlSetup setup;
+  setup.n_turbines = 9;
+  setup.initial_commands = model::TurbineCommands::uniform(9, 2.0, 0.0);
+  setup.model_params = p;
+  setup.solver_options = test_support::solver_options(model::LinearSolverKind::gmres);
+  c->reset(setup);
+  model::WindFarmModel plant(p, setup.solver_options);
+  auto state = greedy_state();
+  model::TurbineCommands prev = setup.initial_commands;
+  auto out = plant.outputs(state, prev);
+  long k = 0;
+  for (auto _ : st) {
+    control::Measurements m;
+    m.k = k++;
+    m.t_s = state.time_s;
+    m.power_w = out.power;
+    m.applied = &prev;
+    m.flow_estimate = &state;
+    auto q = c->update(m);
+    st.PauseTiming();
+    out = plant.step(state, q);
+    prev = q;
+    st.ResumeTiming();
+  }
+  const auto stats = c->stats();
+  st.counters["trials_last"] = stats["trials"].get<double>();
+}
+}  // namespace
+
+BENCHMARK(BM_AmpcRtiUpdate)->Arg(1)->Arg(2)->Iterations(10)->Unit(benchmark::kMillisecond);
+
+BENCHMARK_MAIN();
