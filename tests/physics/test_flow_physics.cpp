@@ -8,21 +8,12 @@
 
 #include "../support/paper_case.hpp"
 #include "wflab/model/wind_farm_model.hpp"
+#include "../support/small_cases.hpp"
 
 using namespace wflab;
 using model::LinearSolverKind;
 
 namespace {
-model::ModelParams small_farm() {
-  model::ModelParams p;
-  p.length_x = 1500;
-  p.length_y = 800;
-  p.nx = 30;
-  p.ny = 16;
-  p.rotor_diameter = 100;
-  p.turbines = {{300, 420}, {800, 380}};
-  return p;
-}
 double max_abs_diff(const std::vector<double>& a, const std::vector<double>& b) {
   double m = 0;
   for (std::size_t i = 0; i < a.size(); ++i) m = std::max(m, std::abs(a[i] - b[i]));
@@ -99,7 +90,7 @@ TEST(FlowPhysics, MirrorSymmetricLayoutGivesMirrorSymmetricFlowWithoutMixingLeng
 }
 
 TEST(FlowPhysics, LinearSolverBackendsAgree) {
-  const auto p = small_farm();
+  const auto p = test_support::small_two_turbine_case();
   model::WindFarmModel a(p, test_support::solver_options(LinearSolverKind::klu));
   model::WindFarmModel b(p, test_support::solver_options(LinearSolverKind::eigen_lu));
   model::WindFarmModel c(p, test_support::solver_options(LinearSolverKind::gmres));
@@ -121,7 +112,7 @@ TEST(FlowPhysics, LinearSolverBackendsAgree) {
 }
 
 TEST(FlowPhysics, TwoRunsAreBitIdentical) {
-  const auto p = small_farm();
+  const auto p = test_support::small_two_turbine_case();
   for (auto kind : {LinearSolverKind::klu, LinearSolverKind::gmres}) {
     model::WindFarmModel a(p, test_support::solver_options(kind));
     model::WindFarmModel b(p, test_support::solver_options(kind));
@@ -139,7 +130,7 @@ TEST(FlowPhysics, TwoRunsAreBitIdentical) {
 
 TEST(FlowPhysics, SteadyFirstStepConvergesWithPicardIterations) {
   // start_uniform = false: the first step is a steady (tau = inf) Picard solve (spec §5.2).
-  auto p = small_farm();
+  auto p = test_support::small_two_turbine_case();
   p.start_uniform = false;
   model::WindFarmModel m(p, test_support::solver_options(LinearSolverKind::klu));
   auto s = m.initial_state();

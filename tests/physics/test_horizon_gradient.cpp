@@ -6,23 +6,12 @@
 #include <random>
 
 #include "wflab/model/horizon.hpp"
+#include "../support/small_cases.hpp"
 
 using namespace wflab;
 using model::LinearSolverKind;
 
 namespace {
-model::ModelParams small_case() {
-  model::ModelParams p;
-  p.length_x = 1000;
-  p.length_y = 600;
-  p.nx = 20;
-  p.ny = 12;
-  p.rotor_diameter = 100;
-  p.d_lower = 60;  // keep the mixing length on inside this short domain
-  p.d_upper = 600;
-  p.turbines = {{250, 330}, {600, 280}};
-  return p;
-}
 
 model::FlowState developed(const model::ModelParams& p) {
   model::WindFarmModel m(p, {});
@@ -72,7 +61,7 @@ double relative_error(model::HorizonPredictor& h, const model::FlowState& x0, co
 class HorizonGradient : public ::testing::TestWithParam<LinearSolverKind> {};
 
 TEST_P(HorizonGradient, AdjointEqualsFiniteDifferencesForCtAndYaw) {
-  const auto p = small_case();
+  const auto p = test_support::tiny_two_turbine_case();
   model::SolverOptions o;
   o.linear_solver = GetParam();
   model::HorizonPredictor h(p, o);
@@ -90,7 +79,7 @@ INSTANTIATE_TEST_SUITE_P(Backends, HorizonGradient, ::testing::Values(LinearSolv
                          [](const auto& param_info) { return std::string(model::to_string(param_info.param)); });
 
 TEST(HorizonGradient, OneStepHorizonReducesToDTransposeOnes) {
-  const auto p = small_case();
+  const auto p = test_support::tiny_two_turbine_case();
   model::HorizonPredictor h(p, {});
   const auto x0 = developed(p);
   const std::vector<model::TurbineCommands> q = {{{1.9, 2.1}, {0.1, -0.2}}};
@@ -106,7 +95,7 @@ TEST(HorizonGradient, OneStepHorizonReducesToDTransposeOnes) {
 }
 
 TEST(HorizonGradient, SameStateShortcutIsOnlyApproximate) {
-  const auto p = small_case();
+  const auto p = test_support::tiny_two_turbine_case();
   model::HorizonPredictor h(p, {});
   const auto x0 = developed(p);
   std::mt19937 rng(11);

@@ -5,22 +5,11 @@
 #include "wflab/control/ampc_rti.hpp"
 #include "wflab/control/registry.hpp"
 #include "wflab/harness/closed_loop.hpp"
+#include "../../support/small_cases.hpp"
 
 using namespace wflab;
 
 namespace {
-model::ModelParams small_case() {
-  model::ModelParams p;
-  p.length_x = 1000;
-  p.length_y = 600;
-  p.nx = 20;
-  p.ny = 12;
-  p.rotor_diameter = 100;
-  p.d_lower = 60;
-  p.d_upper = 600;
-  p.turbines = {{250, 330}, {600, 300}};
-  return p;
-}
 
 control::ControlSetup setup_for(const model::ModelParams& p) {
   control::ControlSetup s;
@@ -51,7 +40,7 @@ TEST(AmpcRti, ShiftDropsTheFirstInputsAndRepeatsTheLast) {
 }
 
 TEST(AmpcRti, AcceptedSequencesNeverLowerThePredictedHorizonPowerAndStayInBounds) {
-  const auto p = small_case();
+  const auto p = test_support::tiny_two_turbine_case();
   model::WindFarmModel plant(p, {});
   auto state = plant.initial_state();
   for (int k = 0; k < 300; ++k) plant.step(state, model::TurbineCommands::uniform(2, 2.0, 0.0));  // greedy steady
@@ -77,7 +66,7 @@ TEST(AmpcRti, AcceptedSequencesNeverLowerThePredictedHorizonPowerAndStayInBounds
 }
 
 TEST(AmpcRti, PowerRisesWithinTheHorizonFromTheGreedySteadyState) {
-  const auto p = small_case();
+  const auto p = test_support::tiny_two_turbine_case();
   model::WindFarmModel plant(p, {});
   auto state = plant.initial_state();
   const auto greedy = model::TurbineCommands::uniform(2, 2.0, 0.0);
@@ -97,7 +86,7 @@ TEST(AmpcRti, PowerRisesWithinTheHorizonFromTheGreedySteadyState) {
 }
 
 TEST(AmpcRti, ShorterControlHorizonAndFixedStepRuleRun) {
-  const auto p = small_case();
+  const auto p = test_support::tiny_two_turbine_case();
   model::WindFarmModel plant(p, {});
   auto state = plant.initial_state();
   for (int k = 0; k < 200; ++k) plant.step(state, model::TurbineCommands::uniform(2, 2.0, 0.0));
@@ -118,7 +107,7 @@ TEST(AmpcRti, ShorterControlHorizonAndFixedStepRuleRun) {
 }
 
 TEST(AmpcRti, TwoThreadsGiveTheSameTrajectoryAsOne) {
-  const auto p = small_case();
+  const auto p = test_support::tiny_two_turbine_case();
   model::WindFarmModel plant(p, {});
   auto s0 = plant.initial_state();
   for (int k = 0; k < 200; ++k) plant.step(s0, model::TurbineCommands::uniform(2, 2.0, 0.0));
@@ -151,7 +140,7 @@ TEST(AmpcRti, BadSettingsAreRefusedWithKeyAndValue) {
 
 TEST(AmpcRti, RefusesACaseWithAnotherNumberOfTurbines) {
   auto c = ampc({{"horizon_steps", "5"}, {"control_horizon_steps", "5"}});
-  auto setup = setup_for(small_case());
+  auto setup = setup_for(test_support::tiny_two_turbine_case());
   setup.n_turbines = 3;
   EXPECT_THROW(c->reset(setup), ConfigError);
 }

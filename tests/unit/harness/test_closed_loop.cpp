@@ -8,20 +8,11 @@
 #include "wflab/core/error.hpp"
 #include "wflab/harness/closed_loop.hpp"
 #include "wflab/harness/metrics.hpp"
+#include "../../support/small_cases.hpp"
 
 using namespace wflab;
 
 namespace {
-model::ModelParams small_case() {
-  model::ModelParams p;
-  p.length_x = 1500;
-  p.length_y = 800;
-  p.nx = 30;
-  p.ny = 16;
-  p.rotor_diameter = 100;
-  p.turbines = {{300, 420}, {800, 380}};
-  return p;
-}
 
 // Records what it was given; returns a scripted command.
 class Probe final : public control::Controller {
@@ -57,7 +48,7 @@ control::ControlSetup setup_for(const model::ModelParams& p) {
 }  // namespace
 
 TEST(ClosedLoop, ControllerSeesLastStepsPowerAndAppliedInputs) {
-  const auto p = small_case();
+  const auto p = test_support::small_two_turbine_case();
   model::WindFarmModel plant(p, {});
   auto state = plant.initial_state();
   Probe probe;
@@ -87,7 +78,7 @@ TEST(ClosedLoop, ControllerSeesLastStepsPowerAndAppliedInputs) {
 }
 
 TEST(ClosedLoop, NoEstimateUnlessAsked) {
-  const auto p = small_case();
+  const auto p = test_support::small_two_turbine_case();
   model::WindFarmModel plant(p, {});
   auto state = plant.initial_state();
   Probe probe;
@@ -99,7 +90,7 @@ TEST(ClosedLoop, NoEstimateUnlessAsked) {
 }
 
 TEST(ClosedLoop, HarnessClipsOutOfBoundsCommandsAndCountsThem) {
-  const auto p = small_case();
+  const auto p = test_support::small_two_turbine_case();
   model::WindFarmModel plant(p, {});
   auto state = plant.initial_state();
   Probe probe;
@@ -117,7 +108,7 @@ TEST(ClosedLoop, HarnessClipsOutOfBoundsCommandsAndCountsThem) {
 }
 
 TEST(ClosedLoop, NonFiniteOrMissingCommandsAreErrors) {
-  const auto p = small_case();
+  const auto p = test_support::small_two_turbine_case();
   model::WindFarmModel plant(p, {});
   harness::Estimator est("perfect");
   {

@@ -5,20 +5,11 @@
 #include <vector>
 
 #include "wflab/model/wind_farm_model.hpp"
+#include "../../support/small_cases.hpp"
 
 using namespace wflab;
 
 namespace {
-model::ModelParams small_farm() {
-  model::ModelParams p;
-  p.length_x = 1500;
-  p.length_y = 800;
-  p.nx = 30;
-  p.ny = 16;
-  p.rotor_diameter = 100;
-  p.turbines = {{300, 420}, {800, 380}};
-  return p;
-}
 bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
   return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
 }
@@ -29,7 +20,7 @@ bool same_bits(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
 }  // namespace
 
 TEST(WindFarmModel, StateFromVectorRebuildsTheFieldsOfAStep) {
-  model::WindFarmModel m(small_farm(), model::SolverOptions{});
+  model::WindFarmModel m(test_support::small_two_turbine_case(), model::SolverOptions{});
   auto s = m.initial_state();
   const auto cmd = model::TurbineCommands::uniform(2, 2.0, 0.2);
   for (int k = 0; k < 40; ++k) m.step(s, cmd);
@@ -45,7 +36,7 @@ TEST(WindFarmModel, StateFromVectorRebuildsTheFieldsOfAStep) {
 TEST(WindFarmModel, SteppingARebuiltStateIsBitIdentical) {
   model::SolverOptions o;
   o.linear_solver = model::LinearSolverKind::klu;
-  model::WindFarmModel m(small_farm(), o);
+  model::WindFarmModel m(test_support::small_two_turbine_case(), o);
   auto s = m.initial_state();
   const auto cmd = model::TurbineCommands::uniform(2, 1.7, -0.1);
   for (int k = 0; k < 25; ++k) m.step(s, cmd);
