@@ -1,10 +1,13 @@
 #include "wflab/control/ampc_rti.hpp"
 
 #include <algorithm>
+#include <exception>
+#include <limits>
 #include <cmath>
 #include <numbers>
 #include <thread>
 
+#include "wflab/core/error.hpp"
 #include "wflab/core/timer.hpp"
 
 namespace wflab::control {
@@ -89,7 +92,14 @@ void AmpcRti::expand(const std::vector<model::TurbineCommands>& decision,
 double AmpcRti::evaluate(std::size_t worker, const model::FlowState& x0,
                          const std::vector<model::TurbineCommands>& decision) {
   expand(decision, full_[worker]);
-  return workers_[worker]->simulate(x0, full_[worker], false, &base_solutions_);
+  try {
+    return workers_[worker]->simulate(x0, full_[worker], false, &base_solutions_);
+  } catch (const NumericalError&) {
+    // A trial step so large that the predicted flow breaks down is a rejected trial, not a
+    // failure of the controller (STYLE §6): it can never be accepted.
+    failed_trials_.fetch_add(1);
+    return -std::numeric_limits<double>::infinity();
+  }
 }
 
 void AmpcRti::trial_sequence(double alpha_ct, double alpha_yaw, std::vector<model::TurbineCommands>& out) const {
@@ -193,12 +203,23 @@ void AmpcRti::optimise(const model::FlowState& x0) {
           trial_sequence(a_ct * f, a_yaw * f, q[static_cast<std::size_t>(t)]);
         }
         std::vector<std::thread> pool;
+        std::vector<std::exception_ptr> errors(width);
         for (long t = m + 1; t <= last; ++t)
           pool.emplace_back([&, t] {
-            jm[static_cast<std::size_t>(t)] = evaluate(static_cast<std::size_t>(t - m), x0, q[static_cast<std::size_t>(t)]);
+            try {
+              jm[static_cast<std::size_t>(t)] = evaluate(static_cast<std::size_t>(t - m), x0, q[static_cast<std::size_t>(t)]);
+            } catch (...) {
+              errors[static_cast<std::size_t>(t - m)] = std::current_exception();
+            }
           });
-        jm[static_cast<std::size_t>(m)] = evaluate(0, x0, q[static_cast<std::size_t>(m)]);
+        try {
+          jm[static_cast<std::size_t>(m)] = evaluate(0, x0, q[static_cast<std::size_t>(m)]);
+        } catch (...) {
+          errors[0] = std::current_exception();
+        }
         for (auto& th : pool) th.join();
+        for (auto& e : errors)
+          if (e) std::rethrow_exception(e);
         evaluated += last - m + 1;
         for (long t = m; t <= last; ++t) {
           stats_.trials = t;
@@ -227,6 +248,7 @@ void AmpcRti::optimise(const model::FlowState& x0) {
   }
   if (!accepted.empty()) seq_ = std::move(accepted);
   stats_.accepted_power = accepted_power;
+  stats_.failed_trials = failed_trials_.exchange(0);
   stats_.line_search_s = sw.seconds();
   long solves = 0;
   for (auto& w : workers_) solves += w->linear_solves();
@@ -250,7 +272,8 @@ model::TurbineCommands AmpcRti::update(const Measurements& m) {
 
 std::vector<std::string> AmpcRti::signal_names() const {
   return {"horizon_power_Wstep", "accepted_power_Wstep", "trials", "accepted_trial", "forward_simulations",
-          "linear_solves", "forward_s", "adjoint_s", "line_search_s", "krylov_forward", "krylov_adjoint"};
+          "linear_solves", "forward_s", "adjoint_s", "line_search_s", "krylov_forward", "krylov_adjoint",
+          "failed_trials"};
 }
 
 void AmpcRti::signals(std::span<double> out) const {
@@ -258,14 +281,15 @@ void AmpcRti::signals(std::span<double> out) const {
   const double v[] = {s.horizon_power, s.accepted_power, static_cast<double>(s.trials),
                       static_cast<double>(s.accepted_trial), static_cast<double>(s.forward_simulations),
                       static_cast<double>(s.linear_solves), s.forward_s, s.adjoint_s, s.line_search_s,
-                      static_cast<double>(s.krylov_forward), static_cast<double>(s.krylov_adjoint)};
+                      static_cast<double>(s.krylov_forward), static_cast<double>(s.krylov_adjoint),
+                      static_cast<double>(s.failed_trials)};
   std::copy(v, v + std::min<std::size_t>(out.size(), std::size(v)), out.begin());
 }
 
 nlohmann::json AmpcRti::stats() const {
   const auto& s = stats_;
   return {{"forward_simulations", s.forward_simulations}, {"trials", s.trials}, {"linear_solves", s.linear_solves},
-          {"accepted_trial", s.accepted_trial}, {"horizon_power_Wstep", s.horizon_power},
+          {"accepted_trial", s.accepted_trial}, {"failed_trials", s.failed_trials}, {"horizon_power_Wstep", s.horizon_power},
           {"forward_s", s.forward_s}, {"adjoint_s", s.adjoint_s}, {"line_search_s", s.line_search_s}};
 }
 

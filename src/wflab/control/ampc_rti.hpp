@@ -5,6 +5,7 @@
 /// controller's own model from the flow estimate, get the adjoint gradient of the cumulative
 /// power (§2.2), then one projected-gradient step with the author's halving line search (§2.3),
 /// and apply the first input. One RTI iteration per sampling step.
+#include <atomic>
 #include <memory>
 #include <string>
 #include <vector>
@@ -41,6 +42,7 @@ struct AmpcRtiStats {
   double accepted_power = 0;  ///< 𝒥 of the accepted sequence
   double forward_s = 0, adjoint_s = 0, line_search_s = 0;
   long krylov_forward = 0, krylov_adjoint = 0;  ///< Krylov iterations of the base prediction / adjoint
+  long failed_trials = 0;     ///< trial predictions that broke down numerically (rejected)
 };
 
 class AmpcRti final : public Controller {
@@ -84,6 +86,7 @@ class AmpcRti final : public Controller {
   long since_optimise_ = 0;
   std::size_t apply_index_ = 0;
   AmpcRtiStats stats_;
+  std::atomic<long> failed_trials_{0};
 };
 
 }  // namespace wflab::control
