@@ -3,6 +3,7 @@
 #include <functional>
 #include <utility>
 
+#include "wflab/control/esc.hpp"
 #include "wflab/control/fixed.hpp"
 #include "wflab/control/greedy.hpp"
 #include "wflab/io/suggest.hpp"
@@ -22,6 +23,7 @@ const std::vector<std::pair<std::string, Factory>>& registry() {
   static const std::vector<std::pair<std::string, Factory>> r = {
       {"greedy", factory<Greedy>()},
       {"fixed", factory<Fixed>()},
+      {"esc", factory<Esc>()},
   };
   return r;
 }
