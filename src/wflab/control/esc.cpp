@@ -90,10 +90,14 @@ void check_config(const EscConfig& c, Settings& s) {
   }
 }
 
+// Snapped to a 1e-15 rad/s grid (a change of < 1e-15), so that the decimals of the §3.1 table
+// come out as the doubles of their text (0.021, not 0.020999999999999998) in code and in results.
 std::vector<double> linspace(double lo, double hi, std::size_t n) {
   std::vector<double> v(n);
-  for (std::size_t i = 0; i < n; ++i)
-    v[i] = n == 1 ? lo : lo + static_cast<double>(i) * (hi - lo) / static_cast<double>(n - 1);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double x = n == 1 ? lo : lo + static_cast<double>(i) * (hi - lo) / static_cast<double>(n - 1);
+    v[i] = std::round(x * 1e15) / 1e15;
+  }
   return v;
 }
 
@@ -295,6 +299,13 @@ void Esc::signals(std::span<double> out) const {
     out[2 * n_ + i] = grad_ct_[i];
     out[3 * n_ + i] = grad_yaw_[i] * kRadPerDeg;  // per rad -> per deg
   }
+}
+
+MetricsHint Esc::metrics_hint() const {
+  // Fixed step counts, as §5 states them for Δt = 1 s and the paper's frequencies (a common
+  // period of 2π/0.0005 s; 2π/0.006 s for the slowest dither), scaled for another Δt.
+  const auto steps = [&](double seconds) { return std::max(1L, std::lround(seconds / dt_s_)); };
+  return {steps(12566.0), steps(1047.0), {steps(1047.0)}};
 }
 
 nlohmann::json Esc::config_json() const {

@@ -118,6 +118,9 @@ class Esc final : public Controller {
   [[nodiscard]] std::vector<std::string> signal_names() const override;
   void signals(std::span<double> out) const override;
   [[nodiscard]] nlohmann::json config_json() const override;
+  /// controllers.md §5: P̄_final over one common dither period (12 566 s), settling on a 1047 s
+  /// moving average (one period of the slowest dither), the gain over 1047 s also reported.
+  [[nodiscard]] MetricsHint metrics_hint() const override;
 
   [[nodiscard]] const EscConfig& config() const noexcept { return config_; }
   [[nodiscard]] const EscCoefficients& coefficients() const noexcept { return coeff_; }

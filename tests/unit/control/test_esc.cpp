@@ -17,6 +17,7 @@
 #include "wflab/control/filters.hpp"
 #include "wflab/control/registry.hpp"
 #include "wflab/core/error.hpp"
+#include "wflab/io/controller_config.hpp"
 
 using namespace wflab;
 using control::ControlSetup;
@@ -433,10 +434,11 @@ TEST(Esc, BackwardEulerFiltersAreAnOption) {
 TEST(Esc, SpreadFrequenciesAreTheSpecTable) {
   Esc esc{EscConfig{}};
   esc.reset(setup_for(9));
-  for (std::size_t i = 0; i < 9; ++i) {
-    EXPECT_NEAR(esc.yaw_frequencies()[i], 0.006 + 0.001 * static_cast<double>(i), 1e-17);
-    EXPECT_NEAR(esc.ct_frequencies()[i], 0.015 + 0.0015 * static_cast<double>(i), 1e-17);
-  }
+  // Exactly the decimals of the table.
+  EXPECT_EQ(esc.yaw_frequencies(),
+            (std::vector<double>{0.006, 0.007, 0.008, 0.009, 0.010, 0.011, 0.012, 0.013, 0.014}));
+  EXPECT_EQ(esc.ct_frequencies(),
+            (std::vector<double>{0.0150, 0.0165, 0.0180, 0.0195, 0.0210, 0.0225, 0.0240, 0.0255, 0.0270}));
   const auto j = esc.config_json();
   EXPECT_EQ(j["frequency_set"], "spread");
   EXPECT_EQ(j["resolved_freq_yaw_rad_s"].size(), 9u);
@@ -453,11 +455,12 @@ TEST(Esc, LiteralFrequenciesCollideAsTheSpecSays) {
   auto c = control::make_controller("esc", s);
   c->reset(setup_for(9));
   auto& esc = dynamic_cast<Esc&>(*c);
-  EXPECT_NEAR(esc.ct_frequencies()[0], 0.012, 1e-17);
-  EXPECT_NEAR(esc.ct_frequencies()[8], 0.028, 1e-17);
-  EXPECT_NEAR(esc.ct_frequencies()[0], esc.yaw_frequencies()[6], 1e-17);  // 0.012
-  EXPECT_NEAR(esc.ct_frequencies()[1], esc.yaw_frequencies()[8], 1e-17);  // 0.014
-  for (std::size_t i = 0; i < 9; ++i) EXPECT_NEAR(esc.ct_frequencies()[i], 2 * esc.yaw_frequencies()[i], 1e-17);
+  EXPECT_EQ(esc.ct_frequencies(),
+            (std::vector<double>{0.012, 0.014, 0.016, 0.018, 0.020, 0.022, 0.024, 0.026, 0.028}));
+  EXPECT_EQ(esc.ct_frequencies()[0], esc.yaw_frequencies()[6]);  // 0.012
+  EXPECT_EQ(esc.ct_frequencies()[1], esc.yaw_frequencies()[8]);  // 0.014
+  // ... and every C'_T channel is the second harmonic of the same turbine's yaw channel.
+  for (std::size_t i = 0; i < 9; ++i) EXPECT_EQ(esc.ct_frequencies()[i], 2 * esc.yaw_frequencies()[i]);
 }
 
 TEST(Esc, ExplicitFrequencyListsAreUsed) {
@@ -470,6 +473,15 @@ TEST(Esc, ExplicitFrequencyListsAreUsed) {
   EXPECT_EQ(esc.yaw_frequencies(), (std::vector<double>{0.01, 0.02}));
   EXPECT_EQ(esc.ct_frequencies(), (std::vector<double>{0.03, 0.04}));
   EXPECT_EQ(esc.config_json()["frequency_set"], "explicit");
+}
+
+// The shipped controller config states every default (controllers.md §7).
+TEST(Esc, ShippedConfigFileIsTheDefaults) {
+  auto settings = io::load_controller_settings(std::string(WFLAB_SOURCE_DIR) + "/cases/controllers/esc.yaml", "esc");
+  auto from_file = control::make_controller("esc", settings);
+  Esc defaults{EscConfig{}};
+  EXPECT_EQ(from_file->config_json(), defaults.config_json());
+  EXPECT_EQ(settings.values().size(), 10u);  // every key of EscConfig but the explicit lists
 }
 
 TEST(Esc, SignalNamesCarryUnits) {
