@@ -103,6 +103,21 @@ FlowState WindFarmModel::state_from_vector(const Eigen::VectorXd& x) const {
   return s;
 }
 
+void WindFarmModel::solve_transposed(const FlowState& at, const Eigen::VectorXd& rhs, Eigen::VectorXd& x) {
+  if (zero_commands_.ct_prime.size() != rotors_.size())
+    zero_commands_ = TurbineCommands::uniform(rotors_.size(), 0.0, 0.0);
+  disc_.assemble(at.u, at.v, at.u, at.v, true, zero_commands_);
+  try {
+    solver_->factorize(disc_.matrix());
+    solver_->solve_transposed(rhs, x);
+  } catch (const solver::LinearSolverFailure& e) {
+    throw NumericalError(at.step, at.time_s, "transposed linear solve (" + std::string(solver_->name()) + ")", e.what());
+  }
+  for (int r = 0; r < x.size(); ++r)
+    if (!std::isfinite(x[r]))
+      throw NumericalError(at.step, at.time_s, "transposed linear solve: " + unknown_name(r), "non-finite value");
+}
+
 TurbineOutputs WindFarmModel::outputs(const FlowState& state, const TurbineCommands& commands) const {
   TurbineOutputs out;
   out.power.resize(rotors_.size());
@@ -154,7 +169,8 @@ void WindFarmModel::check_solution(const Eigen::VectorXd& x, const FlowState& st
   }
 }
 
-TurbineOutputs WindFarmModel::step(FlowState& state, const TurbineCommands& commands) {
+TurbineOutputs WindFarmModel::step(FlowState& state, const TurbineCommands& commands,
+                                   const Eigen::VectorXd* initial_guess) {
   const std::size_t nt = rotors_.size();
   if (commands.ct_prime.size() != nt || commands.yaw.size() != nt) {
     throw ConfigError("commands", std::to_string(commands.ct_prime.size()) + " C'_T and " +
@@ -201,7 +217,7 @@ TurbineOutputs WindFarmModel::step(FlowState& state, const TurbineCommands& comm
     check_system(k, t_next);
     try {
       solver_->factorize(disc_.matrix());
-      solution_ = work.x;  // initial guess for iterative backends
+      solution_ = (initial_guess && it == 1) ? *initial_guess : work.x;  // for iterative backends
       solver_->solve(disc_.rhs(), solution_);
     } catch (const solver::LinearSolverFailure& e) {
       throw NumericalError(k, t_next, "linear solve (" + std::string(solver_->name()) + ")", e.what());

@@ -46,7 +46,15 @@ class WindFarmModel {
   /// @throws ConfigError if commands do not have one entry per turbine.
   /// @throws NumericalError (step, time, where) on a non-finite input/output or a failed solve;
   /// state is then left unchanged.
-  TurbineOutputs step(FlowState& state, const TurbineCommands& commands);
+  /// @param initial_guess if given, the iterative backend starts from it instead of state.x
+  /// (a prediction warm-started from a nearby trajectory); direct backends ignore it.
+  TurbineOutputs step(FlowState& state, const TurbineCommands& commands,
+                      const Eigen::VectorXd* initial_guess = nullptr);
+
+  /// Solves E(at)ᵀ x = rhs with this model's linear solver (adjoints, controllers.md §2.2); x is
+  /// the initial guess on entry (used by the iterative backend). E depends only on the fields.
+  /// @throws NumericalError if the solve fails.
+  void solve_transposed(const FlowState& at, const Eigen::VectorXd& rhs, Eigen::VectorXd& x);
 
   /// Gathers the unknowns from field arrays into X ordering (p from the p field, which the ghost
   /// update has partly overwritten: this is not the solution vector, see FlowState::x).
@@ -80,6 +88,7 @@ class WindFarmModel {
   FlowState work_;                // scratch: the state being advanced
   std::vector<double> u_time_;    // scratch: u^k for Picard iterations > 1
   std::vector<double> v_time_;
+  TurbineCommands zero_commands_;  // E does not depend on the commands
 };
 
 }  // namespace wflab::model
