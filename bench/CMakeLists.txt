@@ -7,3 +7,5 @@ target_include_directories(linearization_benchmark PRIVATE ${CMAKE_SOURCE_DIR}/t
 add_executable(ampc_benchmark micro/ampc_benchmark.cpp)
 target_link_libraries(ampc_benchmark PRIVATE wflab::wflab wflab_warnings benchmark::benchmark)
 target_include_directories(ampc_benchmark PRIVATE ${CMAKE_SOURCE_DIR}/tests)
+add_executable(esc_benchmark micro/esc_benchmark.cpp)
+target_link_libraries(esc_benchmark PRIVATE wflab::wflab wflab_warnings benchmark::benchmark)

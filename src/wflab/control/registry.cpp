@@ -4,6 +4,7 @@
 #include <utility>
 
 #include "wflab/control/ampc_rti.hpp"
+#include "wflab/control/esc.hpp"
 #include "wflab/control/fixed.hpp"
 #include "wflab/control/greedy.hpp"
 #include "wflab/io/suggest.hpp"
@@ -24,6 +25,7 @@ const std::vector<std::pair<std::string, Factory>>& registry() {
       {"greedy", factory<Greedy>()},
       {"fixed", factory<Fixed>()},
       {"ampc_rti", factory<AmpcRti>()},
+      {"esc", factory<Esc>()},
   };
   return r;
 }
