@@ -3,6 +3,8 @@
 #include <functional>
 #include <utility>
 
+#include "wflab/control/ampc_rti.hpp"
+#include "wflab/control/esc.hpp"
 #include "wflab/control/fixed.hpp"
 #include "wflab/control/greedy.hpp"
 #include "wflab/control/sfo.hpp"
@@ -24,6 +26,8 @@ const std::vector<std::pair<std::string, Factory>>& registry() {
       {"greedy", factory<Greedy>()},
       {"fixed", factory<Fixed>()},
       {"sfo", factory<Sfo>()},
+      {"ampc_rti", factory<AmpcRti>()},
+      {"esc", factory<Esc>()},
   };
   return r;
 }

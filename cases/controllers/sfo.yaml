@@ -1,0 +1,15 @@
+# SFO with the paper's settings ([BENCH] §4.1) and the spec's proposals (controllers.md §1, §7).
+#   wflab run --case cases/paper_3x3.yaml --load-state SPINUP.ckp --controller sfo \
+#             --controller-config cases/controllers/sfo.yaml --duration 10000 --out OUT
+# Every key is shown with its default; --set step_yaw_deg=30 gives the fast run of §1.3.
+sfo:
+  p_ref_w: 18.0e6               # P_ref [W]
+  mu: 2.8e-3                    # weight of ||C'_T||^2
+  mu_yaw_per_deg2: 1.5e-5       # weight of ||yaw_deg||^2 [1/deg^2]
+  step_ct: 0.3                  # alpha_nu
+  step_yaw_deg: 10              # alpha_gamma of yaw_deg <- yaw_deg - alpha dJ/dyaw_deg [deg^2]
+  plant_steps_per_update: 1     # one update every T plant steps
+  relinearize_every: 1          # fresh S every M updates (multi-timescale SFO, §1.4)
+  sensitivity_solve: forward    # forward (2N solves, S kept) | adjoint (one transposed solve)
+  output_jacobian: exact        # exact | simplified (the author's surrogate power)
+  adjoint_refactor_every: 1     # extension: with adjoint, factorize K every R calls, refine in between
