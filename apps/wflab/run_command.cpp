@@ -122,7 +122,17 @@ int run_command(const RunOptions& o) {
     progress.update(label, k, total, buf);
   };
   const Stopwatch wall;
-  const auto rec = harness::run_closed_loop(plant, state, *controller, estimator, setup, steps, recorder, on_step);
+  harness::ClosedLoopRecord rec;
+  try {
+    rec = harness::run_closed_loop(plant, state, *controller, estimator, setup, steps, recorder, on_step);
+  } catch (const NumericalError&) {
+    // No results; the steps before the failure go to a file named as what it is, for diagnosis.
+    progress.finish();
+    const auto partial = out_dir / "failed_run_steps_before_failure.csv";
+    recorder.write_csv(partial);
+    if (!o.quiet) std::fprintf(stderr, "wflab run: the %zu steps before the failure: %s\n", recorder.n_rows(), partial.c_str());
+    throw;
+  }
   const double wall_s = wall.seconds();
   progress.finish();
 

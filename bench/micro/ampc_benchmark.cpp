@@ -24,6 +24,7 @@ void BM_AmpcRtiUpdate(benchmark::State& st) {
   const auto p = test_support::paper_params();
   control::Settings s("ampc_rti");
   s.set("threads", std::to_string(st.range(0)));
+  if (st.range(1) > 0) s.set("krylov_rel_tol", "1e-" + std::to_string(st.range(1)));
   auto c = control::make_controller("ampc_rti", s);
   control::ControlSetup setup;
   setup.n_turbines = 9;
@@ -54,6 +55,8 @@ void BM_AmpcRtiUpdate(benchmark::State& st) {
 }
 }  // namespace
 
-BENCHMARK(BM_AmpcRtiUpdate)->Arg(1)->Arg(2)->Iterations(10)->Unit(benchmark::kMillisecond);
+// Args: threads, prediction tolerance 1e-N (0: the case's, 1e-13).
+BENCHMARK(BM_AmpcRtiUpdate)->ArgNames({"threads", "tol_exp"})->Args({1, 0})->Args({2, 0})->Args({1, 10})->Args({2, 10})
+    ->Iterations(10)->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

@@ -246,6 +246,14 @@ TEST_F(Cli, NumericalFailureExitsWithCode3AndWritesNoResults) {
   EXPECT_NE(r.output.find("momentum equation at u["), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(path("out/timeseries.csv")));
   EXPECT_FALSE(fs::exists(path("out/summary.json")));
+  // The steps before the failure are kept for diagnosis, in a file named as what it is.
+  std::ifstream partial(path("out/failed_run_steps_before_failure.csv"));
+  ASSERT_TRUE(partial.good());
+  std::string line;
+  long rows = -1;
+  while (std::getline(partial, line)) ++rows;
+  EXPECT_GT(rows, 100);
+  EXPECT_LT(rows, 1000);
 }
 
 TEST_F(Cli, ControllersAreChosenByNameAndConfiguredStrictly) {

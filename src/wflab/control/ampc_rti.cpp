@@ -37,6 +37,7 @@ AmpcRti::AmpcRti(Settings& s) {
   c.fixed_step_ct = s.get_double("fixed_step_ct", c.fixed_step_ct);
   c.fixed_step_yaw_deg = s.get_double("fixed_step_yaw_deg", c.fixed_step_yaw_deg);
   c.threads = s.get_int("threads", c.threads);
+  c.krylov_rel_tol = s.get_double("krylov_rel_tol", c.krylov_rel_tol);
   auto str = [](auto v) { return std::to_string(v); };
   if (c.horizon_steps < 1) s.add_issue("horizon_steps", str(c.horizon_steps), "an integer >= 1 (N_p)");
   if (c.control_horizon_steps < 1 || c.control_horizon_steps > c.horizon_steps)
@@ -50,6 +51,8 @@ AmpcRti::AmpcRti(Settings& s) {
   if (!(c.fixed_step_ct >= 0)) s.add_issue("fixed_step_ct", str(c.fixed_step_ct), "a step >= 0");
   if (!(c.fixed_step_yaw_deg >= 0)) s.add_issue("fixed_step_yaw_deg", str(c.fixed_step_yaw_deg), "a step in degrees >= 0");
   if (c.threads < 1 || c.threads > 2) s.add_issue("threads", str(c.threads), "1 or 2");
+  if (!(c.krylov_rel_tol == 0 || (c.krylov_rel_tol >= 1e-16 && c.krylov_rel_tol <= 1e-4)))
+    s.add_issue("krylov_rel_tol", str(c.krylov_rel_tol), "0 (the case's solver.krylov_rel_tol) or a relative residual in [1e-16, 1e-4]");
   adjoint_.author_indexing = c.adjoint_indexing == "author";
   adjoint_.convective_jacobian_at_next_state = c.convective_jacobian_at == "next_state";
 }
@@ -59,8 +62,10 @@ AmpcRti::~AmpcRti() = default;
 void AmpcRti::reset(const ControlSetup& setup) {
   setup_ = setup;
   workers_.clear();
+  model::SolverOptions options = setup.solver_options;
+  if (config_.krylov_rel_tol > 0) options.krylov_rel_tol = config_.krylov_rel_tol;
   for (long w = 0; w < config_.threads; ++w)
-    workers_.push_back(std::make_unique<model::HorizonPredictor>(setup.model_params, setup.solver_options));
+    workers_.push_back(std::make_unique<model::HorizonPredictor>(setup.model_params, options));
   if (workers_.front()->num_turbines() != setup.n_turbines)
     throw ConfigError("ampc_rti", std::to_string(setup.n_turbines) + " turbines",
                       "a case whose model has the controller's number of turbines (" +
@@ -70,6 +75,8 @@ void AmpcRti::reset(const ControlSetup& setup) {
   project_onto_bounds(seq_.front(), setup.bounds);
   for (auto& q : seq_) q = seq_.front();
   full_.assign(workers_.size(), {});
+  base_solutions_.clear();
+  warm_.clear();
   first_ = true;
   since_optimise_ = 0;
   apply_index_ = 0;
@@ -90,10 +97,13 @@ void AmpcRti::expand(const std::vector<model::TurbineCommands>& decision,
 }
 
 double AmpcRti::evaluate(std::size_t worker, const model::FlowState& x0,
-                         const std::vector<model::TurbineCommands>& decision) {
+                         const std::vector<model::TurbineCommands>& decision, std::vector<Eigen::VectorXd>& solutions) {
   expand(decision, full_[worker]);
   try {
-    return workers_[worker]->simulate(x0, full_[worker], false, &base_solutions_);
+    // Guesses: the base trajectory moved by the trial's offset from it (model/horizon.hpp).
+    const double j = workers_[worker]->simulate(x0, full_[worker], false, &base_solutions_, true);
+    solutions = workers_[worker]->solutions();
+    return j;
   } catch (const NumericalError&) {
     // A trial step so large that the predicted flow breaks down is a rejected trial, not a
     // failure of the controller (STYLE §6): it can never be accepted.
@@ -128,16 +138,16 @@ void AmpcRti::optimise(const model::FlowState& x0) {
   const long k0 = workers_[0]->krylov_iterations();
   Stopwatch sw;
   expand(seq_, full_[0]);
-  // Warm starts from the previous base prediction, one step later (it was made one step ago).
-  const bool warm = base_solutions_.size() + 1 == full_[0].size();
+  // Warm starts: the trajectory the applied input came from (the previous call's accepted
+  // trial, or its base), one step later.
+  const bool warm = warm_.size() + 1 == full_[0].size();
   if (warm && since_optimise_ > 0) {
-    const std::size_t r = std::min<std::size_t>(static_cast<std::size_t>(config_.receding_steps), base_solutions_.size());
-    std::rotate(base_solutions_.begin(), base_solutions_.begin() + static_cast<std::ptrdiff_t>(r), base_solutions_.end());
-    for (std::size_t j = base_solutions_.size() - r; j < base_solutions_.size(); ++j)
-      base_solutions_[j] = base_solutions_[base_solutions_.size() - r - 1];
+    const std::size_t r = std::min<std::size_t>(static_cast<std::size_t>(config_.receding_steps), warm_.size());
+    std::rotate(warm_.begin(), warm_.begin() + static_cast<std::ptrdiff_t>(r), warm_.end());
+    for (std::size_t j = warm_.size() - r; j < warm_.size(); ++j) warm_[j] = warm_[warm_.size() - r - 1];
     workers_[0]->shift_adjoint_warm_start(r);
   }
-  const double j0 = workers_[0]->simulate(x0, full_[0], true, warm ? &base_solutions_ : nullptr);
+  const double j0 = workers_[0]->simulate(x0, full_[0], true, warm ? &warm_ : nullptr, true);
   base_solutions_ = workers_[0]->solutions();
   stats_.krylov_forward = workers_[0]->krylov_iterations() - k0;
   stats_.forward_s = sw.seconds();
@@ -157,6 +167,7 @@ void AmpcRti::optimise(const model::FlowState& x0) {
   prev_base_ = j0;
   std::vector<model::TurbineCommands> accepted;
   double accepted_power = j0;
+  bool warm_from_trial = false;  // warm_ holds the accepted trial's trajectory
   if (shortcut) {
     alpha_ct_ = alpha_ct0_;
     alpha_yaw_ = alpha_yaw0_;
@@ -191,6 +202,7 @@ void AmpcRti::optimise(const model::FlowState& x0) {
       const long m_max = config_.max_trials;
       std::vector<std::vector<model::TurbineCommands>> q(static_cast<std::size_t>(m_max) + 1);
       std::vector<double> jm(static_cast<std::size_t>(m_max) + 1, 0.0);
+      trial_solutions_.resize(static_cast<std::size_t>(m_max) + 1);
       jm[0] = j0;
       long stop = 0;        // m at which the rule stopped (0: ran out of trials)
       long evaluated = 0;   // trials simulated (speculative ones included)
@@ -207,13 +219,14 @@ void AmpcRti::optimise(const model::FlowState& x0) {
         for (long t = m + 1; t <= last; ++t)
           pool.emplace_back([&, t] {
             try {
-              jm[static_cast<std::size_t>(t)] = evaluate(static_cast<std::size_t>(t - m), x0, q[static_cast<std::size_t>(t)]);
+              jm[static_cast<std::size_t>(t)] = evaluate(static_cast<std::size_t>(t - m), x0, q[static_cast<std::size_t>(t)],
+                                                        trial_solutions_[static_cast<std::size_t>(t)]);
             } catch (...) {
               errors[static_cast<std::size_t>(t - m)] = std::current_exception();
             }
           });
         try {
-          jm[static_cast<std::size_t>(m)] = evaluate(0, x0, q[static_cast<std::size_t>(m)]);
+          jm[static_cast<std::size_t>(m)] = evaluate(0, x0, q[static_cast<std::size_t>(m)], trial_solutions_[static_cast<std::size_t>(m)]);
         } catch (...) {
           errors[0] = std::current_exception();
         }
@@ -236,10 +249,14 @@ void AmpcRti::optimise(const model::FlowState& x0) {
       stats_.forward_simulations += evaluated;
       if (stop > 0) {
         accepted = std::move(q[static_cast<std::size_t>(stop - 1)]);
+        warm_.swap(trial_solutions_[static_cast<std::size_t>(stop - 1)]);
+        warm_from_trial = true;
         accepted_power = jm[static_cast<std::size_t>(stop - 1)];
         stats_.accepted_trial = stop - 1;
       } else if (jm[static_cast<std::size_t>(m_max)] > j0) {
         accepted = std::move(q[static_cast<std::size_t>(m_max)]);
+        warm_.swap(trial_solutions_[static_cast<std::size_t>(m_max)]);
+        warm_from_trial = true;
         accepted_power = jm[static_cast<std::size_t>(m_max)];
         stats_.accepted_trial = m_max;
       }
@@ -247,6 +264,7 @@ void AmpcRti::optimise(const model::FlowState& x0) {
     first_ = false;
   }
   if (!accepted.empty()) seq_ = std::move(accepted);
+  if (!warm_from_trial) warm_ = base_solutions_;
   stats_.accepted_power = accepted_power;
   stats_.failed_trials = failed_trials_.exchange(0);
   stats_.line_search_s = sw.seconds();
@@ -299,7 +317,8 @@ nlohmann::json AmpcRti::config_json() const {
           {"receding_steps", c.receding_steps}, {"step_rule", c.step_rule}, {"init_step_ct", c.init_step_ct},
           {"init_step_yaw_deg", c.init_step_yaw_deg}, {"max_trials", c.max_trials}, {"dp_norm", c.dp_norm},
           {"adjoint_indexing", c.adjoint_indexing}, {"convective_jacobian_at", c.convective_jacobian_at},
-          {"fixed_step_ct", c.fixed_step_ct}, {"fixed_step_yaw_deg", c.fixed_step_yaw_deg}, {"threads", c.threads}};
+          {"fixed_step_ct", c.fixed_step_ct}, {"fixed_step_yaw_deg", c.fixed_step_yaw_deg}, {"threads", c.threads},
+          {"krylov_rel_tol", c.krylov_rel_tol > 0 ? c.krylov_rel_tol : setup_.solver_options.krylov_rel_tol}};
 }
 
 }  // namespace wflab::control

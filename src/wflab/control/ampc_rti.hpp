@@ -30,6 +30,9 @@ struct AmpcRtiConfig {
   double fixed_step_ct = 0.05;       ///< step_rule fixed: C'_T step [-]
   double fixed_step_yaw_deg = 0.5;   ///< step_rule fixed: yaw step [deg]
   long threads = 2;                  ///< line-search trials evaluated concurrently (1 or 2)
+  /// Relative residual of the prediction's and adjoint's iterative solves (GMRES backend);
+  /// 0 = the case's solver.krylov_rel_tol (the plant's).
+  double krylov_rel_tol = 0.0;
 };
 
 /// Counters of one update (stats()).
@@ -68,7 +71,8 @@ class AmpcRti final : public Controller {
  private:
   void optimise(const model::FlowState& x0);
   void expand(const std::vector<model::TurbineCommands>& decision, std::vector<model::TurbineCommands>& full) const;
-  double evaluate(std::size_t worker, const model::FlowState& x0, const std::vector<model::TurbineCommands>& decision);
+  double evaluate(std::size_t worker, const model::FlowState& x0, const std::vector<model::TurbineCommands>& decision,
+                  std::vector<Eigen::VectorXd>& solutions);
   void trial_sequence(double alpha_ct, double alpha_yaw, std::vector<model::TurbineCommands>& out) const;
 
   AmpcRtiConfig config_;
@@ -78,7 +82,9 @@ class AmpcRti final : public Controller {
   std::vector<model::TurbineCommands> seq_;                        // decision sequence q_0..q_{Nc-1}
   std::vector<std::vector<model::TurbineCommands>> full_;          // per worker: expanded to N_p
   std::vector<Eigen::VectorXd> grad_full_;
-  std::vector<Eigen::VectorXd> base_solutions_;  // X_1..X_{Np-1} of the base prediction: warm starts
+  std::vector<Eigen::VectorXd> base_solutions_;  // X_1..X_{Np-1} of the base prediction: the trials' guesses
+  std::vector<std::vector<Eigen::VectorXd>> trial_solutions_;  // X_1..X_{Np-1} of each trial
+  std::vector<Eigen::VectorXd> warm_;  // trajectory of the sequence kept: the next base prediction's guesses
   std::vector<Eigen::VectorXd> grad_;                              // per decision variable (yaw per deg)
   double alpha_ct_ = 0, alpha_yaw_ = 0, alpha_ct0_ = 0, alpha_yaw0_ = 0;
   bool first_ = true;

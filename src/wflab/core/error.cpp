@@ -45,6 +45,7 @@ NumericalError::NumericalError(long step, double time_s, std::string where, std:
     : std::runtime_error(numerical_message(step, time_s, where, detail)),
       step_(step),
       time_s_(time_s),
-      where_(std::move(where)) {}
+      where_(std::move(where)),
+      detail_(std::move(detail)) {}
 
 }  // namespace wflab

@@ -36,11 +36,13 @@ class NumericalError : public std::runtime_error {
   [[nodiscard]] long step() const noexcept { return step_; }
   [[nodiscard]] double time_s() const noexcept { return time_s_; }
   [[nodiscard]] const std::string& where() const noexcept { return where_; }
+  [[nodiscard]] const std::string& detail() const noexcept { return detail_; }
 
  private:
   long step_;
   double time_s_;
   std::string where_;
+  std::string detail_;
 };
 
 }  // namespace wflab

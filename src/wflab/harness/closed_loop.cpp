@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 #include <string>
 
 #include "wflab/core/error.hpp"
@@ -56,7 +57,15 @@ ClosedLoopRecord run_closed_loop(model::WindFarmModel& plant, model::FlowState& 
     m.flow_estimate = wants_estimate ? &estimator.estimate(state) : nullptr;
 
     const Stopwatch sw;
-    model::TurbineCommands q = controller.update(m);
+    model::TurbineCommands q;
+    try {
+      q = controller.update(m);
+    } catch (const NumericalError& e) {  // inside the controller's own model: say so, at plant time
+      std::ostringstream where;
+      where << "controller " << controller.name() << " (its own prediction, at predicted step " << e.step()
+            << ", t = " << e.time_s() << " s: " << e.where() << ")";
+      throw NumericalError(state.step + 1, state.time_s + plant.params().dt, where.str(), e.detail());
+    }
     const double update_s = sw.seconds();
 
     if (q.ct_prime.size() != n || q.yaw.size() != n) {

@@ -12,7 +12,7 @@ HorizonPredictor::HorizonPredictor(const ModelParams& params, const SolverOption
 }
 
 double HorizonPredictor::simulate(const FlowState& x0, std::span<const TurbineCommands> q, bool store,
-                                  const std::vector<Eigen::VectorXd>* guesses) {
+                                  const std::vector<Eigen::VectorXd>* guesses, bool shifted) {
   const std::size_t np = q.size();
   WFLAB_DEMAND(np >= 1);
   WFLAB_DEMAND(!guesses || guesses->size() + 1 >= np);
@@ -26,7 +26,14 @@ double HorizonPredictor::simulate(const FlowState& x0, std::span<const TurbineCo
     if (j + 1 == np) {
       total += model_.outputs(work_, q[j]).total_power();
     } else {
-      total += model_.step(work_, q[j], guesses ? &(*guesses)[j] : nullptr).total_power();
+      const Eigen::VectorXd* guess = nullptr;
+      if (guesses && shifted) {
+        guess_ = (*guesses)[j] + work_.x - (j == 0 ? x0.x : (*guesses)[j - 1]);
+        guess = &guess_;
+      } else if (guesses) {
+        guess = &(*guesses)[j];
+      }
+      total += model_.step(work_, q[j], guess).total_power();
       solutions_[j] = work_.x;
       ++solves_;
       krylov_ += model_.last_solve_stats().iterations;
@@ -62,8 +69,18 @@ void HorizonPredictor::gradient(std::span<const TurbineCommands> q, const Adjoin
       const FlowState& y = o.convective_jacobian_at_next_state ? traj_[jj + 1] : xj;
       rhs_.noalias() += lin_.assemble_state_matrix(xj, q[jj], y.x).transpose() * psi_next_;
     }
-    // Warm start: the previous call's ψ_j (shifted), else the later adjoint ψ_{j+1}.
-    psi_ = have_warm ? psi_store_[jj] : psi_next_;
+    // Warm start: the later adjoint ψ_{j+1} of this sweep, moved by the difference ψ_j − ψ_{j+1}
+    // of the previous call's sweep (shifted) when there is one. (The previous ψ_j alone is a poor
+    // guess: the inputs change between calls and the horizon's end moves.)
+    if (have_warm) {
+      if (jj + 1 < np)
+        psi_ = psi_next_ + psi_store_[jj] - psi_old_next_;
+      else
+        psi_ = psi_store_[jj];
+      psi_old_next_ = psi_store_[jj];  // the previous call's ψ_j, before it is overwritten
+    } else {
+      psi_ = psi_next_;
+    }
     model_.solve_transposed(traj_[jj - 1], rhs_, psi_);
     ++solves_;
     krylov_ += model_.last_solve_stats().iterations;

@@ -40,12 +40,15 @@ class HorizonPredictor {
   /// state's power needs no solve). With store = true the trajectory X_0..X_{Np-1} is kept for
   /// gradient(). The first step of a state that has never been stepped is not relaxed here
   /// (unlike the plant's very first step, spec §5.2): predictions start from developed flows.
-  /// guesses (optional, >= Q.size() - 1 entries): initial guesses for the solves, guesses[j] for
-  /// the solve of step j (X_{j+1}); only the iterative backend uses them, and the result is a
-  /// converged solve either way. solutions() afterwards holds X_1..X_{Np-1} of this simulation.
+  /// guesses (optional, >= Q.size() - 1 entries): a reference trajectory G_1..G_{Np-1} (e.g. a
+  /// neighbouring prediction) for the initial guesses of the solves; only the iterative backend
+  /// uses them, and the result is a converged solve either way. With `shifted` the guess of
+  /// X_{j+1} is G_{j+1} + (X_j − G_j) (G_0 = x0): the reference moved by this trajectory's
+  /// current offset from it, which for a nearby input sequence is far closer than G_{j+1}.
+  /// solutions() afterwards holds X_1..X_{Np-1} of this simulation.
   /// @throws NumericalError from the model.
   double simulate(const FlowState& x0, std::span<const TurbineCommands> q, bool store,
-                  const std::vector<Eigen::VectorXd>* guesses = nullptr);
+                  const std::vector<Eigen::VectorXd>* guesses = nullptr, bool shifted = false);
   /// The solutions of the last simulate(): solutions()[j] = X_{j+1}.
   [[nodiscard]] const std::vector<Eigen::VectorXd>& solutions() const { return solutions_; }
 
@@ -70,7 +73,7 @@ class HorizonPredictor {
   FlowState work_;
   std::vector<Eigen::VectorXd> solutions_;
   std::vector<Eigen::VectorXd> psi_store_;  // ψ_1..ψ_{Np-1} of the last gradient, warm starts of the next
-  Eigen::VectorXd psi_next_, psi_, rhs_, ones_;
+  Eigen::VectorXd psi_next_, psi_, psi_old_next_, rhs_, ones_, guess_;
   long solves_ = 0;
   long krylov_ = 0;
 };

@@ -142,13 +142,42 @@ void GmresBlockSolver::build_preconditioner() {
   for (const auto& t : schur_terms_) sv[t.s_slot] += av[t.h_slot] * dinv_[t.vel_row] * av[t.g_slot];
   schur_.factorize(s_);
   preconditioner_ready_ = schur_.info() == Eigen::Success;
+  if (preconditioner_ready_) {
+    const auto& p = schur_.permutationP().indices();
+    chol_perm_.assign(p.data(), p.data() + p.size());
+    chol_work_.resize(npres_);
+  }
+}
+
+void GmresBlockSolver::schur_solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) {
+  // S = Pᵀ L Lᵀ P: y = P b, L z = y, Lᵀ w = z, x = Pᵀ w. L is compressed by columns, lower,
+  // with the diagonal first in each column.
+  const SparseMatrix& l = schur_.matrixL().nestedExpression();
+  const int* outer = l.outerIndexPtr();
+  const int* inner = l.innerIndexPtr();
+  const double* val = l.valuePtr();
+  const int n = npres_;
+  double* y = chol_work_.data();
+  for (int i = 0; i < n; ++i) y[chol_perm_[static_cast<std::size_t>(i)]] = b[i];
+  for (int j = 0; j < n; ++j) {
+    const double yj = y[j] / val[outer[j]];
+    y[j] = yj;
+    for (int k = outer[j] + 1; k < outer[j + 1]; ++k) y[inner[k]] -= val[k] * yj;
+  }
+  for (int j = n - 1; j >= 0; --j) {
+    double s = y[j];
+    for (int k = outer[j] + 1; k < outer[j + 1]; ++k) s -= val[k] * y[inner[k]];
+    y[j] = s / val[outer[j]];
+  }
+  for (int i = 0; i < n; ++i) x[i] = y[chol_perm_[static_cast<std::size_t>(i)]];
 }
 
 void GmresBlockSolver::apply_preconditioner(const Eigen::VectorXd& r, Eigen::VectorXd& z) {
   tmp_u_ = dinv_.cwiseProduct(r.head(nvel_));
   tmp_p_.noalias() = h_ * tmp_u_;
   tmp_p_ -= r.tail(npres_);
-  z.tail(npres_) = schur_.solve(tmp_p_);
+  schur_solve(tmp_p_, tmp_p_);
+  z.tail(npres_) = tmp_p_;
   z.head(nvel_).noalias() = g_ * z.tail(npres_);
   z.head(nvel_) = tmp_u_ - dinv_.cwiseProduct(z.head(nvel_));
 }
@@ -159,7 +188,8 @@ void GmresBlockSolver::apply_transposed_preconditioner(const Eigen::VectorXd& r,
   tmp_u_ = dinv_.cwiseProduct(r.head(nvel_));
   tmp_p_.noalias() = g_.transpose() * tmp_u_;
   tmp_p_ -= r.tail(npres_);
-  z.tail(npres_) = schur_.solve(tmp_p_);
+  schur_solve(tmp_p_, tmp_p_);
+  z.tail(npres_) = tmp_p_;
   z.head(nvel_).noalias() = h_.transpose() * z.tail(npres_);
   z.head(nvel_) = tmp_u_ - dinv_.cwiseProduct(z.head(nvel_));
 }

@@ -51,6 +51,11 @@ class GmresBlockSolver final : public LinearSolver {
   void apply_preconditioner(const Eigen::VectorXd& r, Eigen::VectorXd& z);
   /// Number of nonzeros of the Cholesky factor of the Schur complement.
   [[nodiscard]] long schur_factor_nonzeros() const;
+  /// x = S_ref⁻¹ b with the Cholesky factor (permuted triangular solves in plain loops over the
+  /// factor's arrays; Eigen's generic solve was 80 % of a preconditioner application).
+  void schur_solve(const Eigen::VectorXd& b, Eigen::VectorXd& x);
+  /// S_ref, the reference Schur complement (for tests).
+  [[nodiscard]] const SparseMatrix& schur_matrix() const { return s_; }
 
  private:
   void fallback_solve(const Eigen::VectorXd& b, Eigen::VectorXd& x, bool transposed);
@@ -89,7 +94,8 @@ class GmresBlockSolver final : public LinearSolver {
   // Krylov workspace, allocated once in analyze().
   Eigen::MatrixXd basis_;
   Eigen::MatrixXd hess_;
-  Eigen::VectorXd cs_, sn_, g_rhs_, y_, w_, z_, r_, tmp_u_, tmp_p_;
+  Eigen::VectorXd cs_, sn_, g_rhs_, y_, w_, z_, r_, tmp_u_, tmp_p_, chol_work_;
+  std::vector<int> chol_perm_;  // the factor's fill-reducing permutation: (P b)[perm[i]] = b[i]
 };
 
 }  // namespace wflab::solver

@@ -26,7 +26,9 @@ class Probe final : public control::Controller {
   std::string_view name() const override { return "probe"; }
   bool needs_flow_estimate() const override { return wants_estimate; }
   void reset(const control::ControlSetup&) override {}
+  long fail_at = -1;  // update() throws a prediction failure at this call
   model::TurbineCommands update(const control::Measurements& m) override {
+    if (m.k == fail_at) throw NumericalError(1234, 5678.0, "u momentum equation at u[3][24]", "a_P = 0");
     seen_power.emplace_back(m.power_w.begin(), m.power_w.end());
     seen_applied_ct.push_back(m.applied->ct_prime);
     seen_t.push_back(m.t_s);
@@ -125,6 +127,29 @@ TEST(ClosedLoop, NonFiniteOrMissingCommandsAreErrors) {
     io::TimeseriesRecorder rec(2, harness::extra_columns(probe));
     EXPECT_THROW(harness::run_closed_loop(plant, state, probe, est, setup_for(p), 1, rec), ConfigError);
   }
+}
+
+TEST(ClosedLoop, AFailureInsideTheControllerIsReportedAtPlantTimeWithItsOrigin) {
+  const auto p = test_support::small_two_turbine_case();
+  model::WindFarmModel plant(p, {});
+  harness::Estimator est("perfect");
+  auto state = plant.initial_state();
+  Probe probe;
+  probe.fail_at = 3;
+  io::TimeseriesRecorder rec(2, harness::extra_columns(probe));
+  try {
+    harness::run_closed_loop(plant, state, probe, est, setup_for(p), 10, rec);
+    FAIL() << "no error";
+  } catch (const NumericalError& e) {
+    EXPECT_EQ(e.step(), 4);  // the plant step the controller was asked for
+    EXPECT_DOUBLE_EQ(e.time_s(), 4 * p.dt);
+    const std::string w = e.where();
+    EXPECT_NE(w.find("controller probe"), std::string::npos) << w;
+    EXPECT_NE(w.find("predicted step 1234"), std::string::npos) << w;
+    EXPECT_NE(w.find("u[3][24]"), std::string::npos) << w;
+    EXPECT_EQ(e.detail(), "a_P = 0");
+  }
+  EXPECT_EQ(rec.n_rows(), 3u);  // the steps before the failure stay recorded
 }
 
 TEST(Estimator, UnknownNameListsTheKnownOnes) {

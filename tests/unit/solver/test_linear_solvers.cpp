@@ -46,3 +46,18 @@ TEST(LinearSolvers, AllBackendsSolveTheSystemAndItsTranspose) {
   }
   EXPECT_GT(gmres.last_stats().iterations, 0);
 }
+
+TEST(LinearSolvers, GmresSchurSolveInvertsTheReferenceSchurComplement) {
+  System sys;
+  solver::GmresBlockSolver gmres(test_support::solver_options(model::LinearSolverKind::gmres));
+  gmres.analyze(sys.disc.matrix(), sys.disc.blocks());
+  const auto& s = gmres.schur_matrix();
+  const Eigen::VectorXd truth = Eigen::VectorXd::LinSpaced(s.rows(), 0.0, 7.0).array().cos() + 0.2;
+  const Eigen::VectorXd b = s * truth;
+  Eigen::VectorXd x(s.rows());
+  gmres.schur_solve(b, x);
+  EXPECT_LT((x - truth).norm(), 1e-10 * truth.norm());
+  Eigen::VectorXd in_place = b;  // aliasing input and output is allowed
+  gmres.schur_solve(in_place, in_place);
+  EXPECT_EQ((in_place - x).cwiseAbs().maxCoeff(), 0.0);
+}

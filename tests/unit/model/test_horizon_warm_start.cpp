@@ -1,0 +1,66 @@
+// Warm starts of the horizon prediction (model/horizon.hpp): guesses change the Krylov work,
+// never the result; a trajectory used as its own guess needs no iterations; the shifted guess
+// (reference moved by the current offset) beats the plain one for a nearby input sequence.
+#include <gtest/gtest.h>
+
+#include "wflab/model/horizon.hpp"
+#include "../../support/small_cases.hpp"
+
+using namespace wflab;
+
+namespace {
+model::SolverOptions gmres() {
+  model::SolverOptions o;
+  o.linear_solver = model::LinearSolverKind::gmres;
+  return o;
+}
+
+struct Fixture {
+  model::ModelParams p = test_support::small_two_turbine_case();
+  model::FlowState x0;
+  std::vector<model::TurbineCommands> q, q2;
+  Fixture() {
+    model::WindFarmModel m(p, gmres());
+    x0 = m.initial_state();
+    for (int k = 0; k < 300; ++k) m.step(x0, model::TurbineCommands::uniform(2, 2.0, 0.0));
+    for (int j = 0; j < 40; ++j) {
+      q.push_back({{2.0 - 0.01 * j, 2.0}, {0.004 * j, 0.0}});
+      q2.push_back({{2.0 - 0.011 * j, 2.0 + 0.002 * j}, {0.0045 * j, -0.001 * j}});  // a nearby sequence
+    }
+  }
+};
+}  // namespace
+
+TEST(HorizonWarmStart, OwnTrajectoryAsGuessNeedsNoIterationsAndGivesTheSameResult) {
+  Fixture f;
+  model::HorizonPredictor h(f.p, gmres());
+  const double j_cold = h.simulate(f.x0, f.q, false);
+  const auto traj = h.solutions();
+  const long k0 = h.krylov_iterations();
+  const double j_warm = h.simulate(f.x0, f.q, false, &traj, false);
+  EXPECT_LE(h.krylov_iterations() - k0, 2 * static_cast<long>(f.q.size()) / 10);
+  EXPECT_NEAR(j_warm, j_cold, 1e-11 * std::abs(j_cold));
+  const long k1 = h.krylov_iterations();
+  const double j_shift = h.simulate(f.x0, f.q, false, &traj, true);
+  EXPECT_LE(h.krylov_iterations() - k1, 2 * static_cast<long>(f.q.size()) / 10);
+  EXPECT_NEAR(j_shift, j_cold, 1e-11 * std::abs(j_cold));
+}
+
+TEST(HorizonWarmStart, ShiftedGuessOfANearbySequenceSavesIterationsAndKeepsTheResult) {
+  Fixture f;
+  model::HorizonPredictor h(f.p, gmres());
+  h.simulate(f.x0, f.q, false);
+  const auto ref = h.solutions();
+  const long k0 = h.krylov_iterations();
+  const double j_none = h.simulate(f.x0, f.q2, false);
+  const long k1 = h.krylov_iterations();
+  const double j_plain = h.simulate(f.x0, f.q2, false, &ref, false);
+  const long k2 = h.krylov_iterations();
+  const double j_shift = h.simulate(f.x0, f.q2, false, &ref, true);
+  const long k3 = h.krylov_iterations();
+  EXPECT_NEAR(j_plain, j_none, 1e-11 * std::abs(j_none));
+  EXPECT_NEAR(j_shift, j_none, 1e-11 * std::abs(j_none));
+  std::printf("Krylov iterations for %zu steps: previous step %ld, reference %ld, shifted reference %ld\n",
+              f.q2.size(), k1 - k0, k2 - k1, k3 - k2);
+  EXPECT_LT(k3 - k2, k2 - k1);
+}
