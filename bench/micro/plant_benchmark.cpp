@@ -161,6 +161,25 @@ void BM_MatVec(benchmark::State& st) {
   }
 }
 
+void BM_MatVecTransposed(benchmark::State& st) {
+  auto a = assembled_greedy();
+  Eigen::VectorXd y(a.d->rhs().size());
+  for (auto _ : st) {
+    y.noalias() = a.d->matrix().transpose() * a.d->rhs();
+    benchmark::DoNotOptimize(y.data());
+  }
+}
+
+void BM_MatVecRowMajor(benchmark::State& st) {
+  auto a = assembled_greedy();
+  const Eigen::SparseMatrix<double, Eigen::RowMajor, int> r = a.d->matrix();
+  Eigen::VectorXd y(a.d->rhs().size());
+  for (auto _ : st) {
+    y.noalias() = r * a.d->rhs();
+    benchmark::DoNotOptimize(y.data());
+  }
+}
+
 void BM_GmresSolve_Cold(benchmark::State& st) { gmres_solve(st, false); }
 void BM_GmresSolve_Warm(benchmark::State& st) { gmres_solve(st, true); }
 
@@ -208,6 +227,8 @@ BENCHMARK(BM_KluSolve)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_GmresSetup)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_PreconditionerApply)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_MatVec)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_MatVecTransposed)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_MatVecRowMajor)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_GmresSolve_Cold)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_GmresSolve_Warm)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_GridScaling_Gmres)->Arg(50)->Arg(100)->Arg(200)->Arg(400)->Unit(benchmark::kMillisecond)->MinTime(0.2);

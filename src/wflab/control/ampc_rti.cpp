@@ -124,7 +124,7 @@ void AmpcRti::trial_sequence(double alpha_ct, double alpha_yaw, std::vector<mode
   }
 }
 
-void AmpcRti::optimise(const model::FlowState& x0) {
+void AmpcRti::optimise(const model::FlowState& x0, const model::TurbineCommands& applied) {
   stats_ = {};
   const long solves0 = [&] {
     long s = 0;
@@ -147,7 +147,20 @@ void AmpcRti::optimise(const model::FlowState& x0) {
     for (std::size_t j = warm_.size() - r; j < warm_.size(); ++j) warm_[j] = warm_[warm_.size() - r - 1];
     workers_[0]->shift_adjoint_warm_start(r);
   }
-  const double j0 = workers_[0]->simulate(x0, full_[0], true, warm ? &warm_ : nullptr, true);
+  double j0 = 0;
+  try {
+    j0 = workers_[0]->simulate(x0, full_[0], true, warm ? &warm_ : nullptr, true);
+  } catch (const NumericalError&) {
+    // The kept plan breaks the model down within the horizon (the WFSim scheme fails, e.g. a
+    // rotor's flow reverses and runs away): replace it by the plan that changes nothing, holding
+    // the inputs applied last. If even that breaks down, the plant is heading there too: report.
+    stats_.base_failures = 1;
+    model::TurbineCommands hold = applied;
+    project_onto_bounds(hold, setup_.bounds);
+    for (auto& q : seq_) q = hold;
+    expand(seq_, full_[0]);
+    j0 = workers_[0]->simulate(x0, full_[0], true, nullptr, false);
+  }
   base_solutions_ = workers_[0]->solutions();
   stats_.krylov_forward = workers_[0]->krylov_iterations() - k0;
   stats_.forward_s = sw.seconds();
@@ -276,7 +289,7 @@ void AmpcRti::optimise(const model::FlowState& x0) {
 model::TurbineCommands AmpcRti::update(const Measurements& m) {
   if (since_optimise_ % config_.receding_steps == 0) {
     if (since_optimise_ > 0) shift(seq_, config_.receding_steps);
-    optimise(*m.flow_estimate);
+    optimise(*m.flow_estimate, m.applied ? *m.applied : seq_.front());
     apply_index_ = 0;
   } else {
     ++apply_index_;
@@ -291,7 +304,7 @@ model::TurbineCommands AmpcRti::update(const Measurements& m) {
 std::vector<std::string> AmpcRti::signal_names() const {
   return {"horizon_power_Wstep", "accepted_power_Wstep", "trials", "accepted_trial", "forward_simulations",
           "linear_solves", "forward_s", "adjoint_s", "line_search_s", "krylov_forward", "krylov_adjoint",
-          "failed_trials"};
+          "failed_trials", "base_failures"};
 }
 
 void AmpcRti::signals(std::span<double> out) const {
@@ -300,14 +313,14 @@ void AmpcRti::signals(std::span<double> out) const {
                       static_cast<double>(s.accepted_trial), static_cast<double>(s.forward_simulations),
                       static_cast<double>(s.linear_solves), s.forward_s, s.adjoint_s, s.line_search_s,
                       static_cast<double>(s.krylov_forward), static_cast<double>(s.krylov_adjoint),
-                      static_cast<double>(s.failed_trials)};
+                      static_cast<double>(s.failed_trials), static_cast<double>(s.base_failures)};
   std::copy(v, v + std::min<std::size_t>(out.size(), std::size(v)), out.begin());
 }
 
 nlohmann::json AmpcRti::stats() const {
   const auto& s = stats_;
   return {{"forward_simulations", s.forward_simulations}, {"trials", s.trials}, {"linear_solves", s.linear_solves},
-          {"accepted_trial", s.accepted_trial}, {"failed_trials", s.failed_trials}, {"horizon_power_Wstep", s.horizon_power},
+          {"accepted_trial", s.accepted_trial}, {"failed_trials", s.failed_trials}, {"base_failures", s.base_failures}, {"horizon_power_Wstep", s.horizon_power},
           {"forward_s", s.forward_s}, {"adjoint_s", s.adjoint_s}, {"line_search_s", s.line_search_s}};
 }
 
