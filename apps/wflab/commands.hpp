@@ -23,6 +23,7 @@ struct RunOptions {
   std::optional<std::string> controller_config;
   std::vector<std::string> set;             // --set key=value
   std::string estimator = "perfect";
+  long snapshot_every = 0;                  // --snapshot-every N: u, v every N steps (0 = none)
   bool quiet = false;
 };
 

@@ -34,6 +34,9 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--controller-config", run.controller_config, "Controller settings (YAML)");
   run_cmd->add_option("--set", run.set, "Override one controller setting: key=value (repeatable)");
   run_cmd->add_option("--estimator", run.estimator, "Flow estimator for model-based controllers (perfect)");
+  run_cmd->add_option("--snapshot-every", run.snapshot_every,
+                      "Write the u, v field, time and turbine commands every N steps (and at the first and last "
+                      "step) to OUT/snapshots/ (0 = none)");
   run_cmd->add_flag("--quiet", run.quiet, "No progress or summary line on stderr");
 
   std::string check_file;

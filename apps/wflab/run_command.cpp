@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <numbers>
+#include <optional>
 #include <sstream>
 
 #include "commands.hpp"
@@ -18,6 +19,7 @@
 #include "wflab/io/checkpoint.hpp"
 #include "wflab/io/controller_config.hpp"
 #include "wflab/io/output.hpp"
+#include "wflab/io/snapshots.hpp"
 #include "wflab/io/suggest.hpp"
 #include "wflab/model/wind_farm_model.hpp"
 
@@ -68,6 +70,8 @@ int run_command(const RunOptions& o) {
     config.solver.linear_solver = static_cast<model::LinearSolverKind>(it - names.begin());
   }
   const long steps = steps_for(o.duration_s, config.model.dt);
+  if (o.snapshot_every < 0)
+    throw ConfigError("--snapshot-every", std::to_string(o.snapshot_every), "a number of steps N >= 0 (0 = no snapshots)");
   if (o.inputs && (o.ct || o.yaw_deg))
     throw ConfigError("--inputs", *o.inputs, "either --inputs FILE or constant --ct/--yaw, not both");
 
@@ -121,8 +125,17 @@ int run_command(const RunOptions& o) {
     std::snprintf(buf, sizeof buf, "P = %.4f MW", out.total_power() / 1e6);
     progress.update(label, k, total, buf);
   };
+  // Snapshots go to a temporary folder during the run; commit() below, with the other results.
+  std::optional<io::SnapshotWriter> snapshots;
+  harness::StepObserver on_state;
+  if (o.snapshot_every > 0) {
+    snapshots.emplace(out_dir / "snapshots", plant.grid(), n, o.snapshot_every, steps);
+    snapshots->observe(0, state, setup.initial_commands);
+    on_state = [&](long k, const model::FlowState& s, const model::TurbineCommands& q) { snapshots->observe(k, s, q); };
+  }
   const Stopwatch wall;
-  const auto rec = harness::run_closed_loop(plant, state, *controller, estimator, setup, steps, recorder, on_step);
+  const auto rec =
+      harness::run_closed_loop(plant, state, *controller, estimator, setup, steps, recorder, on_step, on_state);
   const double wall_s = wall.seconds();
   progress.finish();
 
@@ -150,6 +163,11 @@ int run_command(const RunOptions& o) {
   // Results only after a complete run (a NumericalError above leaves no result files).
   recorder.write_csv(out_dir / "timeseries.csv");
   io::write_fields_csv(out_dir / "fields.csv", plant.grid(), state);
+  if (snapshots) {
+    snapshots->commit();
+  } else if (std::filesystem::exists(out_dir / "snapshots" / "index.csv")) {
+    std::filesystem::remove_all(out_dir / "snapshots", ec);  // an earlier run's: the folder holds this run only
+  }
   if (o.save_state) io::save_checkpoint(*o.save_state, state, fingerprint);
 
   nlohmann::json at_bound_ct = rec.at_bound_ct, at_bound_yaw = rec.at_bound_yaw;

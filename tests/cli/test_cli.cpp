@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <filesystem>
@@ -200,6 +201,7 @@ TEST_F(Cli, BadCommandLinesAreRefused) {
   expect_bad_input("run --case " + c + " --duration 10 --linear-solver kluu", {"--linear-solver", "kluu", "klu"});
   const auto s = write("in.csv", "t_s,CT_1,CT_2,yaw_1_deg,yaw_2_deg\n0,2,2,0,0\n");
   expect_bad_input("run --case " + c + " --duration 10 --inputs " + s + " --ct 2", {"--inputs", "not both"});
+  expect_bad_input("run --case " + c + " --duration 10 --snapshot-every -1", {"--snapshot-every", "-1"});
   EXPECT_EQ(run_cli("run --duration 10 --out " + path("o2")).code, 2);  // --case missing
   EXPECT_EQ(run_cli("frobnicate").code, 2);
   EXPECT_EQ(run_cli("--help").code, 0);
@@ -238,6 +240,41 @@ TEST_F(Cli, BadCheckpointsAreRefused) {
   expect_bad_input("run --case " + c + " --duration 5 --load-state " + c, {"--load-state", "case.yaml"});
 }
 
+TEST_F(Cli, SnapshotsHoldTheFieldsAndCommandsOfEveryNthStep) {
+  const auto c = small_case();
+  const Result r = run_cli("run --case " + c + " --duration 25 --ct 2,1.5 --yaw 0,10 --snapshot-every 10 --out " + path("out"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  // Steps 0, 10, 20 and the last one, 25; the last equals fields.csv.
+  std::ifstream index(path("out/snapshots/index.csv"));
+  std::string line;
+  std::getline(index, line);
+  EXPECT_EQ(line, "step,t_s,file,CT_1,CT_2,yaw_1_deg,yaw_2_deg");
+  std::vector<std::string> rows;
+  while (std::getline(index, line)) rows.push_back(line);
+  ASSERT_EQ(rows.size(), 4u);
+  EXPECT_EQ(rows[0], "0,0,fields_000000.csv,2,2,0,0");  // the initial state, before the first command
+  EXPECT_EQ(rows[1], "10,10,fields_000010.csv,2,1.5,0,10");
+  EXPECT_EQ(rows[3].substr(0, 24), "25,25,fields_000025.csv,");
+  auto read = [](const fs::path& p) {
+    std::ifstream in(p);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+  };
+  for (const char* f : {"fields_000000.csv", "fields_000010.csv", "fields_000020.csv", "fields_000025.csv"}) {
+    const std::string text = read(path("out/snapshots/") + f);
+    EXPECT_EQ(text.substr(0, 22), "i,j,x_m,y_m,u_ms,v_ms\n") << f;
+    EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 1 + 30 * 16) << f;
+  }
+  EXPECT_EQ(read(path("out/snapshots/fields_000025.csv")), read(path("out/fields.csv")));
+  EXPECT_NE(read(path("out/snapshots/fields_000000.csv")), read(path("out/fields.csv")));
+  for (const auto& e : fs::directory_iterator(path("out")))
+    EXPECT_EQ(e.path().filename().string().find(".snapshots"), std::string::npos) << "temp folder left: " << e.path();
+  // A later run without snapshots removes the earlier run's.
+  ASSERT_EQ(run_cli("run --case " + c + " --duration 5 --out " + path("out")).code, 0);
+  EXPECT_FALSE(fs::exists(path("out/snapshots")));
+}
+
 TEST_F(Cli, NumericalFailureExitsWithCode3AndWritesNoResults) {
   // C'_T = 10 reverses the flow through the rotors until the upwind scheme breaks down.
   const Result r = run_cli("run --case " + repo("cases/paper_3x3.yaml") + " --duration 1000 --ct 10 --out " + path("out"));
@@ -246,6 +283,11 @@ TEST_F(Cli, NumericalFailureExitsWithCode3AndWritesNoResults) {
   EXPECT_NE(r.output.find("momentum equation at u["), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(path("out/timeseries.csv")));
   EXPECT_FALSE(fs::exists(path("out/summary.json")));
+  // Snapshots written during the failed run are removed with their temporary folder.
+  const Result s = run_cli("run --case " + repo("cases/paper_3x3.yaml") + " --duration 1000 --ct 10 --snapshot-every 100 --out " +
+                           path("snap"));
+  EXPECT_EQ(s.code, 3) << s.output;
+  EXPECT_TRUE(fs::is_empty(path("snap"))) << "a failed run leaves no snapshot files";
 }
 
 TEST_F(Cli, ControllersAreChosenByNameAndConfiguredStrictly) {

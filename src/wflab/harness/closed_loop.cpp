@@ -35,7 +35,8 @@ void enforce_bounds(model::TurbineCommands& q, const control::Bounds& b, ClosedL
 ClosedLoopRecord run_closed_loop(model::WindFarmModel& plant, model::FlowState& state,
                                  control::Controller& controller, Estimator& estimator,
                                  const control::ControlSetup& setup, long steps,
-                                 io::TimeseriesRecorder& recorder, const ProgressCallback& progress) {
+                                 io::TimeseriesRecorder& recorder, const ProgressCallback& progress,
+                                 const StepObserver& observer) {
   const std::size_t n = plant.num_turbines();
   ClosedLoopRecord rec;
   rec.at_bound_ct.assign(n, 0);
@@ -80,6 +81,7 @@ ClosedLoopRecord run_closed_loop(model::WindFarmModel& plant, model::FlowState& 
     extra[0] = update_s;
     controller.signals(std::span<double>(extra).subspan(1));
     recorder.record(state.time_s, out, q, extra);
+    if (observer) observer(k + 1, state, q);
     prev = std::move(q);
     if (progress) progress(k + 1, steps, out);
   }

@@ -17,6 +17,11 @@ namespace wflab::harness {
 /// Called after every step with (k, steps, outputs of step k).
 using ProgressCallback = std::function<void(long, long, const model::TurbineOutputs&)>;
 
+/// Called after every step with (k, the plant state at t_k, the commands q_k applied over step k,
+/// already clipped onto the bounds). For recording (e.g. field snapshots); it sees the plant state
+/// read-only, and a controller never does.
+using StepObserver = std::function<void(long, const model::FlowState&, const model::TurbineCommands&)>;
+
 /// Everything recorded by a run, per step k = 1..K (row k: the step from t_{k-1} to t_k).
 struct ClosedLoopRecord {
   std::vector<double> t_s;             ///< end time of step k
@@ -36,13 +41,16 @@ struct ClosedLoopRecord {
 /// {P_{k-1}, q_{k-1}, X̂_k if it asks}, returns q_k, which is clipped onto setup.bounds; then the
 /// plant steps. Before the first call P_{-1} = P(X_0, q_{-1}) with q_{-1} = setup.initial_commands.
 /// The recorder gets the columns of io::TimeseriesRecorder plus update_s and the controller's
-/// signals (construct it with extra_columns(controller)).
+/// signals (construct it with extra_columns(controller)). `observer`, if given, is called after
+/// each step, before `progress`.
 /// @throws NumericalError from the plant, or if the controller returns a non-finite command.
 /// @throws ConfigError if the controller returns the wrong number of commands.
+/// @throws whatever `observer` throws (e.g. ConfigError when a snapshot cannot be written).
 ClosedLoopRecord run_closed_loop(model::WindFarmModel& plant, model::FlowState& state,
                                  control::Controller& controller, Estimator& estimator,
                                  const control::ControlSetup& setup, long steps,
-                                 io::TimeseriesRecorder& recorder, const ProgressCallback& progress = {});
+                                 io::TimeseriesRecorder& recorder, const ProgressCallback& progress = {},
+                                 const StepObserver& observer = {});
 
 /// The extra timeseries columns of a closed-loop run: "update_s" then the controller's signals.
 [[nodiscard]] std::vector<std::string> extra_columns(const control::Controller& controller);

@@ -77,6 +77,30 @@ TEST(ClosedLoop, ControllerSeesLastStepsPowerAndAppliedInputs) {
   EXPECT_GE(r.update_s[0], 0.0);
 }
 
+TEST(ClosedLoop, ObserverSeesEveryStepsStateAndClippedCommands) {
+  const auto p = test_support::small_two_turbine_case();
+  model::WindFarmModel plant(p, {});
+  auto state = plant.initial_state();
+  Probe probe;
+  probe.next = model::TurbineCommands::uniform(2, 9.0, 0.1);  // C'_T above the bound 2.5
+  harness::Estimator est("perfect");
+  auto setup = setup_for(p);
+  setup.bounds = {0.5, 2.5, -0.5, 0.5};
+  io::TimeseriesRecorder rec(2, harness::extra_columns(probe));
+  std::vector<long> ks;
+  std::vector<double> times;
+  std::vector<double> cts;
+  const harness::StepObserver observer = [&](long k, const model::FlowState& s, const model::TurbineCommands& q) {
+    ks.push_back(k);
+    times.push_back(s.time_s);
+    cts.push_back(q.ct_prime[0]);
+  };
+  harness::run_closed_loop(plant, state, probe, est, setup, 3, rec, {}, observer);
+  EXPECT_EQ(ks, (std::vector<long>{1, 2, 3}));
+  EXPECT_EQ(times, (std::vector<double>{1.0, 2.0, 3.0}));
+  EXPECT_EQ(cts, (std::vector<double>{2.5, 2.5, 2.5}));
+}
+
 TEST(ClosedLoop, NoEstimateUnlessAsked) {
   const auto p = test_support::small_two_turbine_case();
   model::WindFarmModel plant(p, {});
