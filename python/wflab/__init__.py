@@ -1,0 +1,1 @@
+"""wflab's Python side: plots.py (figures from wflab's output folders)."""

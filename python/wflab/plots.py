@@ -1,0 +1,676 @@
+#!/usr/bin/python3
+"""Figures from wflab's output files (needs only numpy and matplotlib; ffmpeg for the movie).
+
+Two entry points:
+
+    /usr/bin/python3 python/wflab/plots.py RUN_DIR [--out FIGDIR]
+        any single `wflab run` output folder (timeseries.csv, summary.json, fields.csv,
+        optional snapshots/). FIGDIR defaults to RUN_DIR/figures.
+
+    /usr/bin/python3 python/wflab/plots.py --bench DIR [--out FIGDIR]
+        a benchmark folder DIR/<label>/ of run folders (spinup, greedy, sfo, esc, ampc_rti and
+        sensitivity runs named <controller>_<what changes>, e.g. sfo_step_yaw_3): the paper's
+        figures. FIGDIR defaults to DIR/figures.
+
+Missing runs and optional files are skipped with a message on stderr. Every file is written to
+a temporary name in FIGDIR and renamed when complete. Exit code 0 when every figure that could be
+made was made, 1 if any figure failed (the others are still written), 2 for a bad command line
+or a folder with nothing to plot.
+
+Conventions (spec/wfsim-model.md §4.2, §7.3): the wind blows towards +x; a positive yaw γ pushes
+the wake towards +y; the rotor axis is along the force on the flow, (−cos γ, sin γ), and the disk,
+perpendicular to it, is drawn from (x, y) − D/2 (sin γ, cos γ) to (x, y) + D/2 (sin γ, cos γ).
+The model itself does not rotate the disk on the grid (spec §1.5); the drawing shows the rotor's
+orientation, not the cells the force acts on.
+"""
+
+import argparse
+import csv
+import json
+import math
+import os
+import sys
+import traceback
+
+import numpy as np
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402  (after the backend is chosen)
+from matplotlib import animation  # noqa: E402
+
+DPI = 150
+FIELD_CMAP = "viridis"
+ROTOR_COLOR = "white"
+# One colour per controller, the same in every figure.
+CONTROLLER_COLORS = {"greedy": "0.35", "sfo": "tab:blue", "ampc_rti": "tab:red", "esc": "tab:green",
+                     "fixed": "tab:purple"}
+CONTROLLER_TITLES = {"greedy": "greedy", "sfo": "SFO", "ampc_rti": "AMPC-RTI", "esc": "ESC", "fixed": "fixed inputs"}
+
+plt.rcParams.update({"font.size": 10, "axes.titlesize": 11, "axes.labelsize": 10, "legend.fontsize": 8,
+                     "axes.grid": True, "grid.alpha": 0.3})
+
+
+def note(msg):
+    print(f"plots: {msg}", file=sys.stderr)
+
+
+# ----------------------------------------------------------------------------------------------
+# Reading wflab's files
+
+
+def read_csv(path):
+    """A CSV file with a header line as {column: array}; numeric columns as float arrays
+    ("nan"/"inf" included), other columns as arrays of str. None if the file is missing."""
+    if not os.path.isfile(path):
+        return None
+    with open(path, newline="") as f:
+        rows = list(csv.reader(f))
+    if not rows:
+        return None
+    header, body = rows[0], [r for r in rows[1:] if r]
+    cols = {}
+    for c, name in enumerate(header):
+        values = [r[c] if c < len(r) else "nan" for r in body]
+        try:
+            cols[name] = np.array([float(v) for v in values])
+        except ValueError:
+            cols[name] = np.array(values, dtype=str)
+    return cols
+
+
+def read_json(path):
+    if not os.path.isfile(path):
+        return None
+    with open(path) as f:
+        return json.load(f)
+
+
+class Field:
+    """A u, v field file (i,j,x_m,y_m,u_ms,v_ms): x [nx], y [ny], u and v [ny, nx] in m/s."""
+
+    def __init__(self, path):
+        data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
+        i = data[:, 0].astype(int)
+        j = data[:, 1].astype(int)
+        nx, ny = i.max(), j.max()
+        self.x = np.zeros(nx)
+        self.y = np.zeros(ny)
+        self.x[i - 1] = data[:, 2]
+        self.y[j - 1] = data[:, 3]
+        self.u = np.full((ny, nx), np.nan)
+        self.v = np.full((ny, nx), np.nan)
+        self.u[j - 1, i - 1] = data[:, 4]
+        self.v[j - 1, i - 1] = data[:, 5]
+
+
+class Run:
+    """One `wflab run` output folder. Every attribute may be None when its file is missing."""
+
+    def __init__(self, folder, label=None):
+        self.folder = folder
+        self.label = label or os.path.basename(os.path.normpath(folder))
+        self.summary = read_json(os.path.join(folder, "summary.json"))
+        self.ts = read_csv(os.path.join(folder, "timeseries.csv"))
+        self.snapshot_index = read_csv(os.path.join(folder, "snapshots", "index.csv"))
+        if self.snapshot_index is not None and "file" not in self.snapshot_index:
+            note(f"{folder}/snapshots/index.csv has no 'file' column; snapshots ignored")
+            self.snapshot_index = None
+
+    @property
+    def fields_path(self):
+        p = os.path.join(self.folder, "fields.csv")
+        return p if os.path.isfile(p) else None
+
+    def is_empty(self):
+        return self.summary is None and self.ts is None and self.fields_path is None
+
+    @property
+    def controller(self):
+        s = self.summary or {}
+        return s.get("controller", {}).get("name", "")
+
+    @property
+    def title(self):
+        """The controller's name, plus what a sensitivity run changes (from its folder label)."""
+        base = CONTROLLER_TITLES.get(self.controller, self.controller or self.label)
+        if self.controller and self.label.startswith(self.controller + "_"):
+            return f"{base} ({self.label[len(self.controller) + 1:].replace('_', ' ')})"
+        return base
+
+    @property
+    def n_turbines(self):
+        if self.ts is not None:
+            return sum(1 for c in self.ts if c.startswith("CT_"))
+        g = self.geometry()
+        return len(g["turbines"]) if g else 0
+
+    def geometry(self):
+        """Domain lengths, turbine positions [m] and rotor diameter [m] from summary.json."""
+        case = (self.summary or {}).get("case")
+        if not case:
+            return None
+        try:
+            return {"lx": float(case["domain"]["length_x_m"]), "ly": float(case["domain"]["length_y_m"]),
+                    "D": float(case["turbine"]["diameter_m"]),
+                    "turbines": [(float(t["x_m"]), float(t["y_m"])) for t in case["farm"]["turbines"]]}
+        except (KeyError, TypeError, ValueError):
+            return None
+
+    def bounds(self):
+        """(ct_min, ct_max, yaw_min_deg, yaw_max_deg) of a closed-loop run, else None (a plain run's
+        bounds are only the plant's input ranges)."""
+        c = (self.summary or {}).get("controller", {})
+        b = c.get("bounds")
+        if not b or c.get("name") == "fixed":
+            return None
+        try:
+            return float(b["ct_min"]), float(b["ct_max"]), float(b["yaw_min_deg"]), float(b["yaw_max_deg"])
+        except (KeyError, TypeError, ValueError):
+            return None
+
+    def start_time(self):
+        run = (self.summary or {}).get("run", {})
+        if run.get("start_time_s") is not None:
+            return float(run["start_time_s"])
+        if self.ts is not None and "t_s" in self.ts and len(self.ts["t_s"]):
+            return float(self.ts["t_s"][0]) - self.dt()
+        return 0.0
+
+    def dt(self):
+        try:
+            return float(self.summary["case"]["time"]["dt_s"])
+        except (KeyError, TypeError, ValueError):
+            t = self.ts["t_s"] if self.ts is not None and "t_s" in self.ts else []
+            return float(t[1] - t[0]) if len(t) > 1 else 1.0
+
+    def time_since_start(self):
+        return self.ts["t_s"] - self.start_time()
+
+    def final_yaw_deg(self, n):
+        try:
+            y = [float(v) for v in self.summary["final"]["commands"]["yaw_deg"]]
+            if len(y) == n:
+                return y
+        except (KeyError, TypeError, ValueError):
+            pass
+        if self.ts is not None and all(f"yaw_{t}_deg" in self.ts for t in range(1, n + 1)) and len(self.ts["t_s"]):
+            return [float(self.ts[f"yaw_{t}_deg"][-1]) for t in range(1, n + 1)]
+        return [0.0] * n
+
+    def gain_pct(self):
+        m = (self.summary or {}).get("metrics")
+        if m and m.get("gain_pct") is not None:
+            return float(m["gain_pct"]), int(m.get("final_window_steps", 0) or 0)
+        return None
+
+
+def time_label(run):
+    t0 = run.start_time()
+    return "time since start of run [s]" + (f" (t$_0$ = {t0:g} s)" if t0 else "")
+
+
+# ----------------------------------------------------------------------------------------------
+# Writing
+
+
+def save(fig, path):
+    """Saves `fig` as PNG atomically (temporary file in the same folder, then rename)."""
+    folder = os.path.dirname(path) or "."
+    tmp = os.path.join(folder, f".{os.path.basename(path)}.tmp.{os.getpid()}")
+    try:
+        fig.savefig(tmp, dpi=DPI, format="png", bbox_inches="tight")
+        os.replace(tmp, path)
+    finally:
+        plt.close(fig)
+        if os.path.exists(tmp):
+            os.remove(tmp)
+    print(f"plots: wrote {path}")
+
+
+# ----------------------------------------------------------------------------------------------
+# Drawing pieces
+
+
+def rotor_segments(turbines, D, yaw_deg):
+    """End points [m] of each rotor disk: centre ± D/2 (sin γ, cos γ) (see the module comment)."""
+    segs = []
+    for (x, y), g in zip(turbines, yaw_deg):
+        r = math.radians(g)
+        dx, dy = 0.5 * D * math.sin(r), 0.5 * D * math.cos(r)
+        segs.append(((x - dx, x + dx), (y - dy, y + dy)))
+    return segs
+
+
+def draw_rotors(ax, geom, yaw_deg, color=ROTOR_COLOR, lw=2.5, numbers=False):
+    D = geom["D"]
+    lines = []
+    for k, (xs, ys) in enumerate(rotor_segments(geom["turbines"], D, yaw_deg)):
+        (line,) = ax.plot(np.array(xs) / D, np.array(ys) / D, color=color, lw=lw, solid_capstyle="round", zorder=5)
+        lines.append(line)
+        if numbers:
+            x, y = geom["turbines"][k]
+            ax.annotate(f"T{k + 1}", (x / D, y / D), xytext=(6, 0), textcoords="offset points", color=color,
+                        fontsize=8, va="center", zorder=6)
+    return lines
+
+
+def field_panel(ax, field, geom, yaw_deg, vmin, vmax):
+    """pcolormesh of u [m/s] in x/D, y/D with the rotor disks; returns the mesh (for a colour bar)."""
+    D = geom["D"] if geom else 1.0
+    ax.grid(False)
+    mesh = ax.pcolormesh(field.x / D, field.y / D, field.u, shading="nearest", cmap=FIELD_CMAP, vmin=vmin,
+                         vmax=vmax, rasterized=True)
+    if geom:
+        draw_rotors(ax, geom, yaw_deg)
+    ax.set_aspect("equal")
+    ax.set_xlim(field.x[0] / D, field.x[-1] / D)
+    ax.set_ylim(field.y[0] / D, field.y[-1] / D)
+    ax.set_xlabel("x / D [-]" if geom else "x [m]")
+    ax.set_ylabel("y / D [-]" if geom else "y [m]")
+    return mesh
+
+
+def field_limits(fields):
+    lo = min(np.nanmin(f.u) for f in fields)
+    hi = max(np.nanmax(f.u) for f in fields)
+    return min(0.0, lo), hi
+
+
+def yaw_text(yaw_deg):
+    return "yaw [deg]: " + ", ".join(f"{g:.1f}" for g in yaw_deg)
+
+
+# ----------------------------------------------------------------------------------------------
+# Single-run figures
+
+
+def fig_layout(run, path, title=None):
+    geom = run.geometry()
+    if not geom:
+        note(f"{run.folder}: no case in summary.json; no layout figure")
+        return
+    D = geom["D"]
+    fig, ax = plt.subplots(figsize=(7, 7 * geom["ly"] / geom["lx"] + 0.8))
+    ax.add_patch(plt.Rectangle((0, 0), geom["lx"] / D, geom["ly"] / D, fill=False, lw=1.2, ec="k"))
+    draw_rotors(ax, geom, [0.0] * len(geom["turbines"]), color="k", lw=2.5, numbers=True)
+    xs = [x / D for x, _ in geom["turbines"]]
+    ys = [y / D for _, y in geom["turbines"]]
+    ax.plot(xs, ys, "o", color="tab:red", ms=3, zorder=6)
+    ax.annotate("", xy=(1.6, 0.5 * geom["ly"] / D), xytext=(0.3, 0.5 * geom["ly"] / D),
+                arrowprops={"arrowstyle": "->", "lw": 1.5, "color": "tab:blue"})
+    ax.text(0.3, 0.5 * geom["ly"] / D + 0.35, "wind", color="tab:blue", fontsize=9)
+    ax.set_aspect("equal")
+    ax.set_xlim(-0.5, geom["lx"] / D + 0.5)
+    ax.set_ylim(-0.5, geom["ly"] / D + 0.5)
+    ax.set_xlabel("x / D [-]")
+    ax.set_ylabel("y / D [-]")
+    ax.set_title(title or f"Layout: {len(geom['turbines'])} turbines, D = {D:g} m, domain "
+                          f"{geom['lx']:g} m × {geom['ly']:g} m")
+    save(fig, path)
+
+
+def fig_power(run, path):
+    if run.ts is None or "P_total_W" not in run.ts:
+        note(f"{run.folder}: no timeseries.csv; no power figure")
+        return
+    fig, ax = plt.subplots(figsize=(7, 3.6))
+    ax.plot(run.time_since_start(), run.ts["P_total_W"] / 1e6, color=CONTROLLER_COLORS.get(run.controller, "k"),
+            lw=1.2, label=run.title)
+    ax.set_xlabel(time_label(run))
+    ax.set_ylabel("total farm power [MW]")
+    ax.set_title(f"Farm power, {run.title}" + gain_text(run))
+    save(fig, path)
+
+
+def fig_inputs(run, path, title=None):
+    n = run.n_turbines
+    if run.ts is None or n == 0 or not all(f"CT_{t}" in run.ts and f"yaw_{t}_deg" in run.ts for t in range(1, n + 1)):
+        note(f"{run.folder}: no C'_T/yaw columns in timeseries.csv; no input figure")
+        return
+    t = run.time_since_start()
+    fig, (a1, a2) = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
+    colors = plt.cm.tab10(np.arange(n) % 10)
+    for k in range(1, n + 1):
+        a1.plot(t, run.ts[f"CT_{k}"], color=colors[k - 1], lw=1.0, label=f"T{k}")
+        a2.plot(t, run.ts[f"yaw_{k}_deg"], color=colors[k - 1], lw=1.0, label=f"T{k}")
+    b = run.bounds()
+    if b:
+        for ax, (lo, hi) in ((a1, b[:2]), (a2, b[2:])):
+            for v in (lo, hi):
+                ax.axhline(v, color="k", ls="--", lw=0.9)
+            ax.text(0.005, hi, f" upper bound {hi:g}", transform=ax.get_yaxis_transform(), ha="left", va="bottom",
+                    fontsize=8)
+            ax.text(0.005, lo, f" lower bound {lo:g}", transform=ax.get_yaxis_transform(), ha="left", va="top",
+                    fontsize=8)
+            span = hi - lo
+            ax.set_ylim(lo - 0.1 * span, hi + 0.1 * span)
+    a1.set_ylabel("C'$_T$ [-]")
+    a2.set_ylabel("yaw [deg]")
+    a2.set_xlabel(time_label(run))
+    a1.legend(loc="center left", bbox_to_anchor=(1.01, -0.1), frameon=False, fontsize=9, handlelength=1.5,
+              ncol=1 if n <= 12 else 2)
+    a1.set_title(title or f"Turbine inputs, {run.title}")
+    save(fig, path)
+
+
+def fig_realtime_ratio(runs, path, title="Real-time ratio R$_k$ = (controller update time) / Δt"):
+    """R_k of every run with an update_s column, one line each, log y, with R = 1."""
+    fig, ax = plt.subplots(figsize=(7, 3.8))
+    drawn = 0
+    for run in runs:
+        if run.ts is None or "update_s" not in run.ts:
+            note(f"{run.folder}: no update_s column; not in the R_k figure")
+            continue
+        r = run.ts["update_s"] / run.dt()
+        r = np.where(r > 0, r, np.nan)
+        ax.plot(run.time_since_start(), r, lw=0.6, alpha=0.85, color=CONTROLLER_COLORS.get(run.controller),
+                label=f"{run.title} (median {np.nanmedian(r):.2g})")
+        drawn += 1
+    if not drawn:
+        plt.close(fig)
+        note(f"no run with update_s; no {os.path.basename(path)}")
+        return
+    ax.axhline(1.0, color="k", ls="--", lw=1.0, label="R = 1 (real time)")
+    ax.set_yscale("log")
+    lo, hi = ax.get_ylim()
+    ax.set_ylim(lo, max(hi, 3.0))
+    ax.set_xlabel("time since start of run [s]")
+    ax.set_ylabel("R$_k$ [-]")
+    ax.set_title(title)
+    ax.legend(loc="best")
+    save(fig, path)
+
+
+def fig_fields(panels, path, suptitle, ncols=None):
+    """panels: list of (title, Field, geometry, yaw_deg); one shared colour scale and colour bar."""
+    if not panels:
+        return
+    fields = [p[1] for p in panels]
+    vmin, vmax = field_limits(fields)
+    n = len(panels)
+    ncols = ncols or (1 if n == 1 else 2)
+    nrows = math.ceil(n / ncols)
+    geom = panels[0][2]
+    aspect = (geom["ly"] / geom["lx"]) if geom else (fields[0].y[-1] / max(fields[0].x[-1], 1e-9))
+    w = 6.0 * ncols
+    fig, axes = plt.subplots(nrows, ncols, figsize=(w + 1.0, nrows * (6.0 * aspect + 0.9) + 0.3), squeeze=False,
+                             constrained_layout=True)
+    mesh = None
+    for ax, (title, field, g, yaw) in zip(axes.flat, panels):
+        mesh = field_panel(ax, field, g, yaw, vmin, vmax)
+        ax.set_title(title, fontsize=10)
+    for ax in list(axes.flat)[n:]:
+        ax.remove()
+    cb = fig.colorbar(mesh, ax=axes.ravel().tolist()[:n], shrink=0.8 if nrows > 1 else 1.0, aspect=30, pad=0.02)
+    cb.set_label("u [m/s]")
+    fig.suptitle(suptitle)
+    save(fig, path)
+
+
+def field_title(what, run, t_s, yaw):
+    return f"{what} (t = {t_s:g} s)\n{yaw_text(yaw)}"
+
+
+def movie(run, path, title=None, max_frames=400):
+    """MP4 of the u field from run's snapshots (ffmpeg via matplotlib's FFMpegWriter)."""
+    idx = run.snapshot_index
+    if idx is None or len(idx["file"]) == 0:
+        note(f"{run.folder}: no snapshots/; no movie (run with --snapshot-every N)")
+        return
+    if not animation.FFMpegWriter.isAvailable():
+        note("ffmpeg not found; no movie (Debian: apt-get install ffmpeg)")
+        return
+    geom = run.geometry()
+    n = run.n_turbines
+    files = list(idx["file"])
+    picks = np.unique(np.linspace(0, len(files) - 1, min(len(files), max_frames)).round().astype(int))
+    fields = [Field(os.path.join(run.folder, "snapshots", files[k])) for k in picks]
+    yaws = [[float(idx[f"yaw_{t}_deg"][k]) if f"yaw_{t}_deg" in idx else 0.0 for t in range(1, n + 1)] for k in picks]
+    times = [float(idx["t_s"][k]) for k in picks]
+    vmin, vmax = field_limits(fields)
+    aspect = geom["ly"] / geom["lx"] if geom else float(fields[0].y[-1] / max(fields[0].x[-1], 1e-9))
+    # Pixel sizes: the axes keep the domain's aspect; both sizes even (libx264 with yuv420p needs them).
+    wpx, left, axw, top, bottom = 1200, 70, 960, 50, 60
+    axh = int(round(axw * aspect))
+    hpx = (axh + top + bottom + 1) // 2 * 2
+    fig = plt.figure(figsize=(wpx / 100, hpx / 100), dpi=100)
+    ax = fig.add_axes([left / wpx, bottom / hpx, axw / wpx, axh / hpx])
+    cax = fig.add_axes([(left + axw + 25) / wpx, bottom / hpx, 20 / wpx, axh / hpx])
+    cax.grid(False)
+    mesh = field_panel(ax, fields[0], geom, yaws[0], vmin, vmax)
+    cb = fig.colorbar(mesh, cax=cax)
+    cb.set_label("u [m/s]")
+    rotor_lines = [line for line in ax.lines] if geom else []
+    head = ax.set_title("")
+    fps = int(min(30, max(4, len(fields) / 15)))
+    t0 = run.start_time()
+    name = title or f"u field, {run.title}"
+    writer = animation.FFMpegWriter(fps=fps, codec="libx264", extra_args=["-pix_fmt", "yuv420p", "-crf", "23"])
+    folder = os.path.dirname(path) or "."
+    tmp = os.path.join(folder, f".{os.path.basename(path)}.tmp.{os.getpid()}.mp4")
+    try:
+        with writer.saving(fig, tmp, dpi=100):
+            for f, yaw, t in zip(fields, yaws, times):
+                mesh.set_array(f.u.ravel())
+                if geom:
+                    for line, (xs, ys) in zip(rotor_lines, rotor_segments(geom["turbines"], geom["D"], yaw)):
+                        line.set_data(np.array(xs) / geom["D"], np.array(ys) / geom["D"])
+                head.set_text(f"{name}: t − t$_0$ = {t - t0:7.0f} s   (t$_0$ = {t0:g} s)")
+                writer.grab_frame()
+        os.replace(tmp, path)
+    finally:
+        plt.close(fig)
+        if os.path.exists(tmp):
+            os.remove(tmp)
+    print(f"plots: wrote {path} ({len(fields)} frames, {fps} frames/s)")
+
+
+def single_run(folder, out):
+    run = Run(folder)
+    if run.is_empty():
+        note(f"{folder}: no summary.json, timeseries.csv or fields.csv: not a wflab run folder")
+        return 2
+    os.makedirs(out, exist_ok=True)
+    jobs = [("layout", lambda: fig_layout(run, os.path.join(out, "layout.png"))),
+            ("power", lambda: fig_power(run, os.path.join(out, "power.png"))),
+            ("inputs", lambda: fig_inputs(run, os.path.join(out, "inputs.png"))),
+            ("R_k", lambda: fig_realtime_ratio([run], os.path.join(out, "realtime_ratio.png"))),
+            ("u fields", lambda: single_run_fields(run, out)),
+            ("movie", lambda: movie(run, os.path.join(out, "u_field.mp4")))]
+    return run_jobs(jobs)
+
+
+def single_run_fields(run, out):
+    geom = run.geometry()
+    n = len(geom["turbines"]) if geom else 0
+    panels = []
+    idx = run.snapshot_index
+    if idx is not None and len(idx["file"]) and float(idx["step"][0]) == 0:
+        yaw0 = [float(idx[f"yaw_{t}_deg"][0]) for t in range(1, n + 1)] if n else []
+        panels.append((field_title("start of run", run, float(idx["t_s"][0]), yaw0),
+                       Field(os.path.join(run.folder, "snapshots", idx["file"][0])), geom, yaw0))
+    if run.fields_path:
+        t_end = (run.summary or {}).get("run", {}).get("end_time_s")
+        yaw = run.final_yaw_deg(n)
+        panels.append((field_title("end of run", run, float(t_end) if t_end is not None else float("nan"), yaw),
+                       Field(run.fields_path), geom, yaw))
+    else:
+        note(f"{run.folder}: no fields.csv; no final u field")
+    if not panels:
+        return
+    wide = geom is None or geom["ly"] / geom["lx"] < 0.7  # wide domains stacked, others side by side
+    fig_fields(panels, os.path.join(out, "u_field.png"), f"Streamwise velocity u, {run.title}",
+               ncols=1 if wide else 2)
+
+
+def run_jobs(jobs):
+    failed = 0
+    for what, job in jobs:
+        try:
+            job()
+        except Exception:  # one broken figure must not stop the others; reported and counted
+            failed += 1
+            note(f"the {what} figure failed:")
+            traceback.print_exc()
+    return 1 if failed else 0
+
+
+# ----------------------------------------------------------------------------------------------
+# Benchmark (paper) figures
+
+PAPER_CONTROLLERS = ["sfo", "ampc_rti", "esc"]
+
+
+def load_bench(folder):
+    runs = {}
+    for name in sorted(os.listdir(folder)):
+        sub = os.path.join(folder, name)
+        if os.path.isdir(sub) and not name.startswith(".") and name != "figures":
+            run = Run(sub, name)
+            if not run.is_empty():
+                runs[name] = run
+    return runs
+
+
+def baseline_cut(greedy, run):
+    """The greedy power [MW] over the first len(run) steps (or all of greedy's if it is shorter)."""
+    if greedy is None or greedy.ts is None:
+        return None
+    k = min(len(greedy.ts["P_total_W"]), len(run.ts["P_total_W"]))
+    if k < len(run.ts["P_total_W"]):
+        note(f"greedy baseline ({len(greedy.ts['P_total_W'])} steps) is shorter than {run.label} "
+             f"({len(run.ts['P_total_W'])} steps); drawn over its length")
+    return greedy.time_since_start()[:k], greedy.ts["P_total_W"][:k] / 1e6
+
+
+def gain_text(run):
+    """': final gain over greedy +x.xx % (mean of the last W s of T s)', or '' without metrics."""
+    g = run.gain_pct()
+    if not g:
+        return ""
+    total = len(run.ts["t_s"]) * run.dt() if run.ts is not None else float("nan")
+    window = min(g[1] * run.dt(), total) if g[1] else None
+    return f": final gain over greedy {g[0]:+.2f} %" + (f" (mean of the last {window:g} s of {total:g} s)" if window else "")
+
+
+def fig_bench_power(runs, path):
+    present = [c for c in PAPER_CONTROLLERS if c in runs and runs[c].ts is not None]
+    for c in PAPER_CONTROLLERS:
+        if c not in present:
+            note(f"no {c} run (or no timeseries.csv); its panel in {os.path.basename(path)} is left out")
+    if not present:
+        return
+    greedy = runs.get("greedy")
+    if greedy is None or greedy.ts is None:
+        note("no greedy run; Fig. 2 without the baseline curve")
+        greedy = None
+    fig, axes = plt.subplots(len(present), 1, figsize=(7.5, 2.9 * len(present)), squeeze=False)
+    for ax, c in zip(axes[:, 0], present):
+        run = runs[c]
+        ax.plot(run.time_since_start(), run.ts["P_total_W"] / 1e6, color=CONTROLLER_COLORS[c], lw=1.1,
+                label=run.title)
+        for label, other in runs.items():  # sensitivity runs of this controller, e.g. sfo_step_yaw_3
+            if label.startswith(c + "_") and other.ts is not None and other.controller == c:
+                g = other.gain_pct()
+                ax.plot(other.time_since_start(), other.ts["P_total_W"] / 1e6, color=CONTROLLER_COLORS[c], lw=0.9,
+                        ls=":", label=other.title + (f", gain {g[0]:+.2f} %" if g else ""))
+        base = baseline_cut(greedy, run)
+        if base is not None:
+            ax.plot(base[0], base[1], color=CONTROLLER_COLORS["greedy"], lw=1.0, ls="--", label="greedy")
+        ax.set_title(CONTROLLER_TITLES[c] + gain_text(run))
+        ax.set_ylabel("farm power [MW]")
+        ax.set_xlabel("time since the controller started [s]")
+        ax.legend(loc="upper left", fontsize=8)
+    fig.suptitle("Fig. 2: total farm power, each controller against greedy from the same state", y=1.0)
+    fig.tight_layout()
+    save(fig, path)
+
+
+def bench_fields(runs, path):
+    panels = []
+    spin = runs.get("spinup")
+    ref = next((r for r in runs.values() if r.geometry()), None)
+    geom = ref.geometry() if ref else None
+    n = len(geom["turbines"]) if geom else 0
+    if spin and spin.fields_path:
+        t = (spin.summary or {}).get("run", {}).get("end_time_s", float("nan"))
+        yaw = spin.final_yaw_deg(n)
+        panels.append((f"greedy state after the spin-up (t = {t:g} s)\n{yaw_text(yaw)}", Field(spin.fields_path), geom,
+                       yaw))
+    else:
+        note("no spinup/fields.csv; no greedy-state picture")
+    for c in PAPER_CONTROLLERS:
+        run = runs.get(c)
+        if run is None or not run.fields_path:
+            note(f"no {c}/fields.csv; no picture at the end of {c}")
+            continue
+        t = (run.summary or {}).get("run", {}).get("end_time_s", float("nan"))
+        yaw = run.final_yaw_deg(n)
+        panels.append((f"end of {run.title} (t = {t:g} s)\n{yaw_text(yaw)}", Field(run.fields_path), geom, yaw))
+    if panels:
+        fig_fields(panels, path, "Streamwise velocity u (rotor disks drawn at their yaw angle)")
+
+
+def bench(folder, out):
+    if not os.path.isdir(folder):
+        note(f"{folder}: not a folder")
+        return 2
+    runs = load_bench(folder)
+    if not runs:
+        note(f"{folder}: no run folders (DIR/<label>/ with summary.json or timeseries.csv)")
+        return 2
+    note("runs found: " + ", ".join(runs))
+    os.makedirs(out, exist_ok=True)
+    ref = runs.get("spinup") or next(iter(runs.values()))
+    sfo = runs.get("sfo")
+
+    def layout():
+        fig_layout(ref, os.path.join(out, "fig1_layout.png"), title="Fig. 1: layout (turbine positions / D)")
+
+    def inputs():
+        if sfo is None:
+            note("no sfo run; no Fig. 3")
+            return
+        fig_inputs(sfo, os.path.join(out, "fig3_sfo_inputs.png"), title="Fig. 3: SFO's C'$_T$ and yaw, with the bounds")
+
+    def ratio():
+        present = [runs[c] for c in PAPER_CONTROLLERS if c in runs]
+        if not present:
+            note("no controller runs; no Fig. 4")
+            return
+        fig_realtime_ratio(present, os.path.join(out, "fig4_realtime_ratio.png"),
+                           title="Fig. 4: real-time ratio R$_k$ = (update time) / Δt")
+
+    def sfo_movie():
+        if sfo is None:
+            note("no sfo run; no movie")
+            return
+        movie(sfo, os.path.join(out, "sfo_u_field.mp4"), title="u field during SFO")
+
+    return run_jobs([("Fig. 1", layout), ("Fig. 2", lambda: fig_bench_power(runs, os.path.join(out, "fig2_power.png"))),
+                     ("Fig. 3", inputs), ("Fig. 4", ratio),
+                     ("u fields", lambda: bench_fields(runs, os.path.join(out, "fig5_u_fields.png"))),
+                     ("movie", sfo_movie)])
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description="Figures from wflab output folders (matplotlib; ffmpeg for MP4).")
+    p.add_argument("run_dir", nargs="?", help="a `wflab run` output folder")
+    p.add_argument("--bench", metavar="DIR", help="a benchmark folder DIR/<label>/ of run folders")
+    p.add_argument("--out", metavar="FIGDIR", help="where the figures go (default: <folder>/figures)")
+    a = p.parse_args(argv)
+    if bool(a.run_dir) == bool(a.bench):
+        p.print_usage(sys.stderr)
+        note("give either RUN_DIR or --bench DIR")
+        return 2
+    if a.bench:
+        return bench(a.bench, a.out or os.path.join(a.bench, "figures"))
+    if not os.path.isdir(a.run_dir):
+        note(f"{a.run_dir}: not a folder")
+        return 2
+    return single_run(a.run_dir, a.out or os.path.join(a.run_dir, "figures"))
+
+
+if __name__ == "__main__":
+    sys.exit(main())

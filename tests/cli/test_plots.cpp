@@ -1,0 +1,115 @@
+// python/wflab/plots.py on real output folders of the CLI: every figure of a single run and of a
+// benchmark folder is written (non-empty PNG/MP4, no temporary files left), missing runs are
+// skipped, and a folder with nothing to plot is an error. Needs /usr/bin/python3 with Debian's
+// python3-matplotlib and python3-numpy, and ffmpeg (scripts/install_deps.sh); the test fails
+// without them.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+namespace fs = std::filesystem;
+
+namespace {
+struct Result {
+  int code;
+  std::string output;
+};
+
+Result run(const std::string& cmd) {
+  FILE* pipe = popen((cmd + " 2>&1").c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf{};
+  while (pipe && std::fgets(buf.data(), buf.size(), pipe)) out += buf.data();
+  const int status = pipe ? pclose(pipe) : -1;
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+Result wflab(const std::string& args) { return run(std::string(WFLAB_CLI) + " " + args + " --quiet"); }
+Result plots(const std::string& args) {
+  return run("/usr/bin/python3 " + std::string(WFLAB_SOURCE_DIR) + "/python/wflab/plots.py " + args);
+}
+std::string small_case() { return std::string(WFLAB_SOURCE_DIR) + "/cases/single_turbine_small.yaml"; }
+
+// The first bytes of a PNG file, and of an MP4 (ISO base media: a box of type "ftyp").
+std::string head(const fs::path& p, std::size_t n) {
+  std::ifstream in(p, std::ios::binary);
+  std::string s(n, '\0');
+  in.read(s.data(), static_cast<std::streamsize>(n));
+  s.resize(static_cast<std::size_t>(in.gcount()));
+  return s;
+}
+
+void expect_figures(const fs::path& dir, const std::vector<std::string>& names) {
+  for (const auto& name : names) {
+    const fs::path p = dir / name;
+    ASSERT_TRUE(fs::exists(p)) << p;
+    EXPECT_GT(fs::file_size(p), 1000u) << p;
+    if (p.extension() == ".png") {
+      EXPECT_EQ(head(p, 8), "\x89PNG\r\n\x1a\n") << p;
+    } else if (p.extension() == ".mp4") {
+      EXPECT_EQ(head(p, 8).substr(4), "ftyp") << p;
+    }
+  }
+  for (const auto& e : fs::directory_iterator(dir))
+    EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << "temporary file left: " << e.path();
+}
+
+class Plots : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("wflab_plots_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+  fs::path dir_;
+};
+}  // namespace
+
+TEST_F(Plots, EveryFigureOfASingleRun) {
+  ASSERT_EQ(wflab("run --case " + small_case() + " --duration 20 --yaw 20 --snapshot-every 5 --out " + path("run")).code, 0);
+  const Result r = plots(path("run") + " --out " + path("fig"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  expect_figures(path("fig"), {"layout.png", "power.png", "inputs.png", "realtime_ratio.png", "u_field.png", "u_field.mp4"});
+}
+
+TEST_F(Plots, DefaultOutputFolderAndMissingOptionalFiles) {
+  ASSERT_EQ(wflab("run --case " + small_case() + " --duration 5 --out " + path("run")).code, 0);
+  fs::remove(path("run/fields.csv"));
+  const Result r = plots(path("run"));  // no snapshots, no fields.csv: skipped with a message
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("no snapshots/"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("no fields.csv"), std::string::npos) << r.output;
+  expect_figures(path("run/figures"), {"layout.png", "power.png", "inputs.png"});
+  EXPECT_FALSE(fs::exists(path("run/figures/u_field.mp4")));
+}
+
+TEST_F(Plots, FoldersWithNothingToPlotAreErrors) {
+  fs::create_directories(path("empty"));
+  EXPECT_EQ(plots(path("empty")).code, 2);
+  EXPECT_EQ(plots(path("missing")).code, 2);
+  EXPECT_EQ(plots("--bench " + path("empty")).code, 2);
+  EXPECT_EQ(plots("").code, 2);
+}
+
+TEST_F(Plots, PaperFiguresOfABenchFolderWithMissingRuns) {
+  // A benchmark folder as `wflab bench` lays it out, without the esc and ampc_rti runs.
+  const std::string c = small_case();
+  ASSERT_EQ(wflab("run --case " + c + " --duration 30 --out " + path("b/spinup") + " --save-state " + path("s.ckp")).code, 0);
+  const std::string from = " --duration 15 --load-state " + path("s.ckp");
+  ASSERT_EQ(wflab("run --case " + c + from + " --controller greedy --out " + path("b/greedy")).code, 0);
+  ASSERT_EQ(wflab("run --case " + c + from + " --controller sfo --snapshot-every 5 --out " + path("b/sfo")).code, 0);
+  const Result r = plots("--bench " + path("b") + " --out " + path("fig"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("no esc run"), std::string::npos) << r.output;
+  expect_figures(path("fig"), {"fig1_layout.png", "fig2_power.png", "fig3_sfo_inputs.png", "fig4_realtime_ratio.png",
+                               "fig5_u_fields.png", "sfo_u_field.mp4"});
+}
