@@ -144,3 +144,38 @@ TEST(AmpcRti, RefusesACaseWithAnotherNumberOfTurbines) {
   setup.n_turbines = 3;
   EXPECT_THROW(c->reset(setup), ConfigError);
 }
+
+TEST(AmpcRti, AKeptPlanThatBreaksTheModelDownIsReplacedByHoldingTheLastInputs) {
+  // C'_T = 10 reverses the flow through the rotors until the upwind scheme breaks down (the CLI
+  // test of a numerical failure); as the kept plan over a long horizon it cannot be predicted.
+  const auto p = test_support::tiny_two_turbine_case();
+  model::WindFarmModel plant(p, {});
+  auto state = plant.initial_state();
+  for (int k = 0; k < 300; ++k) plant.step(state, model::TurbineCommands::uniform(2, 2.0, 0.0));
+  auto setup = setup_for(p);
+  setup.bounds.ct_max = 10.0;
+  setup.initial_commands = model::TurbineCommands::uniform(2, 10.0, 0.0);
+  {
+    model::WindFarmModel probe(p, {});
+    auto s = state;
+    EXPECT_THROW(for (int k = 0; k < 400; ++k) probe.step(s, setup.initial_commands), NumericalError)
+        << "the test needs a plan that breaks the model down within the horizon";
+  }
+  auto c = ampc({{"horizon_steps", "400"}, {"control_horizon_steps", "400"}, {"threads", "1"}});
+  auto& a = dynamic_cast<control::AmpcRti&>(*c);
+  c->reset(setup);
+  const auto greedy = model::TurbineCommands::uniform(2, 2.0, 0.0);
+  const auto out = plant.outputs(state, greedy);
+  control::Measurements m;
+  m.power_w = out.power;
+  m.applied = &greedy;  // what was applied last: the greedy inputs
+  m.flow_estimate = &state;
+  const auto q = c->update(m);
+  EXPECT_EQ(a.last_stats().base_failures, 1);
+  for (double ct : q.ct_prime) EXPECT_LT(std::abs(ct - 2.0), 1.5) << "a step from the held inputs, not from C'_T = 10";
+  // When even holding the last inputs breaks the model down, the failure is reported.
+  auto c2 = ampc({{"horizon_steps", "400"}, {"control_horizon_steps", "400"}, {"threads", "1"}});
+  c2->reset(setup);
+  m.applied = &setup.initial_commands;
+  EXPECT_THROW(c2->update(m), NumericalError);
+}
