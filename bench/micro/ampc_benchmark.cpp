@@ -24,7 +24,7 @@ void BM_AmpcRtiUpdate(benchmark::State& st) {
   const auto p = test_support::paper_params();
   control::Settings s("ampc_rti");
   s.set("threads", std::to_string(st.range(0)));
-  if (st.range(1) > 0) s.set("krylov_rel_tol", "1e-" + std::to_string(st.range(1)));
+  s.set("krylov_rel_tol", "1e-" + std::to_string(st.range(1)));
   auto c = control::make_controller("ampc_rti", s);
   control::ControlSetup setup;
   setup.n_turbines = 9;
@@ -55,8 +55,8 @@ void BM_AmpcRtiUpdate(benchmark::State& st) {
 }
 }  // namespace
 
-// Args: threads, prediction tolerance 1e-N (0: the case's, 1e-13).
-BENCHMARK(BM_AmpcRtiUpdate)->ArgNames({"threads", "tol_exp"})->Args({1, 0})->Args({2, 0})->Args({1, 10})->Args({2, 10})
+// Args: threads, prediction tolerance 1e-N (10: the default; 13: the plant's).
+BENCHMARK(BM_AmpcRtiUpdate)->ArgNames({"threads", "tol_exp"})->Args({1, 10})->Args({2, 10})->Args({1, 13})->Args({2, 13})
     ->Iterations(10)->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

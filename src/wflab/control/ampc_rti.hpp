@@ -31,8 +31,10 @@ struct AmpcRtiConfig {
   double fixed_step_yaw_deg = 0.5;   ///< step_rule fixed: yaw step [deg]
   long threads = 2;                  ///< line-search trials evaluated concurrently (1 or 2)
   /// Relative residual of the prediction's and adjoint's iterative solves (GMRES backend);
-  /// 0 = the case's solver.krylov_rel_tol (the plant's).
-  double krylov_rel_tol = 0.0;
+  /// 0 = the case's solver.krylov_rel_tol (the plant's, 1e-13). 1e-10 needs a third fewer Krylov
+  /// iterations; on the paper case the closed loop equals the 1e-13 one to 2.4e-9 in power and
+  /// 1.4e-6 deg in yaw over 100 s (1e-8: 4e-6 and 0.02 deg).
+  double krylov_rel_tol = 1e-10;
 };
 
 /// Counters of one update (stats()).
