@@ -276,11 +276,13 @@ TEST_F(Cli, SnapshotsHoldTheFieldsAndCommandsOfEveryNthStep) {
 }
 
 TEST_F(Cli, NumericalFailureExitsWithCode3AndWritesNoResults) {
-  // C'_T = 10 reverses the flow through the rotors until the upwind scheme breaks down.
+  // C'_T = 10 reverses the flow through the rotors, which then runs away.
   const Result r = run_cli("run --case " + repo("cases/paper_3x3.yaml") + " --duration 1000 --ct 10 --out " + path("out"));
   EXPECT_EQ(r.code, 3) << r.output;
   EXPECT_NE(r.output.find("numerical failure at step"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("momentum equation at u["), std::string::npos) << r.output;
+  // Caught as a divergence (a velocity beyond 3 x the inflow) before the upwind scheme breaks.
+  EXPECT_NE(r.output.find("linear solve: u["), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("the flow has diverged"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(path("out/timeseries.csv")));
   EXPECT_FALSE(fs::exists(path("out/summary.json")));
   // The steps before the failure are kept for diagnosis, in a file named as what it is.

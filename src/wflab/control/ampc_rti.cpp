@@ -124,6 +124,24 @@ void AmpcRti::trial_sequence(double alpha_ct, double alpha_yaw, std::vector<mode
   }
 }
 
+double AmpcRti::fall_back(const model::FlowState& x0, const model::TurbineCommands& applied) {
+  // The step sizes learnt on the dropped plan say nothing about the new one: start again from α_0.
+  alpha_ct_ = alpha_ct0_;
+  alpha_yaw_ = alpha_yaw0_;
+  for (int level = 1;; ++level) {
+    model::TurbineCommands hold = level == 1 ? applied : setup_.initial_commands;
+    project_onto_bounds(hold, setup_.bounds);
+    for (auto& q : seq_) q = hold;
+    expand(seq_, full_[0]);
+    stats_.base_failures = level;
+    try {
+      return workers_[0]->simulate(x0, full_[0], true, nullptr, false);
+    } catch (const NumericalError&) {
+      if (level == 2) throw;
+    }
+  }
+}
+
 void AmpcRti::optimise(const model::FlowState& x0, const model::TurbineCommands& applied) {
   stats_ = {};
   const long solves0 = [&] {
@@ -151,15 +169,11 @@ void AmpcRti::optimise(const model::FlowState& x0, const model::TurbineCommands&
   try {
     j0 = workers_[0]->simulate(x0, full_[0], true, warm ? &warm_ : nullptr, true);
   } catch (const NumericalError&) {
-    // The kept plan breaks the model down within the horizon (the WFSim scheme fails, e.g. a
-    // rotor's flow reverses and runs away): replace it by the plan that changes nothing, holding
-    // the inputs applied last. If even that breaks down, the plant is heading there too: report.
-    stats_.base_failures = 1;
-    model::TurbineCommands hold = applied;
-    project_onto_bounds(hold, setup_.bounds);
-    for (auto& q : seq_) q = hold;
-    expand(seq_, full_[0]);
-    j0 = workers_[0]->simulate(x0, full_[0], true, nullptr, false);
+    // The kept plan breaks the model down within the horizon (the WFSim scheme fails or the flow
+    // diverges, e.g. a rotor's flow reverses and runs away): replace it by the plan that changes
+    // nothing, holding the inputs applied last; if that breaks down too, by the greedy inputs
+    // (setup.initial_commands, the baseline). If even that fails, report it.
+    j0 = fall_back(x0, applied);
   }
   base_solutions_ = workers_[0]->solutions();
   stats_.krylov_forward = workers_[0]->krylov_iterations() - k0;

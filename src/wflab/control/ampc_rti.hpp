@@ -48,7 +48,7 @@ struct AmpcRtiStats {
   double forward_s = 0, adjoint_s = 0, line_search_s = 0;
   long krylov_forward = 0, krylov_adjoint = 0;  ///< Krylov iterations of the base prediction / adjoint
   long failed_trials = 0;     ///< trial predictions that broke down numerically (rejected)
-  long base_failures = 0;     ///< 1 if the kept plan broke down and was replaced by holding the last inputs
+  long base_failures = 0;     ///< the kept plan broke down: replaced by holding the last inputs (1) or by greedy (2)
 };
 
 class AmpcRti final : public Controller {
@@ -73,6 +73,8 @@ class AmpcRti final : public Controller {
 
  private:
   void optimise(const model::FlowState& x0, const model::TurbineCommands& applied);
+  /// Base prediction of the fallback plans (hold the applied inputs, then greedy); sets seq_.
+  double fall_back(const model::FlowState& x0, const model::TurbineCommands& applied);
   void expand(const std::vector<model::TurbineCommands>& decision, std::vector<model::TurbineCommands>& full) const;
   double evaluate(std::size_t worker, const model::FlowState& x0, const std::vector<model::TurbineCommands>& decision,
                   std::vector<Eigen::VectorXd>& solutions);

@@ -167,6 +167,17 @@ void WindFarmModel::check_solution(const Eigen::VectorXd& x, const FlowState& st
     throw NumericalError(state.step + 1, state.time_s + params_.dt, "linear solve: " + unknown_name(r),
                          "non-finite value " + std::to_string(x[r]));
   }
+  // Divergence: a velocity far above the inflow speed (the scheme runs away long before it
+  // produces a NaN or a negative a_P, and the powers of such a flow are meaningless).
+  const double limit = kDivergenceSpeedFactor * std::max(std::hypot(params_.u_inf, params_.v_inf), 1.0);
+  const int nvel = grid_.nu() + grid_.nv();
+  for (int r = 0; r < nvel; ++r) {
+    if (std::abs(x[r]) <= limit) continue;
+    std::ostringstream os;
+    os << "velocity " << x[r] << " m/s, beyond " << kDivergenceSpeedFactor << " x the inflow speed (" << limit
+       << " m/s): the flow has diverged";
+    throw NumericalError(state.step + 1, state.time_s + params_.dt, "linear solve: " + unknown_name(r), os.str());
+  }
 }
 
 TurbineOutputs WindFarmModel::step(FlowState& state, const TurbineCommands& commands,

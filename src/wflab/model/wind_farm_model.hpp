@@ -20,6 +20,11 @@ namespace wflab::model {
 /// copies of a state with its own model instance.
 class WindFarmModel {
  public:
+  /// A solution with a velocity beyond this multiple of the inflow speed (at least 1 m/s) is a
+  /// divergence (NumericalError): wakes only slow the flow, and the speed-ups beside them are tens
+  /// of percent, so no developed flow of this model comes near it.
+  static constexpr double kDivergenceSpeedFactor = 3.0;
+
   /// @pre params validated by io/config (rotors inside the equations, grid >= 6 x 6).
   WindFarmModel(const ModelParams& params, const SolverOptions& options);
   ~WindFarmModel();

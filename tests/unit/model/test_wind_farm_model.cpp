@@ -4,7 +4,9 @@
 #include <cstring>
 #include <vector>
 
+#include "wflab/core/error.hpp"
 #include "wflab/model/wind_farm_model.hpp"
+#include "../../support/paper_case.hpp"
 #include "../../support/small_cases.hpp"
 
 using namespace wflab;
@@ -50,4 +52,26 @@ TEST(WindFarmModel, SteppingARebuiltStateIsBitIdentical) {
   }
   EXPECT_TRUE(same_bits(r.u, s.u));
   EXPECT_TRUE(same_bits(r.x, s.x));
+}
+
+TEST(WindFarmModel, ARunawayFlowIsReportedAsADivergenceWithStepAndCell) {
+  // C'_T = 10 reverses the flow through the rotors (the actuator force does not turn with the
+  // flow), which then runs away; it is caught once a velocity passes 3 x the inflow speed.
+  // (The paper case; in the small two-turbine case the reversed flow stays bounded.)
+  const auto p = test_support::paper_params();
+  model::WindFarmModel m(p, test_support::solver_options(model::LinearSolverKind::gmres));
+  auto s = m.initial_state();
+  const auto cmd = model::TurbineCommands::uniform(9, 10.0, 0.0);
+  try {
+    for (int k = 0; k < 5000; ++k) {
+      m.step(s, cmd);
+      const double limit = model::WindFarmModel::kDivergenceSpeedFactor * p.u_inf;
+      for (double u : s.u) ASSERT_LE(std::abs(u), limit) << "a state beyond the limit was accepted at step " << k + 1;
+    }
+    FAIL() << "no divergence in 5000 steps";
+  } catch (const NumericalError& e) {
+    EXPECT_EQ(e.step(), s.step + 1);  // the step that diverged; the state kept is the last good one
+    EXPECT_NE(std::string(e.what()).find("the flow has diverged"), std::string::npos) << e.what();
+    EXPECT_NE(e.where().find("u["), std::string::npos) << e.where();
+  }
 }
