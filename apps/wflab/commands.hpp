@@ -27,6 +27,24 @@ struct RunOptions {
 };
 
 int run_command(const RunOptions& options);
+
+/// Options of `wflab bench` (the paper's benchmark, controllers.md §4–§6).
+struct BenchOptions {
+  std::string case_file;
+  std::string out_dir;
+  std::vector<std::string> only;       // run labels to run (empty: all); the spin-up always runs
+  double spinup_s = 6000;              // greedy spin-up from uniform flow [s] (§4.1)
+  double duration_scale = 1.0;         // multiplies every run length (rounded to whole steps)
+  std::vector<std::string> durations;  // "label=seconds" overrides, after the scale
+  bool quiet = false;
+};
+
+/// Spin-up, then every selected run one after another through run_command(); writes
+/// OUT/results.json and OUT/results.md. Returns 0, or 3 if a run failed numerically (recorded
+/// in the results; the other runs still run).
+/// @throws ConfigError for a bad option (before anything runs or is written)
+/// @throws NumericalError if the spin-up fails (no run can start without it)
+int bench_command(const BenchOptions& options);
 /// load_case_file, with the file's path in front of every validation issue's key.
 /// @throws ConfigError
 [[nodiscard]] io::CaseConfig load_case(const std::string& case_file);

@@ -36,6 +36,20 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--estimator", run.estimator, "Flow estimator for model-based controllers (perfect)");
   run_cmd->add_flag("--quiet", run.quiet, "No progress or summary line on stderr");
 
+  cli::BenchOptions bench;
+  auto* bench_cmd = app.add_subcommand("bench", "The paper's benchmark: greedy spin-up, then every controller run "
+                                                "one after another from it; writes results.json and results.md");
+  bench_cmd->add_option("--case", bench.case_file, "Case file (YAML), e.g. cases/paper_3x3.yaml")->required();
+  bench_cmd->add_option("--out", bench.out_dir, "Output folder (created if missing)")->required();
+  bench_cmd->add_option("--only", bench.only,
+                        "Comma list of runs: greedy, sfo, sfo_step_yaw_3, esc, esc_gain_yaw_x10, ampc_rti (default all)")
+      ->delimiter(',');
+  bench_cmd->add_option("--spinup", bench.spinup_s, "Greedy spin-up from uniform flow [s] (default 6000)");
+  bench_cmd->add_option("--duration-scale", bench.duration_scale,
+                        "Multiply every run length (greedy and ESC 40000, SFO 10000, ESC gain_yaw x10 20000, AMPC 1000 s)");
+  bench_cmd->add_option("--duration", bench.durations, "Run length of one run: LABEL=SECONDS (repeatable)");
+  bench_cmd->add_flag("--quiet", bench.quiet, "No progress on stderr");
+
   std::string check_file;
   auto* check_cmd = app.add_subcommand("check-config", "Validate a case file and print its grid and turbine cells");
   check_cmd->add_option("file", check_file, "Case file (YAML)")->required();
@@ -55,6 +69,7 @@ int main(int argc, char** argv) {
 
   try {
     if (*run_cmd) return cli::run_command(run);
+    if (*bench_cmd) return cli::bench_command(bench);
     if (*check_cmd) return cli::check_config_command(check_file);
   } catch (const ConfigError& e) {
     std::fprintf(stderr, "wflab: error: %s\n", e.what());

@@ -1,0 +1,294 @@
+// `wflab bench`: the paper's benchmark ([BENCH] §4, controllers.md §4–§6) through the CLI's own
+// run command. One greedy spin-up from uniform flow, saved as a checkpoint; then every run of
+// the plan, one after another (never concurrently, so the per-update times are clean), each from
+// that checkpoint; then OUT/results.json and OUT/results.md from the runs' summary.json files.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "bench_report.hpp"
+#include "commands.hpp"
+#include "wflab/control/esc.hpp"
+#include "wflab/control/registry.hpp"
+#include "wflab/core/atomic_file.hpp"
+#include "wflab/core/build_info.hpp"
+#include "wflab/core/error.hpp"
+#include "wflab/core/timer.hpp"
+#include "wflab/io/controller_config.hpp"
+#include "wflab/io/output.hpp"
+#include "wflab/io/suggest.hpp"
+
+namespace wflab::cli {
+
+namespace {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+/// One run of the benchmark: a controller with the paper's settings or one labelled change.
+struct BenchRun {
+  std::string label;         ///< also the output folder OUT/<label>/
+  std::string controller;    ///< registered controller name
+  std::string changes;       ///< what differs from the paper's setup, for the tables
+  double duration_s;         ///< run length on the paper case [s] (controllers.md §4)
+  std::vector<std::string> set;  ///< controller overrides (key=value)
+  std::string paper_method;  ///< the paper's method this run reproduces ("" for a sensitivity run)
+};
+
+/// The benchmark's runs, in the order they run. Run lengths: controllers.md §4.3 (greedy over
+/// the longest horizon; ESC ×10 for 20 000 s as in §3.2's account of it).
+std::vector<BenchRun> bench_plan() {
+  std::ostringstream esc_x10;
+  esc_x10 << 10.0 * control::EscConfig{}.gain_yaw;
+  return {
+      {"greedy", "greedy", "baseline: C'_T = 2, yaw = 0", 40000, {}, ""},
+      {"sfo", "sfo", "paper settings (controller defaults = cases/controllers/sfo.yaml)", 10000, {}, "SFO"},
+      {"sfo_step_yaw_3", "sfo", "step_yaw_deg = 3 (the author's SOWFA value; default 10)", 10000, {"step_yaw_deg=3"}, ""},
+      {"esc", "esc", "paper settings (controller defaults = cases/controllers/esc.yaml)", 40000, {}, "ESC"},
+      {"esc_gain_yaw_x10", "esc", "gain_yaw x10 = " + esc_x10.str() + " (controllers.md §3.2)", 20000,
+       {"gain_yaw=" + esc_x10.str()}, ""},
+      {"ampc_rti", "ampc_rti", "paper settings (N_p = N_c = 200, N_r = 1)", 1000, {}, "AMPC-RTI"},
+  };
+}
+
+std::string text(double v) {
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
+
+/// Steps of `duration_s`, or an issue if it is not a positive whole number of time steps.
+long whole_steps(const std::string& key, double duration_s, double dt, std::vector<ConfigIssue>& issues) {
+  const double n = duration_s / dt;
+  const double r = std::round(n);
+  if (!(duration_s > 0) || !std::isfinite(duration_s) || r < 1 || std::abs(n - r) > 1e-9 * std::max(1.0, n)) {
+    issues.push_back({key, text(duration_s), "a positive duration in seconds that is a whole number of the case's time "
+                                             "steps (dt_s = " + text(dt) + " s)"});
+    return 0;
+  }
+  return static_cast<long>(r);
+}
+
+/// Total power column (P_total_W, the second) of a run's timeseries.csv.
+std::vector<double> read_total_power(const fs::path& csv) {
+  std::ifstream in(csv);
+  std::string line;
+  std::vector<double> p;
+  std::getline(in, line);  // header
+  while (std::getline(in, line)) {
+    const auto a = line.find(',');
+    if (a == std::string::npos) continue;
+    p.push_back(std::stod(line.substr(a + 1, line.find(',', a + 1) - a - 1)));
+  }
+  return p;
+}
+
+json value_or_null(const json& j, const char* key) { return j.is_object() && j.contains(key) ? j[key] : json(); }
+
+/// The results.json record of a finished run, from its summary.json.
+json run_record(const BenchRun& run, double duration_s, const fs::path& dir, double wall_s) {
+  const json s = json::parse(std::ifstream(dir / "summary.json"));
+  const json& m = s["metrics"];
+  const json& b = s["bounds"];
+  json r = {{"label", run.label},
+            {"controller", run.controller},
+            {"changes", run.changes},
+            {"overrides", run.set},
+            {"paper_method", run.paper_method.empty() ? json() : json(run.paper_method)},
+            {"duration_s", duration_s},
+            {"steps", s["run"]["steps"]},
+            {"status", "ok"},
+            {"error", nullptr},
+            {"dir", dir.filename().string()},
+            {"wall_s", wall_s},
+            {"threads", s["controller"]["threads"]},
+            {"estimator", s["controller"]["estimator"]},
+            {"plant_step_s_median", s["timing"]["median_step_s"]},
+            {"steps_at_bound_ct", b["steps_at_bound_ct"]},
+            {"steps_at_bound_yaw", b["steps_at_bound_yaw"]},
+            {"violations_ct", b["violations_ct"]},
+            {"violations_yaw", b["violations_yaw"]},
+            {"max_abs_yaw_deg", b["max_abs_yaw_deg"]},
+            {"P_last_step_W", s["final"]["P_total_W"]}};
+  for (const char* key : {"gain_pct", "gain_last_step_pct", "gain_pct_other_windows", "final_window_steps", "P_final_W",
+                          "P_greedy_W", "update_s_median", "update_s_mean", "update_s_max", "settle_s",
+                          "cumulative_update_s_to_settle", "settling", "R_max", "R_final"})
+    r[key] = value_or_null(m, key);
+  return r;
+}
+
+void print_line(bool quiet, const char* format, auto... args) {
+  if (quiet) return;
+  std::fprintf(stderr, format, args...);
+  std::fflush(stderr);
+}
+}  // namespace
+
+int bench_command(const BenchOptions& o) {
+  const Stopwatch wall;
+
+  // Every option is checked before anything runs or is written.
+  const io::CaseConfig config = load_case(o.case_file);
+  const double dt = config.model.dt;
+  std::vector<ConfigIssue> issues;
+  if (config.model.turbines.empty())
+    issues.push_back({"--case", o.case_file, "a case with at least one turbine (the bench runs controllers)"});
+  if (!(o.duration_scale > 0) || !std::isfinite(o.duration_scale))
+    issues.push_back({"--duration-scale", text(o.duration_scale), "a positive factor"});
+  (void)whole_steps("--spinup", o.spinup_s, dt, issues);
+
+  const std::vector<BenchRun> plan = bench_plan();
+  std::vector<std::string> labels;
+  for (const auto& r : plan) labels.push_back(r.label);
+  const auto check_label = [&](const std::string& key, const std::string& label) {
+    if (std::find(labels.begin(), labels.end(), label) != labels.end()) return true;
+    const std::string hint = io::did_you_mean(label, labels);
+    issues.push_back({key, label, "one of " + io::join_names(labels) + (hint.empty() ? "" : "; " + hint)});
+    return false;
+  };
+  for (const auto& l : o.only) check_label("--only", l);
+
+  std::vector<BenchRun> selected;
+  std::vector<double> durations;
+  for (const auto& r : plan) {
+    if (!o.only.empty() && std::find(o.only.begin(), o.only.end(), r.label) == o.only.end()) continue;
+    selected.push_back(r);
+    durations.push_back(std::max(1.0, std::round(r.duration_s * o.duration_scale / dt)) * dt);
+  }
+  for (const auto& d : o.durations) {
+    const auto eq = d.find('=');
+    if (eq == std::string::npos) {
+      issues.push_back({"--duration", d, "LABEL=SECONDS, e.g. sfo=2000"});
+      continue;
+    }
+    const std::string label = d.substr(0, eq);
+    if (!check_label("--duration", label)) continue;
+    double seconds = NAN;
+    try {
+      std::size_t used = 0;
+      seconds = std::stod(d.substr(eq + 1), &used);
+      if (used != d.size() - eq - 1) seconds = NAN;
+    } catch (const std::exception&) {
+    }
+    if (whole_steps("--duration " + label, seconds, dt, issues) == 0) continue;
+    for (std::size_t i = 0; i < selected.size(); ++i)
+      if (selected[i].label == label) durations[i] = seconds;
+  }
+  for (const auto& r : selected) {  // the controllers' settings, as run_command() will build them
+    try {
+      control::Settings settings(r.controller);
+      io::apply_overrides(settings, r.set, r.controller);
+      (void)control::make_controller(r.controller, settings);
+    } catch (const ConfigError& e) {
+      issues.insert(issues.end(), e.issues().begin(), e.issues().end());
+    }
+  }
+  if (!issues.empty()) throw ConfigError(issues);
+
+  const fs::path out(o.out_dir);
+  std::error_code ec;
+  fs::create_directories(out, ec);
+  if (ec || !fs::is_directory(out))
+    throw ConfigError("--out", o.out_dir, "a folder that exists or can be created (" + ec.message() + ")");
+
+  const BuildInfo b = build_info();
+  json results = {
+      {"bench",
+       {{"case_file", o.case_file}, {"out_dir", o.out_dir}, {"spinup_s", o.spinup_s}, {"duration_scale", o.duration_scale},
+        {"duration_overrides", o.durations}, {"only", o.only}, {"complete", false}, {"wall_s", 0.0},
+        {"note", "runs one after another; each controller run also runs its greedy baseline of the same length from "
+                 "the same state (for its metrics), included in its wall time"}}},
+      {"machine", {{"cpu", cpu_model()}, {"logical_cores", logical_cores()}}},
+      {"wflab", {{"version", b.version}, {"git_commit", b.git_commit}, {"build_type", b.build_type}, {"compiler", b.compiler}}},
+      {"spinup", nullptr},
+      {"runs", json::array()},
+  };
+  const auto write_results = [&] {
+    results["bench"]["wall_s"] = wall.seconds();
+    results["paper"] = compare_with_paper(results["runs"]);
+    io::write_json(out / "results.json", results);
+    write_file_atomically(out / "results.md", render_results_markdown(results));
+  };
+
+  const std::size_t total = selected.size() + 1;
+  // (a) the greedy spin-up from uniform flow (controllers.md §4.1); its failure ends the bench.
+  const fs::path spin_dir = out / "spinup";
+  const fs::path checkpoint = spin_dir / "state.ckp";
+  {
+    print_line(o.quiet, "[1/%zu] spinup: greedy from uniform flow (%g s) ...\n", total, o.spinup_s);
+    fs::remove_all(spin_dir);
+    RunOptions r;
+    r.case_file = o.case_file;
+    r.duration_s = o.spinup_s;
+    r.out_dir = spin_dir.string();
+    r.save_state = checkpoint.string();
+    r.quiet = o.quiet;
+    const Stopwatch w;
+    run_command(r);
+    const double wall_s = w.seconds();
+    const auto p = read_total_power(spin_dir / "timeseries.csv");
+    const double p_end = p.back();
+    const double p_before = p[p.size() > 100 ? p.size() - 101 : 0];
+    results["spinup"] = {{"dir", "spinup"},
+                         {"checkpoint", "spinup/state.ckp"},
+                         {"duration_s", o.spinup_s},
+                         {"P_total_W", p_end},
+                         {"rel_change_last_100s", std::abs(p_end - p_before) / std::abs(p_end)},
+                         {"wall_s", wall_s}};
+  }
+  write_results();
+
+  // (b) the runs, each from the spin-up's state.
+  bool any_failed = false;
+  for (std::size_t i = 0; i < selected.size(); ++i) {
+    const BenchRun& run = selected[i];
+    const fs::path dir = out / run.label;
+    print_line(o.quiet, "[%zu/%zu] %s (%g s) ...\n", i + 2, total, run.label.c_str(), durations[i]);
+    fs::remove_all(dir);  // no stale files from an earlier bench next to a failed run
+    RunOptions r;
+    r.case_file = o.case_file;
+    r.duration_s = durations[i];
+    r.out_dir = dir.string();
+    r.load_state = checkpoint.string();
+    r.controller = run.controller;
+    r.set = run.set;
+    r.quiet = o.quiet;
+    const Stopwatch w;
+    try {
+      run_command(r);
+      json rec = run_record(run, durations[i], dir, w.seconds());
+      print_line(o.quiet, "[%zu/%zu] %s done in %.1f s: gain %+.3f %%, update mean %.3g s\n", i + 2, total,
+                 run.label.c_str(), rec["wall_s"].get<double>(), rec["gain_pct"].is_number() ? rec["gain_pct"].get<double>() : NAN,
+                 rec["update_s_mean"].is_number() ? rec["update_s_mean"].get<double>() : NAN);
+      results["runs"].push_back(std::move(rec));
+    } catch (const NumericalError& e) {
+      any_failed = true;
+      print_line(o.quiet, "[%zu/%zu] %s FAILED after %.1f s: %s\n", i + 2, total, run.label.c_str(), w.seconds(), e.what());
+      results["runs"].push_back({{"label", run.label},
+                                 {"controller", run.controller},
+                                 {"changes", run.changes},
+                                 {"overrides", run.set},
+                                 {"paper_method", run.paper_method.empty() ? json() : json(run.paper_method)},
+                                 {"duration_s", durations[i]},
+                                 {"status", "failed"},
+                                 {"error", e.what()},
+                                 {"failed_step", e.step()},
+                                 {"dir", run.label},
+                                 {"wall_s", w.seconds()}});
+    }
+    write_results();
+  }
+
+  results["bench"]["complete"] = true;
+  write_results();
+  print_line(o.quiet, "wflab bench: %zu runs in %.1f s%s -> %s\n", selected.size(), wall.seconds(),
+             any_failed ? " (some FAILED, see results.md)" : "", (out / "results.md").c_str());
+  return any_failed ? 3 : 0;
+}
+
+}  // namespace wflab::cli

@@ -1,0 +1,304 @@
+#include "bench_report.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <sstream>
+#include <vector>
+
+namespace wflab::cli {
+
+namespace {
+using nlohmann::json;
+
+// [BENCH] §4.2 (controllers.md §6): MATLAB R2023b, Apple M2 Pro, one core.
+constexpr std::array<PaperTiming, 3> kPaperTimings{{
+    {"ESC", 0.007, -1.0},
+    {"SFO", 0.28, 1927.0},
+    {"AMPC-RTI", 20.76, 2054.1},
+}};
+constexpr double kPaperSfoMaxYawDeg = 21.6;  // [BENCH] §4.1, Fig. 3 text
+constexpr const char* kPaperHardware = "Apple M2 Pro, 16 GB, one core, MATLAB R2023b";
+constexpr const char* kMainBand = "2%";  // the settling band of controllers.md §5's proposal
+
+// Missing values are NaN here and null in JSON (JSON has no NaN).
+constexpr double kMissing = std::numeric_limits<double>::quiet_NaN();
+
+double number(const json& j, const std::string& key) {
+  if (!j.is_object() || !j.contains(key) || !j[key].is_number()) return kMissing;
+  return j[key].get<double>();
+}
+
+bool have(double v) { return std::isfinite(v); }
+
+json to_json(double v) { return have(v) ? json(v) : json(); }
+
+const json* run_of_method(const json& runs, const std::string& method) {
+  for (const auto& r : runs)
+    if (r.value("paper_method", json()).is_string() && r["paper_method"] == method && r.value("status", "") == "ok")
+      return &r;
+  return nullptr;
+}
+
+const json* band_of(const json& run, const std::string& band) {
+  if (!run.contains("settling") || !run["settling"].is_array()) return nullptr;
+  for (const auto& b : run["settling"])
+    if (b.value("band", "") == band) return &b;
+  return nullptr;
+}
+
+std::string fmt(const char* format, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, format, v);
+  return buf;
+}
+
+// Three significant digits, or "—" for a missing value.
+std::string sig3(double v) { return have(v) ? fmt("%.3g", v) : "—"; }
+std::string fixed(double v, int decimals) {
+  if (!have(v)) return "—";
+  char format[16];
+  std::snprintf(format, sizeof format, "%%.%df", decimals);
+  return fmt(format, v);
+}
+double ratio_of(double paper, double wflab) { return have(paper) && have(wflab) && wflab != 0.0 ? paper / wflab : kMissing; }
+std::string ratio(double paper, double wflab) { return sig3(ratio_of(paper, wflab)); }
+
+// Text for a Markdown table cell: '|' escaped.
+std::string esc(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    if (c == '|') out += '\\';
+    out += c;
+  }
+  return out;
+}
+
+std::string cell(const json& j) {
+  if (j.is_null()) return "—";
+  if (j.is_boolean()) return j.get<bool>() ? "yes" : "no";
+  if (j.is_number()) return sig3(j.get<double>());
+  if (j.is_string()) return esc(j.get<std::string>());
+  return esc(j.dump());
+}
+
+long sum(const json& per_turbine) {
+  long s = 0;
+  if (per_turbine.is_array())
+    for (const auto& v : per_turbine) s += v.get<long>();
+  return s;
+}
+}  // namespace
+
+const PaperTiming* paper_timing(const std::string& method) {
+  for (const auto& p : kPaperTimings)
+    if (method == p.method) return &p;
+  return nullptr;
+}
+
+json compare_with_paper(const json& runs) {
+  json quantities = json::array();
+  const auto add = [&](const std::string& quantity, const std::string& unit, const json* run, double paper, double wflab,
+                       const std::string& note) {
+    const json ratio_j = to_json(ratio_of(paper, wflab));
+    quantities.push_back({{"quantity", quantity},
+                          {"unit", unit},
+                          {"run", run ? (*run)["label"] : json()},
+                          {"paper", to_json(paper)},
+                          {"wflab", to_json(wflab)},
+                          {"ratio_paper_over_wflab", ratio_j},
+                          {"note", note}});
+  };
+
+  std::array<double, kPaperTimings.size()> update_mean{};
+  for (std::size_t i = 0; i < kPaperTimings.size(); ++i) {
+    const auto& p = kPaperTimings[i];
+    const json* r = run_of_method(runs, p.method);
+    update_mean[i] = r ? number(*r, "update_s_mean") : kMissing;
+    add(std::string(p.method) + " per-update computation time (mean)", "s", r, p.update_s, update_mean[i],
+        "[BENCH] §4.2; wflab: harness timer around update() only");
+  }
+  for (const auto& p : kPaperTimings) {
+    if (p.settle_cumulative_s < 0) continue;
+    const json* r = run_of_method(runs, p.method);
+    const json* b = r ? band_of(*r, kMainBand) : nullptr;
+    add(std::string(p.method) + " cumulative computation time to settle", "s", r, p.settle_cumulative_s,
+        b ? number(*b, "cumulative_update_s_to_settle") : kMissing,
+        "[BENCH] §4.2 (settling not defined there); wflab: 2 % band of the gained power (controllers.md §5), "
+        "other bands in the settling table");
+    add(std::string(p.method) + " updates to settle", "updates", r, p.settle_cumulative_s / p.update_s,
+        b ? number(*b, "k_s") : kMissing,
+        "paper: derived as cumulative time / per-update time (controllers.md §6); wflab: k_s of the 2 % band "
+        "(one update per 1 s step)");
+  }
+  // Ratios between methods measured in the same run on the same machine (STYLE §10).
+  const auto method_ratio = [&](std::size_t num, std::size_t den) { return ratio_of(update_mean[num], update_mean[den]); };
+  add("per-update time AMPC-RTI / SFO", "-", nullptr, kPaperTimings[2].update_s / kPaperTimings[1].update_s,
+      method_ratio(2, 1), "machine-independent comparison (controllers.md §5)");
+  add("per-update time SFO / ESC", "-", nullptr, kPaperTimings[1].update_s / kPaperTimings[0].update_s, method_ratio(1, 0),
+      "machine-independent comparison (controllers.md §5)");
+  const json* sfo = run_of_method(runs, "SFO");
+  add("SFO max |yaw|", "deg", sfo, kPaperSfoMaxYawDeg, sfo ? number(*sfo, "max_abs_yaw_deg") : kMissing,
+      "[BENCH] §4.1; with exact sensitivities the fixed point has T2, T3 at the 30° bound (controllers.md §1.3)");
+
+  json qualitative = json::array();
+  const json* esc = run_of_method(runs, "ESC");
+  const json* ampc = run_of_method(runs, "AMPC-RTI");
+  const auto gain = [&](const json* r) { return r ? number(*r, "gain_pct") : kMissing; };
+  {
+    std::vector<std::pair<double, std::string>> order;
+    for (const auto* r : {sfo, esc, ampc})
+      if (const double g = gain(r); have(g)) order.emplace_back(g, (*r)["label"].get<std::string>());
+    std::sort(order.begin(), order.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+    std::string text;
+    for (const auto& [g, label] : order) text += (text.empty() ? "" : " > ") + label + " (" + fmt("%+.2f %%", g) + ")";
+    json agrees;
+    if (order.size() >= 2) agrees = order.front().second == (sfo ? (*sfo)["label"].get<std::string>() : "");
+    qualitative.push_back({{"claim", "ordering of final power"},
+                           {"paper", "SFO highest; AMPC-RTI fast initial rise, lower final level; ESC comparable, "
+                                     "with persistent oscillations ([BENCH] §4.1)"},
+                           {"wflab", text.empty() ? json() : json(text)},
+                           {"agrees", agrees}});
+  }
+  {
+    json agrees;
+    if (have(gain(sfo)) && have(gain(ampc))) agrees = gain(ampc) < gain(sfo);
+    qualitative.push_back({{"claim", "AMPC-RTI ends below SFO"},
+                           {"paper", "yes (1000 s window for AMPC)"},
+                           {"wflab", have(gain(ampc)) ? json(fmt("%+.2f %%", gain(ampc)) + " vs SFO " +
+                                                             (have(gain(sfo)) ? fmt("%+.2f %%", gain(sfo)) : std::string("—")))
+                                                      : json()},
+                           {"agrees", agrees}});
+  }
+  for (const auto& [method, r, below] :
+       {std::tuple{"SFO", sfo, true}, std::tuple{"ESC", esc, true}, std::tuple{"AMPC-RTI", ampc, false}}) {
+    const double r_max = r ? number(*r, "R_max") : kMissing;
+    qualitative.push_back({{"claim", std::string("real-time ratio R_k of ") + method},
+                           {"paper", below ? "below 1 throughout" : "above 1"},
+                           {"wflab", have(r_max) ? json("R_max = " + sig3(r_max)) : json()},
+                           {"agrees", have(r_max) ? json(below ? r_max < 1.0 : r_max > 1.0) : json()}});
+  }
+  qualitative.push_back({{"claim", "final power gains (SFO, AMPC-RTI, ESC)"},
+                         {"paper", "only in the panels of [BENCH] Fig. 2, not in its text (controllers.md §6)"},
+                         {"wflab", nullptr},
+                         {"agrees", nullptr}});
+  return {{"source", "[BENCH] = ../shared/paper/sfo-ampc-esc-benchmark.tex §4; numbers as in controllers.md §6"},
+          {"paper_hardware", kPaperHardware},
+          {"quantities", quantities},
+          {"qualitative", qualitative}};
+}
+
+std::string render_results_markdown(const json& res) {
+  std::ostringstream md;
+  const json& bench = res["bench"];
+  const json& runs = res["runs"];
+  md << "# wflab bench: " << bench.value("case_file", "") << "\n\n";
+  if (!bench.value("complete", false)) md << "**Incomplete: the bench is still running or was interrupted.**\n\n";
+  md << "- machine: " << res["machine"].value("cpu", "?") << ", " << res["machine"].value("logical_cores", 0)
+     << " logical cores\n";
+  md << "- wflab " << res["wflab"].value("version", "") << ", commit " << res["wflab"].value("git_commit", "")
+     << ", build type " << res["wflab"].value("build_type", "") << ", " << res["wflab"].value("compiler", "") << "\n";
+  md << "- total wall time of the bench: " << fixed(number(bench, "wall_s"), 1) << " s (each controller run includes "
+     << "its greedy baseline of the same length)\n";
+  const json& sp = res["spinup"];
+  md << "- greedy spin-up from uniform flow: " << fixed(number(sp, "duration_s"), 0) << " s, final P = "
+     << fixed(number(sp, "P_total_W") / 1e6, 4)
+     << " MW, relative change over the last 100 s " << sig3(number(sp, "rel_change_last_100s")) << ", "
+     << fixed(number(sp, "wall_s"), 1) << " s wall (" << sp.value("dir", "") << ")\n";
+  md << "- every run starts from that state; the paper's figures (" << res["paper"].value("paper_hardware", "")
+     << ") are in the same rows, with the ratio paper/wflab.\n\n";
+
+  md << "## Runs\n\n";
+  md << "| run | changes | length [s] | threads | gain over greedy [%] | update median / mean / max [s] | paper mean [s] "
+        "| paper / wflab | settle, 2 % band [s] | cumulative update time to settle [s] | paper [s] | paper / wflab "
+        "| R_max | R_final | max \\|yaw\\| [deg] | steps at bound C'_T / yaw | wall [s] |\n";
+  md << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& r : runs) {
+    const std::string label = r.value("label", "");
+    md << "| " << label << " | " << esc(r.value("changes", "")) << " | " << fixed(number(r, "duration_s"), 0) << " | ";
+    if (r.value("status", "") != "ok") {
+      md << "— | **failed** (see below) | | | | | | | | | | | | " << fixed(number(r, "wall_s"), 1) << " |\n";
+      continue;
+    }
+    const PaperTiming* p = paper_timing(r.value("paper_method", json()).is_string() ? r["paper_method"].get<std::string>() : "");
+    const bool baseline = r.value("controller", "") == "greedy";
+    const json* b = band_of(r, kMainBand);
+    const double c_settle = b ? number(*b, "cumulative_update_s_to_settle") : kMissing;
+    const double paper_update = p ? p->update_s : kMissing;
+    const double paper_settle = p && p->settle_cumulative_s >= 0 ? p->settle_cumulative_s : kMissing;
+    const double g = number(r, "gain_pct");
+    std::string gain = have(g) ? fmt("%+.2f", g) : "—";
+    // The window as used: the metrics clamp it to the run's length.
+    if (const double w = std::min(number(r, "final_window_steps"), number(r, "steps")); have(w))
+      gain += fmt(" (last %.0f steps)", w);
+    md << cell(r["threads"]) << " | " << gain << " | " << sig3(number(r, "update_s_median")) << " / "
+       << sig3(number(r, "update_s_mean")) << " / " << sig3(number(r, "update_s_max")) << " | " << sig3(paper_update)
+       << " | " << ratio(paper_update, number(r, "update_s_mean")) << " | ";
+    if (baseline) {
+      md << "— | — | | | ";
+    } else {
+      std::string settle = b ? fixed(number(*b, "settle_s"), 0) : "—";
+      if (b && !b->value("settled", false)) settle += " (not settled)";
+      md << settle << " | " << sig3(c_settle) << " | " << sig3(paper_settle) << " | " << ratio(paper_settle, c_settle) << " | ";
+    }
+    md << sig3(number(r, "R_max")) << " | " << sig3(number(r, "R_final")) << " | " << fixed(number(r, "max_abs_yaw_deg"), 2)
+       << " | " << sum(r.value("steps_at_bound_ct", json())) << " / " << sum(r.value("steps_at_bound_yaw", json())) << " | "
+       << fixed(number(r, "wall_s"), 1) << " |\n";
+  }
+  md << "\nGain: 100 (P̄_final − P̄_greedy) / P̄_greedy over the last W steps of the run (controllers.md §5); other "
+        "windows:";
+  bool any_other = false;
+  for (const auto& r : runs) {
+    if (r.value("status", "") != "ok") continue;
+    const double g_last = number(r, "gain_last_step_pct");
+    std::string parts = "last step " + (have(g_last) ? fmt("%+.2f %%", g_last) : std::string("—"));
+    if (r.contains("gain_pct_other_windows") && r["gain_pct_other_windows"].is_object())
+      for (const auto& [k, v] : r["gain_pct_other_windows"].items())
+        if (v.is_number()) parts += ", " + k + " " + fmt("%+.2f %%", v.get<double>());
+    md << (any_other ? ";" : "") << " " << r.value("label", "") << ": " << parts;
+    any_other = true;
+  }
+  md << ".\n\n";
+
+  md << "## Settling, every band (controllers.md §5)\n\n";
+  md << "| run | band | settled | k_s [steps] | settle [s] | cumulative update time [s] | paper [s] | paper / wflab |\n";
+  md << "|---|---|---|---|---|---|---|---|\n";
+  for (const auto& r : runs) {
+    if (r.value("status", "") != "ok" || r.value("controller", "") == "greedy" || !r.contains("settling")) continue;
+    const PaperTiming* p = paper_timing(r.value("paper_method", json()).is_string() ? r["paper_method"].get<std::string>() : "");
+    const double paper_settle = p && p->settle_cumulative_s >= 0 ? p->settle_cumulative_s : kMissing;
+    for (const auto& b : r["settling"]) {
+      const double c = number(b, "cumulative_update_s_to_settle");
+      md << "| " << r.value("label", "") << " | " << b.value("band", "") << " | " << (b.value("settled", false) ? "yes" : "no")
+         << " | " << fixed(number(b, "k_s"), 0) << " | " << fixed(number(b, "settle_s"), 0) << " | " << sig3(c) << " | "
+         << sig3(paper_settle) << " | " << ratio(paper_settle, c) << " |\n";
+    }
+  }
+  md << "\nBands: |P̃ − P̄_final| within 2 %, 5 %, 1 % of the gained power |P̄_final − P̄_greedy|, or within 0.5 % of "
+        "P̄_final, from k_s + 1 to the end (ESC: P̃ = moving average over 1047 s).\n\n";
+
+  md << "## Against the paper\n\n";
+  md << "| quantity | run | paper | wflab | paper / wflab | note |\n|---|---|---|---|---|---|\n";
+  for (const auto& q : res["paper"]["quantities"]) {
+    md << "| " << esc(q.value("quantity", "")) << " [" << q.value("unit", "") << "] | " << cell(q["run"]) << " | "
+       << cell(q["paper"]) << " | " << cell(q["wflab"]) << " | " << cell(q["ratio_paper_over_wflab"]) << " | "
+       << esc(q.value("note", "")) << " |\n";
+  }
+  md << "\n| claim | paper | wflab | agrees |\n|---|---|---|---|\n";
+  for (const auto& q : res["paper"]["qualitative"])
+    md << "| " << esc(q.value("claim", "")) << " | " << cell(q["paper"]) << " | " << cell(q["wflab"]) << " | " << cell(q["agrees"])
+       << " |\n";
+
+  bool header = false;
+  for (const auto& r : runs) {
+    if (r.value("status", "") == "ok") continue;
+    if (!header) md << "\n## Failed runs\n\n";
+    header = true;
+    md << "- " << r.value("label", "") << ": " << r.value("error", "") << "\n";
+  }
+  return md.str();
+}
+
+}  // namespace wflab::cli
