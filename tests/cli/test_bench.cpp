@@ -1,0 +1,188 @@
+// `wflab bench` on a small two-turbine case with short run lengths: every output file is there
+// and parses, every metric is a finite number, every run folder holds a complete run; a bad
+// option gives exit code 2, names the option and the value, and writes nothing.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+struct Result {
+  int code;
+  std::string output;  // stdout + stderr
+};
+
+Result run_cli(const std::string& args) {
+  const std::string cmd = std::string(WFLAB_CLI) + " " + args + " 2>&1";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf{};
+  while (pipe && std::fgets(buf.data(), buf.size(), pipe)) out += buf.data();
+  const int status = pipe ? pclose(pipe) : -1;
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+const std::vector<std::string> kLabels = {"greedy", "sfo", "sfo_step_yaw_3", "esc", "esc_gain_yaw_x10", "ampc_rti"};
+
+class Bench : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("wflab_bench_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    // The two-turbine case of test_cli.cpp: a 30 x 16 grid, runs in milliseconds per step.
+    std::ofstream(case_file()) << "name: small\n"
+                                  "domain: {length_x_m: 1500, length_y_m: 800, nx: 30, ny: 16}\n"
+                                  "inflow: {u_ms: 8.0}\n"
+                                  "turbine: {diameter_m: 100}\n"
+                                  "solver: {linear_solver: gmres}\n"
+                                  "farm:\n  turbines:\n    - {x_m: 300, y_m: 420}\n    - {x_m: 800, y_m: 380}\n";
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string case_file() const { return (dir_ / "case.yaml").string(); }
+  fs::path out() const { return dir_ / "out"; }
+  std::string bench_args() const { return "bench --case " + case_file() + " --out " + out().string() + " --quiet"; }
+
+  void expect_bad_option(const std::string& extra, const std::vector<std::string>& fragments) {
+    const Result r = run_cli(bench_args() + " " + extra);
+    EXPECT_EQ(r.code, 2) << extra << "\n" << r.output;
+    for (const auto& f : fragments) EXPECT_NE(r.output.find(f), std::string::npos) << "missing '" << f << "' in:\n" << r.output;
+    EXPECT_FALSE(fs::exists(out())) << extra << ": a bad option must write nothing";
+  }
+  fs::path dir_;
+};
+
+long csv_rows(const fs::path& csv) {
+  std::ifstream in(csv);
+  std::string line;
+  long rows = -1;  // the header
+  while (std::getline(in, line)) ++rows;
+  return rows;
+}
+
+void expect_finite_number(const json& j, const std::string& what) {
+  ASSERT_TRUE(j.is_number()) << what << " = " << j.dump();
+  EXPECT_TRUE(std::isfinite(j.get<double>())) << what;
+}
+
+void expect_no_temp_files(const fs::path& dir) {
+  for (const auto& e : fs::recursive_directory_iterator(dir))
+    EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << "temp file left: " << e.path();
+}
+}  // namespace
+
+TEST_F(Bench, SmallCaseWritesEveryOutputWithFiniteMetrics) {
+  const std::vector<std::pair<std::string, long>> lengths = {{"greedy", 60}, {"sfo", 20}, {"sfo_step_yaw_3", 20},
+                                                             {"esc", 60},    {"esc_gain_yaw_x10", 40}, {"ampc_rti", 2}};
+  std::string args = bench_args() + " --spinup 100";
+  for (const auto& [label, s] : lengths) args += " --duration " + label + "=" + std::to_string(s);
+  const Result r = run_cli(args);
+  ASSERT_EQ(r.code, 0) << r.output;
+
+  EXPECT_TRUE(fs::exists(out() / "spinup/state.ckp"));
+  EXPECT_EQ(csv_rows(out() / "spinup/timeseries.csv"), 100);
+  const json spin = json::parse(std::ifstream(out() / "spinup/summary.json"));
+  EXPECT_EQ(spin["run"]["steps"], 100);
+
+  const json res = json::parse(std::ifstream(out() / "results.json"));
+  EXPECT_TRUE(res["bench"]["complete"].get<bool>());
+  expect_finite_number(res["bench"]["wall_s"], "bench.wall_s");
+  EXPECT_FALSE(res["machine"]["cpu"].get<std::string>().empty());
+  EXPECT_GE(res["machine"]["logical_cores"].get<int>(), 1);
+  EXPECT_FALSE(res["wflab"]["git_commit"].get<std::string>().empty());
+  EXPECT_FALSE(res["wflab"]["build_type"].get<std::string>().empty());
+  for (const char* k : {"P_total_W", "rel_change_last_100s", "wall_s"}) expect_finite_number(res["spinup"][k], k);
+
+  ASSERT_EQ(res["runs"].size(), lengths.size());
+  for (std::size_t i = 0; i < lengths.size(); ++i) {
+    const json& run = res["runs"][i];
+    const auto& [label, seconds] = lengths[i];
+    SCOPED_TRACE(label);
+    EXPECT_EQ(run["label"], label);
+    EXPECT_EQ(run["status"], "ok");
+    EXPECT_DOUBLE_EQ(run["duration_s"].get<double>(), static_cast<double>(seconds));
+    EXPECT_FALSE(run["changes"].get<std::string>().empty());
+    EXPECT_GE(run["threads"].get<int>(), 1);
+    for (const char* k : {"gain_pct", "gain_last_step_pct", "P_final_W", "P_greedy_W", "update_s_median", "update_s_mean",
+                          "update_s_max", "settle_s", "cumulative_update_s_to_settle", "R_max", "R_final",
+                          "max_abs_yaw_deg", "wall_s", "plant_step_s_median"})
+      expect_finite_number(run[k], k);
+    ASSERT_EQ(run["settling"].size(), 4u);  // 2 %, 5 %, 1 % of the gained power, 0.5 % of P_final
+    for (const auto& b : run["settling"]) {
+      expect_finite_number(b["settle_s"], "settle_s");
+      expect_finite_number(b["cumulative_update_s_to_settle"], "cumulative_update_s_to_settle");
+    }
+    EXPECT_EQ(run["steps_at_bound_ct"].size(), 2u);
+    const fs::path d = out() / label;
+    EXPECT_EQ(csv_rows(d / "timeseries.csv"), seconds);
+    const json s = json::parse(std::ifstream(d / "summary.json"));
+    EXPECT_TRUE(s.contains("metrics"));
+    EXPECT_TRUE(fs::exists(d / "fields.csv"));
+  }
+  EXPECT_EQ(res["runs"][2]["overrides"], json::array({"step_yaw_deg=3"}));
+  EXPECT_EQ(json::parse(std::ifstream(out() / "sfo_step_yaw_3/summary.json"))["controller"]["config"]["step_yaw_deg"], 3.0);
+  EXPECT_DOUBLE_EQ(json::parse(std::ifstream(out() / "esc_gain_yaw_x10/summary.json"))["controller"]["config"]["gain_yaw"],
+                   10.0 * json::parse(std::ifstream(out() / "esc/summary.json"))["controller"]["config"]["gain_yaw"].get<double>());
+
+  // Every paper number is compared with a wflab number (all runs ran) and a finite ratio.
+  ASSERT_FALSE(res["paper"]["quantities"].empty());
+  for (const auto& q : res["paper"]["quantities"]) {
+    SCOPED_TRACE(q["quantity"].get<std::string>());
+    expect_finite_number(q["paper"], "paper");
+    expect_finite_number(q["wflab"], "wflab");
+    expect_finite_number(q["ratio_paper_over_wflab"], "ratio");
+  }
+
+  std::ifstream md_in(out() / "results.md");
+  std::stringstream md;
+  md << md_in.rdbuf();
+  for (const char* heading : {"## Runs", "## Settling, every band", "## Against the paper"})
+    EXPECT_NE(md.str().find(heading), std::string::npos) << heading;
+  for (const auto& label : kLabels) EXPECT_NE(md.str().find("| " + label + " |"), std::string::npos) << label;
+  EXPECT_EQ(md.str().find("nan"), std::string::npos);
+  expect_no_temp_files(out());
+}
+
+TEST_F(Bench, OnlyRunsTheNamedRunsWithScaledLengths) {
+  const Result r = run_cli(bench_args() + " --spinup 30 --only esc,greedy --duration-scale 0.001");
+  ASSERT_EQ(r.code, 0) << r.output;
+  const json res = json::parse(std::ifstream(out() / "results.json"));
+  ASSERT_EQ(res["runs"].size(), 2u);
+  EXPECT_EQ(res["runs"][0]["label"], "greedy");  // the plan's order, not the option's
+  EXPECT_EQ(res["runs"][1]["label"], "esc");
+  EXPECT_DOUBLE_EQ(res["runs"][0]["duration_s"].get<double>(), 40.0);  // 40 000 s x 0.001
+  EXPECT_FALSE(fs::exists(out() / "sfo"));
+  EXPECT_FALSE(fs::exists(out() / "ampc_rti"));
+  // The comparison names what is missing instead of inventing it.
+  for (const auto& q : res["paper"]["quantities"]) {
+    if (q["quantity"].get<std::string>().find("SFO per-update") != std::string::npos) {
+      EXPECT_TRUE(q["wflab"].is_null());
+    }
+  }
+}
+
+TEST_F(Bench, BadOptionsGiveExitCode2AndWriteNothing) {
+  expect_bad_option("--only esc,sfx", {"--only", "sfx", "did you mean 'sfo'"});
+  expect_bad_option("--duration-scale 0", {"--duration-scale", "0"});
+  expect_bad_option("--duration sfo=1.5", {"--duration sfo", "1.5", "whole number"});
+  expect_bad_option("--duration sfo", {"--duration", "LABEL=SECONDS"});
+  expect_bad_option("--duration nope=10", {"--duration", "nope"});
+  expect_bad_option("--spinup -5", {"--spinup", "-5"});
+  expect_bad_option("--frobnicate", {"--frobnicate"});
+  const Result r = run_cli("bench --case " + (dir_ / "missing.yaml").string() + " --out " + out().string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("missing.yaml"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(out()));
+}
