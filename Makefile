@@ -28,8 +28,9 @@ test-asan: deps
 	@cmake --build $(ASAN) -j $(JOBS)
 	@cd $(ASAN) && ctest --output-on-failure -j $(JOBS) -LE long
 
+# BENCH_ARGS: extra `wflab bench` options, e.g. BENCH_ARGS="--only greedy,sfo,esc".
 bench: build
-	@bash bench/run_bench.sh $(BUILD)
+	@BENCH_ARGS="$(BENCH_ARGS)" bash bench/run_bench.sh $(BUILD)
 
 clean:
 	rm -rf $(BUILD) $(ASAN)
