@@ -234,7 +234,9 @@ int bench_command(const BenchOptions& o) {
     const auto p = read_total_power(spin_dir / "timeseries.csv");
     const double p_end = p.back();
     const double p_before = p[p.size() > 100 ? p.size() - 101 : 0];
+    const json spin_summary = json::parse(std::ifstream(spin_dir / "summary.json"));
     results["spinup"] = {{"dir", "spinup"},
+                         {"end_time_s", spin_summary["run"]["end_time_s"]},
                          {"checkpoint", "spinup/state.ckp"},
                          {"duration_s", o.spinup_s},
                          {"P_total_W", p_end},
@@ -277,7 +279,7 @@ int bench_command(const BenchOptions& o) {
                                  {"duration_s", durations[i]},
                                  {"status", "failed"},
                                  {"error", e.what()},
-                                 {"failed_step", e.step()},
+                                 {"failed_at_s", e.time_s() - results["spinup"]["end_time_s"].get<double>()},
                                  {"dir", run.label},
                                  {"wall_s", w.seconds()}});
     }

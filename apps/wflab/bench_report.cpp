@@ -172,6 +172,13 @@ json compare_with_paper(const json& runs) {
                                                       : json()},
                            {"agrees", agrees}});
   }
+  {
+    const bool both = have(gain(esc)) && have(gain(sfo));
+    qualitative.push_back({{"claim", "ESC's improvement comparable to SFO's"},
+                           {"paper", "\"comparable improvement\", persistent oscillations (no number in the text)"},
+                           {"wflab", both ? json(fmt("%+.2f %%", gain(esc)) + " vs SFO " + fmt("%+.2f %%", gain(sfo))) : json()},
+                           {"agrees", nullptr}});  // "comparable" is not quantified; the numbers speak
+  }
   for (const auto& [method, r, below] :
        {std::tuple{"SFO", sfo, true}, std::tuple{"ESC", esc, true}, std::tuple{"AMPC-RTI", ampc, false}}) {
     const double r_max = r ? number(*r, "R_max") : kMissing;
@@ -296,7 +303,8 @@ std::string render_results_markdown(const json& res) {
     if (r.value("status", "") == "ok") continue;
     if (!header) md << "\n## Failed runs\n\n";
     header = true;
-    md << "- " << r.value("label", "") << ": " << r.value("error", "") << "\n";
+    md << "- " << r.value("label", "") << ", at t = " << fixed(number(r, "failed_at_s"), 0)
+       << " s of the run (time since the end of the spin-up): " << r.value("error", "") << "\n";
   }
   return md.str();
 }
