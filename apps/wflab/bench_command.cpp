@@ -271,6 +271,9 @@ int bench_command(const BenchOptions& o) {
     } catch (const NumericalError& e) {
       any_failed = true;
       print_line(o.quiet, "[%zu/%zu] %s FAILED after %.1f s: %s\n", i + 2, total, run.label.c_str(), w.seconds(), e.what());
+      json left = json::array();  // whatever the failed run kept for diagnosis (no results)
+      if (fs::is_directory(dir))
+        for (const auto& f : fs::directory_iterator(dir)) left.push_back(f.path().filename().string());
       results["runs"].push_back({{"label", run.label},
                                  {"controller", run.controller},
                                  {"changes", run.changes},
@@ -281,6 +284,7 @@ int bench_command(const BenchOptions& o) {
                                  {"error", e.what()},
                                  {"failed_at_s", e.time_s() - results["spinup"]["end_time_s"].get<double>()},
                                  {"dir", run.label},
+                                 {"files_left", left},
                                  {"wall_s", w.seconds()}});
     }
     write_results();
