@@ -30,6 +30,9 @@ struct AmpcRtiConfig {
   double fixed_step_ct = 0.05;       ///< step_rule fixed: C'_T step [-]
   double fixed_step_yaw_deg = 0.5;   ///< step_rule fixed: yaw step [deg]
   long threads = 2;                  ///< line-search trials evaluated concurrently (1 or 2)
+  /// Relative residual of the prediction's and adjoint's iterative solves (GMRES backend);
+  /// 0 = the case's solver.krylov_rel_tol (the plant's).
+  double krylov_rel_tol = 0.0;
 };
 
 /// Counters of one update (stats()).
@@ -43,6 +46,7 @@ struct AmpcRtiStats {
   double forward_s = 0, adjoint_s = 0, line_search_s = 0;
   long krylov_forward = 0, krylov_adjoint = 0;  ///< Krylov iterations of the base prediction / adjoint
   long failed_trials = 0;     ///< trial predictions that broke down numerically (rejected)
+  long base_failures = 0;     ///< 1 if the kept plan broke down and was replaced by holding the last inputs
 };
 
 class AmpcRti final : public Controller {
@@ -66,9 +70,10 @@ class AmpcRti final : public Controller {
   [[nodiscard]] const AmpcRtiStats& last_stats() const { return stats_; }
 
  private:
-  void optimise(const model::FlowState& x0);
+  void optimise(const model::FlowState& x0, const model::TurbineCommands& applied);
   void expand(const std::vector<model::TurbineCommands>& decision, std::vector<model::TurbineCommands>& full) const;
-  double evaluate(std::size_t worker, const model::FlowState& x0, const std::vector<model::TurbineCommands>& decision);
+  double evaluate(std::size_t worker, const model::FlowState& x0, const std::vector<model::TurbineCommands>& decision,
+                  std::vector<Eigen::VectorXd>& solutions);
   void trial_sequence(double alpha_ct, double alpha_yaw, std::vector<model::TurbineCommands>& out) const;
 
   AmpcRtiConfig config_;
@@ -78,7 +83,9 @@ class AmpcRti final : public Controller {
   std::vector<model::TurbineCommands> seq_;                        // decision sequence q_0..q_{Nc-1}
   std::vector<std::vector<model::TurbineCommands>> full_;          // per worker: expanded to N_p
   std::vector<Eigen::VectorXd> grad_full_;
-  std::vector<Eigen::VectorXd> base_solutions_;  // X_1..X_{Np-1} of the base prediction: warm starts
+  std::vector<Eigen::VectorXd> base_solutions_;  // X_1..X_{Np-1} of the base prediction: the trials' guesses
+  std::vector<std::vector<Eigen::VectorXd>> trial_solutions_;  // X_1..X_{Np-1} of each trial
+  std::vector<Eigen::VectorXd> warm_;  // trajectory of the sequence kept: the next base prediction's guesses
   std::vector<Eigen::VectorXd> grad_;                              // per decision variable (yaw per deg)
   double alpha_ct_ = 0, alpha_yaw_ = 0, alpha_ct0_ = 0, alpha_yaw0_ = 0;
   bool first_ = true;
