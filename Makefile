@@ -5,7 +5,7 @@ ASAN      ?= build-asan
 CMAKE_ARGS ?=
 WERROR    ?= $(if $(CI),ON,OFF)
 
-.PHONY: all deps build test test-asan bench clean
+.PHONY: all deps build test test-asan bench bench-micro clean
 
 all: build
 
@@ -31,6 +31,16 @@ test-asan: deps
 # BENCH_ARGS: extra `wflab bench` options, e.g. BENCH_ARGS="--only greedy,sfo,esc".
 bench: build
 	@BENCH_ARGS="$(BENCH_ARGS)" bash bench/run_bench.sh $(BUILD)
+
+# Every micro-benchmark (plant incl. the 400 x 200 grid, linearization, SFO, ESC, AMPC-RTI),
+# median of 5, into bench/out/micro/; takes about 15 minutes.
+bench-micro: build
+	@mkdir -p bench/out/micro
+	@for b in plant linearization sfo esc ampc; do \
+	  echo "== $${b}_benchmark =="; \
+	  $(BUILD)/bin/$${b}_benchmark --benchmark_repetitions=5 --benchmark_report_aggregates_only=true \
+	    --benchmark_out=bench/out/micro/$${b}.json --benchmark_out_format=json | tee bench/out/micro/$${b}.txt; \
+	done
 
 clean:
 	rm -rf $(BUILD) $(ASAN)

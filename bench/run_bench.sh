@@ -24,8 +24,10 @@ if [ -f python/wflab/plots.py ]; then
   /usr/bin/python3 python/wflab/plots.py --bench "$out/paper" --out docs/figures
 fi
 
-echo "== plant micro-benchmarks (Google Benchmark, median of 5) =="
-"$build/bin/plant_benchmark" --benchmark_repetitions=5 --benchmark_report_aggregates_only=true \
+# The short set (the largest grids take minutes: `make bench-micro` runs every benchmark).
+echo "== plant micro-benchmarks (Google Benchmark, median of 3; grids up to 200 x 100) =="
+"$build/bin/plant_benchmark" --benchmark_repetitions=3 --benchmark_report_aggregates_only=true \
+  --benchmark_filter='-(GridScaling_Gmres/400|GridScaling_Klu/200)' \
   --benchmark_out="$out/plant_benchmark.json" --benchmark_out_format=json >"$out/plant_benchmark.txt"
 /usr/bin/python3 bench/summarize_plant.py "$out/plant_benchmark.json" "$out/paper/spinup/summary.json" \
   | tee "$out/plant_summary.md"
