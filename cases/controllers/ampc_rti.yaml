@@ -17,3 +17,4 @@ ampc_rti:
   fixed_step_yaw_deg: 0.5       # step_rule fixed: yaw step [deg]
   threads: 2                    # line-search trials evaluated concurrently (1 or 2)
   krylov_rel_tol: 1.0e-10       # prediction/adjoint GMRES tolerance; 0 = the case's (1e-13)
+  reject_reversed_flow: true    # wflab safeguard: reject plans that reverse the flow through a rotor

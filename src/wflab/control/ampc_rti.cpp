@@ -38,6 +38,7 @@ AmpcRti::AmpcRti(Settings& s) {
   c.fixed_step_yaw_deg = s.get_double("fixed_step_yaw_deg", c.fixed_step_yaw_deg);
   c.threads = s.get_int("threads", c.threads);
   c.krylov_rel_tol = s.get_double("krylov_rel_tol", c.krylov_rel_tol);
+  c.reject_reversed_flow = s.get_bool("reject_reversed_flow", c.reject_reversed_flow);
   auto str = [](auto v) { return std::to_string(v); };
   if (c.horizon_steps < 1) s.add_issue("horizon_steps", str(c.horizon_steps), "an integer >= 1 (N_p)");
   if (c.control_horizon_steps < 1 || c.control_horizon_steps > c.horizon_steps)
@@ -102,6 +103,10 @@ double AmpcRti::evaluate(std::size_t worker, const model::FlowState& x0,
   try {
     // Guesses: the base trajectory moved by the trial's offset from it (model/horizon.hpp).
     const double j = workers_[worker]->simulate(x0, full_[worker], false, &base_solutions_, true);
+    if (config_.reject_reversed_flow && workers_[worker]->min_rotor_velocity() <= 0) {
+      reversed_trials_.fetch_add(1);
+      return -std::numeric_limits<double>::infinity();
+    }
     solutions = workers_[worker]->solutions();
     return j;
   } catch (const NumericalError&) {
@@ -124,6 +129,10 @@ void AmpcRti::trial_sequence(double alpha_ct, double alpha_yaw, std::vector<mode
   }
 }
 
+bool AmpcRti::reversed(std::size_t worker) const {
+  return config_.reject_reversed_flow && workers_[worker]->min_rotor_velocity() <= 0;
+}
+
 double AmpcRti::fall_back(const model::FlowState& x0, const model::TurbineCommands& applied) {
   // The step sizes learnt on the dropped plan say nothing about the new one: start again from α_0.
   alpha_ct_ = alpha_ct0_;
@@ -135,7 +144,8 @@ double AmpcRti::fall_back(const model::FlowState& x0, const model::TurbineComman
     expand(seq_, full_[0]);
     stats_.base_failures = level;
     try {
-      return workers_[0]->simulate(x0, full_[0], true, nullptr, false);
+      const double j = workers_[0]->simulate(x0, full_[0], true, nullptr, false);
+      if (!reversed(0) || level == 2) return j;  // with greedy reversing too there is nothing safer
     } catch (const NumericalError&) {
       if (level == 2) throw;
     }
@@ -168,6 +178,7 @@ void AmpcRti::optimise(const model::FlowState& x0, const model::TurbineCommands&
   double j0 = 0;
   try {
     j0 = workers_[0]->simulate(x0, full_[0], true, warm ? &warm_ : nullptr, true);
+    if (reversed(0)) j0 = fall_back(x0, applied);
   } catch (const NumericalError&) {
     // The kept plan breaks the model down within the horizon (the WFSim scheme fails or the flow
     // diverges, e.g. a rotor's flow reverses and runs away): replace it by the plan that changes
@@ -294,6 +305,7 @@ void AmpcRti::optimise(const model::FlowState& x0, const model::TurbineCommands&
   if (!warm_from_trial) warm_ = base_solutions_;
   stats_.accepted_power = accepted_power;
   stats_.failed_trials = failed_trials_.exchange(0);
+  stats_.reversed_trials = reversed_trials_.exchange(0);
   stats_.line_search_s = sw.seconds();
   long solves = 0;
   for (auto& w : workers_) solves += w->linear_solves();
@@ -318,7 +330,7 @@ model::TurbineCommands AmpcRti::update(const Measurements& m) {
 std::vector<std::string> AmpcRti::signal_names() const {
   return {"horizon_power_Wstep", "accepted_power_Wstep", "trials", "accepted_trial", "forward_simulations",
           "linear_solves", "forward_s", "adjoint_s", "line_search_s", "krylov_forward", "krylov_adjoint",
-          "failed_trials", "base_failures"};
+          "failed_trials", "reversed_trials", "base_failures"};
 }
 
 void AmpcRti::signals(std::span<double> out) const {
@@ -327,14 +339,15 @@ void AmpcRti::signals(std::span<double> out) const {
                       static_cast<double>(s.accepted_trial), static_cast<double>(s.forward_simulations),
                       static_cast<double>(s.linear_solves), s.forward_s, s.adjoint_s, s.line_search_s,
                       static_cast<double>(s.krylov_forward), static_cast<double>(s.krylov_adjoint),
-                      static_cast<double>(s.failed_trials), static_cast<double>(s.base_failures)};
+                      static_cast<double>(s.failed_trials), static_cast<double>(s.reversed_trials),
+                      static_cast<double>(s.base_failures)};
   std::copy(v, v + std::min<std::size_t>(out.size(), std::size(v)), out.begin());
 }
 
 nlohmann::json AmpcRti::stats() const {
   const auto& s = stats_;
   return {{"forward_simulations", s.forward_simulations}, {"trials", s.trials}, {"linear_solves", s.linear_solves},
-          {"accepted_trial", s.accepted_trial}, {"failed_trials", s.failed_trials}, {"base_failures", s.base_failures}, {"horizon_power_Wstep", s.horizon_power},
+          {"accepted_trial", s.accepted_trial}, {"failed_trials", s.failed_trials}, {"reversed_trials", s.reversed_trials}, {"base_failures", s.base_failures}, {"horizon_power_Wstep", s.horizon_power},
           {"forward_s", s.forward_s}, {"adjoint_s", s.adjoint_s}, {"line_search_s", s.line_search_s}};
 }
 
@@ -345,6 +358,7 @@ nlohmann::json AmpcRti::config_json() const {
           {"init_step_yaw_deg", c.init_step_yaw_deg}, {"max_trials", c.max_trials}, {"dp_norm", c.dp_norm},
           {"adjoint_indexing", c.adjoint_indexing}, {"convective_jacobian_at", c.convective_jacobian_at},
           {"fixed_step_ct", c.fixed_step_ct}, {"fixed_step_yaw_deg", c.fixed_step_yaw_deg}, {"threads", c.threads},
+          {"reject_reversed_flow", c.reject_reversed_flow},
           {"krylov_rel_tol", c.krylov_rel_tol > 0 ? c.krylov_rel_tol : setup_.solver_options.krylov_rel_tol}};
 }
 

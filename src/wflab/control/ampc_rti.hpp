@@ -35,6 +35,11 @@ struct AmpcRtiConfig {
   /// iterations; on the paper case the closed loop equals the 1e-13 one to 2.4e-9 in power and
   /// 1.4e-6 deg in yaw over 100 s (1e-8: 4e-6 and 0.02 deg).
   double krylov_rel_tol = 1e-10;
+  /// wflab's safeguard (not in [BENCH]): a plan whose prediction reverses the flow through a rotor
+  /// (rotor-averaged u <= 0) is rejected like one that breaks the model down. WFSim's power
+  /// c_p ½ρA C'_T |U_e|³ counts reversed flow as power, and the reversal runs away (the actuator
+  /// force does not turn with the flow); false = the paper's rule as is.
+  bool reject_reversed_flow = true;
 };
 
 /// Counters of one update (stats()).
@@ -48,6 +53,7 @@ struct AmpcRtiStats {
   double forward_s = 0, adjoint_s = 0, line_search_s = 0;
   long krylov_forward = 0, krylov_adjoint = 0;  ///< Krylov iterations of the base prediction / adjoint
   long failed_trials = 0;     ///< trial predictions that broke down numerically (rejected)
+  long reversed_trials = 0;   ///< trial predictions rejected for reversing a rotor's flow
   long base_failures = 0;     ///< the kept plan broke down: replaced by holding the last inputs (1) or by greedy (2)
 };
 
@@ -73,6 +79,8 @@ class AmpcRti final : public Controller {
 
  private:
   void optimise(const model::FlowState& x0, const model::TurbineCommands& applied);
+  /// The last prediction of `worker` reversed a rotor's flow and reject_reversed_flow is on.
+  [[nodiscard]] bool reversed(std::size_t worker) const;
   /// Base prediction of the fallback plans (hold the applied inputs, then greedy); sets seq_.
   double fall_back(const model::FlowState& x0, const model::TurbineCommands& applied);
   void expand(const std::vector<model::TurbineCommands>& decision, std::vector<model::TurbineCommands>& full) const;
@@ -98,6 +106,7 @@ class AmpcRti final : public Controller {
   std::size_t apply_index_ = 0;
   AmpcRtiStats stats_;
   std::atomic<long> failed_trials_{0};
+  std::atomic<long> reversed_trials_{0};
 };
 
 }  // namespace wflab::control

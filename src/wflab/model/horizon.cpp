@@ -1,6 +1,7 @@
 #include "wflab/model/horizon.hpp"
 
 #include <algorithm>
+#include <limits>
 
 #include "wflab/core/assert.hpp"
 
@@ -21,10 +22,15 @@ double HorizonPredictor::simulate(const FlowState& x0, std::span<const TurbineCo
   work_ = x0;
   if (work_.step == 0) work_.step = 1;  // no first-step relaxation inside a prediction
   double total = 0.0;
+  min_rotor_u_ = std::numeric_limits<double>::infinity();
+  const auto account = [&](const TurbineOutputs& out) {
+    for (double u : out.rotor_u) min_rotor_u_ = std::min(min_rotor_u_, u);
+    return out.total_power();
+  };
   for (std::size_t j = 0; j < np; ++j) {
     if (store) traj_[j] = work_;
     if (j + 1 == np) {
-      total += model_.outputs(work_, q[j]).total_power();
+      total += account(model_.outputs(work_, q[j]));
     } else {
       const Eigen::VectorXd* guess = nullptr;
       if (guesses && shifted) {
@@ -33,7 +39,7 @@ double HorizonPredictor::simulate(const FlowState& x0, std::span<const TurbineCo
       } else if (guesses) {
         guess = &(*guesses)[j];
       }
-      total += model_.step(work_, q[j], guess).total_power();
+      total += account(model_.step(work_, q[j], guess));
       solutions_[j] = work_.x;
       ++solves_;
       krylov_ += model_.last_solve_stats().iterations;

@@ -49,6 +49,9 @@ class HorizonPredictor {
   /// @throws NumericalError from the model.
   double simulate(const FlowState& x0, std::span<const TurbineCommands> q, bool store,
                   const std::vector<Eigen::VectorXd>* guesses = nullptr, bool shifted = false);
+  /// The smallest rotor-averaged streamwise velocity of any turbine over the states X_0..X_{Np-1}
+  /// of the last simulate() [m/s]; <= 0 means the prediction reverses the flow through a rotor.
+  [[nodiscard]] double min_rotor_velocity() const noexcept { return min_rotor_u_; }
   /// The solutions of the last simulate(): solutions()[j] = X_{j+1}.
   [[nodiscard]] const std::vector<Eigen::VectorXd>& solutions() const { return solutions_; }
 
@@ -76,6 +79,7 @@ class HorizonPredictor {
   Eigen::VectorXd psi_next_, psi_, psi_old_next_, rhs_, ones_, guess_;
   long solves_ = 0;
   long krylov_ = 0;
+  double min_rotor_u_ = 0;
 };
 
 }  // namespace wflab::model

@@ -179,3 +179,37 @@ TEST(AmpcRti, AKeptPlanThatBreaksTheModelDownIsReplacedByHoldingTheLastInputs) {
   m.applied = &setup.initial_commands;
   EXPECT_THROW(c2->update(m), NumericalError);
 }
+
+TEST(AmpcRti, APlanThatReversesARotorsFlowIsRejectedUnlessAskedNotTo) {
+  // Tiny case from its greedy state: C'_T = 10 reverses the downstream rotor's flow after about
+  // 230 steps and diverges after about 247; a 243-step horizon sees the reversal only.
+  const auto p = test_support::tiny_two_turbine_case();
+  model::WindFarmModel plant(p, {});
+  auto state = plant.initial_state();
+  for (int k = 0; k < 300; ++k) plant.step(state, model::TurbineCommands::uniform(2, 2.0, 0.0));
+  auto setup = setup_for(p);
+  setup.bounds.ct_max = 10.0;
+  setup.initial_commands = model::TurbineCommands::uniform(2, 10.0, 0.0);
+  {
+    model::HorizonPredictor h(p, {});
+    const std::vector<model::TurbineCommands> plan(243, setup.initial_commands);
+    h.simulate(state, plan, false);
+    ASSERT_LE(h.min_rotor_velocity(), 0.0) << "the test needs a plan that reverses a rotor's flow";
+    const std::vector<model::TurbineCommands> greedy_plan(243, model::TurbineCommands::uniform(2, 2.0, 0.0));
+    h.simulate(state, greedy_plan, false);
+    EXPECT_GT(h.min_rotor_velocity(), 1.0);
+  }
+  const auto greedy = model::TurbineCommands::uniform(2, 2.0, 0.0);
+  const auto out = plant.outputs(state, greedy);
+  control::Measurements m;
+  m.power_w = out.power;
+  m.applied = &greedy;
+  m.flow_estimate = &state;
+  for (const char* reject : {"true", "false"}) {
+    auto c = ampc({{"horizon_steps", "243"}, {"control_horizon_steps", "243"}, {"threads", "1"}, {"reject_reversed_flow", reject}});
+    auto& a = dynamic_cast<control::AmpcRti&>(*c);
+    c->reset(setup);
+    c->update(m);
+    EXPECT_EQ(a.last_stats().base_failures, std::string(reject) == "true" ? 1 : 0) << reject;
+  }
+}
