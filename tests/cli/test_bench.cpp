@@ -14,24 +14,14 @@
 #include <string>
 #include <vector>
 
+#include "../support/run_process.hpp"
+
 namespace fs = std::filesystem;
 using nlohmann::json;
 
 namespace {
-struct Result {
-  int code;
-  std::string output;  // stdout + stderr
-};
-
-Result run_cli(const std::string& args) {
-  const std::string cmd = std::string(WFLAB_CLI) + " " + args + " 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (pipe && std::fgets(buf.data(), buf.size(), pipe)) out += buf.data();
-  const int status = pipe ? pclose(pipe) : -1;
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
+using Result = wflab::test_support::ProcessResult;
+using wflab::test_support::run_cli;
 
 const std::vector<std::string> kLabels = {"greedy", "sfo", "sfo_step_yaw_3", "esc", "esc_gain_yaw_x10", "ampc_rti"};
 

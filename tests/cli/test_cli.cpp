@@ -13,23 +13,13 @@
 #include <sstream>
 #include <string>
 
+#include "../support/run_process.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
-struct Result {
-  int code;
-  std::string output;  // stdout + stderr
-};
-
-Result run_cli(const std::string& args) {
-  const std::string cmd = std::string(WFLAB_CLI) + " " + args + " 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (pipe && std::fgets(buf.data(), buf.size(), pipe)) out += buf.data();
-  const int status = pipe ? pclose(pipe) : -1;
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
+using Result = wflab::test_support::ProcessResult;
+using wflab::test_support::run_cli;
 
 std::string repo(const std::string& rel) { return std::string(WFLAB_SOURCE_DIR) + "/" + rel; }
 

@@ -13,24 +13,15 @@
 #include <string>
 #include <vector>
 
+#include "../support/run_process.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
-struct Result {
-  int code;
-  std::string output;
-};
+using Result = wflab::test_support::ProcessResult;
+const auto run = wflab::test_support::run_process;
 
-Result run(const std::string& cmd) {
-  FILE* pipe = popen((cmd + " 2>&1").c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (pipe && std::fgets(buf.data(), buf.size(), pipe)) out += buf.data();
-  const int status = pipe ? pclose(pipe) : -1;
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
-
-Result wflab(const std::string& args) { return run(std::string(WFLAB_CLI) + " " + args + " --quiet"); }
+Result wflab_cli(const std::string& args) { return run(std::string(WFLAB_CLI) + " " + args + " --quiet"); }
 Result plots(const std::string& args) {
   return run("/usr/bin/python3 " + std::string(WFLAB_SOURCE_DIR) + "/python/wflab/plots.py " + args);
 }
@@ -75,14 +66,14 @@ class Plots : public ::testing::Test {
 }  // namespace
 
 TEST_F(Plots, EveryFigureOfASingleRun) {
-  ASSERT_EQ(wflab("run --case " + small_case() + " --duration 20 --yaw 20 --snapshot-every 5 --out " + path("run")).code, 0);
+  ASSERT_EQ(wflab_cli("run --case " + small_case() + " --duration 20 --yaw 20 --snapshot-every 5 --out " + path("run")).code, 0);
   const Result r = plots(path("run") + " --out " + path("fig"));
   ASSERT_EQ(r.code, 0) << r.output;
   expect_figures(path("fig"), {"layout.png", "power.png", "inputs.png", "realtime_ratio.png", "u_field.png", "u_field.mp4"});
 }
 
 TEST_F(Plots, DefaultOutputFolderAndMissingOptionalFiles) {
-  ASSERT_EQ(wflab("run --case " + small_case() + " --duration 5 --out " + path("run")).code, 0);
+  ASSERT_EQ(wflab_cli("run --case " + small_case() + " --duration 5 --out " + path("run")).code, 0);
   fs::remove(path("run/fields.csv"));
   const Result r = plots(path("run"));  // no snapshots, no fields.csv: skipped with a message
   ASSERT_EQ(r.code, 0) << r.output;
@@ -103,10 +94,10 @@ TEST_F(Plots, FoldersWithNothingToPlotAreErrors) {
 TEST_F(Plots, PaperFiguresOfABenchFolderWithMissingRuns) {
   // A benchmark folder as `wflab bench` lays it out, without the esc and ampc_rti runs.
   const std::string c = small_case();
-  ASSERT_EQ(wflab("run --case " + c + " --duration 30 --out " + path("b/spinup") + " --save-state " + path("s.ckp")).code, 0);
+  ASSERT_EQ(wflab_cli("run --case " + c + " --duration 30 --out " + path("b/spinup") + " --save-state " + path("s.ckp")).code, 0);
   const std::string from = " --duration 15 --load-state " + path("s.ckp");
-  ASSERT_EQ(wflab("run --case " + c + from + " --controller greedy --out " + path("b/greedy")).code, 0);
-  ASSERT_EQ(wflab("run --case " + c + from + " --controller sfo --snapshot-every 5 --out " + path("b/sfo")).code, 0);
+  ASSERT_EQ(wflab_cli("run --case " + c + from + " --controller greedy --out " + path("b/greedy")).code, 0);
+  ASSERT_EQ(wflab_cli("run --case " + c + from + " --controller sfo --snapshot-every 5 --out " + path("b/sfo")).code, 0);
   const Result r = plots("--bench " + path("b") + " --out " + path("fig"));
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("no esc run"), std::string::npos) << r.output;

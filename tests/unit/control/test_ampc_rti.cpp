@@ -19,6 +19,31 @@ control::ControlSetup setup_for(const model::ModelParams& p) {
   return s;
 }
 
+// The tiny case's greedy steady state.
+model::FlowState tiny_greedy_state(model::WindFarmModel& plant) {
+  auto state = plant.initial_state();
+  for (int k = 0; k < 300; ++k) plant.step(state, model::TurbineCommands::uniform(2, 2.0, 0.0));
+  return state;
+}
+
+// Bounds up to C'_T = 10 and a kept plan of C'_T = 10: it reverses the flow, then breaks down.
+control::ControlSetup setup_with_ct10_plan(const model::ModelParams& p) {
+  auto setup = setup_for(p);
+  setup.bounds.ct_max = 10.0;
+  setup.initial_commands = model::TurbineCommands::uniform(2, 10.0, 0.0);
+  return setup;
+}
+
+// What the harness gives the controller: last outputs, the applied inputs, the state.
+control::Measurements measurements(const model::TurbineOutputs& out, const model::TurbineCommands& applied,
+                                   const model::FlowState& state) {
+  control::Measurements m;
+  m.power_w = out.power;
+  m.applied = &applied;
+  m.flow_estimate = &state;
+  return m;
+}
+
 std::unique_ptr<control::Controller> ampc(std::vector<std::pair<std::string, std::string>> kv) {
   control::Settings s("ampc_rti");
   for (auto& [k, v] : kv) s.set(k, v);
@@ -150,11 +175,8 @@ TEST(AmpcRti, AKeptPlanThatBreaksTheModelDownIsReplacedByHoldingTheLastInputs) {
   // test of a numerical failure); as the kept plan over a long horizon it cannot be predicted.
   const auto p = test_support::tiny_two_turbine_case();
   model::WindFarmModel plant(p, {});
-  auto state = plant.initial_state();
-  for (int k = 0; k < 300; ++k) plant.step(state, model::TurbineCommands::uniform(2, 2.0, 0.0));
-  auto setup = setup_for(p);
-  setup.bounds.ct_max = 10.0;
-  setup.initial_commands = model::TurbineCommands::uniform(2, 10.0, 0.0);
+  const auto state = tiny_greedy_state(plant);
+  const auto setup = setup_with_ct10_plan(p);
   {
     model::WindFarmModel probe(p, {});
     auto s = state;
@@ -166,9 +188,7 @@ TEST(AmpcRti, AKeptPlanThatBreaksTheModelDownIsReplacedByHoldingTheLastInputs) {
   c->reset(setup);
   const auto greedy = model::TurbineCommands::uniform(2, 2.0, 0.0);
   const auto out = plant.outputs(state, greedy);
-  control::Measurements m;
-  m.power_w = out.power;
-  m.applied = &greedy;  // what was applied last: the greedy inputs
+  control::Measurements m = measurements(out, greedy, state);  // what was applied last: the greedy inputs
   m.flow_estimate = &state;
   const auto q = c->update(m);
   EXPECT_EQ(a.last_stats().base_failures, 1);
@@ -185,11 +205,8 @@ TEST(AmpcRti, APlanThatReversesARotorsFlowIsRejectedUnlessAskedNotTo) {
   // 230 steps and diverges after about 247; a 243-step horizon sees the reversal only.
   const auto p = test_support::tiny_two_turbine_case();
   model::WindFarmModel plant(p, {});
-  auto state = plant.initial_state();
-  for (int k = 0; k < 300; ++k) plant.step(state, model::TurbineCommands::uniform(2, 2.0, 0.0));
-  auto setup = setup_for(p);
-  setup.bounds.ct_max = 10.0;
-  setup.initial_commands = model::TurbineCommands::uniform(2, 10.0, 0.0);
+  const auto state = tiny_greedy_state(plant);
+  const auto setup = setup_with_ct10_plan(p);
   {
     model::HorizonPredictor h(p, {});
     const std::vector<model::TurbineCommands> plan(243, setup.initial_commands);
@@ -201,10 +218,7 @@ TEST(AmpcRti, APlanThatReversesARotorsFlowIsRejectedUnlessAskedNotTo) {
   }
   const auto greedy = model::TurbineCommands::uniform(2, 2.0, 0.0);
   const auto out = plant.outputs(state, greedy);
-  control::Measurements m;
-  m.power_w = out.power;
-  m.applied = &greedy;
-  m.flow_estimate = &state;
+  control::Measurements m = measurements(out, greedy, state);
   for (const char* reject : {"true", "false"}) {
     auto c = ampc({{"horizon_steps", "243"}, {"control_horizon_steps", "243"}, {"threads", "1"}, {"reject_reversed_flow", reject}});
     auto& a = dynamic_cast<control::AmpcRti&>(*c);
