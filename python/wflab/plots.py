@@ -112,6 +112,11 @@ class Run:
         self.label = label or os.path.basename(os.path.normpath(folder))
         self.summary = read_json(os.path.join(folder, "summary.json"))
         self.ts = read_csv(os.path.join(folder, "timeseries.csv"))
+        # A run that stopped with a numerical failure keeps only the steps before it: drawn, marked.
+        self.failed = False
+        if self.ts is None:
+            self.ts = read_csv(os.path.join(folder, "failed_run_steps_before_failure.csv"))
+            self.failed = self.ts is not None
         self.snapshot_index = read_csv(os.path.join(folder, "snapshots", "index.csv"))
         if self.snapshot_index is not None and "file" not in self.snapshot_index:
             note(f"{folder}/snapshots/index.csv has no 'file' column; snapshots ignored")
@@ -578,7 +583,12 @@ def fig_bench_power(runs, path):
         base = baseline_cut(greedy, run)
         if base is not None:
             ax.plot(base[0], base[1], color=CONTROLLER_COLORS["greedy"], lw=1.0, ls="--", label="greedy")
-        ax.set_title(CONTROLLER_TITLES[c] + gain_text(run))
+        title = CONTROLLER_TITLES[c] + gain_text(run)
+        if run.failed and len(run.ts["t_s"]):
+            t_fail = float(run.time_since_start()[-1]) + run.dt()
+            ax.axvline(t_fail, color="k", lw=0.8, ls="-.", label="numerical failure")
+            title += f": numerical failure at {t_fail:g} s (steps before it shown)"
+        ax.set_title(title)
         ax.set_ylabel("farm power [MW]")
         ax.set_xlabel("time since the controller started [s]")
         ax.legend(loc="upper left", fontsize=8)
