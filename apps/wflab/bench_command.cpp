@@ -53,6 +53,9 @@ std::vector<BenchRun> bench_plan() {
       {"esc_gain_yaw_x10", "esc", "gain_yaw x10 = " + esc_x10.str() + " (controllers.md §3.2)", 20000,
        {"gain_yaw=" + esc_x10.str()}, ""},
       {"ampc_rti", "ampc_rti", "paper settings (N_p = N_c = 200, N_r = 1)", 1000, {}, "AMPC-RTI"},
+      {"ampc_rti_fixed_step", "ampc_rti",
+       "step_rule = fixed (0.05 C'_T, 0.5 deg per update; controllers.md §2.3's alternative, no line search)", 1000,
+       {"step_rule=fixed"}, ""},
   };
 }
 

@@ -23,7 +23,8 @@ namespace {
 using Result = wflab::test_support::ProcessResult;
 using wflab::test_support::run_cli;
 
-const std::vector<std::string> kLabels = {"greedy", "sfo", "sfo_step_yaw_3", "esc", "esc_gain_yaw_x10", "ampc_rti"};
+const std::vector<std::string> kLabels = {"greedy", "sfo", "sfo_step_yaw_3", "esc", "esc_gain_yaw_x10", "ampc_rti",
+                                          "ampc_rti_fixed_step"};
 
 class Bench : public ::testing::Test {
  protected:
@@ -75,7 +76,8 @@ void expect_no_temp_files(const fs::path& dir) {
 
 TEST_F(Bench, SmallCaseWritesEveryOutputWithFiniteMetrics) {
   const std::vector<std::pair<std::string, long>> lengths = {{"greedy", 60}, {"sfo", 20}, {"sfo_step_yaw_3", 20},
-                                                             {"esc", 60},    {"esc_gain_yaw_x10", 40}, {"ampc_rti", 2}};
+                                                             {"esc", 60},    {"esc_gain_yaw_x10", 40}, {"ampc_rti", 2},
+                                                             {"ampc_rti_fixed_step", 2}};
   std::string args = bench_args() + " --spinup 100";
   for (const auto& [label, s] : lengths) args += " --duration " + label + "=" + std::to_string(s);
   const Result r = run_cli(args);
