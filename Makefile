@@ -33,7 +33,7 @@ bench: build
 	@BENCH_ARGS="$(BENCH_ARGS)" bash bench/run_bench.sh $(BUILD)
 
 # Every micro-benchmark (plant incl. the 400 x 200 grid, linearization, SFO, ESC, AMPC-RTI),
-# median of 5, into bench/out/micro/; takes about 15 minutes.
+# median of 5, into bench/out/micro/ (plant_summary.md after a `make bench`); about 15 minutes.
 bench-micro: build
 	@mkdir -p bench/out/micro
 	@for b in plant linearization sfo esc ampc; do \
@@ -41,6 +41,9 @@ bench-micro: build
 	  $(BUILD)/bin/$${b}_benchmark --benchmark_repetitions=5 --benchmark_report_aggregates_only=true \
 	    --benchmark_out=bench/out/micro/$${b}.json --benchmark_out_format=json | tee bench/out/micro/$${b}.txt; \
 	done
+	@if [ -f bench/out/paper/spinup/summary.json ]; then \
+	  /usr/bin/python3 bench/summarize_plant.py bench/out/micro/plant.json bench/out/paper/spinup/summary.json \
+	    | tee bench/out/micro/plant_summary.md; fi
 
 clean:
 	rm -rf $(BUILD) $(ASAN)

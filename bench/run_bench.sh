@@ -2,10 +2,10 @@
 # `make bench`: the paper's benchmark ([BENCH] §4, controllers.md §4–§6) through the CLI —
 # greedy spin-up of 6000 s from uniform flow, then greedy, SFO, ESC, AMPC-RTI and the sensitivity
 # runs one after another from it, results.json + results.md in bench/out/paper/ — then the
-# figures (if the plotting script is there) and the plant micro-benchmarks.
+# figures into docs/figures/. The micro-benchmarks: `make bench-micro`.
 #   bash bench/run_bench.sh [BUILD_DIR]    extra `wflab bench` options in BENCH_ARGS, e.g.
 #   BENCH_ARGS="--only greedy,sfo,esc" make bench
-# Exits with the bench's code (3 if a run failed numerically; the rest still runs).
+# Exits 0 when the tables and figures were written, also if a run failed numerically (reported).
 set -euo pipefail
 build=${1:-build}
 out=bench/out
@@ -24,13 +24,10 @@ if [ -f python/wflab/plots.py ]; then
   /usr/bin/python3 python/wflab/plots.py --bench "$out/paper" --out docs/figures
 fi
 
-# The short set (the largest grids take minutes: `make bench-micro` runs every benchmark).
-echo "== plant micro-benchmarks (Google Benchmark, median of 3; grids up to 200 x 100) =="
-"$build/bin/plant_benchmark" --benchmark_repetitions=3 --benchmark_report_aggregates_only=true \
-  --benchmark_filter='-(GridScaling_Gmres/400|GridScaling_Klu/200)' \
-  --benchmark_out="$out/plant_benchmark.json" --benchmark_out_format=json >"$out/plant_benchmark.txt"
-/usr/bin/python3 bench/summarize_plant.py "$out/plant_benchmark.json" "$out/paper/spinup/summary.json" \
-  | tee "$out/plant_summary.md"
-
 echo "== make bench: $(( $(date +%s) - start )) s (wflab bench exit code $bench_rc) =="
-exit "$bench_rc"
+if [ "$bench_rc" -eq 3 ]; then
+  # A controller run that fails numerically is a result of the benchmark (recorded in results.md
+  # with the error and the steps before it), not a failure of `make bench`.
+  echo "NOTE: at least one run failed numerically; see $out/paper/results.md (wflab bench exit code 3)"
+fi
+exit 0

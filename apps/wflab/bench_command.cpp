@@ -38,6 +38,7 @@ struct BenchRun {
   double duration_s;         ///< run length on the paper case [s] (controllers.md §4)
   std::vector<std::string> set;  ///< controller overrides (key=value)
   std::string paper_method;  ///< the paper's method this run reproduces ("" for a sensitivity run)
+  bool by_default = true;    ///< false: runs only when named in --only (keeps `make bench` under 10 min)
 };
 
 /// The benchmark's runs, in the order they run. Run lengths: controllers.md §4.3 (greedy over
@@ -55,7 +56,7 @@ std::vector<BenchRun> bench_plan() {
       {"ampc_rti", "ampc_rti", "paper settings (N_p = N_c = 200, N_r = 1)", 1000, {}, "AMPC-RTI"},
       {"ampc_rti_fixed_step", "ampc_rti",
        "step_rule = fixed (0.05 C'_T, 0.5 deg per update; controllers.md §2.3's alternative, no line search)", 1000,
-       {"step_rule=fixed"}, ""},
+       {"step_rule=fixed"}, "", false},
   };
 }
 
@@ -159,7 +160,7 @@ int bench_command(const BenchOptions& o) {
   std::vector<BenchRun> selected;
   std::vector<double> durations;
   for (const auto& r : plan) {
-    if (!o.only.empty() && std::find(o.only.begin(), o.only.end(), r.label) == o.only.end()) continue;
+    if (o.only.empty() ? !r.by_default : std::find(o.only.begin(), o.only.end(), r.label) == o.only.end()) continue;
     selected.push_back(r);
     durations.push_back(std::max(1.0, std::round(r.duration_s * o.duration_scale / dt)) * dt);
   }

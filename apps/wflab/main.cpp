@@ -45,7 +45,8 @@ int main(int argc, char** argv) {
   bench_cmd->add_option("--case", bench.case_file, "Case file (YAML), e.g. cases/paper_3x3.yaml")->required();
   bench_cmd->add_option("--out", bench.out_dir, "Output folder (created if missing)")->required();
   bench_cmd->add_option("--only", bench.only,
-                        "Comma list of runs: greedy, sfo, sfo_step_yaw_3, esc, esc_gain_yaw_x10, ampc_rti (default all)")
+                        "Comma list of runs: greedy, sfo, sfo_step_yaw_3, esc, esc_gain_yaw_x10, ampc_rti (the default set), "
+                        "ampc_rti_fixed_step (only when named)")
       ->delimiter(',');
   bench_cmd->add_option("--spinup", bench.spinup_s, "Greedy spin-up from uniform flow [s] (default 6000)");
   bench_cmd->add_option("--duration-scale", bench.duration_scale,

@@ -78,7 +78,8 @@ TEST_F(Bench, SmallCaseWritesEveryOutputWithFiniteMetrics) {
   const std::vector<std::pair<std::string, long>> lengths = {{"greedy", 60}, {"sfo", 20}, {"sfo_step_yaw_3", 20},
                                                              {"esc", 60},    {"esc_gain_yaw_x10", 40}, {"ampc_rti", 2},
                                                              {"ampc_rti_fixed_step", 2}};
-  std::string args = bench_args() + " --spinup 100";
+  std::string args = bench_args() + " --spinup 100 --only ";  // every run, the optional one too
+  for (const auto& [label, s] : lengths) args += label + (label == lengths.back().first ? "" : ",");
   for (const auto& [label, s] : lengths) args += " --duration " + label + "=" + std::to_string(s);
   const Result r = run_cli(args);
   ASSERT_EQ(r.code, 0) << r.output;
