@@ -133,7 +133,11 @@ class Run:
     @property
     def controller(self):
         s = self.summary or {}
-        return s.get("controller", {}).get("name", "")
+        name = s.get("controller", {}).get("name", "")
+        if not name and self.failed:  # no summary.json: the bench names a run after its controller
+            name = next((c for c in sorted(CONTROLLER_TITLES, key=len, reverse=True)
+                         if self.label == c or self.label.startswith(c + "_")), "")
+        return name
 
     @property
     def title(self):
@@ -359,31 +363,34 @@ def fig_inputs(run, path, title=None):
     save(fig, path)
 
 
-def fig_realtime_ratio(runs, path, title="Real-time ratio R$_k$ = (controller update time) / Δt"):
-    """R_k of every run with an update_s column, one line each, log y, with R = 1."""
+def fig_realtime_ratio(runs, path, title="Real-time ratio R$_k$ = (cumulative update time) / t$_k$"):
+    """R_k = (sum of the update times of calls 1..k) / t_k ([BENCH] §4.2, controllers.md §5) of every
+    run with an update_s column, one line each, log-log, with R = 1."""
     fig, ax = plt.subplots(figsize=(7, 3.8))
     drawn = 0
     for run in runs:
         if run.ts is None or "update_s" not in run.ts:
             note(f"{run.folder}: no update_s column; not in the R_k figure")
             continue
-        r = run.ts["update_s"] / run.dt()
+        t = run.time_since_start()
+        r = np.cumsum(run.ts["update_s"]) / t
         r = np.where(r > 0, r, np.nan)
-        ax.plot(run.time_since_start(), r, lw=0.6, alpha=0.85, color=CONTROLLER_COLORS.get(run.controller),
-                label=f"{run.title} (median {np.nanmedian(r):.2g})")
+        ax.plot(t, r, lw=1.0, color=CONTROLLER_COLORS.get(run.controller),
+                label=f"{run.title} (max {np.nanmax(r):.2g}, final {r[-1]:.2g})" + (", failed" if run.failed else ""))
         drawn += 1
     if not drawn:
         plt.close(fig)
         note(f"no run with update_s; no {os.path.basename(path)}")
         return
     ax.axhline(1.0, color="k", ls="--", lw=1.0, label="R = 1 (real time)")
+    ax.set_xscale("log")
     ax.set_yscale("log")
     lo, hi = ax.get_ylim()
     ax.set_ylim(lo, max(hi, 3.0))
-    ax.set_xlabel("time since start of run [s]")
+    ax.set_xlabel("time since the controller started t$_k$ [s]")
     ax.set_ylabel("R$_k$ [-]")
     ax.set_title(title)
-    ax.legend(loc="best")
+    ax.legend(loc="best", fontsize=8)
     save(fig, path)
 
 
@@ -650,7 +657,7 @@ def bench(folder, out):
             note("no controller runs; no Fig. 4")
             return
         fig_realtime_ratio(present, os.path.join(out, "fig4_realtime_ratio.png"),
-                           title="Fig. 4: real-time ratio R$_k$ = (update time) / Δt")
+                           title="Fig. 4: real-time ratio R$_k$ = (cumulative update time) / t$_k$")
 
     def sfo_movie():
         if sfo is None:
