@@ -42,14 +42,6 @@ long steps_for(double duration_s, double dt) {
   return static_cast<long>(r);
 }
 
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
-  std::nth_element(v.begin(), mid, v.end());
-  if (v.size() % 2) return *mid;
-  return 0.5 * (*mid + *std::max_element(v.begin(), mid));
-}
-
 nlohmann::json bounds_json(const control::Bounds& b) {
   return {{"ct_min", b.ct_min}, {"ct_max", b.ct_max}, {"yaw_min_deg", b.yaw_min * kRadToDeg},
           {"yaw_max_deg", b.yaw_max * kRadToDeg}};
@@ -198,8 +190,8 @@ int run_command(const RunOptions& o) {
                       {"threads", controller->threads()}, {"bounds", bounds_json(setup.bounds)}, {"overrides", o.set},
                       {"config_file", o.controller_config ? nlohmann::json(*o.controller_config) : nlohmann::json()}}},
       {"solver_backend", std::string(plant.solver_name())},
-      {"timing", {{"wall_s", wall_s}, {"median_step_s", median(rec.plant_step_s)}, {"mean_step_s", mean_step},
-                  {"max_step_s", max_step}, {"update_s_median", median(rec.update_s)}}},
+      {"timing", {{"wall_s", wall_s}, {"median_step_s", harness::median(rec.plant_step_s)}, {"mean_step_s", mean_step},
+                  {"max_step_s", max_step}, {"update_s_median", harness::median(rec.update_s)}}},
       {"bounds", {{"violations_ct", rec.violations_ct}, {"violations_yaw", rec.violations_yaw},
                   {"steps_at_bound_ct", at_bound_ct}, {"steps_at_bound_yaw", at_bound_yaw},
                   {"max_abs_yaw_deg", rec.max_abs_yaw_rad * kRadToDeg}}},
@@ -210,7 +202,7 @@ int run_command(const RunOptions& o) {
   io::write_json(out_dir / "summary.json", summary);
   if (!o.quiet) {
     std::fprintf(stderr, "wflab run: %ld steps in %.2f s (median plant step %.3f ms), final P = %.6g W", steps, wall_s,
-                 1e3 * median(rec.plant_step_s), rec.last.total_power());
+                 1e3 * harness::median(rec.plant_step_s), rec.last.total_power());
     if (!metrics.is_null()) std::fprintf(stderr, ", gain over greedy %.3f %%", metrics["gain_pct"].get<double>());
     std::fprintf(stderr, " -> %s\n", o.out_dir.c_str());
   }

@@ -10,15 +10,7 @@
 using namespace wflab;
 
 namespace {
-const model::FlowState& greedy_state() {
-  static const model::FlowState s = [] {
-    model::WindFarmModel m(test_support::paper_params(), test_support::solver_options(model::LinearSolverKind::gmres));
-    auto st = m.initial_state();
-    for (int k = 0; k < 6000; ++k) m.step(st, model::TurbineCommands::uniform(9, 2.0, 0.0));
-    return st;
-  }();
-  return s;
-}
+const model::FlowState& greedy_state() { return test_support::greedy_spin_up().state; }
 
 void BM_AmpcRtiUpdate(benchmark::State& st) {
   const auto p = test_support::paper_params();

@@ -22,19 +22,7 @@ const model::TurbineCommands& greedy() {
   return c;
 }
 
-struct Paper {
-  Paper()
-      : model(test_support::paper_params(), test_support::solver_options(LinearSolverKind::gmres)),
-        state(model.initial_state()) {
-    for (int k = 0; k < 6000; ++k) model.step(state, greedy());
-  }
-  model::WindFarmModel model;
-  model::FlowState state;
-};
-const Paper& paper() {
-  static const Paper p;
-  return p;
-}
+const test_support::GreedySpinUp& paper() { return test_support::greedy_spin_up(); }
 
 // A Linearization with K, B, C, D assembled at the greedy steady state.
 std::unique_ptr<model::Linearization> linearized() {

@@ -21,22 +21,7 @@
 using namespace wflab;
 
 namespace {
-struct Paper {
-  Paper()
-      : model(test_support::paper_params(), test_support::solver_options(model::LinearSolverKind::gmres)),
-        state(model.initial_state()),
-        greedy(model::TurbineCommands::uniform(9, 2.0, 0.0)) {
-    for (int k = 0; k < 6000; ++k) power = model.step(state, greedy).power;
-  }
-  model::WindFarmModel model;
-  model::FlowState state;
-  model::TurbineCommands greedy;
-  std::vector<double> power;
-};
-const Paper& paper() {
-  static const Paper p;
-  return p;
-}
+const test_support::GreedySpinUp& paper() { return test_support::greedy_spin_up(); }
 
 control::ControlSetup setup() {
   control::ControlSetup s;

@@ -17,23 +17,8 @@
 using namespace wflab;
 
 namespace {
-struct Spin {
-  Spin()
-      : plant(test_support::paper_params(), test_support::solver_options(model::LinearSolverKind::gmres)),
-        state(plant.initial_state()),
-        greedy(model::TurbineCommands::uniform(9, 2.0, 0.0)) {
-    for (int k = 0; k < 6000; ++k) power = plant.step(state, greedy).power;
-  }
-  model::WindFarmModel plant;
-  model::FlowState state;
-  model::TurbineCommands greedy;
-  std::vector<double> power;
-  [[nodiscard]] double total() const { return std::accumulate(power.begin(), power.end(), 0.0); }
-};
-const Spin& spin() {
-  static const Spin s;
-  return s;
-}
+const test_support::GreedySpinUp& spin() { return test_support::greedy_spin_up(); }
+double total(const std::vector<double>& p) { return std::accumulate(p.begin(), p.end(), 0.0); }
 
 control::ControlSetup setup() {
   control::ControlSetup s;
@@ -71,7 +56,7 @@ TEST(SfoPaperCaseLong, BeatsGreedyAfter3000sWithTheDefaults) {
   control::SfoConfig c;
   c.sensitivity_solve = control::SensitivitySolve::adjoint;  // the same trajectory, cheaper
   const SfoRun r = run_sfo(c, 3000);
-  const double greedy = spin().total();
+  const double greedy = total(spin().power);
   EXPECT_NEAR(greedy, 7.6853e6, 1e3);  // controllers.md §4 / wfsim-model.md §7.2
   EXPECT_GT(r.mean_last_100_s, greedy * 1.05) << r.mean_last_100_s;
   EXPECT_TRUE(r.in_bounds);

@@ -1,7 +1,10 @@
 #pragma once
 /// Test support: the benchmark case of spec/wfsim-model.md §6, built in code (independent of
 /// the YAML loader, which has its own tests).
+#include <vector>
+
 #include "wflab/model/model_params.hpp"
+#include "wflab/model/wind_farm_model.hpp"
 
 namespace wflab::test_support {
 
@@ -16,6 +19,26 @@ inline model::SolverOptions solver_options(model::LinearSolverKind kind) {
   model::SolverOptions o;
   o.linear_solver = kind;
   return o;
+}
+
+/// The paper's common initial state X_spin ([BENCH] §4.1): 6000 greedy steps from uniform flow
+/// with the GMRES backend, made once per process (~2 s). `power`: the powers of the last step.
+struct GreedySpinUp {
+  GreedySpinUp()
+      : model(paper_params(), solver_options(model::LinearSolverKind::gmres)),
+        state(model.initial_state()),
+        greedy(model::TurbineCommands::uniform(9, 2.0, 0.0)) {
+    for (int k = 0; k < 6000; ++k) power = model.step(state, greedy).power;
+  }
+  model::WindFarmModel model;
+  model::FlowState state;
+  model::TurbineCommands greedy;
+  std::vector<double> power;
+};
+
+inline const GreedySpinUp& greedy_spin_up() {
+  static const GreedySpinUp s;
+  return s;
 }
 
 }  // namespace wflab::test_support

@@ -27,14 +27,6 @@ std::vector<double> moving_average(const std::vector<double>& v, long w) {
   return out;
 }
 
-double median(std::vector<double> v) {
-  if (v.empty()) return 0;
-  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
-  std::nth_element(v.begin(), mid, v.end());
-  if (v.size() % 2) return *mid;
-  return 0.5 * (*mid + *std::max_element(v.begin(), mid));
-}
-
 Settling settle(const std::string& band, const std::vector<double>& p, double p_final, double half_width,
                 const std::vector<double>& update_s, double dt) {
   Settling s;
@@ -53,6 +45,14 @@ Settling settle(const std::string& band, const std::vector<double>& p, double p_
   return s;
 }
 }  // namespace
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+  std::nth_element(v.begin(), mid, v.end());
+  if (v.size() % 2) return *mid;
+  return 0.5 * (*mid + *std::max_element(v.begin(), mid));
+}
 
 std::vector<double> real_time_ratio(const std::vector<double>& update_s, double dt_s) {
   std::vector<double> r(update_s.size());

@@ -5,6 +5,9 @@
 
 namespace wflab::harness {
 
+/// Median of v (0 for an empty v; the mean of the two middle values for an even count).
+[[nodiscard]] double median(std::vector<double> v);
+
 struct MetricsOptions {
   double dt_s = 1.0;
   long final_window_steps = 100;  ///< W: P̄_final = mean of P over the last W steps (ESC: 12 566)
