@@ -152,6 +152,19 @@ void BM_PreconditionerApply(benchmark::State& st) {
   st.counters["nnz_L"] = static_cast<double>(g.schur_factor_nonzeros());
 }
 
+void BM_SchurSolve(benchmark::State& st) {  // the Cholesky solve with S_ref inside every preconditioning
+  auto a = assembled_greedy();
+  solver::GmresBlockSolver g(test_support::solver_options(LinearSolverKind::gmres));
+  g.analyze(a.d->matrix(), a.d->blocks());
+  const Eigen::Index np = g.schur_matrix().rows();
+  Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(np, 1.0, 2.0), x(np);
+  for (auto _ : st) {
+    g.schur_solve(b, x);
+    benchmark::DoNotOptimize(x.data());
+  }
+  st.counters["nnz_L"] = static_cast<double>(g.schur_factor_nonzeros());
+}
+
 void BM_MatVec(benchmark::State& st) {
   auto a = assembled_greedy();
   Eigen::VectorXd y(a.d->rhs().size());
@@ -229,6 +242,7 @@ BENCHMARK(BM_PreconditionerApply)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_MatVec)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_MatVecTransposed)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_MatVecRowMajor)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_SchurSolve)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_GmresSolve_Cold)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_GmresSolve_Warm)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_GridScaling_Gmres)->Arg(50)->Arg(100)->Arg(200)->Arg(400)->Unit(benchmark::kMillisecond)->MinTime(0.2);

@@ -92,8 +92,17 @@ void GmresBlockSolver::analyze(const SparseMatrix& reference, const SaddlePointB
   fallback_->analyze(pattern, blocks);
   fallback_factorized_ = false;
 
+  // The matrix by rows for E x (a row-wise product gathers; the column-wise one scatters and was
+  // a quarter slower): the pattern once, and where each value comes from.
+  rows_ = pattern;
+  rows_from_.resize(static_cast<std::size_t>(rows_.nonZeros()));
+  for (int r = 0; r < n; ++r)
+    for (int k = rows_.outerIndexPtr()[r]; k < rows_.outerIndexPtr()[r + 1]; ++k)
+      rows_from_[static_cast<std::size_t>(k)] = find_slot(pattern, r, rows_.innerIndexPtr()[k]);
+
   const int m = std::max(2, restart_);
   basis_.resize(n, m + 1);
+  zbasis_.resize(n, m);
   hess_.resize(m + 1, m);
   cs_.resize(m);
   sn_.resize(m);
@@ -119,6 +128,7 @@ void GmresBlockSolver::factorize(const SparseMatrix& a) {
   a_ = &a;
   fallback_factorized_ = false;
   preconditioner_ready_ = false;
+  rows_ready_ = false;
 }
 
 void GmresBlockSolver::build_preconditioner() {
@@ -146,6 +156,10 @@ void GmresBlockSolver::build_preconditioner() {
     const auto& p = schur_.permutationP().indices();
     chol_perm_.assign(p.data(), p.data() + p.size());
     chol_work_.resize(npres_);
+    l_rows_ = schur_.matrixL().nestedExpression();  // the factor by rows, for the backward solve
+    const SparseMatrix& l = schur_.matrixL().nestedExpression();
+    chol_inv_diag_.resize(npres_);
+    for (int j = 0; j < npres_; ++j) chol_inv_diag_[j] = 1.0 / l.valuePtr()[l.outerIndexPtr()[j]];
   }
 }
 
@@ -159,20 +173,28 @@ void GmresBlockSolver::schur_solve(const Eigen::VectorXd& b, Eigen::VectorXd& x)
   const int n = npres_;
   double* y = chol_work_.data();
   for (int i = 0; i < n; ++i) y[chol_perm_[static_cast<std::size_t>(i)]] = b[i];
+  const double* inv_diag = chol_inv_diag_.data();  // 1 / L_jj: a division per column sat on the chain
   for (int j = 0; j < n; ++j) {
-    const double yj = y[j] / val[outer[j]];
+    const double yj = y[j] * inv_diag[j];
     y[j] = yj;
     for (int k = outer[j] + 1; k < outer[j + 1]; ++k) y[inner[k]] -= val[k] * yj;
   }
+  // Lᵀ w = z column by column of Lᵀ (= row by row of L): each unknown, once known, is scattered
+  // into the ones before it. (The dot-product form chains every multiply-add of a column on the
+  // previous one's latency and was half of this solve.) Rows are sorted: the diagonal is last.
+  const int* router = l_rows_.outerIndexPtr();
+  const int* rinner = l_rows_.innerIndexPtr();
+  const double* rval = l_rows_.valuePtr();
   for (int j = n - 1; j >= 0; --j) {
-    double s = y[j];
-    for (int k = outer[j] + 1; k < outer[j + 1]; ++k) s -= val[k] * y[inner[k]];
-    y[j] = s / val[outer[j]];
+    const int diag = router[j + 1] - 1;
+    const double wj = y[j] * inv_diag[j];
+    y[j] = wj;
+    for (int k = router[j]; k < diag; ++k) y[rinner[k]] -= rval[k] * wj;
   }
   for (int i = 0; i < n; ++i) x[i] = y[chol_perm_[static_cast<std::size_t>(i)]];
 }
 
-void GmresBlockSolver::apply_preconditioner(const Eigen::VectorXd& r, Eigen::VectorXd& z) {
+void GmresBlockSolver::apply_preconditioner(Eigen::Ref<const Eigen::VectorXd> r, Eigen::Ref<Eigen::VectorXd> z) {
   tmp_u_ = dinv_.cwiseProduct(r.head(nvel_));
   tmp_p_.noalias() = h_ * tmp_u_;
   tmp_p_ -= r.tail(npres_);
@@ -182,7 +204,7 @@ void GmresBlockSolver::apply_preconditioner(const Eigen::VectorXd& r, Eigen::Vec
   z.head(nvel_) = tmp_u_ - dinv_.cwiseProduct(z.head(nvel_));
 }
 
-void GmresBlockSolver::apply_transposed_preconditioner(const Eigen::VectorXd& r, Eigen::VectorXd& z) {
+void GmresBlockSolver::apply_transposed_preconditioner(Eigen::Ref<const Eigen::VectorXd> r, Eigen::Ref<Eigen::VectorXd> z) {
   // Pᵀ = [[D, Hᵀ], [Gᵀ, 0]]: the same SIMPLE steps with G and H exchanged; its Schur complement
   // Gᵀ D⁻¹ Hᵀ = (H D⁻¹ G)ᵀ is S_ref again (symmetric), so the one Cholesky factor serves both.
   tmp_u_ = dinv_.cwiseProduct(r.head(nvel_));
@@ -194,18 +216,18 @@ void GmresBlockSolver::apply_transposed_preconditioner(const Eigen::VectorXd& r,
   z.head(nvel_) = tmp_u_ - dinv_.cwiseProduct(z.head(nvel_));
 }
 
-void GmresBlockSolver::precondition(const Eigen::VectorXd& r, Eigen::VectorXd& z, bool transposed) {
+void GmresBlockSolver::precondition(Eigen::Ref<const Eigen::VectorXd> r, Eigen::Ref<Eigen::VectorXd> z, bool transposed) {
   if (transposed)
     apply_transposed_preconditioner(r, z);
   else
     apply_preconditioner(r, z);
 }
 
-void GmresBlockSolver::multiply(const SparseMatrix& a, const Eigen::VectorXd& x, Eigen::VectorXd& y, bool transposed) {
+void GmresBlockSolver::multiply(const SparseMatrix& a, Eigen::Ref<const Eigen::VectorXd> x, Eigen::VectorXd& y, bool transposed) {
   if (transposed)
-    y.noalias() = a.transpose() * x;
+    y.noalias() = a.transpose() * x;  // column-major storage: a row-wise product of Aᵀ
   else
-    y.noalias() = a * x;
+    y.noalias() = rows_ * x;  // the copy by rows of a (krylov_solve fills it)
 }
 
 long GmresBlockSolver::schur_factor_nonzeros() const {
@@ -235,6 +257,12 @@ void GmresBlockSolver::krylov_solve(const Eigen::VectorXd& b, Eigen::VectorXd& x
   }
   const double target = tol_ * bnorm;
   const int m = static_cast<int>(hess_.cols());
+  if (!transposed && !rows_ready_) {
+    const double* av = a.valuePtr();
+    double* rv = rows_.valuePtr();
+    for (std::size_t k = 0; k < rows_from_.size(); ++k) rv[k] = av[rows_from_[k]];
+    rows_ready_ = true;
+  }
 
   multiply(a, x, r_, transposed);
   r_ = b - r_;
@@ -254,8 +282,10 @@ void GmresBlockSolver::krylov_solve(const Eigen::VectorXd& b, Eigen::VectorXd& x
     g_rhs_[0] = beta;
     int used = 0;
     for (int j = 0; j < m && total < max_iter_; ++j) {
-      precondition(basis_.col(j), z_, transposed);
-      multiply(a, z_, w_, transposed);
+      // Flexible form: keep z_j = P⁻¹ v_j, so the update below needs no further preconditioning
+      // (the same iterates as right-preconditioned GMRES with a fixed P).
+      precondition(basis_.col(j), zbasis_.col(j), transposed);
+      multiply(a, zbasis_.col(j), w_, transposed);
       for (int i = 0; i <= j; ++i) {  // modified Gram–Schmidt
         const double hij = w_.dot(basis_.col(i));
         hess_(i, j) = hij;
@@ -280,15 +310,13 @@ void GmresBlockSolver::krylov_solve(const Eigen::VectorXd& b, Eigen::VectorXd& x
       used = j + 1;
       if (std::abs(g_rhs_[j + 1]) <= target || hnext == 0.0) break;
     }
-    // y = R⁻¹ g, then x += M⁻¹ V y.
+    // y = R⁻¹ g, then x += P⁻¹ V y = Z y.
     for (int i = used - 1; i >= 0; --i) {
       double s = g_rhs_[i];
       for (int k = i + 1; k < used; ++k) s -= hess_(i, k) * y_[k];
       y_[i] = s / hess_(i, i);
     }
-    w_.noalias() = basis_.leftCols(used) * y_.head(used);
-    precondition(w_, z_, transposed);
-    x += z_;
+    x.noalias() += zbasis_.leftCols(used) * y_.head(used);
     multiply(a, x, r_, transposed);
   r_ = b - r_;
     beta = r_.norm();

@@ -1,5 +1,6 @@
 #pragma once
-/// @file The fast path: restarted GMRES, right-preconditioned with a SIMPLE-type block
+/// @file The fast path: restarted GMRES, right-preconditioned (z_j = P⁻¹ v_j kept, as in flexible
+/// GMRES, so the update x += Z y needs no extra preconditioning) with a SIMPLE-type block
 /// preconditioner of the saddle-point system E = [[F, G], [H, 0]] (spec §2.10), where
 /// F = blkdiag(A_u, A_v), G = [B1; B2], H = [B1ᵀ, 2B2ᵀ]:
 ///
@@ -48,7 +49,7 @@ class GmresBlockSolver final : public LinearSolver {
   void build_preconditioner();
   /// z = P⁻¹ r with the SIMPLE-type block preconditioner (public for benchmarks).
   /// @pre build_preconditioner() was called for the current matrix.
-  void apply_preconditioner(const Eigen::VectorXd& r, Eigen::VectorXd& z);
+  void apply_preconditioner(Eigen::Ref<const Eigen::VectorXd> r, Eigen::Ref<Eigen::VectorXd> z);
   /// Number of nonzeros of the Cholesky factor of the Schur complement.
   [[nodiscard]] long schur_factor_nonzeros() const;
   /// x = S_ref⁻¹ b with the Cholesky factor (permuted triangular solves in plain loops over the
@@ -60,9 +61,9 @@ class GmresBlockSolver final : public LinearSolver {
  private:
   void fallback_solve(const Eigen::VectorXd& b, Eigen::VectorXd& x, bool transposed);
   void krylov_solve(const Eigen::VectorXd& b, Eigen::VectorXd& x, bool transposed);
-  void apply_transposed_preconditioner(const Eigen::VectorXd& r, Eigen::VectorXd& z);
-  void precondition(const Eigen::VectorXd& r, Eigen::VectorXd& z, bool transposed);
-  static void multiply(const SparseMatrix& a, const Eigen::VectorXd& x, Eigen::VectorXd& y, bool transposed);
+  void apply_transposed_preconditioner(Eigen::Ref<const Eigen::VectorXd> r, Eigen::Ref<Eigen::VectorXd> z);
+  void precondition(Eigen::Ref<const Eigen::VectorXd> r, Eigen::Ref<Eigen::VectorXd> z, bool transposed);
+  void multiply(const SparseMatrix& a, Eigen::Ref<const Eigen::VectorXd> x, Eigen::VectorXd& y, bool transposed);
 
   double tol_;
   int max_iter_;
@@ -93,9 +94,14 @@ class GmresBlockSolver final : public LinearSolver {
   std::vector<SchurTerm> schur_terms_;
   // Krylov workspace, allocated once in analyze().
   Eigen::MatrixXd basis_;
+  Eigen::MatrixXd zbasis_;  // P⁻¹ times each basis vector (flexible GMRES storage)
   Eigen::MatrixXd hess_;
-  Eigen::VectorXd cs_, sn_, g_rhs_, y_, w_, z_, r_, tmp_u_, tmp_p_, chol_work_;
-  std::vector<int> chol_perm_;  // the factor's fill-reducing permutation: (P b)[perm[i]] = b[i]
+  Eigen::VectorXd cs_, sn_, g_rhs_, y_, w_, z_, r_, tmp_u_, tmp_p_, chol_work_, chol_inv_diag_;
+  Eigen::SparseMatrix<double, Eigen::RowMajor, int> l_rows_;  // the Cholesky factor L stored by rows
+  std::vector<int> chol_perm_;
+  Eigen::SparseMatrix<double, Eigen::RowMajor, int> rows_;  // the recorded matrix by rows (forward products)
+  std::vector<int> rows_from_;  // value of rows_ entry k = value rows_from_[k] of the matrix
+  bool rows_ready_ = false;  // the factor's fill-reducing permutation: (P b)[perm[i]] = b[i]
 };
 
 }  // namespace wflab::solver
