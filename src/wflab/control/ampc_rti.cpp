@@ -6,6 +6,7 @@
 #include <cmath>
 #include <numbers>
 #include <thread>
+#include <tuple>
 
 #include "wflab/core/error.hpp"
 #include "wflab/core/timer.hpp"
@@ -76,7 +77,10 @@ void AmpcRti::reset(const ControlSetup& setup) {
   project_onto_bounds(seq_.front(), setup.bounds);
   for (auto& q : seq_) q = seq_.front();
   full_.assign(workers_.size(), {});
+  guess_.assign(workers_.size(), {});
   base_solutions_.clear();
+  prev_base_solutions_.clear();
+  prev_step_ = 0;
   warm_.clear();
   first_ = true;
   since_optimise_ = 0;
@@ -98,11 +102,11 @@ void AmpcRti::expand(const std::vector<model::TurbineCommands>& decision,
 }
 
 double AmpcRti::evaluate(std::size_t worker, const model::FlowState& x0,
-                         const std::vector<model::TurbineCommands>& decision, std::vector<Eigen::VectorXd>& solutions) {
+                         const std::vector<model::TurbineCommands>& decision, const std::vector<Eigen::VectorXd>& guess,
+                         std::vector<Eigen::VectorXd>& solutions) {
   expand(decision, full_[worker]);
   try {
-    // Guesses: the base trajectory moved by the trial's offset from it (model/horizon.hpp).
-    const double j = workers_[worker]->simulate(x0, full_[worker], false, &base_solutions_, true);
+    const double j = workers_[worker]->simulate(x0, full_[worker], false, &guess, true);
     if (config_.reject_reversed_flow && workers_[worker]->min_rotor_velocity() <= 0) {
       reversed_trials_.fetch_add(1);
       return -std::numeric_limits<double>::infinity();
@@ -114,6 +118,34 @@ double AmpcRti::evaluate(std::size_t worker, const model::FlowState& x0,
     // failure of the controller (STYLE §6): it can never be accepted.
     failed_trials_.fetch_add(1);
     return -std::numeric_limits<double>::infinity();
+  }
+}
+
+void AmpcRti::trial_guess(double lambda,
+                          const std::vector<std::pair<double, const std::vector<Eigen::VectorXd>*>>& known,
+                          std::vector<Eigen::VectorXd>& out) const {
+  const auto& b = base_solutions_;
+  const std::size_t n = b.size();
+  out.resize(n);
+  if (known.size() >= 2) {
+    // Quadratic in λ through (0, B), (λ1, T1), (λ2, T2) (Lagrange form).
+    const auto& [l1, t1] = known[known.size() - 2];
+    const auto& [l2, t2] = known[known.size() - 1];
+    const double c0 = (lambda - l1) * (lambda - l2) / (l1 * l2);
+    const double c1 = lambda * (lambda - l2) / (l1 * (l1 - l2));
+    const double c2 = lambda * (lambda - l1) / (l2 * (l2 - l1));
+    for (std::size_t j = 0; j < n; ++j) out[j] = c0 * b[j] + c1 * (*t1)[j] + c2 * (*t2)[j];
+  } else if (known.size() == 1) {
+    const auto& [l1, t1] = known.front();
+    const double c = lambda / l1;
+    for (std::size_t j = 0; j < n; ++j) out[j] = b[j] + c * ((*t1)[j] - b[j]);
+  } else if (prev_step_ > 0 && prev_base_solutions_.size() == n) {
+    // This base is the previous call's accepted trial one step later, so B − (previous base,
+    // shifted) is the previous accepted step's effect: a secant along λ.
+    const double c = lambda / prev_step_;
+    for (std::size_t j = 0; j < n; ++j) out[j] = b[j] + c * (b[j] - prev_base_solutions_[std::min(j + 1, n - 1)]);
+  } else {
+    out = b;
   }
 }
 
@@ -206,6 +238,7 @@ void AmpcRti::optimise(const model::FlowState& x0, const model::TurbineCommands&
   std::vector<model::TurbineCommands> accepted;
   double accepted_power = j0;
   bool warm_from_trial = false;  // warm_ holds the accepted trial's trajectory
+  double accepted_lambda = 0;    // step length of the accepted trial (0: none)
   if (shortcut) {
     alpha_ct_ = alpha_ct0_;
     alpha_yaw_ = alpha_yaw0_;
@@ -238,13 +271,20 @@ void AmpcRti::optimise(const model::FlowState& x0, const model::TurbineCommands&
       const double a_ct = 8.0 * alpha_ct_;
       const double a_yaw = 8.0 * alpha_yaw_;
       const long m_max = config_.max_trials;
+      // Step length λ_t = 2^-t · (8 α) of trial t along the raw gradient, in C'_T's α (yaw's α keeps
+      // a constant ratio to it), or in yaw's if C'_T is not updated.
+      const double lambda0 = a_ct > 0 ? a_ct : a_yaw;
+      const auto lambda_of = [&](long t) { return lambda0 * std::ldexp(1.0, static_cast<int>(-t)); };
       std::vector<std::vector<model::TurbineCommands>> q(static_cast<std::size_t>(m_max) + 1);
       std::vector<double> jm(static_cast<std::size_t>(m_max) + 1, 0.0);
       trial_solutions_.resize(static_cast<std::size_t>(m_max) + 1);
+      std::vector<std::tuple<long, double, const std::vector<Eigen::VectorXd>*>> known;  // trials simulated so far
       jm[0] = j0;
       long stop = 0;        // m at which the rule stopped (0: ran out of trials)
       long evaluated = 0;   // trials simulated (speculative ones included)
       const std::size_t width = workers_.size();
+      long krylov0 = 0;
+      for (auto& w : workers_) krylov0 += w->krylov_iterations();
       for (long m = 1; m <= m_max && stop == 0; m += static_cast<long>(width)) {
         // Trials m, m+1 (one per worker) concurrently; each is an independent prediction.
         const long last = std::min<long>(m + static_cast<long>(width) - 1, m_max);
@@ -252,19 +292,32 @@ void AmpcRti::optimise(const model::FlowState& x0, const model::TurbineCommands&
           const double f = std::ldexp(1.0, static_cast<int>(-t));
           trial_sequence(a_ct * f, a_yaw * f, q[static_cast<std::size_t>(t)]);
         }
+        // A trial's guess uses only the trials of earlier pairs (1-2, 3-4, ...), whatever the number
+        // of threads, so one and two threads compute the same numbers.
+        std::vector<std::pair<double, const std::vector<Eigen::VectorXd>*>> before;
+        for (const auto& [tk, lk, sk] : known)
+          if (tk < 2 * ((m - 1) / 2) + 1) before.emplace_back(lk, sk);
+        const auto run = [&](long t) {
+          const auto w = static_cast<std::size_t>(t - m);
+          const auto ut = static_cast<std::size_t>(t);
+          if (lambda0 > 0)
+            trial_guess(lambda_of(t), before, guess_[w]);
+          else
+            guess_[w] = base_solutions_;
+          jm[ut] = evaluate(w, x0, q[ut], guess_[w], trial_solutions_[ut]);
+        };
         std::vector<std::thread> pool;
         std::vector<std::exception_ptr> errors(width);
         for (long t = m + 1; t <= last; ++t)
           pool.emplace_back([&, t] {
             try {
-              jm[static_cast<std::size_t>(t)] = evaluate(static_cast<std::size_t>(t - m), x0, q[static_cast<std::size_t>(t)],
-                                                        trial_solutions_[static_cast<std::size_t>(t)]);
+              run(t);
             } catch (...) {
               errors[static_cast<std::size_t>(t - m)] = std::current_exception();
             }
           });
         try {
-          jm[static_cast<std::size_t>(m)] = evaluate(0, x0, q[static_cast<std::size_t>(m)], trial_solutions_[static_cast<std::size_t>(m)]);
+          run(m);
         } catch (...) {
           errors[0] = std::current_exception();
         }
@@ -272,6 +325,9 @@ void AmpcRti::optimise(const model::FlowState& x0, const model::TurbineCommands&
         for (auto& e : errors)
           if (e) std::rethrow_exception(e);
         evaluated += last - m + 1;
+        for (long t = m; t <= last; ++t)
+          if (std::isfinite(jm[static_cast<std::size_t>(t)]) && lambda0 > 0)
+            known.emplace_back(t, lambda_of(t), &trial_solutions_[static_cast<std::size_t>(t)]);
         for (long t = m; t <= last; ++t) {
           stats_.trials = t;
           const auto ut = static_cast<std::size_t>(t);
@@ -281,17 +337,21 @@ void AmpcRti::optimise(const model::FlowState& x0, const model::TurbineCommands&
           }
         }
       }
+      for (auto& w : workers_) stats_.krylov_trials += w->krylov_iterations();
+      stats_.krylov_trials -= krylov0;
       const long l = stats_.trials;
       alpha_ct_ = a_ct * std::ldexp(1.0, static_cast<int>(-l));  // the last trial's α
       alpha_yaw_ = a_yaw * std::ldexp(1.0, static_cast<int>(-l));
       stats_.forward_simulations += evaluated;
       if (stop > 0) {
+        accepted_lambda = lambda_of(stop - 1);
         accepted = std::move(q[static_cast<std::size_t>(stop - 1)]);
         warm_.swap(trial_solutions_[static_cast<std::size_t>(stop - 1)]);
         warm_from_trial = true;
         accepted_power = jm[static_cast<std::size_t>(stop - 1)];
         stats_.accepted_trial = stop - 1;
       } else if (jm[static_cast<std::size_t>(m_max)] > j0) {
+        accepted_lambda = lambda_of(m_max);
         accepted = std::move(q[static_cast<std::size_t>(m_max)]);
         warm_.swap(trial_solutions_[static_cast<std::size_t>(m_max)]);
         warm_from_trial = true;
@@ -303,6 +363,10 @@ void AmpcRti::optimise(const model::FlowState& x0, const model::TurbineCommands&
   }
   if (!accepted.empty()) seq_ = std::move(accepted);
   if (!warm_from_trial) warm_ = base_solutions_;
+  // Secant for the next call's first trials: only when this call's base was the shifted plan's own
+  // prediction (no fallback) and a line-search step was taken.
+  prev_step_ = stats_.base_failures == 0 ? accepted_lambda : 0.0;
+  prev_base_solutions_.swap(base_solutions_);
   stats_.accepted_power = accepted_power;
   stats_.failed_trials = failed_trials_.exchange(0);
   stats_.reversed_trials = reversed_trials_.exchange(0);
@@ -330,7 +394,7 @@ model::TurbineCommands AmpcRti::update(const Measurements& m) {
 std::vector<std::string> AmpcRti::signal_names() const {
   return {"horizon_power_Wstep", "accepted_power_Wstep", "trials", "accepted_trial", "forward_simulations",
           "linear_solves", "forward_s", "adjoint_s", "line_search_s", "krylov_forward", "krylov_adjoint",
-          "failed_trials", "reversed_trials", "base_failures"};
+          "krylov_trials", "failed_trials", "reversed_trials", "base_failures"};
 }
 
 void AmpcRti::signals(std::span<double> out) const {
@@ -339,7 +403,7 @@ void AmpcRti::signals(std::span<double> out) const {
                       static_cast<double>(s.accepted_trial), static_cast<double>(s.forward_simulations),
                       static_cast<double>(s.linear_solves), s.forward_s, s.adjoint_s, s.line_search_s,
                       static_cast<double>(s.krylov_forward), static_cast<double>(s.krylov_adjoint),
-                      static_cast<double>(s.failed_trials), static_cast<double>(s.reversed_trials),
+                      static_cast<double>(s.krylov_trials), static_cast<double>(s.failed_trials), static_cast<double>(s.reversed_trials),
                       static_cast<double>(s.base_failures)};
   std::copy(v, v + std::min<std::size_t>(out.size(), std::size(v)), out.begin());
 }

@@ -52,6 +52,7 @@ struct AmpcRtiStats {
   double accepted_power = 0;  ///< 𝒥 of the accepted sequence
   double forward_s = 0, adjoint_s = 0, line_search_s = 0;
   long krylov_forward = 0, krylov_adjoint = 0;  ///< Krylov iterations of the base prediction / adjoint
+  long krylov_trials = 0;     ///< Krylov iterations of all line-search trials
   long failed_trials = 0;     ///< trial predictions that broke down numerically (rejected)
   long reversed_trials = 0;   ///< trial predictions rejected for reversing a rotor's flow
   long base_failures = 0;     ///< the kept plan broke down: replaced by holding the last inputs (1) or by greedy (2)
@@ -85,7 +86,14 @@ class AmpcRti final : public Controller {
   double fall_back(const model::FlowState& x0, const model::TurbineCommands& applied);
   void expand(const std::vector<model::TurbineCommands>& decision, std::vector<model::TurbineCommands>& full) const;
   double evaluate(std::size_t worker, const model::FlowState& x0, const std::vector<model::TurbineCommands>& decision,
-                  std::vector<Eigen::VectorXd>& solutions);
+                  const std::vector<Eigen::VectorXd>& guess, std::vector<Eigen::VectorXd>& solutions);
+  /// Initial guesses (X_1..X_{Np-1}) for the trial at step length `lambda` (model/horizon.hpp,
+  /// shifted): the base trajectory moved along the trajectory's tangent in the step length,
+  /// estimated from the trials already simulated in this call (quadratic through the base and the
+  /// last two) or else from the previous call's accepted step (secant); the base alone if neither.
+  /// Only the iterative solves' starting points depend on it, never a result.
+  void trial_guess(double lambda, const std::vector<std::pair<double, const std::vector<Eigen::VectorXd>*>>& known,
+                   std::vector<Eigen::VectorXd>& out) const;
   void trial_sequence(double alpha_ct, double alpha_yaw, std::vector<model::TurbineCommands>& out) const;
 
   AmpcRtiConfig config_;
@@ -96,6 +104,9 @@ class AmpcRti final : public Controller {
   std::vector<std::vector<model::TurbineCommands>> full_;          // per worker: expanded to N_p
   std::vector<Eigen::VectorXd> grad_full_;
   std::vector<Eigen::VectorXd> base_solutions_;  // X_1..X_{Np-1} of the base prediction: the trials' guesses
+  std::vector<Eigen::VectorXd> prev_base_solutions_;  // the previous call's base (for the secant guess)
+  double prev_step_ = 0;  // step length λ the previous call accepted (0: none, no secant guess)
+  std::vector<std::vector<Eigen::VectorXd>> guess_;  // per worker: the trial's initial guesses
   std::vector<std::vector<Eigen::VectorXd>> trial_solutions_;  // X_1..X_{Np-1} of each trial
   std::vector<Eigen::VectorXd> warm_;  // trajectory of the sequence kept: the next base prediction's guesses
   std::vector<Eigen::VectorXd> grad_;                              // per decision variable (yaw per deg)
