@@ -224,7 +224,8 @@ void AmpcRti::optimise(const model::FlowState& x0, const model::TurbineCommands&
   stats_.forward_simulations = 1;
   stats_.horizon_power = j0;
   sw.restart();
-  workers_[0]->gradient(full_[0], adjoint_, grad_full_);
+  // The second worker, idle until the line search, assembles the adjoint's terms ahead of the sweep.
+  workers_[0]->gradient(full_[0], adjoint_, grad_full_, workers_.size() > 1 ? workers_[1].get() : nullptr);
   grad_.resize(nc);
   for (std::size_t j = 0; j < nc; ++j) grad_[j] = grad_full_[j];
   for (std::size_t j = nc; j < grad_full_.size(); ++j) grad_[nc - 1] += grad_full_[j];  // q_j = q_{Nc-1}

@@ -1,7 +1,10 @@
 #include "wflab/model/horizon.hpp"
 
 #include <algorithm>
+#include <atomic>
+#include <exception>
 #include <limits>
+#include <thread>
 
 #include "wflab/core/assert.hpp"
 
@@ -49,32 +52,104 @@ double HorizonPredictor::simulate(const FlowState& x0, std::span<const TurbineCo
   return total;
 }
 
+void HorizonPredictor::adjoint_terms(std::span<const FlowState> traj, std::span<const TurbineCommands> q,
+                                     const AdjointOptions& o, std::size_t jj, AdjointTerms& out) {
+  const std::size_t np = q.size();
+  const FlowState& xj = traj[jj];
+  lin_.assemble_power_jacobians(xj, q[jj]);
+  out.d1.noalias() = lin_.power_input_jacobian().transpose() * ones_;  // D_jᵀ 1
+  if (jj + 1 < np) {
+    const auto& b = lin_.assemble_input_matrix(xj, q[jj]);
+    out.b_values.assign(b.valuePtr(), b.valuePtr() + b.nonZeros());
+  }
+  if (jj == 0) return;
+  if (o.author_indexing) lin_.assemble_power_jacobians(traj[jj - 1], q[jj - 1]);  // C_{j-1}
+  out.c1.noalias() = lin_.power_state_jacobian().transpose() * ones_;             // C_jᵀ 1
+  if (jj + 1 < np) {
+    const FlowState& y = o.convective_jacobian_at_next_state ? traj[jj + 1] : xj;
+    const auto& a = lin_.assemble_state_matrix(xj, q[jj], y.x);
+    out.a_values.assign(a.valuePtr(), a.valuePtr() + a.nonZeros());
+  }
+}
+
 void HorizonPredictor::gradient(std::span<const TurbineCommands> q, const AdjointOptions& o,
-                                std::vector<Eigen::VectorXd>& grad) {
+                                std::vector<Eigen::VectorXd>& grad, HorizonPredictor* helper) {
   const std::size_t np = q.size();
   WFLAB_DEMAND(stored_ == np);
+  WFLAB_DEMAND(helper != this);
   const auto n = static_cast<Eigen::Index>(model_.grid().n());
-  const auto nt = static_cast<Eigen::Index>(model_.num_turbines());
   grad.resize(np);
   psi_next_.setZero(n);  // ψ_{j+1}, starting with ψ_{Np} = 0
   if (psi_.size() != n) psi_.setZero(n);
   const bool have_warm = psi_store_.size() == np;
   if (!have_warm) psi_store_.assign(np, Eigen::VectorXd::Zero(n));
+  const std::span<const FlowState> traj(traj_.data(), np);
+
+  // The terms of step j that do not depend on ψ (B_j, 𝒜_j, C_jᵀ1, D_jᵀ1; 𝒜_j's assembly is most of
+  // the adjoint's work outside the solves) come from a ring of slots, filled by the helper's
+  // Linearization on a second thread a few steps ahead, or here. Same arithmetic either way.
+  constexpr std::size_t kSlots = 8;
+  if (slots_.size() != kSlots) slots_.resize(kSlots);
+  std::atomic<std::size_t> produced{np};  // the helper has filled the slots of steps >= produced
+  std::atomic<std::size_t> consumed{np};  // this thread is done with the slots of steps >= consumed
+  std::atomic<bool> stop{false};
+  std::atomic<bool> helper_failed{false};
+  std::exception_ptr helper_error;  // written before helper_failed is set
+  std::thread producer;
+  if (helper) {
+    producer = std::thread([&] {
+      try {
+        for (std::size_t jj = np; jj-- > 0;) {
+          while (consumed.load(std::memory_order_acquire) > jj + kSlots)  // slot still in use
+            if (stop.load(std::memory_order_relaxed)) return; else std::this_thread::yield();
+          helper->adjoint_terms(traj, q, o, jj, slots_[jj % kSlots]);
+          produced.store(jj, std::memory_order_release);
+        }
+      } catch (...) {
+        helper_error = std::current_exception();
+        helper_failed.store(true, std::memory_order_release);
+        produced.store(0, std::memory_order_release);
+      }
+    });
+  }
+  struct JoinOnExit {
+    std::thread& t;
+    std::atomic<bool>& stop;
+    ~JoinOnExit() {
+      stop.store(true);
+      if (t.joinable()) t.join();
+    }
+  } join_on_exit{producer, stop};
+  // Patterns of B and 𝒜 (fixed at construction, identical in every instance); values from the slot.
+  const Linearization& pattern = helper ? helper->lin_ : lin_;
+  const auto& bp = pattern.input_matrix();
+  const auto& ap = pattern.state_matrix();
+
   for (std::size_t jj = np; jj-- > 0;) {
-    const FlowState& xj = traj_[jj];
+    AdjointTerms& t = slots_[jj % kSlots];
+    if (helper) {
+      while (produced.load(std::memory_order_acquire) > jj) std::this_thread::yield();
+      if (helper_failed.load(std::memory_order_acquire)) std::rethrow_exception(helper_error);
+    } else {
+      adjoint_terms(traj, q, o, jj, t);
+    }
     // ∂𝒥/∂q_j = D_jᵀ 1 + B_jᵀ ψ_{j+1}.
-    lin_.assemble_power_jacobians(xj, q[jj]);
-    Eigen::VectorXd g = lin_.power_input_jacobian().transpose() * ones_;
-    if (jj + 1 < np) g.noalias() += lin_.assemble_input_matrix(xj, q[jj]).transpose() * psi_next_;
+    Eigen::VectorXd g = t.d1;
+    if (jj + 1 < np) {
+      const Eigen::Map<const solver::SparseMatrix> b(bp.rows(), bp.cols(), bp.nonZeros(), bp.outerIndexPtr(),
+                                                     bp.innerIndexPtr(), t.b_values.data());
+      g.noalias() += b.transpose() * psi_next_;
+    }
     grad[jj] = std::move(g);
     if (jj == 0) break;
     // E(X_{j-1})ᵀ ψ_j = C_jᵀ 1 + 𝒜_jᵀ ψ_{j+1}  (author: C_{j-1}ᵀ 1).
-    if (o.author_indexing) lin_.assemble_power_jacobians(traj_[jj - 1], q[jj - 1]);
-    rhs_.noalias() = lin_.power_state_jacobian().transpose() * ones_;
+    rhs_ = t.c1;
     if (jj + 1 < np) {
-      const FlowState& y = o.convective_jacobian_at_next_state ? traj_[jj + 1] : xj;
-      rhs_.noalias() += lin_.assemble_state_matrix(xj, q[jj], y.x).transpose() * psi_next_;
+      const Eigen::Map<const solver::SparseMatrix> a(ap.rows(), ap.cols(), ap.nonZeros(), ap.outerIndexPtr(),
+                                                     ap.innerIndexPtr(), t.a_values.data());
+      rhs_.noalias() += a.transpose() * psi_next_;
     }
+    consumed.store(jj, std::memory_order_release);
     // Warm start: the later adjoint ψ_{j+1} of this sweep, moved by the difference ψ_j − ψ_{j+1}
     // of the previous call's sweep (shifted) when there is one. (The previous ψ_j alone is a poor
     // guess: the inputs change between calls and the horizon's end moves.)
@@ -93,7 +168,6 @@ void HorizonPredictor::gradient(std::span<const TurbineCommands> q, const Adjoin
     psi_store_[jj] = psi_;
     psi_next_.swap(psi_);
   }
-  (void)nt;
 }
 
 void HorizonPredictor::shift_adjoint_warm_start(std::size_t shift) {

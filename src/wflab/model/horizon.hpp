@@ -57,8 +57,11 @@ class HorizonPredictor {
 
   /// ∂𝒥/∂q_j for the trajectory of the last simulate(store = true) with the same Q:
   /// grad[j] = (∂/∂C'_T,1..N, ∂/∂yaw_1..N [per rad]).
+  /// helper (optional, another predictor of the same model, idle meanwhile): assembles the terms
+  /// of the recursion that do not depend on ψ (B_j, 𝒜_j, C_jᵀ1, D_jᵀ1) on a second thread, a few
+  /// steps ahead of the sweep; the result is the same with or without it.
   void gradient(std::span<const TurbineCommands> q, const AdjointOptions& options,
-                std::vector<Eigen::VectorXd>& grad);
+                std::vector<Eigen::VectorXd>& grad, HorizonPredictor* helper = nullptr);
 
   /// Warm starts for the next gradient(): ψ_j of the last gradient shifted by `shift` steps.
   void shift_adjoint_warm_start(std::size_t shift);
@@ -69,12 +72,22 @@ class HorizonPredictor {
   [[nodiscard]] long krylov_iterations() const noexcept { return krylov_; }
 
  private:
+  /// The ψ-independent terms of step j of the adjoint recursion (values of B_j and 𝒜_j in their
+  /// fixed patterns).
+  struct AdjointTerms {
+    Eigen::VectorXd d1, c1;
+    std::vector<double> b_values, a_values;
+  };
+  void adjoint_terms(std::span<const FlowState> traj, std::span<const TurbineCommands> q, const AdjointOptions& o,
+                     std::size_t j, AdjointTerms& out);
+
   WindFarmModel model_;
   Linearization lin_;
   std::vector<FlowState> traj_;  // X_0 .. X_{Np-1}
   std::size_t stored_ = 0;
   FlowState work_;
   std::vector<Eigen::VectorXd> solutions_;
+  std::vector<AdjointTerms> slots_;  // ring of the recursion's terms (gradient())
   std::vector<Eigen::VectorXd> psi_store_;  // ψ_1..ψ_{Np-1} of the last gradient, warm starts of the next
   Eigen::VectorXd psi_next_, psi_, psi_old_next_, rhs_, ones_, guess_;
   long solves_ = 0;

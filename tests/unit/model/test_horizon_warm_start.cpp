@@ -1,6 +1,7 @@
 // Warm starts of the horizon prediction (model/horizon.hpp): guesses change the Krylov work,
 // never the result; a trajectory used as its own guess needs no iterations; the shifted guess
-// (reference moved by the current offset) beats the plain one for a nearby input sequence.
+// (reference moved by the current offset) beats the plain one for a nearby input sequence; the
+// adjoint sweep with a helper thread is the one-thread sweep.
 #include <gtest/gtest.h>
 
 #include "wflab/model/horizon.hpp"
@@ -63,4 +64,26 @@ TEST(HorizonWarmStart, ShiftedGuessOfANearbySequenceSavesIterationsAndKeepsTheRe
   std::printf("Krylov iterations for %zu steps: previous step %ld, reference %ld, shifted reference %ld\n",
               f.q2.size(), k1 - k0, k2 - k1, k3 - k2);
   EXPECT_LT(k3 - k2, k2 - k1);
+}
+
+TEST(HorizonAdjoint, HelperThreadGivesTheSameGradientBitForBit) {
+  // The ψ-independent terms assembled a few steps ahead on a second predictor's thread must give
+  // exactly the sweep of one thread (the horizon is longer than the ring of slots).
+  Fixture f;
+  for (const bool author : {false, true}) {
+    model::AdjointOptions o;
+    o.author_indexing = author;
+    model::HorizonPredictor alone(f.p, gmres()), main(f.p, gmres()), helper(f.p, gmres());
+    std::vector<Eigen::VectorXd> g1, g2;
+    alone.simulate(f.x0, f.q, true);
+    alone.gradient(f.q, o, g1);
+    main.simulate(f.x0, f.q, true);
+    main.gradient(f.q, o, g2, &helper);
+    ASSERT_EQ(g1.size(), f.q.size());
+    ASSERT_EQ(g2.size(), g1.size());
+    for (std::size_t j = 0; j < g1.size(); ++j) {
+      ASSERT_GT(g1[j].norm(), 0.0) << "step " << j;
+      EXPECT_EQ(g1[j], g2[j]) << "step " << j << (author ? " (author indexing)" : "");
+    }
+  }
 }
