@@ -224,10 +224,29 @@ void GmresBlockSolver::precondition(Eigen::Ref<const Eigen::VectorXd> r, Eigen::
 }
 
 void GmresBlockSolver::multiply(const SparseMatrix& a, Eigen::Ref<const Eigen::VectorXd> x, Eigen::VectorXd& y, bool transposed) {
-  if (transposed)
-    y.noalias() = a.transpose() * x;  // column-major storage: a row-wise product of Aᵀ
-  else
-    y.noalias() = rows_ * x;  // the copy by rows of a (krylov_solve fills it)
+  if (transposed)  // column-major storage of a is the row-major storage of aᵀ
+    multiply_rows(a.outerIndexPtr(), a.innerIndexPtr(), a.valuePtr(), static_cast<int>(a.cols()), x, y);
+  else  // the copy by rows of a (krylov_solve fills it)
+    multiply_rows(rows_.outerIndexPtr(), rows_.innerIndexPtr(), rows_.valuePtr(), static_cast<int>(rows_.rows()), x, y);
+}
+
+void GmresBlockSolver::multiply_rows(const int* outer, const int* inner, const double* val, int n,
+                                     Eigen::Ref<const Eigen::VectorXd> x, Eigen::VectorXd& y) {
+  // Row-wise with two partial sums per row (rows hold 4–7 entries here; one running sum, as in
+  // Eigen's product, chains them on the add latency).
+  const double* xv = x.data();
+  double* yv = y.data();
+  for (int r = 0; r < n; ++r) {
+    double s0 = 0.0, s1 = 0.0;
+    int k = outer[r];
+    const int end = outer[r + 1];
+    for (; k + 1 < end; k += 2) {
+      s0 += val[k] * xv[inner[k]];
+      s1 += val[k + 1] * xv[inner[k + 1]];
+    }
+    if (k < end) s0 += val[k] * xv[inner[k]];
+    yv[r] = s0 + s1;
+  }
 }
 
 long GmresBlockSolver::schur_factor_nonzeros() const {

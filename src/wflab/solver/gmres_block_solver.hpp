@@ -64,6 +64,9 @@ class GmresBlockSolver final : public LinearSolver {
   void apply_transposed_preconditioner(Eigen::Ref<const Eigen::VectorXd> r, Eigen::Ref<Eigen::VectorXd> z);
   void precondition(Eigen::Ref<const Eigen::VectorXd> r, Eigen::Ref<Eigen::VectorXd> z, bool transposed);
   void multiply(const SparseMatrix& a, Eigen::Ref<const Eigen::VectorXd> x, Eigen::VectorXd& y, bool transposed);
+  /// y = M x for M stored by rows (outer: n + 1 row starts; inner: column indices).
+  static void multiply_rows(const int* outer, const int* inner, const double* val, int n,
+                            Eigen::Ref<const Eigen::VectorXd> x, Eigen::VectorXd& y);
 
   double tol_;
   int max_iter_;
