@@ -135,6 +135,15 @@ int run_command(const RunOptions& o) {
     const auto partial = out_dir / "failed_run_steps_before_failure.csv";
     recorder.write_csv(partial);
     if (!o.quiet) std::fprintf(stderr, "wflab run: the %zu steps before the failure: %s\n", recorder.n_rows(), partial.c_str());
+    if (snapshots) {  // the flow on the way to the failure, for diagnosis
+      const auto partial_snaps = out_dir / "failed_run_snapshots_before_failure";
+      try {
+        snapshots->commit(partial_snaps);
+        if (!o.quiet) std::fprintf(stderr, "wflab run: %zu snapshots before the failure: %s\n", snapshots->size(), partial_snaps.c_str());
+      } catch (const ConfigError&) {
+        // The failure is what is reported; a folder that cannot be moved is left out.
+      }
+    }
     throw;
   }
   const double wall_s = wall.seconds();

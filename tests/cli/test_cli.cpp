@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 #include <string>
 
@@ -283,12 +284,20 @@ TEST_F(Cli, NumericalFailureExitsWithCode3AndWritesNoResults) {
   while (std::getline(partial, line)) ++rows;
   EXPECT_GT(rows, 100);
   EXPECT_LT(rows, 1000);
-  // Snapshots written during the failed run are removed with their temporary folder.
+  // Snapshots written during the failed run are kept for diagnosis under a name of their own,
+  // never as `snapshots/`, and no temporary folder is left.
   const Result s = run_cli("run --case " + repo("cases/paper_3x3.yaml") + " --duration 1000 --ct 10 --snapshot-every 100 --out " +
                            path("snap"));
   EXPECT_EQ(s.code, 3) << s.output;
-  for (const auto& entry : fs::directory_iterator(path("snap")))  // only the diagnostic file is left
-    EXPECT_EQ(entry.path().filename(), "failed_run_steps_before_failure.csv");
+  std::set<std::string> names;
+  for (const auto& entry : fs::directory_iterator(path("snap"))) names.insert(entry.path().filename().string());
+  EXPECT_EQ(names, (std::set<std::string>{"failed_run_steps_before_failure.csv", "failed_run_snapshots_before_failure"}));
+  std::ifstream index_file(path("snap/failed_run_snapshots_before_failure/index.csv"));
+  ASSERT_TRUE(index_file.good());
+  const std::string index((std::istreambuf_iterator<char>(index_file)), std::istreambuf_iterator<char>());
+  const long snaps = std::count(index.begin(), index.end(), '\n') - 1;
+  EXPECT_EQ(snaps, rows / 100 + 1) << index;  // steps 0, 100, ... before the failure
+  EXPECT_TRUE(fs::exists(path("snap/failed_run_snapshots_before_failure/fields_000100.csv")));
 }
 
 TEST_F(Cli, ControllersAreChosenByNameAndConfiguredStrictly) {

@@ -86,16 +86,18 @@ void SnapshotWriter::observe(long step, const model::FlowState& state, const mod
   ++count_;
 }
 
-void SnapshotWriter::commit() {
+void SnapshotWriter::commit() { commit(target_); }
+
+void SnapshotWriter::commit(const std::filesystem::path& target) {
   WFLAB_DEMAND(!committed_);
   write_file_atomically(temp_ / "index.csv", index_);
   // Move the old folder aside first, so the target name never holds a mix of two runs.
-  const std::filesystem::path old = sibling(target_, "old");
+  const std::filesystem::path old = sibling(target, "old");
   std::error_code ec;
   std::filesystem::remove_all(old, ec);
-  if (std::filesystem::exists(target_)) std::filesystem::rename(target_, old, ec);
-  if (!ec) std::filesystem::rename(temp_, target_, ec);
-  if (ec) throw ConfigError("output folder", target_.string(), "a folder that can be replaced (" + ec.message() + ")");
+  if (std::filesystem::exists(target)) std::filesystem::rename(target, old, ec);
+  if (!ec) std::filesystem::rename(temp_, target, ec);
+  if (ec) throw ConfigError("output folder", target.string(), "a folder that can be replaced (" + ec.message() + ")");
   committed_ = true;
   std::filesystem::remove_all(old, ec);
 }

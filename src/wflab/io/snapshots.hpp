@@ -53,6 +53,9 @@ class SnapshotWriter {
   /// removed first). Call once, after the run completed.
   /// @throws ConfigError (key "output folder", value = target) if the folder cannot be moved.
   void commit();
+  /// The same under another name (a failed run keeps its snapshots as
+  /// `failed_run_snapshots_before_failure/`, never under the name of a complete run's).
+  void commit(const std::filesystem::path& target);
 
   /// Number of snapshots written so far.
   [[nodiscard]] std::size_t size() const noexcept { return count_; }
