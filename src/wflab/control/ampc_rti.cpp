@@ -106,7 +106,7 @@ double AmpcRti::evaluate(std::size_t worker, const model::FlowState& x0,
                          std::vector<Eigen::VectorXd>& solutions) {
   expand(decision, full_[worker]);
   try {
-    const double j = workers_[worker]->simulate(x0, full_[worker], false, &guess, true);
+    const double j = workers_[worker]->simulate(x0, full_[worker], false, &guess, true, config_.reject_reversed_flow);
     if (config_.reject_reversed_flow && workers_[worker]->min_rotor_velocity() <= 0) {
       reversed_trials_.fetch_add(1);
       return -std::numeric_limits<double>::infinity();
@@ -179,7 +179,13 @@ double AmpcRti::fall_back(const model::FlowState& x0, const model::TurbineComman
       const double j = workers_[0]->simulate(x0, full_[0], true, nullptr, false);
       if (!reversed(0) || level == 2) return j;  // with greedy reversing too there is nothing safer
     } catch (const NumericalError&) {
-      if (level == 2) throw;
+      if (level == 2) {
+        // No plan survives the horizon, not even the baseline: apply the baseline without an
+        // optimisation (a controller does not stop the farm); whether the flow really breaks
+        // down is then the plant's to report.
+        stats_.base_failures = 3;
+        return 0.0;
+      }
     }
   }
 }
@@ -215,8 +221,22 @@ void AmpcRti::optimise(const model::FlowState& x0, const model::TurbineCommands&
     // The kept plan breaks the model down within the horizon (the WFSim scheme fails or the flow
     // diverges, e.g. a rotor's flow reverses and runs away): replace it by the plan that changes
     // nothing, holding the inputs applied last; if that breaks down too, by the greedy inputs
-    // (setup.initial_commands, the baseline). If even that fails, report it.
+    // (setup.initial_commands, the baseline), applied without an optimisation if even that fails.
     j0 = fall_back(x0, applied);
+  }
+  if (stats_.base_failures == 3) {
+    stats_.forward_s = sw.seconds();
+    stats_.forward_simulations = 1;
+    stats_.krylov_forward = workers_[0]->krylov_iterations() - k0;
+    warm_.clear();  // no trajectory to start the next prediction from
+    base_solutions_.clear();
+    prev_step_ = 0;
+    stats_.failed_trials = failed_trials_.exchange(0);
+    stats_.reversed_trials = reversed_trials_.exchange(0);
+    long solves = 0;
+    for (auto& w : workers_) solves += w->linear_solves();
+    stats_.linear_solves = solves - solves0;
+    return;
   }
   base_solutions_ = workers_[0]->solutions();
   stats_.krylov_forward = workers_[0]->krylov_iterations() - k0;

@@ -55,7 +55,7 @@ struct AmpcRtiStats {
   long krylov_trials = 0;     ///< Krylov iterations of all line-search trials
   long failed_trials = 0;     ///< trial predictions that broke down numerically (rejected)
   long reversed_trials = 0;   ///< trial predictions rejected for reversing a rotor's flow
-  long base_failures = 0;     ///< the kept plan broke down: replaced by holding the last inputs (1) or by greedy (2)
+  long base_failures = 0;     ///< the kept plan broke down: replaced by holding the last inputs (1) or by greedy (2); 3: greedy breaks down too and is applied without an optimisation
 };
 
 class AmpcRti final : public Controller {

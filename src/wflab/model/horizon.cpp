@@ -16,7 +16,7 @@ HorizonPredictor::HorizonPredictor(const ModelParams& params, const SolverOption
 }
 
 double HorizonPredictor::simulate(const FlowState& x0, std::span<const TurbineCommands> q, bool store,
-                                  const std::vector<Eigen::VectorXd>* guesses, bool shifted) {
+                                  const std::vector<Eigen::VectorXd>* guesses, bool shifted, bool stop_at_reversal) {
   const std::size_t np = q.size();
   WFLAB_DEMAND(np >= 1);
   WFLAB_DEMAND(!guesses || guesses->size() + 1 >= np);
@@ -46,6 +46,10 @@ double HorizonPredictor::simulate(const FlowState& x0, std::span<const TurbineCo
       solutions_[j] = work_.x;
       ++solves_;
       krylov_ += model_.last_solve_stats().iterations;
+      if (stop_at_reversal && min_rotor_u_ <= 0) {
+        stored_ = 0;
+        return total;  // partial: the caller rejects the plan anyway
+      }
     }
   }
   stored_ = store ? np : 0;

@@ -46,9 +46,13 @@ class HorizonPredictor {
   /// X_{j+1} is G_{j+1} + (X_j − G_j) (G_0 = x0): the reference moved by this trajectory's
   /// current offset from it, which for a nearby input sequence is far closer than G_{j+1}.
   /// solutions() afterwards holds X_1..X_{Np-1} of this simulation.
+  /// With stop_at_reversal, the simulation ends at the first state whose rotor flow is reversed
+  /// (min_rotor_velocity() <= 0 then; the returned sum and solutions() are partial, for a plan the
+  /// caller rejects; nothing is stored for gradient()).
   /// @throws NumericalError from the model.
   double simulate(const FlowState& x0, std::span<const TurbineCommands> q, bool store,
-                  const std::vector<Eigen::VectorXd>* guesses = nullptr, bool shifted = false);
+                  const std::vector<Eigen::VectorXd>* guesses = nullptr, bool shifted = false,
+                  bool stop_at_reversal = false);
   /// The smallest rotor-averaged streamwise velocity of any turbine over the states X_0..X_{Np-1}
   /// of the last simulate() [m/s]; <= 0 means the prediction reverses the flow through a rotor.
   [[nodiscard]] double min_rotor_velocity() const noexcept { return min_rotor_u_; }

@@ -193,11 +193,18 @@ TEST(AmpcRti, AKeptPlanThatBreaksTheModelDownIsReplacedByHoldingTheLastInputs) {
   const auto q = c->update(m);
   EXPECT_EQ(a.last_stats().base_failures, 1);
   for (double ct : q.ct_prime) EXPECT_LT(std::abs(ct - 2.0), 1.5) << "a step from the held inputs, not from C'_T = 10";
-  // When even holding the last inputs breaks the model down, the failure is reported.
+  // When the baseline (here the C'_T = 10 inputs themselves) breaks the model down too, the
+  // controller applies it without an optimisation (counted as 3) instead of stopping the run;
+  // the plant reports the breakdown if it happens.
   auto c2 = ampc({{"horizon_steps", "400"}, {"control_horizon_steps", "400"}, {"threads", "1"}});
+  auto& a2 = dynamic_cast<control::AmpcRti&>(*c2);
   c2->reset(setup);
   m.applied = &setup.initial_commands;
-  EXPECT_THROW(c2->update(m), NumericalError);
+  const auto q2 = c2->update(m);
+  EXPECT_EQ(a2.last_stats().base_failures, 3);
+  EXPECT_EQ(a2.last_stats().trials, 0);
+  EXPECT_EQ(q2.ct_prime, setup.initial_commands.ct_prime);
+  EXPECT_EQ(q2.yaw, setup.initial_commands.yaw);
 }
 
 TEST(AmpcRti, APlanThatReversesARotorsFlowIsRejectedUnlessAskedNotTo) {
