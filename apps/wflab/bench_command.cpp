@@ -266,6 +266,7 @@ int bench_command(const BenchOptions& o) {
     r.quiet = o.quiet;
     // The u-field movie of the SFO run (issue 5): about 200 frames.
     if (run.label == "sfo") r.snapshot_every = std::max(1L, std::lround(durations[i] / dt / 200.0));
+    if (run.label == "ampc_rti") r.snapshot_every = std::max(1L, std::lround(durations[i] / dt / 50.0));  // its flow (Fig. 6)
     const Stopwatch w;
     try {
       run_command(r);

@@ -117,7 +117,11 @@ class Run:
         if self.ts is None:
             self.ts = read_csv(os.path.join(folder, "failed_run_steps_before_failure.csv"))
             self.failed = self.ts is not None
-        self.snapshot_index = read_csv(os.path.join(folder, "snapshots", "index.csv"))
+        # Snapshots of a complete run, or those a failed run kept on the way to its failure.
+        self.snapshot_dir = os.path.join(folder, "snapshots")
+        if self.failed and not os.path.isdir(self.snapshot_dir):
+            self.snapshot_dir = os.path.join(folder, "failed_run_snapshots_before_failure")
+        self.snapshot_index = read_csv(os.path.join(self.snapshot_dir, "index.csv"))
         if self.snapshot_index is not None and "file" not in self.snapshot_index:
             note(f"{folder}/snapshots/index.csv has no 'file' column; snapshots ignored")
             self.snapshot_index = None
@@ -420,6 +424,46 @@ def fig_fields(panels, path, suptitle, ncols=None):
     save(fig, path)
 
 
+def fig_flow_uv(run, path, title, rows=4):
+    """u and v side by side at `rows` snapshots spread over the run (first and last included), with
+    the rotor disks at that snapshot's yaw; one colour scale per column (v symmetric about 0)."""
+    idx = run.snapshot_index
+    if idx is None or not len(idx["file"]):
+        note(f"{run.folder}: no snapshots; no u/v picture (run with --snapshot-every N)")
+        return
+    geom = run.geometry()
+    n = len(geom["turbines"]) if geom else 0
+    files = list(idx["file"])
+    picks = sorted(set(int(round(k)) for k in np.linspace(0, len(files) - 1, min(rows, len(files)))))
+    fields = [Field(os.path.join(run.snapshot_dir, files[k])) for k in picks]
+    ulo, uhi = field_limits(fields)
+    vmax = max(float(np.nanmax(np.abs(f.v))) for f in fields) or 1.0
+    D = geom["D"] if geom else 1.0
+    aspect = (geom["ly"] / geom["lx"]) if geom else 0.5
+    fig, axes = plt.subplots(len(picks), 2, figsize=(13.0, len(picks) * (6.0 * aspect + 0.8) + 0.6), squeeze=False,
+                             constrained_layout=True)
+    for row, (k, f) in enumerate(zip(picks, fields)):
+        yaw = [float(idx[f"yaw_{t}_deg"][k]) for t in range(1, n + 1)] if n else []
+        t_s = float(idx["t_s"][k])
+        um = field_panel(axes[row][0], f, geom, yaw, ulo, uhi)
+        axes[row][0].set_title(f"u, t = {t_s:g} s\n{yaw_text(yaw)}", fontsize=9)
+        ax = axes[row][1]
+        ax.grid(False)
+        vm = ax.pcolormesh(f.x / D, f.y / D, f.v, shading="nearest", cmap="RdBu_r", vmin=-vmax, vmax=vmax,
+                           rasterized=True)
+        if geom:
+            draw_rotors(ax, geom, yaw)
+        ax.set_aspect("equal")
+        ax.set_xlim(f.x[0] / D, f.x[-1] / D)
+        ax.set_ylim(f.y[0] / D, f.y[-1] / D)
+        ax.set_xlabel("x / D [-]" if geom else "x [m]")
+        ax.set_title(f"v (lateral), t = {t_s:g} s", fontsize=9)
+    fig.colorbar(um, ax=axes[:, 0].tolist(), shrink=0.8, aspect=30, pad=0.02).set_label("u [m/s]")
+    fig.colorbar(vm, ax=axes[:, 1].tolist(), shrink=0.8, aspect=30, pad=0.02).set_label("v [m/s]")
+    fig.suptitle(title + (" (failed run: up to the last snapshot before the failure)" if run.failed else ""))
+    save(fig, path)
+
+
 def field_title(what, run, t_s, yaw):
     return f"{what} (t = {t_s:g} s)\n{yaw_text(yaw)}"
 
@@ -437,7 +481,7 @@ def movie(run, path, title=None, max_frames=400):
     n = run.n_turbines
     files = list(idx["file"])
     picks = np.unique(np.linspace(0, len(files) - 1, min(len(files), max_frames)).round().astype(int))
-    fields = [Field(os.path.join(run.folder, "snapshots", files[k])) for k in picks]
+    fields = [Field(os.path.join(run.snapshot_dir, files[k])) for k in picks]
     yaws = [[float(idx[f"yaw_{t}_deg"][k]) if f"yaw_{t}_deg" in idx else 0.0 for t in range(1, n + 1)] for k in picks]
     times = [float(idx["t_s"][k]) for k in picks]
     vmin, vmax = field_limits(fields)
@@ -501,7 +545,7 @@ def single_run_fields(run, out):
     if idx is not None and len(idx["file"]) and float(idx["step"][0]) == 0:
         yaw0 = [float(idx[f"yaw_{t}_deg"][0]) for t in range(1, n + 1)] if n else []
         panels.append((field_title("start of run", run, float(idx["t_s"][0]), yaw0),
-                       Field(os.path.join(run.folder, "snapshots", idx["file"][0])), geom, yaw0))
+                       Field(os.path.join(run.snapshot_dir, idx["file"][0])), geom, yaw0))
     if run.fields_path:
         t_end = (run.summary or {}).get("run", {}).get("end_time_s")
         yaw = run.final_yaw_deg(n)
@@ -659,6 +703,13 @@ def bench(folder, out):
         fig_realtime_ratio(present, os.path.join(out, "fig4_realtime_ratio.png"),
                            title="Fig. 4: real-time ratio R$_k$ = (cumulative update time) / t$_k$")
 
+    def ampc_flow():
+        ampc = runs.get("ampc_rti")
+        if ampc is None:
+            note("no ampc_rti run; no AMPC-RTI flow picture")
+            return
+        fig_flow_uv(ampc, os.path.join(out, "fig6_ampc_flow.png"), "AMPC-RTI: streamwise u and lateral v")
+
     def sfo_movie():
         if sfo is None:
             note("no sfo run; no movie")
@@ -668,7 +719,7 @@ def bench(folder, out):
     return run_jobs([("Fig. 1", layout), ("Fig. 2", lambda: fig_bench_power(runs, os.path.join(out, "fig2_power.png"))),
                      ("Fig. 3", inputs), ("Fig. 4", ratio),
                      ("u fields", lambda: bench_fields(runs, os.path.join(out, "fig5_u_fields.png"))),
-                     ("movie", sfo_movie)])
+                     ("AMPC-RTI flow", ampc_flow), ("movie", sfo_movie)])
 
 
 def main(argv=None):

@@ -26,6 +26,7 @@ Result plots(const std::string& args) {
   return run("/usr/bin/python3 " + std::string(WFLAB_SOURCE_DIR) + "/python/wflab/plots.py " + args);
 }
 std::string small_case() { return std::string(WFLAB_SOURCE_DIR) + "/cases/single_turbine_small.yaml"; }
+std::string repo(const std::string& rel) { return std::string(WFLAB_SOURCE_DIR) + "/" + rel; }
 
 // The first bytes of a PNG file, and of an MP4 (ISO base media: a box of type "ftyp").
 std::string head(const fs::path& p, std::size_t n) {
@@ -83,6 +84,18 @@ TEST_F(Plots, DefaultOutputFolderAndMissingOptionalFiles) {
   EXPECT_FALSE(fs::exists(path("run/figures/u_field.mp4")));
 }
 
+TEST_F(Plots, AFailedRunIsDrawnFromWhatItKept) {
+  // C'_T = 10 makes the paper case diverge within 1000 s: the run keeps the steps and the
+  // snapshots before the failure, and those are drawn (power up to the failure, the u field movie).
+  const Result f = wflab_cli("run --case " + repo("cases/paper_3x3.yaml") + " --duration 1000 --ct 10 --snapshot-every 50 --out " +
+                             path("run"));
+  ASSERT_EQ(f.code, 3) << f.output;
+  ASSERT_TRUE(fs::exists(path("run/failed_run_snapshots_before_failure/index.csv")));
+  const Result r = plots(path("run") + " --out " + path("fig"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  expect_figures(path("fig"), {"power.png", "inputs.png", "u_field.png", "u_field.mp4"});
+}
+
 TEST_F(Plots, FoldersWithNothingToPlotAreErrors) {
   fs::create_directories(path("empty"));
   EXPECT_EQ(plots(path("empty")).code, 2);
@@ -92,15 +105,17 @@ TEST_F(Plots, FoldersWithNothingToPlotAreErrors) {
 }
 
 TEST_F(Plots, PaperFiguresOfABenchFolderWithMissingRuns) {
-  // A benchmark folder as `wflab bench` lays it out, without the esc and ampc_rti runs.
+  // A benchmark folder as `wflab bench` lays it out, without the esc run.
   const std::string c = small_case();
   ASSERT_EQ(wflab_cli("run --case " + c + " --duration 30 --out " + path("b/spinup") + " --save-state " + path("s.ckp")).code, 0);
   const std::string from = " --duration 15 --load-state " + path("s.ckp");
   ASSERT_EQ(wflab_cli("run --case " + c + from + " --controller greedy --out " + path("b/greedy")).code, 0);
   ASSERT_EQ(wflab_cli("run --case " + c + from + " --controller sfo --snapshot-every 5 --out " + path("b/sfo")).code, 0);
+  ASSERT_EQ(wflab_cli("run --case " + c + from + " --controller ampc_rti --set horizon_steps=8 --set control_horizon_steps=8"
+                      " --snapshot-every 5 --out " + path("b/ampc_rti")).code, 0);
   const Result r = plots("--bench " + path("b") + " --out " + path("fig"));
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("no esc run"), std::string::npos) << r.output;
   expect_figures(path("fig"), {"fig1_layout.png", "fig2_power.png", "fig3_sfo_inputs.png", "fig4_realtime_ratio.png",
-                               "fig5_u_fields.png", "sfo_u_field.mp4"});
+                               "fig5_u_fields.png", "fig6_ampc_flow.png", "sfo_u_field.mp4"});
 }

@@ -139,7 +139,7 @@ void AmpcRti::trial_guess(double lambda,
     const auto& [l1, t1] = known.front();
     const double c = lambda / l1;
     for (std::size_t j = 0; j < n; ++j) out[j] = b[j] + c * ((*t1)[j] - b[j]);
-  } else if (prev_step_ > 0 && prev_base_solutions_.size() == n) {
+  } else if (prev_step_ > 0 && lambda <= 8 * prev_step_ && prev_base_solutions_.size() == n) {
     // This base is the previous call's accepted trial one step later, so B − (previous base,
     // shifted) is the previous accepted step's effect: a secant along λ.
     const double c = lambda / prev_step_;
@@ -167,8 +167,10 @@ bool AmpcRti::reversed(std::size_t worker) const {
 
 double AmpcRti::fall_back(const model::FlowState& x0, const model::TurbineCommands& applied) {
   // The step sizes learnt on the dropped plan say nothing about the new one: start again from α_0.
+  // Nor does the previous call's step about this base (no secant guess for the trials).
   alpha_ct_ = alpha_ct0_;
   alpha_yaw_ = alpha_yaw0_;
+  prev_step_ = 0;
   for (int level = 1;; ++level) {
     model::TurbineCommands hold = level == 1 ? applied : setup_.initial_commands;
     project_onto_bounds(hold, setup_.bounds);
