@@ -20,6 +20,7 @@
 #include "wflab/core/build_info.hpp"
 #include "wflab/core/error.hpp"
 #include "wflab/core/timer.hpp"
+#include "wflab/harness/metrics.hpp"
 #include "wflab/io/controller_config.hpp"
 #include "wflab/io/output.hpp"
 #include "wflab/io/suggest.hpp"
@@ -90,6 +91,51 @@ std::vector<double> read_total_power(const fs::path& csv) {
     p.push_back(std::stod(line.substr(a + 1, line.find(',', a + 1) - a - 1)));
   }
   return p;
+}
+
+/// The fields of one CSV line (no quoting: wflab writes none).
+std::vector<std::string> split_csv(const std::string& line) {
+  std::vector<std::string> f;
+  std::size_t a = 0;
+  for (;;) {
+    const auto b = line.find(',', a);
+    f.push_back(line.substr(a, b == std::string::npos ? std::string::npos : b - a));
+    if (b == std::string::npos) return f;
+    a = b + 1;
+  }
+}
+
+/// A named column of a CSV file with a header row (empty if the file or the column is missing).
+std::vector<double> read_column(const fs::path& csv, const std::string& name) {
+  std::ifstream in(csv);
+  std::string line;
+  std::vector<double> v;
+  if (!std::getline(in, line)) return v;
+  const auto header = split_csv(line);
+  const auto it = std::find(header.begin(), header.end(), name);
+  if (it == header.end()) return v;
+  const auto col = static_cast<std::size_t>(it - header.begin());
+  while (std::getline(in, line)) {
+    const auto f = split_csv(line);
+    if (col < f.size()) v.push_back(std::stod(f[col]));
+  }
+  return v;
+}
+
+/// Per-update times of the steps a failed run kept (failed_run_steps_before_failure.csv): how fast
+/// the controller was up to the failure. Null without the file or the column.
+json before_failure(const fs::path& dir) {
+  const auto t = read_column(dir / "failed_run_steps_before_failure.csv", "update_s");
+  if (t.empty()) return nullptr;
+  double cum = 0, r_max = 0;
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    cum += t[k];
+    r_max = std::max(r_max, cum / static_cast<double>(k + 1));  // dt = 1 update per step (R_k, controllers.md §5)
+  }
+  std::vector<double> first(t.begin(), t.begin() + static_cast<std::ptrdiff_t>(std::min<std::size_t>(100, t.size())));
+  return {{"steps", t.size()}, {"update_s_median", harness::median(t)}, {"update_s_mean", cum / static_cast<double>(t.size())},
+          {"update_s_max", *std::max_element(t.begin(), t.end())}, {"update_s_median_first_100", harness::median(first)},
+          {"r_max", r_max}};
 }
 
 json value_or_null(const json& j, const char* key) { return j.is_object() && j.contains(key) ? j[key] : json(); }
@@ -292,6 +338,7 @@ int bench_command(const BenchOptions& o) {
                                  {"failed_at_s", e.time_s() - results["spinup"]["end_time_s"].get<double>()},
                                  {"dir", run.label},
                                  {"files_left", left},
+                                 {"before_failure", before_failure(dir)},
                                  {"wall_s", w.seconds()}});
     }
     write_results();

@@ -310,6 +310,13 @@ std::string render_results_markdown(const json& res) {
       for (const auto& f : r["files_left"]) md << " " << f.get<std::string>();
       md << ")";
     }
+    if (r.contains("before_failure") && r["before_failure"].is_object()) {
+      const json& b = r["before_failure"];
+      md << "; up to the failure: " << b.value("steps", 0L) << " updates, update median "
+         << sig3(number(b, "update_s_median")) << " s (first 100: " << sig3(number(b, "update_s_median_first_100"))
+         << " s), mean " << sig3(number(b, "update_s_mean")) << " s, max " << sig3(number(b, "update_s_max"))
+         << " s, R_max " << sig3(number(b, "r_max"));
+    }
     md << "\n";
   }
   return md.str();

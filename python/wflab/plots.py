@@ -424,15 +424,19 @@ def fig_fields(panels, path, suptitle, ncols=None):
     save(fig, path)
 
 
-def fig_flow_uv(run, path, title, rows=4):
+def fig_flow_uv(run, path, title, rows=4, geom=None):
     """u and v side by side at `rows` snapshots spread over the run (first and last included), with
-    the rotor disks at that snapshot's yaw; one colour scale per column (v symmetric about 0)."""
+    the rotor disks at that snapshot's yaw; one colour scale per column (v symmetric about 0).
+    geom: the case's geometry when the run has none of its own (a failed run writes no summary)."""
     idx = run.snapshot_index
     if idx is None or not len(idx["file"]):
         note(f"{run.folder}: no snapshots; no u/v picture (run with --snapshot-every N)")
         return
-    geom = run.geometry()
-    n = len(geom["turbines"]) if geom else 0
+    geom = run.geometry() or geom
+    n = sum(1 for k in idx if k.startswith("yaw_") and k.endswith("_deg"))
+    if geom and len(geom["turbines"]) != n:
+        note(f"{run.folder}: {n} turbines in the snapshots, {len(geom['turbines'])} in the case; rotors not drawn")
+        geom = None
     files = list(idx["file"])
     picks = sorted(set(int(round(k)) for k in np.linspace(0, len(files) - 1, min(rows, len(files)))))
     fields = [Field(os.path.join(run.snapshot_dir, files[k])) for k in picks]
@@ -708,7 +712,8 @@ def bench(folder, out):
         if ampc is None:
             note("no ampc_rti run; no AMPC-RTI flow picture")
             return
-        fig_flow_uv(ampc, os.path.join(out, "fig6_ampc_flow.png"), "AMPC-RTI: streamwise u and lateral v")
+        fig_flow_uv(ampc, os.path.join(out, "fig6_ampc_flow.png"), "AMPC-RTI: streamwise u and lateral v",
+                    geom=ref.geometry())
 
     def sfo_movie():
         if sfo is None:
