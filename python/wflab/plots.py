@@ -268,12 +268,12 @@ def draw_rotors(ax, geom, yaw_deg, color=ROTOR_COLOR, lw=2.5, numbers=False):
     return lines
 
 
-def field_panel(ax, field, geom, yaw_deg, vmin, vmax):
-    """pcolormesh of u [m/s] in x/D, y/D with the rotor disks; returns the mesh (for a colour bar)."""
+def field_panel(ax, field, geom, yaw_deg, vmin, vmax, component="u", cmap=FIELD_CMAP):
+    """pcolormesh of u (or v) [m/s] in x/D, y/D with the rotor disks; returns the mesh (for a colour bar)."""
     D = geom["D"] if geom else 1.0
     ax.grid(False)
-    mesh = ax.pcolormesh(field.x / D, field.y / D, field.u, shading="nearest", cmap=FIELD_CMAP, vmin=vmin,
-                         vmax=vmax, rasterized=True)
+    mesh = ax.pcolormesh(field.x / D, field.y / D, getattr(field, component), shading="nearest", cmap=cmap,
+                         vmin=vmin, vmax=vmax, rasterized=True)
     if geom:
         draw_rotors(ax, geom, yaw_deg)
     ax.set_aspect("equal")
@@ -442,7 +442,6 @@ def fig_flow_uv(run, path, title, rows=4, geom=None):
     fields = [Field(os.path.join(run.snapshot_dir, files[k])) for k in picks]
     ulo, uhi = field_limits(fields)
     vmax = max(float(np.nanmax(np.abs(f.v))) for f in fields) or 1.0
-    D = geom["D"] if geom else 1.0
     aspect = (geom["ly"] / geom["lx"]) if geom else 0.5
     fig, axes = plt.subplots(len(picks), 2, figsize=(13.0, len(picks) * (6.0 * aspect + 0.8) + 0.6), squeeze=False,
                              constrained_layout=True)
@@ -451,17 +450,8 @@ def fig_flow_uv(run, path, title, rows=4, geom=None):
         t_s = float(idx["t_s"][k])
         um = field_panel(axes[row][0], f, geom, yaw, ulo, uhi)
         axes[row][0].set_title(f"u, t = {t_s:g} s\n{yaw_text(yaw)}", fontsize=9)
-        ax = axes[row][1]
-        ax.grid(False)
-        vm = ax.pcolormesh(f.x / D, f.y / D, f.v, shading="nearest", cmap="RdBu_r", vmin=-vmax, vmax=vmax,
-                           rasterized=True)
-        if geom:
-            draw_rotors(ax, geom, yaw)
-        ax.set_aspect("equal")
-        ax.set_xlim(f.x[0] / D, f.x[-1] / D)
-        ax.set_ylim(f.y[0] / D, f.y[-1] / D)
-        ax.set_xlabel("x / D [-]" if geom else "x [m]")
-        ax.set_title(f"v (lateral), t = {t_s:g} s", fontsize=9)
+        vm = field_panel(axes[row][1], f, geom, yaw, -vmax, vmax, component="v", cmap="RdBu_r")
+        axes[row][1].set_title(f"v (lateral), t = {t_s:g} s", fontsize=9)
     fig.colorbar(um, ax=axes[:, 0].tolist(), shrink=0.8, aspect=30, pad=0.02).set_label("u [m/s]")
     fig.colorbar(vm, ax=axes[:, 1].tolist(), shrink=0.8, aspect=30, pad=0.02).set_label("v [m/s]")
     fig.suptitle(title + (" (failed run: up to the last snapshot before the failure)" if run.failed else ""))
@@ -643,6 +633,15 @@ def fig_bench_power(runs, path):
             t_fail = float(run.time_since_start()[-1]) + run.dt()
             ax.axvline(t_fail, color="k", lw=0.8, ls="-.", label="numerical failure")
             title += f": numerical failure at {t_fail:g} s (steps before it shown)"
+            # The runaway's last steps (|U|³ of a diverging flow counts as power) would flatten the
+            # rest: scale to the first 95 % of the steps and say where the curve leaves the axes.
+            p = run.ts["P_total_W"] / 1e6
+            head = p[: max(1, int(0.95 * len(p)))]
+            top = 1.15 * float(np.nanmax(head))
+            if float(np.nanmax(p)) > top:
+                ax.set_ylim(top=top)
+                ax.annotate(f"{float(np.nanmax(p)):.0f} MW at the failure (off the axes)", (t_fail, top),
+                            xytext=(-6, -12), textcoords="offset points", ha="right", fontsize=8)
         ax.set_title(title)
         ax.set_ylabel("farm power [MW]")
         ax.set_xlabel("time since the controller started [s]")
