@@ -79,20 +79,6 @@ long whole_steps(const std::string& key, double duration_s, double dt, std::vect
   return static_cast<long>(r);
 }
 
-/// Total power column (P_total_W, the second) of a run's timeseries.csv.
-std::vector<double> read_total_power(const fs::path& csv) {
-  std::ifstream in(csv);
-  std::string line;
-  std::vector<double> p;
-  std::getline(in, line);  // header
-  while (std::getline(in, line)) {
-    const auto a = line.find(',');
-    if (a == std::string::npos) continue;
-    p.push_back(std::stod(line.substr(a + 1, line.find(',', a + 1) - a - 1)));
-  }
-  return p;
-}
-
 /// The fields of one CSV line (no quoting: wflab writes none).
 std::vector<std::string> split_csv(const std::string& line) {
   std::vector<std::string> f;
@@ -281,7 +267,7 @@ int bench_command(const BenchOptions& o) {
     const Stopwatch w;
     run_command(r);
     const double wall_s = w.seconds();
-    const auto p = read_total_power(spin_dir / "timeseries.csv");
+    const auto p = read_column(spin_dir / "timeseries.csv", "P_total_W");
     const double p_end = p.back();
     const double p_before = p[p.size() > 100 ? p.size() - 101 : 0];
     const json spin_summary = json::parse(std::ifstream(spin_dir / "summary.json"));

@@ -226,24 +226,25 @@ void AmpcRti::optimise(const model::FlowState& x0, const model::TurbineCommands&
     // (setup.initial_commands, the baseline), applied without an optimisation if even that fails.
     j0 = fall_back(x0, applied);
   }
-  if (stats_.base_failures == 3) {
-    stats_.forward_s = sw.seconds();
-    stats_.forward_simulations = 1;
-    stats_.krylov_forward = workers_[0]->krylov_iterations() - k0;
-    warm_.clear();  // no trajectory to start the next prediction from
-    base_solutions_.clear();
-    prev_step_ = 0;
+  stats_.krylov_forward = workers_[0]->krylov_iterations() - k0;
+  stats_.forward_s = sw.seconds();
+  stats_.forward_simulations = 1;
+  // Counters every update reports, whichever way it ends.
+  const auto count_solves = [&] {
     stats_.failed_trials = failed_trials_.exchange(0);
     stats_.reversed_trials = reversed_trials_.exchange(0);
     long solves = 0;
     for (auto& w : workers_) solves += w->linear_solves();
     stats_.linear_solves = solves - solves0;
+  };
+  if (stats_.base_failures == 3) {  // nothing to optimise: greedy is applied as it is
+    warm_.clear();  // no trajectory to start the next prediction from
+    base_solutions_.clear();
+    prev_step_ = 0;
+    count_solves();
     return;
   }
   base_solutions_ = workers_[0]->solutions();
-  stats_.krylov_forward = workers_[0]->krylov_iterations() - k0;
-  stats_.forward_s = sw.seconds();
-  stats_.forward_simulations = 1;
   stats_.horizon_power = j0;
   sw.restart();
   // The second worker, idle until the line search, assembles the adjoint's terms ahead of the sweep.
@@ -323,10 +324,7 @@ void AmpcRti::optimise(const model::FlowState& x0, const model::TurbineCommands&
         const auto run = [&](long t) {
           const auto w = static_cast<std::size_t>(t - m);
           const auto ut = static_cast<std::size_t>(t);
-          if (lambda0 > 0)
-            trial_guess(lambda_of(t), before, guess_[w]);
-          else
-            guess_[w] = base_solutions_;
+          trial_guess(lambda_of(t), before, guess_[w]);
           jm[ut] = evaluate(w, x0, q[ut], guess_[w], trial_solutions_[ut]);
         };
         std::vector<std::thread> pool;
@@ -391,12 +389,8 @@ void AmpcRti::optimise(const model::FlowState& x0, const model::TurbineCommands&
   prev_step_ = stats_.base_failures == 0 ? accepted_lambda : 0.0;
   prev_base_solutions_.swap(base_solutions_);
   stats_.accepted_power = accepted_power;
-  stats_.failed_trials = failed_trials_.exchange(0);
-  stats_.reversed_trials = reversed_trials_.exchange(0);
   stats_.line_search_s = sw.seconds();
-  long solves = 0;
-  for (auto& w : workers_) solves += w->linear_solves();
-  stats_.linear_solves = solves - solves0;
+  count_solves();
 }
 
 model::TurbineCommands AmpcRti::update(const Measurements& m) {

@@ -29,6 +29,12 @@ class Discretization {
                 std::span<const double> v_time, bool with_time_term, const TurbineCommands& commands);
 
   [[nodiscard]] const solver::SparseMatrix& matrix() const noexcept { return matrix_; }
+  /// The central coefficient a_P of momentum row r (r < nu + nv) of the last assemble().
+  [[nodiscard]] double central_coefficient(int r) const {
+    const int nu = grid_.nu();
+    const int slot = r < nu ? u_slots_[static_cast<std::size_t>(r)].p : v_slots_[static_cast<std::size_t>(r - nu)].p;
+    return matrix_.valuePtr()[slot];
+  }
   [[nodiscard]] const Eigen::VectorXd& rhs() const noexcept { return rhs_; }
   [[nodiscard]] solver::SaddlePointBlocks blocks() const noexcept {
     return {grid_.nu() + grid_.nv(), grid_.np()};

@@ -134,20 +134,9 @@ TurbineOutputs WindFarmModel::outputs(const FlowState& state, const TurbineComma
 void WindFarmModel::check_system(long k, double t_next) const {
   // A vanishing or non-finite central coefficient means the scheme broke down (e.g. reversed
   // flow through a rotor): report where, before a solver reports a singular matrix.
-  const auto& a = disc_.matrix();
   const auto& b = disc_.rhs();
-  const int nvel = grid_.nu() + grid_.nv();
-  if (diag_slot_.size() != static_cast<std::size_t>(nvel) || diag_nnz_ != a.nonZeros()) {
-    // The pattern is fixed by the grid: find where each diagonal value is stored, once.
-    diag_slot_.assign(static_cast<std::size_t>(nvel), -1);
-    for (int r = 0; r < nvel; ++r)
-      for (int e = a.outerIndexPtr()[r]; e < a.outerIndexPtr()[r + 1]; ++e)
-        if (a.innerIndexPtr()[e] == r) diag_slot_[static_cast<std::size_t>(r)] = e;
-    diag_nnz_ = a.nonZeros();
-  }
-  for (int r = 0; r < nvel; ++r) {
-    const int slot = diag_slot_[static_cast<std::size_t>(r)];
-    const double d = slot >= 0 ? a.valuePtr()[slot] : 0.0;
+  for (int r = 0; r < grid_.nu() + grid_.nv(); ++r) {
+    const double d = disc_.central_coefficient(r);
     if (std::isfinite(d) && d > 0.0 && std::isfinite(b[r])) continue;
     std::ostringstream where;
     where << (r < grid_.nu() ? "u" : "v") << " momentum equation at " << unknown_name(r);

@@ -78,8 +78,6 @@ class WindFarmModel {
   void scatter(const Eigen::VectorXd& x, FlowState& state) const;
   void update_ghosts(FlowState& state) const;
   void check_system(long k, double t_next) const;
-  mutable std::vector<int> diag_slot_;  // where each momentum row's a_P is stored in the matrix
-  mutable Eigen::Index diag_nnz_ = -1;
   /// Fields from state.x: scatter, then ghost update (the inflow entries are left as they are).
   void fields_from_solution(FlowState& state) const;
   void check_solution(const Eigen::VectorXd& x, const FlowState& state) const;

@@ -109,7 +109,6 @@ void GmresBlockSolver::analyze(const SparseMatrix& reference, const SaddlePointB
   g_rhs_.resize(m + 1);
   y_.resize(m);
   w_.resize(n);
-  z_.resize(n);
   r_.resize(n);
   tmp_u_.resize(nvel_);
   tmp_p_.resize(npres_);

@@ -99,12 +99,12 @@ class GmresBlockSolver final : public LinearSolver {
   Eigen::MatrixXd basis_;
   Eigen::MatrixXd zbasis_;  // P⁻¹ times each basis vector (flexible GMRES storage)
   Eigen::MatrixXd hess_;
-  Eigen::VectorXd cs_, sn_, g_rhs_, y_, w_, z_, r_, tmp_u_, tmp_p_, chol_work_, chol_inv_diag_;
+  Eigen::VectorXd cs_, sn_, g_rhs_, y_, w_, r_, tmp_u_, tmp_p_, chol_work_, chol_inv_diag_;
   Eigen::SparseMatrix<double, Eigen::RowMajor, int> l_rows_;  // the Cholesky factor L stored by rows
-  std::vector<int> chol_perm_;
+  std::vector<int> chol_perm_;  // the factor's fill-reducing permutation: (P b)[perm[i]] = b[i]
   Eigen::SparseMatrix<double, Eigen::RowMajor, int> rows_;  // the recorded matrix by rows (forward products)
   std::vector<int> rows_from_;  // value of rows_ entry k = value rows_from_[k] of the matrix
-  bool rows_ready_ = false;  // the factor's fill-reducing permutation: (P b)[perm[i]] = b[i]
+  bool rows_ready_ = false;     // rows_ holds the values of the recorded matrix
 };
 
 }  // namespace wflab::solver
