@@ -23,7 +23,7 @@ test: build
 
 # Unit tests under AddressSanitizer + UndefinedBehaviorSanitizer (long tests excluded).
 test-asan: deps
-	@cmake -S . -B $(ASAN) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DWFLAB_SANITIZE=ON -DWFLAB_BUILD_BENCH=OFF \
+	@cmake -S . -B $(ASAN) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DWFLAB_SANITIZE=ON -DWFLAB_BUILD_BENCH=OFF -DWFLAB_BUILD_PYTHON=OFF \
 	  -DWFLAB_WERROR=$(WERROR) >/dev/null
 	@cmake --build $(ASAN) -j $(JOBS)
 	@cd $(ASAN) && ctest --output-on-failure -j $(JOBS) -LE long

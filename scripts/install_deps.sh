@@ -2,7 +2,8 @@
 # Installs the Debian packages wflab needs, only those missing; silent when all are there.
 set -euo pipefail
 pkgs=(cmake g++ make git libeigen3-dev libsuitesparse-dev libyaml-cpp-dev libcli11-dev
-      nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev python3-matplotlib python3-numpy ffmpeg)
+      nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev python3-matplotlib python3-numpy ffmpeg
+      python3-dev pybind11-dev python3-pytest)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

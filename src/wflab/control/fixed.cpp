@@ -14,7 +14,18 @@ Fixed::Fixed(Settings& s) {
     s.add_issue("inputs", config_.inputs, "either inputs (a schedule) or constant ct/yaw_deg, not both");
 }
 
+Fixed::Fixed(io::InputSchedule schedule, std::string description)
+    : schedule_(std::move(schedule)), given_schedule_(true) {
+  config_.inputs = std::move(description);
+}
+
 void Fixed::reset(const ControlSetup& setup) {
+  if (given_schedule_) {
+    for (const auto& c : schedule_.commands)
+      if (c.ct_prime.size() != setup.n_turbines || c.yaw.size() != setup.n_turbines)
+        throw ConfigError("inputs", config_.inputs, "one C'_T and one yaw per turbine (" + std::to_string(setup.n_turbines) + ")");
+    return;
+  }
   schedule_ = config_.inputs.empty()
                   ? io::constant_inputs(config_.ct, config_.yaw_deg, setup.n_turbines)
                   : io::read_input_schedule(config_.inputs, setup.n_turbines, setup.start_time_s);

@@ -18,6 +18,9 @@ struct FixedConfig {
 class Fixed final : public Controller {
  public:
   explicit Fixed(Settings& settings);
+  /// From a schedule that io/ (or the Python package) already parsed and checked; `description`
+  /// is written as the config's "inputs" (e.g. "python: 3 rows").
+  Fixed(io::InputSchedule schedule, std::string description);
   [[nodiscard]] std::string_view name() const override { return "fixed"; }
   /// @throws ConfigError if the lists or the schedule do not fit the number of turbines.
   void reset(const ControlSetup& setup) override;
@@ -28,6 +31,7 @@ class Fixed final : public Controller {
  private:
   FixedConfig config_;
   io::InputSchedule schedule_;
+  bool given_schedule_ = false;  // constructed from a typed schedule: reset() does not parse
 };
 
 }  // namespace wflab::control

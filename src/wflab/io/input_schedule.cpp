@@ -161,4 +161,71 @@ InputSchedule read_input_schedule(const std::string& path, std::size_t n, double
   return s;
 }
 
+namespace {
+std::string number_text(double v) {
+  std::ostringstream os;
+  os.precision(17);
+  os << v;
+  return os.str();
+}
+}  // namespace
+
+InputSchedule schedule_from_rows(const std::string& key, const std::vector<double>& times_s,
+                                 const std::vector<std::vector<double>>& ct,
+                                 const std::vector<std::vector<double>>& yaw_deg, std::size_t n,
+                                 double start_time_s) {
+  std::vector<ConfigIssue> issues;
+  if (times_s.empty()) throw ConfigError(key, "no rows", "at least one row of inputs");
+  if (ct.size() != times_s.size() || yaw_deg.size() != times_s.size())
+    throw ConfigError(key, std::to_string(times_s.size()) + " times, " + std::to_string(ct.size()) + " C'_T rows, " +
+                               std::to_string(yaw_deg.size()) + " yaw rows",
+                      "one C'_T row and one yaw row per time");
+  InputSchedule s;
+  for (std::size_t r = 0; r < times_s.size(); ++r) {
+    const std::string where = key + " row " + std::to_string(r);
+    if (!std::isfinite(times_s[r])) {
+      issues.push_back({where + " t_s", number_text(times_s[r]), "a finite time [s]"});
+      continue;
+    }
+    if (r > 0 && !(times_s[r] > times_s[r - 1]))
+      issues.push_back({where + " t_s", number_text(times_s[r]), "a time after the previous row's " +
+                                                                     number_text(times_s[r - 1]) + " s"});
+    if (ct[r].size() != n || yaw_deg[r].size() != n) {
+      issues.push_back({where, std::to_string(ct[r].size()) + " C'_T and " + std::to_string(yaw_deg[r].size()) + " yaw values",
+                        "one C'_T and one yaw per turbine (" + std::to_string(n) + ")"});
+      continue;
+    }
+    model::TurbineCommands cmd;
+    for (std::size_t t = 0; t < n; ++t) {
+      check_ranges(where + " turbine " + std::to_string(t + 1), ct[r][t], yaw_deg[r][t], issues, number_text(ct[r][t]),
+                   number_text(yaw_deg[r][t]));
+      cmd.ct_prime.push_back(ct[r][t]);
+      cmd.yaw.push_back(yaw_deg[r][t] * kDegToRad);
+    }
+    s.times_s.push_back(times_s[r]);
+    s.commands.push_back(std::move(cmd));
+  }
+  if (std::isfinite(times_s.front()) && times_s.front() > start_time_s) {
+    std::ostringstream os;
+    os << "a first row at or before the run's start time t = " << start_time_s << " s";
+    issues.push_back({key + " row 0 t_s", number_text(times_s.front()), os.str()});
+  }
+  if (!issues.empty()) throw ConfigError(std::move(issues));
+  return s;
+}
+
+void check_input_ranges(const std::string& ct_key, const std::vector<double>& ct, const std::string& yaw_key,
+                        const std::vector<double>& yaw_deg) {
+  std::vector<ConfigIssue> issues;
+  for (std::size_t t = 0; t < ct.size(); ++t)
+    if (!(ct[t] >= 0.0 && ct[t] <= kMaxCt))
+      issues.push_back({ct_key + "[" + std::to_string(t) + "]", number_text(ct[t]),
+                        "C'_T in [0, 10] (turbine " + std::to_string(t + 1) + ")"});
+  for (std::size_t t = 0; t < yaw_deg.size(); ++t)
+    if (!(std::abs(yaw_deg[t]) < kMaxYawDeg))
+      issues.push_back({yaw_key + "[" + std::to_string(t) + "]", number_text(yaw_deg[t]),
+                        "yaw in degrees, -90 < yaw < 90 (turbine " + std::to_string(t + 1) + ")"});
+  if (!issues.empty()) throw ConfigError(std::move(issues));
+}
+
 }  // namespace wflab::io

@@ -33,4 +33,19 @@ struct InputSchedule {
 [[nodiscard]] InputSchedule read_input_schedule(const std::string& path, std::size_t n_turbines,
                                                 double start_time_s);
 
+/// A schedule from rows held in memory (the Python package's `inputs=`): row r holds from
+/// times_s[r] on, ct[r] and yaw_deg[r] with one value per turbine (yaw in degrees). The same rules
+/// as a schedule file: strictly increasing finite times, the first at or before start_time_s,
+/// C'_T in [0, 10], -90 < yaw < 90. Issues name `key`, the row and the turbine.
+/// @throws ConfigError with every problem found.
+[[nodiscard]] InputSchedule schedule_from_rows(const std::string& key, const std::vector<double>& times_s,
+                                               const std::vector<std::vector<double>>& ct,
+                                               const std::vector<std::vector<double>>& yaw_deg,
+                                               std::size_t n_turbines, double start_time_s);
+
+/// Checks one set of commands (yaw in degrees) against the plant's input ranges, the rules of
+/// constant_inputs. @throws ConfigError naming `ct_key`/`yaw_key`, the turbine and the value.
+void check_input_ranges(const std::string& ct_key, const std::vector<double>& ct, const std::string& yaw_key,
+                        const std::vector<double>& yaw_deg);
+
 }  // namespace wflab::io

@@ -1,0 +1,186 @@
+#include "wflab/harness/run.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <numbers>
+
+#include "wflab/control/registry.hpp"
+#include "wflab/core/assert.hpp"
+#include "wflab/core/build_info.hpp"
+#include "wflab/core/error.hpp"
+#include "wflab/core/timer.hpp"
+#include "wflab/harness/estimator.hpp"
+#include "wflab/harness/metrics.hpp"
+#include "wflab/io/case_json.hpp"
+#include "wflab/io/checkpoint.hpp"
+#include "wflab/io/snapshots.hpp"
+#include "wflab/model/wind_farm_model.hpp"
+
+namespace wflab::harness {
+
+namespace {
+constexpr double kRadToDeg = 180.0 / std::numbers::pi;
+constexpr double kDegToRad = std::numbers::pi / 180.0;
+
+nlohmann::json bounds_json(const control::Bounds& b) {
+  return {{"ct_min", b.ct_min}, {"ct_max", b.ct_max}, {"yaw_min_deg", b.yaw_min * kRadToDeg},
+          {"yaw_max_deg", b.yaw_max * kRadToDeg}};
+}
+
+// The greedy baseline of the same length from the same state, and the metrics against it.
+nlohmann::json metrics_against_greedy(const RunRequest& r, const model::FlowState& start,
+                                      const control::ControlSetup& setup, const ClosedLoopRecord& rec,
+                                      const control::Controller& controller) {
+  control::Settings gs("greedy");
+  auto greedy = control::make_controller("greedy", gs);
+  greedy->reset(setup);
+  model::WindFarmModel baseline_plant(r.config.model, r.config.solver);
+  model::FlowState gstate = start;
+  io::TimeseriesRecorder grec(setup.n_turbines, extra_columns(*greedy));
+  Estimator gest("perfect");
+  const auto g = run_closed_loop(baseline_plant, gstate, *greedy, gest, setup, r.steps, grec);
+  const auto hint = controller.metrics_hint();
+  MetricsOptions mo;
+  mo.dt_s = r.config.model.dt;
+  mo.final_window_steps = hint.final_window_steps;
+  mo.settle_average_steps = hint.settle_average_steps;
+  mo.extra_final_windows = hint.extra_final_windows;
+  nlohmann::json metrics = compute_metrics(rec.p_total_w, rec.update_s, g.p_total_w, mo).to_json();
+  metrics["final_window_steps"] = mo.final_window_steps;
+  metrics["settle_average_steps"] = mo.settle_average_steps;
+  return metrics;
+}
+}  // namespace
+
+long steps_for(double duration_s, double dt, const std::string& key) {
+  const double n = duration_s / dt;
+  const double r = std::round(n);
+  if (!(duration_s > 0) || !std::isfinite(duration_s) || r < 1 || std::abs(n - r) > 1e-9 * std::max(1.0, n)) {
+    std::ostringstream os;
+    os << "a positive duration in seconds that is a whole number of the case's time steps (dt_s = " << dt << " s)";
+    std::ostringstream v;
+    v << duration_s;
+    throw ConfigError(key, v.str(), os.str());
+  }
+  return static_cast<long>(r);
+}
+
+control::ControlSetup make_setup(const io::CaseConfig& config, double start_time_s, bool open_loop) {
+  control::ControlSetup setup;
+  setup.n_turbines = config.model.turbines.size();
+  if (open_loop) setup.bounds = {0.0, 10.0, -90.0 * kDegToRad, 90.0 * kDegToRad};
+  setup.dt_s = config.model.dt;
+  setup.start_time_s = start_time_s;
+  setup.initial_commands = model::TurbineCommands::uniform(setup.n_turbines, 2.0, 0.0);  // greedy spin-up's
+  setup.model_params = config.model;
+  setup.solver_options = config.solver;
+  return setup;
+}
+
+RunResult run_case(const RunRequest& r, control::Controller& controller, const ProgressCallback& progress,
+                   FailedRun* failed) {
+  WFLAB_DEMAND(r.steps >= 1);
+  model::WindFarmModel plant(r.config.model, r.config.solver);
+  const std::size_t n = plant.num_turbines();
+  if (n == 0)
+    throw ConfigError("case", r.case_file.empty() ? r.config.name : r.case_file,
+                      "a case with at least one turbine (a run records turbine data)");
+  Estimator estimator(r.estimator);
+  RunResult res;
+  res.final_state = r.start_state ? *r.start_state : plant.initial_state();
+  model::FlowState& state = res.final_state;
+  const model::FlowState start_state = state;
+  const control::ControlSetup setup = make_setup(r.config, state.time_s, r.open_loop);
+  controller.reset(setup);
+
+  std::error_code ec;
+  if (r.out_dir) {
+    std::filesystem::create_directories(*r.out_dir, ec);
+    if (ec || !std::filesystem::is_directory(*r.out_dir))
+      throw ConfigError("--out", r.out_dir->string(), "a folder that exists or can be created (" + ec.message() + ")");
+  }
+  res.timeseries = io::TimeseriesRecorder(n, extra_columns(controller));
+  // Snapshots go to a temporary folder during the run; commit() below, with the other results.
+  std::optional<io::SnapshotWriter> snapshots;
+  StepObserver on_state;
+  if (r.snapshot_every > 0 && r.out_dir) {
+    snapshots.emplace(*r.out_dir / "snapshots", plant.grid(), n, r.snapshot_every, r.steps);
+    snapshots->observe(0, state, setup.initial_commands);
+    on_state = [&](long k, const model::FlowState& s, const model::TurbineCommands& q) { snapshots->observe(k, s, q); };
+  }
+  const Stopwatch wall;
+  try {
+    res.record = run_closed_loop(plant, state, controller, estimator, setup, r.steps, res.timeseries, progress, on_state);
+  } catch (const NumericalError&) {
+    // No results; the steps before the failure go to a file named as what it is, for diagnosis.
+    if (failed) failed->steps_recorded = res.timeseries.n_rows();
+    if (r.out_dir) {
+      const auto partial = *r.out_dir / "failed_run_steps_before_failure.csv";
+      res.timeseries.write_csv(partial);
+      if (failed) failed->steps_file = partial;
+      if (snapshots) {  // the flow on the way to the failure, for diagnosis
+        const auto partial_snaps = *r.out_dir / "failed_run_snapshots_before_failure";
+        try {
+          snapshots->commit(partial_snaps);
+          if (failed) failed->snapshots_dir = partial_snaps, failed->snapshots = snapshots->size();
+        } catch (const ConfigError&) {
+          // The failure is what is reported; a folder that cannot be moved is left out.
+        }
+      }
+    }
+    throw;
+  }
+  const double wall_s = wall.seconds();
+  const ClosedLoopRecord& rec = res.record;
+
+  nlohmann::json metrics;
+  if (!r.open_loop && r.compare_with_greedy) metrics = metrics_against_greedy(r, start_state, setup, rec, controller);
+
+  nlohmann::json at_bound_ct = rec.at_bound_ct, at_bound_yaw = rec.at_bound_yaw;
+  nlohmann::json final_cmd = {{"ct_prime", rec.last_commands.ct_prime}, {"yaw_deg", nlohmann::json::array()}};
+  for (double y : rec.last_commands.yaw) final_cmd["yaw_deg"].push_back(y * kRadToDeg);
+  const BuildInfo b = build_info();
+  double mean_step = 0, max_step = 0;
+  for (double t : rec.plant_step_s) mean_step += t, max_step = std::max(max_step, t);
+  mean_step /= static_cast<double>(rec.plant_step_s.size());
+  nlohmann::json run = {{"start_time_s", start_state.time_s}, {"end_time_s", state.time_s}, {"steps", r.steps},
+                        {"duration_s", static_cast<double>(r.steps) * r.config.model.dt}};
+  run.update(r.run_meta);
+  nlohmann::json ctrl = {{"name", r.controller_name}, {"config", controller.config_json()}, {"estimator", estimator.name()},
+                         {"threads", controller.threads()}, {"bounds", bounds_json(setup.bounds)}};
+  ctrl.update(r.controller_meta);
+  res.summary = {
+      {"wflab", {{"version", b.version}, {"git_commit", b.git_commit}, {"build_type", b.build_type}, {"compiler", b.compiler}}},
+      {"machine", {{"cpu", cpu_model()}, {"logical_cores", logical_cores()}}},
+      {"case_file", r.case_file},
+      {"case", io::case_to_json(r.config)},
+      {"run", run},
+      {"controller", ctrl},
+      {"solver_backend", std::string(plant.solver_name())},
+      {"timing", {{"wall_s", wall_s}, {"median_step_s", median(rec.plant_step_s)}, {"mean_step_s", mean_step},
+                  {"max_step_s", max_step}, {"update_s_median", median(rec.update_s)}}},
+      {"bounds", {{"violations_ct", rec.violations_ct}, {"violations_yaw", rec.violations_yaw},
+                  {"steps_at_bound_ct", at_bound_ct}, {"steps_at_bound_yaw", at_bound_yaw},
+                  {"max_abs_yaw_deg", rec.max_abs_yaw_rad * kRadToDeg}}},
+      {"final", {{"t_s", state.time_s}, {"P_total_W", rec.last.total_power()}, {"P_W", rec.last.power},
+                 {"U_ms", rec.last.rotor_u}, {"commands", final_cmd}}},
+  };
+  if (!metrics.is_null()) res.summary["metrics"] = metrics;
+
+  // Results only after a complete run (a NumericalError above leaves no result files).
+  if (r.out_dir) {
+    res.timeseries.write_csv(*r.out_dir / "timeseries.csv");
+    io::write_fields_csv(*r.out_dir / "fields.csv", plant.grid(), state);
+    if (snapshots) {
+      snapshots->commit();
+    } else if (std::filesystem::exists(*r.out_dir / "snapshots" / "index.csv")) {
+      std::filesystem::remove_all(*r.out_dir / "snapshots", ec);  // an earlier run's: the folder holds this run only
+    }
+  }
+  if (r.save_state) io::save_checkpoint(*r.save_state, state, io::physics_fingerprint(r.config.model));
+  if (r.out_dir) io::write_json(*r.out_dir / "summary.json", res.summary);
+  return res;
+}
+
+}  // namespace wflab::harness

@@ -1,0 +1,71 @@
+#pragma once
+/// @file One complete run of a case (STYLE §1, §12): plant, controller, estimator, the closed loop,
+/// the greedy baseline for the metrics, the summary, and the result folder. `wflab run`, the
+/// bench, and the Python package all call run_case(), so a run means the same thing everywhere.
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+
+#include "wflab/control/controller.hpp"
+#include "wflab/harness/closed_loop.hpp"
+#include "wflab/io/case_config.hpp"
+#include "wflab/io/output.hpp"
+#include "wflab/model/flow_state.hpp"
+
+namespace wflab::harness {
+
+/// What to run. Everything in it has been validated by the caller (io/ or the CLI).
+struct RunRequest {
+  io::CaseConfig config;
+  std::string case_file;            ///< the case's source, for the summary ("" if built in memory)
+  std::string controller_name;      ///< registry name, or a user's name for a Python controller
+  /// Open loop (`wflab run` without --controller): the inputs are applied as given (bounds widened to
+  /// the plant's input ranges, C'_T in [0, 10], |yaw| <= 90 deg) and no greedy comparison is made.
+  bool open_loop = false;
+  bool compare_with_greedy = true;  ///< closed loop: run greedy from the same state for the metrics
+  std::string estimator = "perfect";
+  long steps = 0;                   ///< control periods (plant steps) to run, >= 1
+  std::optional<model::FlowState> start_state;  ///< default: uniform flow (spec §5.1)
+  nlohmann::json controller_meta = nlohmann::json::object();  ///< merged into summary["controller"]
+  nlohmann::json run_meta = nlohmann::json::object();         ///< merged into summary["run"]
+  long snapshot_every = 0;          ///< u, v every N steps into OUT/snapshots/ (needs out_dir)
+  std::optional<std::filesystem::path> out_dir;   ///< result folder; none: nothing is written
+  std::optional<std::filesystem::path> save_state;  ///< checkpoint of the final state
+};
+
+/// Everything a complete run produced.
+struct RunResult {
+  io::TimeseriesRecorder timeseries{1};  ///< the rows of timeseries.csv
+  ClosedLoopRecord record;
+  model::FlowState final_state;
+  nlohmann::json summary;                ///< the document of summary.json
+};
+
+/// The rows of a run that failed numerically, for diagnosis; filled before the error is rethrown.
+struct FailedRun {
+  std::size_t steps_recorded = 0;
+  std::optional<std::filesystem::path> steps_file;      ///< failed_run_steps_before_failure.csv
+  std::optional<std::filesystem::path> snapshots_dir;   ///< failed_run_snapshots_before_failure/
+  std::size_t snapshots = 0;
+};
+
+/// Runs the request with `controller` (reset() here with the run's ControlSetup). Results go to
+/// request.out_dir only after a complete run: timeseries.csv, fields.csv, summary.json and
+/// snapshots/ (each atomically). On a NumericalError the steps before it go to
+/// OUT/failed_run_steps_before_failure.csv (and the snapshots to
+/// OUT/failed_run_snapshots_before_failure/), `failed` says so, and the error is rethrown; on any
+/// other exception (e.g. from a Python controller) nothing is written and it is rethrown as is.
+/// @throws ConfigError if the case has no turbine or the controller cannot serve the setup.
+RunResult run_case(const RunRequest& request, control::Controller& controller,
+                   const ProgressCallback& progress = {}, FailedRun* failed = nullptr);
+
+/// The number of steps of `duration_s` [s] with time step dt [s].
+/// @throws ConfigError naming `key` unless duration_s is positive, finite and a whole number of steps.
+[[nodiscard]] long steps_for(double duration_s, double dt, const std::string& key);
+
+/// The ControlSetup of a run of `config` starting at `start_time_s` (initial commands: the greedy
+/// spin-up's C'_T = 2, yaw 0); open loop widens the bounds to the plant's input ranges.
+[[nodiscard]] control::ControlSetup make_setup(const io::CaseConfig& config, double start_time_s, bool open_loop);
+
+}  // namespace wflab::harness
