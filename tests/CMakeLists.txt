@@ -28,3 +28,14 @@ wflab_add_test(unit/harness test_closed_loop)
 wflab_add_test(unit/solver test_linear_solvers)
 wflab_add_test(physics test_horizon_gradient)
 wflab_add_test(unit/control test_ampc_rti)
+
+# The Python package's tests (pytest from Debian's python3-pytest, for WFLAB_PYTHON), one ctest
+# per file; not in the sanitizer build (WFLAB_BUILD_PYTHON=OFF there).
+if(WFLAB_BUILD_PYTHON)
+  foreach(name test_case test_simulator test_closed_loop test_steady test_env test_examples)
+    add_test(NAME python_${name}
+      COMMAND ${WFLAB_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/${name}.py)
+    set_tests_properties(python_${name} PROPERTIES LABELS quick TIMEOUT 600
+      ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;WFLAB_CLI=$<TARGET_FILE:wflab_cli>;WFLAB_SOURCE_DIR=${CMAKE_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1")
+  endforeach()
+endif()

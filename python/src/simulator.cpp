@@ -108,6 +108,8 @@ Raises wflab.ConfigError for inputs out of range (C'_T in [0, 10], |yaw| < 90), 
           "run",
           [](Simulator& s, double duration_s, py::handle inputs) {
             const long steps = harness::steps_for(duration_s, s.config.model.dt, "duration_s");
+            if (s.model->num_turbines() == 0)
+              throw ConfigError("case", s.config.name, "a case with at least one turbine for run() (step() works without)");
             std::string description;
             control::Fixed fixed(schedule_from(inputs, s, description), description);
             const control::ControlSetup setup = harness::make_setup(s.config, s.state.time_s, true);

@@ -62,16 +62,23 @@ SteadyReport SteadySolver::solve(WindFarmModel& model, FlowState& state, const T
         break;  // singular K: continue in time
       }
       ++rep.newton_iterations;
-      const Eigen::VectorXd x_new = it.x - dx_;
-      if (!x_new.allFinite()) break;
-      FlowState next = model.state_from_vector(x_new);
-      next.time_s = it.time_s;
-      next.step = it.step;
-      const double r_new = relative_residual(next, q);
-      if (!(r_new < r) && r_new > o.rel_tol) break;  // no decrease: not in Newton's basin yet
-      step = dx_.head(nuv).cwiseAbs().maxCoeff();
-      it = std::move(next);
-      r = r_new;
+      // Backtracking on the step length: the first of 1, 1/2, 1/4, ... that reduces ‖F_ss‖.
+      bool accepted = false;
+      double lambda = 1.0;
+      for (int b = 0; b <= o.max_backtracks && !accepted; ++b, lambda *= 0.5) {
+        const Eigen::VectorXd x_new = it.x - lambda * dx_;
+        if (!x_new.allFinite()) continue;
+        FlowState next = model.state_from_vector(x_new);
+        next.time_s = it.time_s;
+        next.step = it.step;
+        const double r_new = relative_residual(next, q);
+        if (!(r_new < r) && r_new > o.rel_tol) continue;
+        step = lambda * dx_.head(nuv).cwiseAbs().maxCoeff();
+        it = std::move(next);
+        r = r_new;
+        accepted = true;
+      }
+      if (!accepted) break;  // no decrease along the Newton direction: not in its basin yet
     }
     if (r <= o.rel_tol && step <= o.step_tol) {
       state = std::move(it);

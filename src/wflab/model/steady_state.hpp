@@ -8,7 +8,8 @@
 /// K = ∂F_ss/∂X of model::Linearization, factorized with KLU; when Newton does not reduce the
 /// residual (far from the fixed point, where the upwind switches and the mixing length make
 /// F_ss only piecewise smooth) the solver advances the dynamic model some steps with the inputs
-/// held (a pseudo-transient continuation) and tries Newton again from there.
+/// held (a pseudo-transient continuation) and tries Newton again from there. Each Newton step is
+/// shortened (1, 1/2, 1/4, ...) until it reduces ‖F_ss‖.
 #include <Eigen/Core>
 #include <memory>
 
@@ -31,7 +32,8 @@ struct SteadyOptions {
   /// than step_tol [m/s].
   double rel_tol = 1e-12;
   double step_tol = 1e-9;
-  int max_newton = 12;          ///< Newton iterations per attempt
+  int max_newton = 25;          ///< Newton iterations per attempt
+  int max_backtracks = 6;       ///< step halvings per Newton iteration before the attempt stops
   long steps_between = 200;     ///< time steps of the dynamic model between Newton attempts
   long max_time_steps = 40000;  ///< give up after this many time steps in all
 };
