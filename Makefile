@@ -5,7 +5,7 @@ ASAN      ?= build-asan
 CMAKE_ARGS ?=
 WERROR    ?= $(if $(CI),ON,OFF)
 
-.PHONY: all deps build test test-asan bench bench-micro clean
+.PHONY: all deps build test test-asan bench bench-micro bench-python clean
 
 all: build
 
@@ -44,6 +44,11 @@ bench-micro: build
 	@if [ -f bench/out/paper/spinup/summary.json ]; then \
 	  /usr/bin/python3 bench/summarize_plant.py bench/out/micro/plant.json bench/out/paper/spinup/summary.json \
 	    | tee bench/out/micro/plant_summary.md; fi
+
+# Python overhead of the package (Simulator.step, FarmEnv.step, a Python controller's round trip)
+# on the paper case at the greedy state, into bench/out/python/; about a minute.
+bench-python: build
+	@PYTHONPATH=$(BUILD)/python /usr/bin/python3 bench/python/python_overhead.py --out bench/out/python
 
 clean:
 	rm -rf $(BUILD) $(ASAN)

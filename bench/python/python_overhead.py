@@ -3,7 +3,7 @@
 
 Measured in one process, interleaved, on copies of the same state, so every variant does the
 same plant work:
-  * cpp:  Simulator.run(N steps) -- the plant stepped N times by the C++ harness (no Python per step)
+  * cpp:  Simulator.advance(N) -- the plant stepped N times in one C++ loop (no Python per step)
   * py:   N calls of Simulator.step(ct, yaw_deg) from Python
   * env:  N calls of FarmEnv.step(action) (control period 1 plant step, absolute actions)
   * the Python controller's round trip: median update_s of run_closed_loop with a Python greedy
@@ -53,7 +53,7 @@ def main():
     for _ in range(a.repetitions):
         s = base.copy()
         t0 = time.perf_counter()
-        s.run(a.steps * case.dt_s, inputs=(2.0, 0.0))
+        s.advance(a.steps, 2.0, 0.0)
         t_cpp.append((time.perf_counter() - t0) / a.steps)
 
         s = base.copy()
@@ -87,7 +87,7 @@ def main():
         "",
         "| measure | value | target |",
         "|---|---|---|",
-        f"| plant step, C++ loop (Simulator.run) | {cpp * 1e6:.1f} us | |",
+        f"| plant step, C++ loop (Simulator.advance) | {cpp * 1e6:.1f} us | |",
         f"| plant step, Simulator.step from Python | {py * 1e6:.1f} us | |",
         f"| Python overhead of Simulator.step | {100 * (py / cpp - 1):+.1f} % | <= 10 % |",
         f"| FarmEnv.step / plant step | {ev / cpp:.3f} | <= 1.2 |",

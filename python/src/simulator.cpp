@@ -105,6 +105,30 @@ of this step, computed from the state at its start (spec §4.3), as in timeserie
 Raises wflab.ConfigError for inputs out of range (C'_T in [0, 10], |yaw| < 90), wflab.NumericalError
 (state unchanged) on a numerical failure.)")
       .def(
+          "advance",
+          [](Simulator& s, long steps, py::handle ct, py::handle yaw_deg) {
+            if (steps < 1) throw ConfigError("steps", std::to_string(steps), "a number of steps >= 1");
+            const std::size_t n = s.model->num_turbines();
+            model::TurbineCommands q;
+            per_turbine(ct, n, "ct", 1.0, q.ct_prime);
+            per_turbine(yaw_deg, n, "yaw_deg", kDegToRad, q.yaw);
+            std::vector<double> yd(q.yaw);
+            for (double& y : yd) y /= kDegToRad;
+            io::check_input_ranges("ct", q.ct_prime, "yaw_deg", yd);
+            model::TurbineOutputs out;
+            model::FlowState work = s.state;
+            {
+              py::gil_scoped_release release;
+              for (long k = 0; k < steps; ++k) out = s.model->step(work, q);
+            }
+            s.state = std::move(work);
+            s.commands = std::move(q);
+            return py::make_tuple(copy_array(out.power), copy_array(out.rotor_u));
+          },
+          py::arg("steps"), py::arg("ct") = 2.0, py::arg("yaw_deg") = 0.0,
+          "`steps` time steps with constant inputs, in C++ without recording (fast-forward). Returns the (power_w, "
+          "rotor_u_ms) of the last step. On a wflab.NumericalError the state is the one from before the call.")
+      .def(
           "run",
           [](Simulator& s, double duration_s, py::handle inputs) {
             const long steps = harness::steps_for(duration_s, s.config.model.dt, "duration_s");

@@ -168,3 +168,15 @@ def test_bad_run_arguments_are_config_errors(paper_case):
     with pytest.raises(wflab.ConfigError) as e:
         sim.run(10, inputs=os.path.join(os.sep, "no", "such.csv"))
     assert e.value.key == "--inputs"
+
+
+def test_advance_equals_stepping(small_case):
+    a, b = wflab.Simulator(small_case), wflab.Simulator(small_case)
+    last = a.advance(25, 1.8, [5.0, 0.0, -5.0])
+    for _ in range(25):
+        pb = b.step(1.8, [5.0, 0.0, -5.0])
+    assert np.array_equal(last[0], pb[0]) and np.array_equal(a.u, b.u) and a.time_s == b.time_s == 25.0
+    assert list(a.yaw_deg) == pytest.approx([5.0, 0.0, -5.0])
+    with pytest.raises(wflab.ConfigError) as e:
+        a.advance(0)
+    assert e.value.key == "steps"
