@@ -16,6 +16,7 @@ struct RunOptions {
   std::optional<std::string> ct;        // "--ct" text
   std::optional<std::string> yaw_deg;   // "--yaw" text
   std::optional<std::string> inputs;    // "--inputs" CSV
+  std::optional<std::string> inflow;    // "--inflow" CSV: a time-varying inflow (overrides the case's)
   std::optional<std::string> save_state;
   std::optional<std::string> load_state;
   std::optional<std::string> linear_solver;  // override of solver.linear_solver

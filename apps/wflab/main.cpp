@@ -26,6 +26,9 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--yaw", run.yaw_deg, "Yaw [deg] of every turbine, or a comma list; default 0");
   run_cmd->add_option("--inputs", run.inputs,
                       "Input schedule CSV: t_s,CT_1..CT_N,yaw_1_deg..yaw_N_deg (each row holds from its t_s)");
+  run_cmd->add_option("--inflow", run.inflow,
+                      "Time-varying inflow CSV: t_s,u_ms,v_ms or t_s,speed_ms,direction_deg (linear in time between rows; "
+                      "replaces the case's inflow.schedule)");
   run_cmd->add_option("--save-state", run.save_state, "Write the final flow state (checkpoint) to FILE");
   run_cmd->add_option("--load-state", run.load_state, "Start from a checkpoint (time continues from it)");
   run_cmd->add_option("--linear-solver", run.linear_solver, "Override solver.linear_solver: klu, eigen_lu, gmres");

@@ -19,6 +19,7 @@
 #include "wflab/io/case_json.hpp"
 #include "wflab/io/checkpoint.hpp"
 #include "wflab/io/controller_config.hpp"
+#include "wflab/io/inflow_schedule.hpp"
 #include "wflab/io/output.hpp"
 #include "wflab/io/snapshots.hpp"
 #include "wflab/io/suggest.hpp"
@@ -29,6 +30,7 @@ namespace wflab::cli {
 int run_command(const RunOptions& o) {
   // Everything the user gave is checked before anything is written.
   io::CaseConfig config = load_case(o.case_file);
+  if (o.inflow) config.model.inflow_schedule = io::read_inflow_csv(*o.inflow, "--inflow");
   if (o.linear_solver) {
     const auto& names = model::linear_solver_names();
     const auto it = std::find(names.begin(), names.end(), *o.linear_solver);

@@ -77,7 +77,7 @@ TEST_F(Cli, GoodRunWritesEveryOutput) {
   std::ifstream ts(path("out/timeseries.csv"));
   std::string header, line;
   std::getline(ts, header);
-  EXPECT_EQ(header, "t_s,P_total_W,P_1_W,P_2_W,U_1_ms,U_2_ms,CT_1,CT_2,yaw_1_deg,yaw_2_deg,update_s");
+  EXPECT_EQ(header, "t_s,P_total_W,P_1_W,P_2_W,U_1_ms,U_2_ms,CT_1,CT_2,yaw_1_deg,yaw_2_deg,inflow_u_ms,inflow_v_ms,update_s");
   int rows = 0;
   std::string first;
   while (std::getline(ts, line)) {
@@ -320,3 +320,32 @@ TEST_F(Cli, ControllersAreChosenByNameAndConfiguredStrictly) {
     EXPECT_TRUE(s["metrics"].contains(key)) << key;
   EXPECT_TRUE(s["bounds"].contains("max_abs_yaw_deg"));
 }
+
+namespace {
+TEST_F(Cli, InflowScheduleFromTheCommandLineIsRecordedAndBadRowsAreNamed) {
+  const auto c = small_case();
+  const auto f = write("inflow.csv", "t_s,speed_ms,direction_deg\n0,8,0\n4,10,0\n");
+  const Result r = run_cli("run --case " + c + " --duration 6 --inflow " + f + " --out " + path("out"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  std::ifstream ts(path("out/timeseries.csv"));
+  std::string header, line;
+  std::getline(ts, header);
+  EXPECT_NE(header.find(",inflow_u_ms,inflow_v_ms,update_s"), std::string::npos) << header;
+  std::vector<std::string> rows;
+  while (std::getline(ts, line)) rows.push_back(line);
+  ASSERT_EQ(rows.size(), 6u);
+  EXPECT_NE(rows[2].find(",9,0,"), std::string::npos) << rows[2];  // step 3 starts at t = 2: halfway up the ramp
+  EXPECT_NE(rows[5].find(",10,0,"), std::string::npos) << rows[5];
+  std::ifstream sum(path("out/summary.json"));
+  const auto j = nlohmann::json::parse(sum);
+  EXPECT_EQ(j["case"]["inflow"]["schedule"].size(), 2u);
+  fs::remove_all(path("out"));
+
+  const auto bad = write("bad.csv", "t_s,speed_ms,direction_deg\n0,8,0\n10,8,0\n5,-3,0\n");
+  expect_bad_input("run --case " + c + " --duration 6 --inflow " + bad, {"--inflow", "line 4", "column speed_ms", "-3"});
+  const auto order = write("order.csv", "t_s,u_ms,v_ms\n0,8,0\n10,8,0\n5,8,0\n");
+  expect_bad_input("run --case " + c + " --duration 6 --inflow " + order, {"line 4 column t_s", "5", "strictly increasing"});
+  const auto dir = write("dir.csv", "t_s,speed_ms,direction_deg\n0,8,35\n");
+  expect_bad_input("run --case " + c + " --duration 6 --inflow " + dir, {"column direction_deg", "35", "20 deg"});
+}
+}  // namespace

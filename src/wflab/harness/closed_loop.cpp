@@ -11,7 +11,7 @@
 namespace wflab::harness {
 
 std::vector<std::string> extra_columns(const control::Controller& controller) {
-  std::vector<std::string> cols{"update_s"};
+  std::vector<std::string> cols{"inflow_u_ms", "inflow_v_ms", "update_s"};
   for (auto& s : controller.signal_names()) cols.push_back(s);
   return cols;
 }
@@ -81,14 +81,17 @@ ClosedLoopRecord run_closed_loop(model::WindFarmModel& plant, model::FlowState& 
     }
     enforce_bounds(q, setup.bounds, rec);
 
+    const auto [inflow_u, inflow_v] = plant.inflow_at(state.time_s);  // what step k uses (spec §10)
     const Stopwatch ps;
     out = plant.step(state, q);
     rec.plant_step_s.push_back(ps.seconds());
     rec.t_s.push_back(state.time_s);
     rec.p_total_w.push_back(out.total_power());
     rec.update_s.push_back(update_s);
-    extra[0] = update_s;
-    controller.signals(std::span<double>(extra).subspan(1));
+    extra[0] = inflow_u;
+    extra[1] = inflow_v;
+    extra[2] = update_s;
+    controller.signals(std::span<double>(extra).subspan(3));
     recorder.record(state.time_s, out, q, extra);
     if (observer) observer(k + 1, state, q);
     prev = std::move(q);

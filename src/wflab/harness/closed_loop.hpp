@@ -52,7 +52,8 @@ ClosedLoopRecord run_closed_loop(model::WindFarmModel& plant, model::FlowState& 
                                  io::TimeseriesRecorder& recorder, const ProgressCallback& progress = {},
                                  const StepObserver& observer = {});
 
-/// The extra timeseries columns of a closed-loop run: "update_s" then the controller's signals.
+/// The extra timeseries columns of a closed-loop run: "inflow_u_ms", "inflow_v_ms" (the inflow
+/// the step used, spec §10), "update_s", then the controller's signals.
 [[nodiscard]] std::vector<std::string> extra_columns(const control::Controller& controller);
 
 }  // namespace wflab::harness

@@ -19,6 +19,7 @@
 #include <utility>
 
 #include "wflab/io/case_schema.hpp"
+#include "wflab/io/inflow_schedule.hpp"
 #include "wflab/io/suggest.hpp"
 #include "wflab/model/grid.hpp"
 #include "wflab/model/layout.hpp"
@@ -126,6 +127,7 @@ class CaseChecker {
     check_ramp();
     check_grid_size();
     check_turbines();
+    for (auto& i : check_inflow_schedule(c_.model.inflow_schedule, "inflow.schedule")) issues_.push_back(std::move(i));
     return std::move(issues_);
   }
 
@@ -410,6 +412,7 @@ class CaseReader {
       if (auto s = read_string(n, "name", "case name")) c.name = *s;
     }
     for (const auto& s : detail::case_sections()) read_section(root, s, c);
+    read_inflow_schedule(root, c);
     read_farm(root, c);
     return c;
   }
@@ -624,7 +627,9 @@ class CaseReader {
       mark_section_unusable(s.name);
       return;
     }
-    check_keys(node, name, keys, "in " + name);
+    std::vector<std::string> allowed = keys;
+    if (s.name == "inflow") allowed.insert(allowed.end(), {"schedule", "schedule_file"});  // not scalars: read_inflow_schedule
+    check_keys(node, name, allowed, "in " + name);
     for (const auto& f : detail::case_fields()) {
       if (f.section != s.name) continue;
       const YAML::Node v = node[std::string(f.key)];
@@ -634,6 +639,85 @@ class CaseReader {
       }
       read_field(v, f, c);
     }
+  }
+
+  // inflow.schedule: [{t_s, u_ms, v_ms} or {t_s, speed_ms, direction_deg}, ...], or
+  // inflow.schedule_file: a CSV (io/inflow_schedule.hpp), relative to the case file's folder.
+  void read_inflow_schedule(const YAML::Node& root, CaseConfig& c) {
+    const YAML::Node inflow = root["inflow"];
+    if (!inflow || !inflow.IsMap()) return;
+    const YAML::Node list = inflow["schedule"];
+    const YAML::Node file = inflow["schedule_file"];
+    const std::string what = "the inflow schedule, a list of {t_s, u_ms, v_ms} or {t_s, speed_ms, direction_deg}";
+    if (list && file) {
+      add("inflow.schedule_file", as_written(file), "either inflow.schedule or inflow.schedule_file, not both");
+      return;
+    }
+    if (file) {
+      const auto path = read_string(file, "inflow.schedule_file", "inflow schedule CSV file");
+      if (!path) return;
+      std::filesystem::path p(*path);
+      if (p.is_relative()) p = std::filesystem::path(source_).parent_path() / p;
+      try {
+        c.model.inflow_schedule = read_inflow_csv(p.string(), "inflow.schedule_file");
+      } catch (const ConfigError& e) {
+        for (const auto& i : e.issues()) add(i.key, i.value, i.allowed);
+      }
+      return;
+    }
+    if (!list) return;
+    if (!list.IsSequence() || list.size() == 0) {
+      add("inflow.schedule", as_written(list), what + " with at least one point");
+      return;
+    }
+    for (std::size_t r = 0; r < list.size(); ++r) {
+      const YAML::Node e = list[r];
+      const std::string path = "inflow.schedule[" + std::to_string(r) + "]";
+      if (!e.IsMap()) {
+        add(path, as_written(e), "a point {t_s, u_ms, v_ms} or {t_s, speed_ms, direction_deg}, got " + kind_of(e));
+        continue;
+      }
+      const bool polar = e["speed_ms"] || e["direction_deg"];
+      check_keys(e, path, polar ? std::vector<std::string>{"t_s", "speed_ms", "direction_deg"}
+                                : std::vector<std::string>{"t_s", "u_ms", "v_ms"},
+                 "in an inflow point");
+      double t = 0, a = 0, b = 0;
+      bool ok = read_member(e, path, "t_s", "time [s]", true, t);
+      if (polar) {
+        ok = read_member(e, path, "speed_ms", "wind speed [m/s]", true, a) && ok;
+        ok = read_member(e, path, "direction_deg", "wind direction [deg]", false, b) && ok;
+        if (!ok) continue;
+        if (!(a > 0)) {
+          add(path + ".speed_ms", format_real(a), "a wind speed > 0 m/s");
+          continue;
+        }
+        if (std::abs(b) > kMaxInflowDirectionDeg) {
+          add(path + ".direction_deg", format_real(b),
+              "a direction within +-" + format_real(kMaxInflowDirectionDeg) + " deg (the lateral boundaries are open, spec §10)");
+          continue;
+        }
+        c.model.inflow_schedule.points.push_back(inflow_point_from_speed(t, a, b));
+      } else {
+        ok = read_member(e, path, "u_ms", "inflow u [m/s]", true, a) && ok;
+        ok = read_member(e, path, "v_ms", "inflow v [m/s]", false, b) && ok;
+        if (ok) c.model.inflow_schedule.points.push_back({t, a, b});
+      }
+    }
+  }
+
+  // A real member of a mapping; false (and an issue, if required) when missing or malformed.
+  bool read_member(const YAML::Node& map, const std::string& path, const std::string& key, std::string_view what,
+                   bool required, double& out) {
+    const YAML::Node n = map[key];
+    if (!n) {
+      if (required) add(path + "." + key, "", std::string(what) + ": required key is missing");
+      return !required;
+    }
+    if (auto v = read_real(n, path + "." + key, what)) {
+      out = *v;
+      return true;
+    }
+    return false;
   }
 
   void read_farm(const YAML::Node& root, CaseConfig& c) {
@@ -815,6 +899,11 @@ std::string case_to_yaml(const CaseConfig& config) {
       if (f.section == s.name)
         out += "  " + std::string(f.key) + ": " + value_text(config, f) + "\n";
     }
+    if (s.name == "inflow" && !config.model.inflow_schedule.empty()) {
+      out += "  schedule:\n";
+      for (const auto& p : config.model.inflow_schedule.points)
+        out += "    - {t_s: " + format_real(p.t_s) + ", u_ms: " + format_real(p.u) + ", v_ms: " + format_real(p.v) + "}\n";
+    }
   }
   out += "farm:\n";
   if (config.model.turbines.empty()) {
@@ -836,6 +925,9 @@ std::uint64_t physics_fingerprint(const model::ModelParams& params) {
   CaseConfig c;
   c.name = "fingerprint";
   c.model = params;
+  // An inflow schedule drives a state but is not part of it: a greedy spin-up's checkpoint
+  // starts a run of the same farm under a time-varying inflow.
+  c.model.inflow_schedule = {};
   return fingerprint_bytes(case_to_yaml(c));
 }
 

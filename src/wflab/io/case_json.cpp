@@ -23,6 +23,11 @@ nlohmann::json case_to_json(const CaseConfig& config) {
   for (const auto& f : detail::case_fields()) {
     j[std::string(f.section)][std::string(f.key)] = std::visit(Value{config}, f.member);
   }
+  if (!config.model.inflow_schedule.empty()) {
+    nlohmann::json pts = nlohmann::json::array();
+    for (const auto& p : config.model.inflow_schedule.points) pts.push_back({{"t_s", p.t_s}, {"u_ms", p.u}, {"v_ms", p.v}});
+    j["inflow"]["schedule"] = std::move(pts);
+  }
   nlohmann::json turbines = nlohmann::json::array();
   for (const auto& t : config.model.turbines) turbines.push_back({{"x_m", t.x}, {"y_m", t.y}});
   j["farm"]["turbines"] = std::move(turbines);

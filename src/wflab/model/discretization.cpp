@@ -24,7 +24,8 @@ Discretization::Discretization(const Grid& grid, const ModelParams& params, std:
       params_(params),
       rotors_(std::move(rotors)),
       actuator_{params.rho, params.force_scale, params.power_scale, params.rotor_diameter},
-      mixing_length_(mixing_length_field(grid, params)),
+      mixing_length_angle_(mixing_length_angle(params.u_inf, params.v_inf)),
+      mixing_length_(mixing_length_field(grid, params, mixing_length_angle_)),
       m_(params.rho * grid.dx() * grid.dy() / (params.dt / 2.0)),  // tau = h/2 (spec §2.4)
       rhs_(grid.n()),
       source_(static_cast<std::size_t>(grid.nu() + grid.nv()), 0.0) {
@@ -109,6 +110,7 @@ void Discretization::build_pattern() {
 void Discretization::assemble(std::span<const double> u, std::span<const double> v,
                               std::span<const double> u_time, std::span<const double> v_time,
                               bool with_time_term, const TurbineCommands& commands) {
+  update_mixing_length(u, v);
   const int nx = grid_.nx();
   const int ny = grid_.ny();
   const double dx = grid_.dx();
@@ -191,6 +193,14 @@ void Discretization::assemble(std::span<const double> u, std::span<const double>
     }
   }
   add_turbine_sources(u, v, commands);
+}
+
+void Discretization::update_mixing_length(std::span<const double> u, std::span<const double> v) {
+  const int c = grid_.field(1, 1);  // the inflow corner (spec §10: never overwritten by a ghost update)
+  const double theta = mixing_length_angle(u[c], v[c]);
+  if (theta == mixing_length_angle_) return;
+  mixing_length_angle_ = theta;
+  mixing_length_ = mixing_length_field(grid_, params_, theta);
 }
 
 void Discretization::add_turbine_sources(std::span<const double> u, std::span<const double> v,

@@ -39,6 +39,11 @@ class Discretization {
   [[nodiscard]] solver::SaddlePointBlocks blocks() const noexcept {
     return {grid_.nu() + grid_.nv(), grid_.np()};
   }
+  /// Rebuilds the mixing-length field if the inflow direction of the fields (u, v) — the angle
+  /// tan(v/u) at the inflow corner (1, 1) — differs from the one it was built for (spec §10: a
+  /// direction schedule rotates it; a constant or speed-only inflow never rebuilds it).
+  /// assemble() calls it; a user of mixing_length() without assemble() calls it first.
+  void update_mixing_length(std::span<const double> u, std::span<const double> v);
   /// Mixing-length field l [m] (spec §3), field-array indexing.
   [[nodiscard]] const std::vector<double>& mixing_length() const noexcept { return mixing_length_; }
   /// Time-term coefficient m = ρΔxΔy/tau with tau = h/2 [kg/s].
@@ -57,6 +62,7 @@ class Discretization {
   ModelParams params_;
   std::vector<RotorCells> rotors_;
   ActuatorParams actuator_;
+  double mixing_length_angle_;  // the frame angle mixing_length_ was built for
   std::vector<double> mixing_length_;
   double m_;
   solver::SparseMatrix matrix_;

@@ -4,6 +4,8 @@
 #include <cmath>
 
 #include "wflab/core/assert.hpp"
+#include "wflab/core/error.hpp"
+#include "wflab/model/mixing_length.hpp"
 #include "wflab/model/turbine.hpp"
 #include "wflab/model/wind_farm_model.hpp"
 
@@ -127,6 +129,26 @@ Linearization::Linearization(const Grid& grid, const ModelParams& params, std::v
   const int nvel = grid_.nu() + grid_.nv();
   const int nt = num_turbines();
 
+  // Cells whose mixing-length terms are in the patterns: where l != 0 for the case's inflow and,
+  // if the inflow schedule turns the direction (spec §10: l is then rebuilt), every cell that l
+  // can reach for any direction (within d_upper and half a rotor of a turbine, plus the 3x3
+  // kernel's reach). Without a turning schedule the patterns are exactly those of l's support.
+  {
+    const auto& lm0 = disc_.mixing_length();
+    lm_mask_.assign(lm0.size(), 0);
+    for (std::size_t f = 0; f < lm0.size(); ++f) lm_mask_[f] = lm0[f] != 0.0;
+    const double angle0 = mixing_length_angle(params_.u_inf, params_.v_inf);
+    bool turning = false;
+    for (const auto& p : params_.inflow_schedule.points) turning = turning || mixing_length_angle(p.u, p.v) != angle0;
+    if (turning) {
+      const double reach = std::hypot(params_.d_upper, params_.rotor_diameter / 2) + std::hypot(grid_.dx(), grid_.dy());
+      for (int i = 1; i <= nx; ++i)
+        for (int j = 1; j <= ny; ++j)
+          for (const auto& t : params_.turbines)
+            if (std::hypot(grid_.x_mid(i) - t.x, grid_.y(j) - t.y) < reach) lm_mask_[static_cast<std::size_t>(grid_.field(i, j))] = 1;
+    }
+  }
+
   // Which unknown each field value is (spec §1.3) or copies through the ghost update (spec
   // §5.4): u[i][1], u[i][Ny] copy the rows 2, Ny-1 for i >= 3 and u[Nx][·] copies u[Nx-1][·];
   // v[I][1], v[I][2] copy row 3 and v[I][Ny] row Ny-1 for I >= 2, v[Nx][·] copies v[Nx-1][·].
@@ -205,6 +227,19 @@ Linearization::Linearization(const Grid& grid, const ModelParams& params, std::v
   steady_.from_je = slot_map(je_.matrix, steady_.matrix);
 }
 
+void Linearization::update_mixing_length(const FlowState& at) {
+  disc_.update_mixing_length(at.u, at.v);  // the inflow direction of `at` (spec §10)
+  const auto& lm = disc_.mixing_length();
+  for (std::size_t f = 0; f < lm.size(); ++f) {
+    if (lm[f] != 0.0 && !lm_mask_[f])
+      throw ConfigError("inflow direction", std::to_string(std::atan2(at.v[static_cast<std::size_t>(grid_.field(1, 1))],
+                                                                      at.u[static_cast<std::size_t>(grid_.field(1, 1))]) *
+                                                           180.0 / 3.14159265358979323846) + " deg",
+                        "a direction of the case's inflow or its inflow.schedule (a linearisation's patterns cover the "
+                        "mixing length of those directions only)");
+  }
+}
+
 void Linearization::check_point(const FlowState& at, const TurbineCommands& commands) const {
   WFLAB_DEMAND(at.u.size() == static_cast<std::size_t>(grid_.field_size()));
   WFLAB_DEMAND(at.v.size() == at.u.size());
@@ -266,9 +301,9 @@ void Linearization::emit_convective(Sink& sink, const FlowState& at, const Eigen
       dv(r, i, j, cs);
       dv(r, i - 1, j, cs);
       // Mixing length: T_n = t |u[i][J+1] − u[i][J]|, T_s = t |u[i+1][J−1] − u[i+1][J]| (i+1 shift).
+      if (!lm_mask_[static_cast<std::size_t>(grid_.field(i, j))]) continue;
       const double l = lm[static_cast<std::size_t>(grid_.field(i, j))];
       const double t = l * l * tu;
-      if (t == 0.0) continue;
       if (n >= 0) {
         const double c = wn * t * sign_of(U(i, j + 1) - U(i, j));
         du(r, i, j + 1, c);
@@ -309,9 +344,9 @@ void Linearization::emit_convective(Sink& sink, const FlowState& at, const Eigen
       dv(r, i, j - 1, cs);
       dv(r, i, j, cs);
       // Mixing length: T_e = t |v[I+1][j] − v[I][j]|, T_w = t |v[I−1][j] − v[I][j]|.
+      if (!lm_mask_[static_cast<std::size_t>(grid_.field(i, j))]) continue;
       const double l = lm[static_cast<std::size_t>(grid_.field(i, j))];
       const double t = l * l * tv;
-      if (t == 0.0) continue;
       if (e >= 0) {
         const double c = we * t * sign_of(V(i + 1, j) - V(i, j));
         dv(r, i + 1, j, c);
@@ -356,9 +391,9 @@ void Linearization::emit_rhs(Sink& sink, const FlowState& at, const TurbineComma
     const double c = V(1, j) * hy * step_of(fw);
     du(r, 2, j, c);
     du(r, 2, j - 1, c);
+    if (!lm_mask_[static_cast<std::size_t>(grid_.field(2, j))]) continue;
     const double l = lm[static_cast<std::size_t>(grid_.field(2, j))];
     const double t = l * l * tv;
-    if (t == 0.0) continue;
     const double ct = V(1, j) * t * sign_of(V(1, j) - V(2, j));
     dv(r, 1, j, ct);
     dv(r, 2, j, -ct);
@@ -446,6 +481,7 @@ void Linearization::emit_power(Sink& sink, const FlowState& at, const TurbineCom
 const SparseMatrix& Linearization::assemble_convective_jacobian(const FlowState& at, const Eigen::VectorXd& y) {
   WFLAB_DEMAND(at.u.size() == static_cast<std::size_t>(grid_.field_size()) && at.v.size() == at.u.size());
   WFLAB_DEMAND(y.size() == grid_.n());
+  update_mixing_length(at);
   ValueSink sink(je_);
   emit_convective(sink, at, y);
   return je_.matrix;
@@ -453,6 +489,7 @@ const SparseMatrix& Linearization::assemble_convective_jacobian(const FlowState&
 
 const SparseMatrix& Linearization::assemble_rhs_jacobian(const FlowState& at, const TurbineCommands& commands) {
   check_point(at, commands);
+  update_mixing_length(at);
   ValueSink sink(db_);
   emit_rhs(sink, at, commands);
   return db_.matrix;

@@ -141,6 +141,9 @@ class Linearization {
   void emit_power(Sink& sink, const FlowState& at, const TurbineCommands& commands) const;
 
   void check_point(const FlowState& at, const TurbineCommands& commands) const;
+  /// The mixing length for the inflow direction of `at`; @throws ConfigError if it reaches a cell
+  /// outside lm_mask_ (a direction the case's inflow and schedule do not have).
+  void update_mixing_length(const FlowState& at);
 
   Grid grid_;
   ModelParams params_;
@@ -155,6 +158,7 @@ class Linearization {
     bool lateral;  // v row (S_y) or u row (S_x)
   };
   std::vector<Source> sources_;
+  std::vector<char> lm_mask_;  // field cells whose mixing-length terms the patterns hold
 
   TapedMatrix je_;
   TapedMatrix db_;

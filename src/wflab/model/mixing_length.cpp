@@ -5,10 +5,13 @@
 namespace wflab::model {
 
 std::vector<double> mixing_length_field(const Grid& grid, const ModelParams& params) {
+  // WFSim writes tan, not atan (spec §3 item 1); identical for the benchmark (v_inf = 0).
+  return mixing_length_field(grid, params, mixing_length_angle(params.u_inf, params.v_inf));
+}
+
+std::vector<double> mixing_length_field(const Grid& grid, const ModelParams& params, double theta) {
   const int nx = grid.nx();
   const int ny = grid.ny();
-  // WFSim writes tan, not atan (spec §3 item 1); identical for the benchmark (v_inf = 0).
-  const double theta = std::tan(params.v_inf / params.u_inf);
   const double c = std::cos(theta);
   const double s = std::sin(theta);
   const double half_d = params.rotor_diameter / 2;

@@ -1,5 +1,6 @@
 #pragma once
 /// @file Static mixing-length field of the turbulence model (spec/wfsim-model.md §3).
+#include <cmath>
 #include <vector>
 
 #include "wflab/model/grid.hpp"
@@ -12,5 +13,12 @@ namespace wflab::model {
 /// frame rotated by theta = tan(v_inf/u_inf) (sic), summed over turbines, then correlated with
 /// the 3x3 disk kernel (MATLAB fspecial('disk',1)) with zero padding.
 [[nodiscard]] std::vector<double> mixing_length_field(const Grid& grid, const ModelParams& params);
+
+/// The same in the frame rotated by `theta` [rad] (the inflow direction of a time-varying
+/// inflow, spec §10: theta = tan(v/u) of the inflow at that time).
+[[nodiscard]] std::vector<double> mixing_length_field(const Grid& grid, const ModelParams& params, double theta);
+
+/// WFSim's rotation angle of the mixing-length frame for an inflow (u, v): tan(v/u) (sic, spec §3).
+[[nodiscard]] inline double mixing_length_angle(double u, double v) { return std::tan(v / u); }
 
 }  // namespace wflab::model

@@ -5,6 +5,8 @@
 #include <string_view>
 #include <vector>
 
+#include "wflab/model/inflow.hpp"
+
 namespace wflab::model {
 
 /// Rotor centre of one turbine [m], in domain coordinates (x streamwise from the inflow).
@@ -29,6 +31,9 @@ struct ModelParams {
   double u_inf = 8.0;   ///< inflow u [m/s]
   double v_inf = 0.0;   ///< inflow v [m/s]
   double p_init = 0.0;  ///< initial pressure [Pa]
+  /// Time-varying inflow (spec §10); empty = the constant (u_inf, v_inf). With a schedule, step k
+  /// uses its value at the start of the step, and a run from uniform flow starts at its t = 0 value.
+  InflowSchedule inflow_schedule;
 
   double rotor_diameter = 126.4;  ///< D [m], same for all turbines
   double force_scale = 1.9;       ///< c_f, thrust scaling (spec §4.2)

@@ -68,9 +68,7 @@ SteadyReport SteadySolver::solve(WindFarmModel& model, FlowState& state, const T
       for (int b = 0; b <= o.max_backtracks && !accepted; ++b, lambda *= 0.5) {
         const Eigen::VectorXd x_new = it.x - lambda * dx_;
         if (!x_new.allFinite()) continue;
-        FlowState next = model.state_from_vector(x_new);
-        next.time_s = it.time_s;
-        next.step = it.step;
+        FlowState next = model.state_from_vector(x_new, it);
         const double r_new = relative_residual(next, q);
         if (!(r_new < r) && r_new > o.rel_tol) continue;
         step = lambda * dx_.head(nuv).cwiseAbs().maxCoeff();

@@ -1,5 +1,6 @@
 #include "wflab/model/wind_farm_model.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <string>
@@ -14,6 +15,8 @@ WindFarmModel::WindFarmModel(const ModelParams& params, const SolverOptions& opt
       options_(options),
       grid_(params.length_x, params.length_y, params.nx, params.ny),
       rotors_(locate_rotors(grid_, params)),
+      divergence_speed_(kDivergenceSpeedFactor *
+                        std::max({std::hypot(params.u_inf, params.v_inf), params.inflow_schedule.max_speed(), 1.0})),
       disc_(grid_, params, rotors_),
       solver_(solver::make_linear_solver(options)),
       solution_(grid_.n()) {
@@ -30,13 +33,26 @@ WindFarmModel::~WindFarmModel() = default;
 std::string_view WindFarmModel::solver_name() const { return solver_->name(); }
 solver::SolveStats WindFarmModel::last_solve_stats() const { return solver_->last_stats(); }
 
+std::pair<double, double> WindFarmModel::inflow_at(double t) const {
+  return params_.inflow_schedule.empty() ? std::pair{params_.u_inf, params_.v_inf} : params_.inflow_schedule.at(t);
+}
+
+void WindFarmModel::set_inflow(FlowState& s, double u, double v) const {
+  for (int j = 1; j <= grid_.ny(); ++j) {
+    s.u[static_cast<std::size_t>(grid_.field(1, j))] = u;
+    s.u[static_cast<std::size_t>(grid_.field(2, j))] = u;
+    s.v[static_cast<std::size_t>(grid_.field(1, j))] = v;
+  }
+}
+
 FlowState WindFarmModel::initial_state() const {
   FlowState s;
   s.nx = grid_.nx();
   s.ny = grid_.ny();
   const auto size = static_cast<std::size_t>(grid_.field_size());
-  s.u.assign(size, params_.u_inf);
-  s.v.assign(size, params_.v_inf);
+  const auto [u0, v0] = inflow_at(0.0);
+  s.u.assign(size, u0);
+  s.v.assign(size, v0);
   s.p.assign(size, params_.p_init);
   s.x = gather(s);
   return s;
@@ -98,6 +114,18 @@ void WindFarmModel::fields_from_solution(FlowState& s) const {
 FlowState WindFarmModel::state_from_vector(const Eigen::VectorXd& x) const {
   WFLAB_DEMAND(x.size() == grid_.n());
   FlowState s = initial_state();
+  s.x = x;
+  fields_from_solution(s);
+  return s;
+}
+
+FlowState WindFarmModel::state_from_vector(const Eigen::VectorXd& x, const FlowState& like) const {
+  WFLAB_DEMAND(x.size() == grid_.n() && like.u.size() == static_cast<std::size_t>(grid_.field_size()));
+  FlowState s = initial_state();
+  const int c = grid_.field(1, 1);
+  set_inflow(s, like.u[static_cast<std::size_t>(c)], like.v[static_cast<std::size_t>(c)]);
+  s.time_s = like.time_s;
+  s.step = like.step;
   s.x = x;
   fields_from_solution(s);
   return s;
@@ -168,7 +196,7 @@ void WindFarmModel::check_solution(const Eigen::VectorXd& x, const FlowState& st
   }
   // Divergence: a velocity far above the inflow speed (the scheme runs away long before it
   // produces a NaN or a negative a_P, and the powers of such a flow are meaningless).
-  const double limit = kDivergenceSpeedFactor * std::max(std::hypot(params_.u_inf, params_.v_inf), 1.0);
+  const double limit = divergence_speed_;
   const int nvel = grid_.nu() + grid_.nv();
   for (int r = 0; r < nvel; ++r) {
     if (std::abs(x[r]) <= limit) continue;
@@ -211,6 +239,10 @@ TurbineOutputs WindFarmModel::step(FlowState& state, const TurbineCommands& comm
   // `state` unchanged.
   FlowState& work = work_;
   work = state;
+  if (!params_.inflow_schedule.empty()) {  // the inflow at the start of the step (spec §10)
+    const auto [ub, vb] = params_.inflow_schedule.at(state.time_s);
+    set_inflow(work, ub, vb);
+  }
   if (max_it > 1) {
     u_time_ = state.u;
     v_time_ = state.v;

@@ -1,6 +1,7 @@
 #pragma once
 /// @file The WFSim flow model: advances any compatible FlowState by one time step (STYLE §3).
 #include <memory>
+#include <utility>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -40,7 +41,12 @@ class WindFarmModel {
   [[nodiscard]] std::string_view solver_name() const;
   [[nodiscard]] solver::SolveStats last_solve_stats() const;
 
-  /// Uniform initial fields u = u_inf, v = v_inf, p = p_init, t = 0 (spec §5.1).
+  /// The inflow (u, v) [m/s] that a step starting at time t uses: the schedule's value at t
+  /// (spec §10), or the case's constant inflow.
+  [[nodiscard]] std::pair<double, double> inflow_at(double t) const;
+
+  /// Uniform initial fields u = u_inf, v = v_inf, p = p_init, t = 0 (spec §5.1); with an inflow
+  /// schedule, its value at t = 0 (spec §10).
   [[nodiscard]] FlowState initial_state() const;
 
   /// Turbine power and rotor velocity from the fields of `state` with `commands` (spec §4.3).
@@ -73,11 +79,16 @@ class WindFarmModel {
   /// spec §5.2 is wanted.
   /// @pre x.size() == grid().n().
   [[nodiscard]] FlowState state_from_vector(const Eigen::VectorXd& x) const;
+  /// The same with the inflow columns (u[1][·], u[2][·], v[1][·]) and time of `like`, for a state
+  /// under a time-varying inflow.
+  [[nodiscard]] FlowState state_from_vector(const Eigen::VectorXd& x, const FlowState& like) const;
 
  private:
   void scatter(const Eigen::VectorXd& x, FlowState& state) const;
   void update_ghosts(FlowState& state) const;
   void check_system(long k, double t_next) const;
+  /// Sets the inflow columns of `s` to (u, v) (spec §10 items 1–2).
+  void set_inflow(FlowState& s, double u, double v) const;
   /// Fields from state.x: scatter, then ghost update (the inflow entries are left as they are).
   void fields_from_solution(FlowState& state) const;
   void check_solution(const Eigen::VectorXd& x, const FlowState& state) const;
@@ -87,6 +98,7 @@ class WindFarmModel {
   SolverOptions options_;
   Grid grid_;
   std::vector<RotorCells> rotors_;
+  double divergence_speed_;  // kDivergenceSpeedFactor x the largest inflow speed (at least 1 m/s)
   Discretization disc_;
   std::unique_ptr<solver::LinearSolver> solver_;
   Eigen::VectorXd solution_;      // scratch: X* of the current solve
