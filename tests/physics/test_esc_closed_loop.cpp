@@ -47,7 +47,9 @@ EscRun esc_run() {
     harness::Estimator estimator("perfect");
     io::TimeseriesRecorder recorder(kN, harness::extra_columns(esc));
     r.rec = harness::run_closed_loop(plant, state, esc, estimator, setup, kSteps, recorder);
-    const std::size_t first = 2 + 4 * kN + 1;  // after t, P_total, P, U, CT, yaw and update_s
+    const auto names = recorder.column_names();  // the signals follow update_s
+    const std::size_t first =
+        static_cast<std::size_t>(std::find(names.begin(), names.end(), "update_s") - names.begin()) + 1;
     for (std::size_t k = 0; k < recorder.n_rows(); ++k) {
       const auto row = recorder.row(k);
       r.signals.emplace_back(row.begin() + static_cast<std::ptrdiff_t>(first), row.end());
