@@ -1,4 +1,7 @@
+#include <algorithm>
 #include <cstdio>
+#include <string>
+#include <vector>
 
 #include "commands.hpp"
 #include "wflab/core/error.hpp"
@@ -27,11 +30,50 @@ int check_config_command(const std::string& case_file) {
               g.ny(), g.dx(), g.dy(), g.n(), g.nu(), g.nv(), g.np());
   std::printf("  %zu turbines, D = %g m, linear solver %s\n", c.model.turbines.size(),
               c.model.rotor_diameter, std::string(model::to_string(c.solver.linear_solver)).c_str());
+  const double d = c.model.rotor_diameter;
+  std::printf("  domain %g m x %g m = %.3g D x %.3g D, cells %.3g D x %.3g D (%.3g cells across a rotor)\n",
+              g.length_x(), g.length_y(), g.length_x() / d, g.length_y() / d, g.dx() / d, g.dy() / d, d / g.dy());
+  if (!c.model.inflow_schedule.empty())
+    std::printf("  inflow schedule: %zu points, t = %g .. %g s\n", c.model.inflow_schedule.points.size(),
+                c.model.inflow_schedule.points.front().t_s, c.model.inflow_schedule.points.back().t_s);
   const auto rotors = model::locate_rotors(g, c.model);
   for (std::size_t t = 0; t < rotors.size(); ++t) {
-    std::printf("  T%zu at (%g, %g) m: column %d, rotor rows %d..%d\n", t + 1, c.model.turbines[t].x,
-                c.model.turbines[t].y, rotors[t].column, rotors[t].j_lo, rotors[t].j_hi);
+    std::printf("  T%zu at (%g, %g) m: column %d, rotor rows %d..%d (%d cells)\n", t + 1, c.model.turbines[t].x,
+                c.model.turbines[t].y, rotors[t].column, rotors[t].j_lo, rotors[t].j_hi, rotors[t].count());
   }
+  // Resolution warnings: legal cases that are likely not what the user wants.
+  std::vector<std::string> warnings;
+  char buf[256];
+  if (!rotors.empty() && d / g.dy() < 2.0 - 1e-9) {
+    std::snprintf(buf, sizeof buf, "a rotor spans %.3g cells in y (< 2): the wake's shape is resolved coarsely", d / g.dy());
+    warnings.emplace_back(buf);
+  }
+  if (!rotors.empty() && g.dx() > d / 2 + 1e-9) {
+    std::snprintf(buf, sizeof buf, "dx = %.3g D (> 0.5 D): the wake recovery between rows is resolved coarsely", g.dx() / d);
+    warnings.emplace_back(buf);
+  }
+  double x_min = 1e300, x_max = -1e300, y_min = 1e300, y_max = -1e300;
+  for (const auto& t : c.model.turbines)
+    x_min = std::min(x_min, t.x), x_max = std::max(x_max, t.x), y_min = std::min(y_min, t.y), y_max = std::max(y_max, t.y);
+  if (!rotors.empty()) {
+    const double lateral = std::min(y_min, g.length_y() - y_max) / d;
+    const double upstream = x_min / d, downstream = (g.length_x() - x_max) / d;
+    std::printf("  margins: %.3g D upstream, %.3g D downstream, %.3g D to the nearest lateral edge\n", upstream, downstream,
+                lateral);
+    if (lateral < 2.0 - 1e-9) {
+      std::snprintf(buf, sizeof buf, "a turbine is %.3g D from a lateral edge (< 2 D): the open lateral boundary is close to its wake", lateral);
+      warnings.emplace_back(buf);
+    }
+    if (upstream < 2.0 - 1e-9) {
+      std::snprintf(buf, sizeof buf, "the first row is %.3g D from the inflow (< 2 D): its induction reaches the inflow boundary", upstream);
+      warnings.emplace_back(buf);
+    }
+    if (downstream < 3.0 - 1e-9) {
+      std::snprintf(buf, sizeof buf, "the last row is %.3g D from the outlet (< 3 D): its wake leaves through the outlet early", downstream);
+      warnings.emplace_back(buf);
+    }
+  }
+  for (const auto& w : warnings) std::printf("  warning: %s\n", w.c_str());
   return 0;
 }
 

@@ -18,6 +18,7 @@
 #include <sstream>
 #include <utility>
 
+#include "wflab/io/case_layout.hpp"
 #include "wflab/io/case_schema.hpp"
 #include "wflab/io/inflow_schedule.hpp"
 #include "wflab/io/suggest.hpp"
@@ -850,7 +851,7 @@ CaseConfig parse_case_yaml(const std::string& text, const std::string& source_na
                       "the document is empty; a case needs at least the sections domain, inflow, "
                       "turbine and farm");
   }
-  const YAML::Node& root = docs.front();
+  YAML::Node root = docs.front();
   if (!root.IsMap()) {
     throw ConfigError(source_name, as_written(root),
                       "a case is a mapping with the keys " + join_names(detail::root_keys()) +
@@ -859,7 +860,10 @@ CaseConfig parse_case_yaml(const std::string& text, const std::string& source_na
 
   CaseReader reader(source_name);
   CaseConfig config;
+  std::vector<ConfigIssue> layout_issues;
   try {
+    detail::resolve_layout(root, layout_issues);  // grid farms, margin domains -> explicit keys
+    if (!layout_issues.empty()) throw ConfigError(std::move(layout_issues));  // the rest would be noise
     config = reader.read(root);
   } catch (const YAML::Exception& e) {
     throw ConfigError(source_name, "", std::string("could not be read: ") + e.what());
