@@ -5,7 +5,7 @@ ASAN      ?= build-asan
 CMAKE_ARGS ?=
 WERROR    ?= $(if $(CI),ON,OFF)
 
-.PHONY: all deps build test test-asan bench bench-micro bench-python clean
+.PHONY: all deps build test test-asan bench bench-micro bench-python bench-scaling clean
 
 all: build
 
@@ -49,6 +49,11 @@ bench-micro: build
 # on the paper case at the greedy state, into bench/out/python/; about a minute.
 bench-python: build
 	@PYTHONPATH=$(BUILD)/python /usr/bin/python3 bench/python/python_overhead.py --out bench/out/python
+
+# Plant step and SFO update time against grid size (paper farm, 50x25 .. 400x200) and turbine count
+# (3x3 .. 10x10 farms), fitted exponents and a log-log figure, into bench/out/scaling/.
+bench-scaling: build
+	@PYTHONPATH=$(BUILD)/python /usr/bin/python3 bench/scaling/scaling.py --out bench/out/scaling
 
 clean:
 	rm -rf $(BUILD) $(ASAN)

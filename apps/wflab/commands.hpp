@@ -38,6 +38,7 @@ struct BenchOptions {
   double spinup_s = 6000;              // greedy spin-up from uniform flow [s] (§4.1)
   double duration_scale = 1.0;         // multiplies every run length (rounded to whole steps)
   std::vector<std::string> durations;  // "label=seconds" overrides, after the scale
+  std::optional<std::string> scenario; // --scenario NAME: the controllers through a wind scenario
   bool quiet = false;
 };
 
@@ -47,6 +48,9 @@ struct BenchOptions {
 /// @throws ConfigError for a bad option (before anything runs or is written)
 /// @throws NumericalError if the spin-up fails (no run can start without it)
 int bench_command(const BenchOptions& options);
+/// `wflab bench --scenario NAME` (apps/wflab/scenario_bench.cpp): greedy, SFO, ESC, AMPC-RTI through
+/// cases/scenarios/NAME.yaml (next to the case file's folder) or a scenario file path.
+int scenario_bench_command(const BenchOptions& options);
 /// load_case_file, with the file's path in front of every validation issue's key.
 /// @throws ConfigError
 [[nodiscard]] io::CaseConfig load_case(const std::string& case_file);

@@ -55,6 +55,9 @@ int main(int argc, char** argv) {
   bench_cmd->add_option("--duration-scale", bench.duration_scale,
                         "Multiply every run length (greedy and ESC 40000, SFO 10000, ESC gain_yaw x10 20000, AMPC 1000 s)");
   bench_cmd->add_option("--duration", bench.durations, "Run length of one run: LABEL=SECONDS (repeatable)");
+  bench_cmd->add_option("--scenario", bench.scenario,
+                        "Run greedy, sfo, esc and ampc_rti through a wind scenario instead: NAME of cases/scenarios/NAME.yaml "
+                        "(next to the case's folder) or a file; writes OUT/scenario_results.{json,md}");
   bench_cmd->add_flag("--quiet", bench.quiet, "No progress on stderr");
 
   std::string check_file;
@@ -76,7 +79,7 @@ int main(int argc, char** argv) {
 
   try {
     if (*run_cmd) return cli::run_command(run);
-    if (*bench_cmd) return cli::bench_command(bench);
+    if (*bench_cmd) return bench.scenario ? cli::scenario_bench_command(bench) : cli::bench_command(bench);
     if (*check_cmd) return cli::check_config_command(check_file);
   } catch (const ConfigError& e) {
     std::fprintf(stderr, "wflab: error: %s\n", e.what());

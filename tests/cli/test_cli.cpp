@@ -349,3 +349,37 @@ TEST_F(Cli, InflowScheduleFromTheCommandLineIsRecordedAndBadRowsAreNamed) {
   expect_bad_input("run --case " + c + " --duration 6 --inflow " + dir, {"column direction_deg", "35", "20 deg"});
 }
 }  // namespace
+
+namespace {
+TEST_F(Cli, BenchScenarioRunsTheControllersThroughTheWindAndComparesEnergyWithGreedy) {
+  const auto c = small_case();
+  const auto s = write("ramp.yaml", "name: ramp\ndescription: test\nduration_s: 30\n"
+                                    "inflow:\n  schedule:\n    - {t_s: 0, u_ms: 8}\n    - {t_s: 10, u_ms: 8}\n    - {t_s: 20, u_ms: 9}\n");
+  const Result r = run_cli("bench --case " + c + " --scenario " + s + " --spinup 50 --only sfo,esc --quiet --out " + path("out"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  std::ifstream in(path("out/scenario_results.json"));
+  const auto j = nlohmann::json::parse(in);
+  ASSERT_EQ(j["runs"].size(), 3u);  // greedy always, then the ones asked for
+  EXPECT_EQ(j["runs"][0]["label"], "greedy");
+  EXPECT_EQ(j["runs"][0]["energy_gain_pct"].get<double>(), 0.0);
+  EXPECT_EQ(j["scenario"]["starts_at_s"].get<double>(), 50.0);
+  for (const auto& run : j["runs"]) {
+    EXPECT_EQ(run["status"], "ok") << run.dump();
+    EXPECT_GT(run["energy_MWh"].get<double>(), 0.0);
+  }
+  // Each run is a normal run folder whose timeseries carries the scenario's inflow, moved to t = 50 s.
+  std::ifstream ts(path("out/sfo/timeseries.csv"));
+  std::string header, line, last;
+  std::getline(ts, header);
+  while (std::getline(ts, line)) last = line;
+  EXPECT_NE(header.find("inflow_u_ms"), std::string::npos);
+  EXPECT_NE(last.find(",9,0,"), std::string::npos) << last;  // t = 79 s: after the ramp
+  EXPECT_TRUE(fs::exists(path("out/scenario_results.md")));
+  fs::remove_all(path("out"));
+
+  expect_bad_input("bench --case " + c + " --scenario " + s + " --only sfoo", {"--only", "sfoo", "did you mean"});
+  const auto bad = write("bad.yaml", "name: bad\nduration_s: -3\ninflow:\n  schedule:\n    - {t_s: 10, u_ms: 8}\n    - {t_s: 5, u_ms: 8}\n");
+  expect_bad_input("bench --case " + c + " --scenario " + bad, {"duration_s", "-3", "inflow.schedule[1].t_s", "5"});
+  expect_bad_input("bench --case " + c + " --scenario no_such_scenario", {"no_such_scenario", "no such scenario file"});
+}
+}  // namespace

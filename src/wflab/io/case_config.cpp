@@ -21,6 +21,7 @@
 #include "wflab/io/case_layout.hpp"
 #include "wflab/io/case_schema.hpp"
 #include "wflab/io/inflow_schedule.hpp"
+#include "wflab/io/scenario.hpp"
 #include "wflab/io/suggest.hpp"
 #include "wflab/model/grid.hpp"
 #include "wflab/model/layout.hpp"
@@ -421,6 +422,34 @@ class CaseReader {
   [[nodiscard]] std::vector<ConfigIssue>& issues() { return issues_; }
   [[nodiscard]] const Provenance& provenance() const { return prov_; }
 
+  // A scenario file (io/scenario.hpp): its inflow section is the case file's schedule.
+  Scenario read_scenario(const YAML::Node& root) {
+    Scenario s;
+    s.name = default_name();
+    check_keys(root, "", {"name", "description", "duration_s", "inflow"}, "at the top level of a scenario");
+    if (const YAML::Node n = root["name"]; n)
+      if (auto v = read_string(n, "name", "scenario name")) s.name = *v;
+    if (const YAML::Node n = root["description"]; n)
+      if (auto v = read_string(n, "description", "scenario description")) s.description = *v;
+    double d = 0;
+    if (read_member(root, "", "duration_s", "scenario length [s]", true, d)) {
+      if (!(d > 0)) add("duration_s", format_real(d), "scenario length [s]: must be > 0");
+      s.duration_s = d;
+    }
+    const YAML::Node inflow = root["inflow"];
+    if (!inflow || !inflow.IsMap()) {
+      add("inflow", inflow ? as_written(inflow) : "", "a mapping with schedule (a list of points) or schedule_file");
+      return s;
+    }
+    check_keys(inflow, "inflow", {"schedule", "schedule_file"}, "in inflow");
+    if (!inflow["schedule"] && !inflow["schedule_file"]) add("inflow.schedule", "", "required: the scenario's inflow points");
+    CaseConfig c;
+    read_inflow_schedule(root, c);
+    s.inflow = c.model.inflow_schedule;
+    for (auto& i : check_inflow_schedule(s.inflow, "inflow.schedule")) issues_.push_back(std::move(i));
+    return s;
+  }
+
  private:
   std::string source_;
   std::vector<ConfigIssue> issues_;
@@ -710,11 +739,12 @@ class CaseReader {
   bool read_member(const YAML::Node& map, const std::string& path, const std::string& key, std::string_view what,
                    bool required, double& out) {
     const YAML::Node n = map[key];
+    const std::string full = path.empty() ? key : path + "." + key;
     if (!n) {
-      if (required) add(path + "." + key, "", std::string(what) + ": required key is missing");
+      if (required) add(full, "", std::string(what) + ": required key is missing");
       return !required;
     }
-    if (auto v = read_real(n, path + "." + key, what)) {
+    if (auto v = read_real(n, full, what)) {
       out = *v;
       return true;
     }
@@ -877,6 +907,28 @@ CaseConfig parse_case_yaml(const std::string& text, const std::string& source_na
     throw ConfigError(std::move(issues));
   }
   return config;
+}
+
+Scenario load_scenario_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ConfigError(path, "", "no such scenario file (or it cannot be read)");
+  std::ostringstream text;
+  text << in.rdbuf();
+  YAML::Node root;
+  try {
+    root = YAML::Load(text.str());
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(path, "", "not valid YAML: " + e.msg + (e.mark.is_null() ? "" : " at line " + std::to_string(e.mark.line + 1)));
+  }
+  if (!root.IsMap()) throw ConfigError(path, as_written(root), "a scenario is a mapping with name, duration_s and inflow");
+  CaseReader reader(path);
+  Scenario s = reader.read_scenario(root);
+  if (!reader.issues().empty()) {
+    auto issues = reader.issues();
+    for (auto& i : issues) i.key = path + ": " + i.key;
+    throw ConfigError(std::move(issues));
+  }
+  return s;
 }
 
 CaseConfig load_case_file(const std::string& path) {
