@@ -1,4 +1,5 @@
-// wflab command-line interface (CLI11). Exit codes: 0 ok, 2 bad input, 3 numerical failure.
+// wflab command-line interface (CLI11). Exit codes: 0 ok, 2 bad input, 3 numerical failure,
+// 4 an output cannot be written, 5 internal error.
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <exception>
@@ -9,6 +10,8 @@
 namespace {
 constexpr int kExitBadInput = 2;
 constexpr int kExitNumerical = 3;
+constexpr int kExitIo = 4;
+constexpr int kExitInternal = 5;
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -87,9 +90,12 @@ int main(int argc, char** argv) {
   } catch (const NumericalError& e) {
     std::fprintf(stderr, "wflab: %s\nNo results were written.\n", e.what());
     return kExitNumerical;
+  } catch (const IoError& e) {
+    std::fprintf(stderr, "wflab: I/O failure: %s\n", e.what());
+    return kExitIo;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "wflab: internal error: %s\n", e.what());
-    return 1;
+    return kExitInternal;
   }
   return 0;
 }

@@ -102,6 +102,8 @@ int run_command(const RunOptions& o) {
       std::fprintf(stderr, "wflab run: the %zu steps before the failure: %s\n", failed.steps_recorded, failed.steps_file->c_str());
     if (!o.quiet && failed.snapshots_dir)
       std::fprintf(stderr, "wflab run: %zu snapshots before the failure: %s\n", failed.snapshots, failed.snapshots_dir->c_str());
+    if (!failed.snapshots_error.empty())
+      std::fprintf(stderr, "wflab run: the snapshots before the failure could not be kept: %s\n", failed.snapshots_error.c_str());
     throw;
   }
   progress.finish();

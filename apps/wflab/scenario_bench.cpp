@@ -107,7 +107,7 @@ int scenario_bench_command(const BenchOptions& o) {
   std::error_code ec;
   fs::create_directories(out, ec);
   if (ec || !fs::is_directory(out))
-    throw ConfigError("--out", o.out_dir, "a folder that exists or can be created (" + ec.message() + ")");
+    throw IoError(o.out_dir, "the output folder cannot be created (" + (ec ? ec.message() : std::string("not a folder")) + ")");
 
   // (a) the greedy spin-up at the case's constant inflow.
   const std::size_t total = plan.size() + 1;

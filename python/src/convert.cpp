@@ -123,6 +123,10 @@ void register_errors(py::module_&) {
       }
       py::object inst = cls(py::str(e.what()), issues);
       PyErr_SetObject(cls.ptr(), inst.ptr());
+    } catch (const IoError& e) {
+      py::object cls = py::module_::import("wflab.errors").attr("IoError");
+      py::object inst = cls(py::str(e.what()), e.path(), e.reason());
+      PyErr_SetObject(cls.ptr(), inst.ptr());
     } catch (const NumericalError& e) {
       py::object cls = py::module_::import("wflab.errors").attr("NumericalError");
       py::object inst = cls(py::str(e.what()), e.step(), e.time_s(), e.where(), e.detail());

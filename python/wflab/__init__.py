@@ -10,9 +10,9 @@ package adds the closed loop from Python (closed_loop.py), a reinforcement-learn
 (env.py) and the figures (plots.py). Exceptions: wflab.ConfigError (a ValueError: bad input,
 naming key, value and what is allowed) and wflab.NumericalError (step, time_s, where).
 """
-from .errors import ConfigError, NumericalError
+from .errors import ConfigError, IoError, NumericalError
 from ._wflab import Case, Simulator, SteadyFarm, controller_names, __version__, git_commit, build_type
 from .closed_loop import RunResult, run_closed_loop
 
 __all__ = ["Case", "Simulator", "SteadyFarm", "run_closed_loop", "RunResult", "controller_names",
-           "ConfigError", "NumericalError", "__version__"]
+           "ConfigError", "IoError", "NumericalError", "__version__"]

@@ -29,3 +29,13 @@ class NumericalError(RuntimeError):
         self.time_s = time_s
         self.where = where
         self.detail = detail
+
+
+class IoError(OSError):
+    """An output that cannot be written (a folder that cannot be created, a full disk, no
+    permission): ``path`` and ``reason``. The CLI exits with 4 on it."""
+
+    def __init__(self, message, path="", reason=""):
+        super().__init__(message)
+        self.path = path
+        self.reason = reason

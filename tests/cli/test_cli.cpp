@@ -383,3 +383,18 @@ TEST_F(Cli, BenchScenarioRunsTheControllersThroughTheWindAndComparesEnergyWithGr
   expect_bad_input("bench --case " + c + " --scenario no_such_scenario", {"no_such_scenario", "no such scenario file"});
 }
 }  // namespace
+
+namespace {
+TEST_F(Cli, AnOutputThatCannotBeWrittenExitsWithCode4) {
+  // /proc takes no new folders, not even from root: a folder that cannot be created.
+  const Result r = run_cli("run --case " + small_case() + " --duration 2 --out /proc/wflab_cannot_write");
+  EXPECT_EQ(r.code, 4) << r.output;
+  EXPECT_NE(r.output.find("I/O failure"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("/proc/wflab_cannot_write"), std::string::npos) << r.output;
+  // A checkpoint that cannot be saved after a complete run: exit 4 as well.
+  const Result s = run_cli("run --case " + small_case() + " --duration 2 --out " + path("out") +
+                           " --save-state /proc/wflab_cannot_write.ckp");
+  EXPECT_EQ(s.code, 4) << s.output;
+  EXPECT_FALSE(fs::exists(path("out/summary.json"))) << "no summary that looks complete";
+}
+}  // namespace

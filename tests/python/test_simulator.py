@@ -180,3 +180,11 @@ def test_advance_equals_stepping(small_case):
     with pytest.raises(wflab.ConfigError) as e:
         a.advance(0)
     assert e.value.key == "steps"
+
+
+def test_an_output_that_cannot_be_written_is_an_io_error(small_case):
+    with pytest.raises(wflab.IoError) as e:
+        wflab.Simulator(small_case).save_state("/proc/wflab_cannot_write.ckp")
+    assert e.value.path == "/proc/wflab_cannot_write.ckp" and isinstance(e.value, OSError)
+    with pytest.raises(wflab.IoError):
+        wflab.run_closed_loop(small_case, "greedy", 2, out="/proc/wflab_cannot_write")

@@ -34,7 +34,7 @@ std::string quoted(const std::filesystem::path& p) {
                        const std::string& hint = "") {
   std::string allowed = "cannot be written: " + what + ": " + std::system_category().message(err);
   if (!hint.empty()) allowed += " (" + hint + ")";
-  throw ConfigError("output file", target.string(), std::move(allowed));
+  throw IoError(target.string(), std::move(allowed));
 }
 
 /// Output buffered here and written with write(2), so that errors (ENOSPC, EIO) keep their
@@ -138,8 +138,7 @@ struct AtomicFileWriter::Impl {
 
 AtomicFileWriter::AtomicFileWriter(const std::filesystem::path& path) {
   if (!path.has_filename()) {
-    throw ConfigError("output file", path.string(),
-                      "is not a file name (it ends in a folder separator)");
+    throw ConfigError("output file", path.string(), "a file name (it ends in a folder separator)");
   }
   const std::filesystem::path dir = path.parent_path();
   std::string stem(1, '.');

@@ -16,7 +16,7 @@ namespace wflab {
 /// Writes `contents` to `path` atomically: temporary file in the same folder, write, fsync,
 /// rename over `path` (replacing an existing file). The new file gets mode 0666 minus the umask.
 ///
-/// @throws ConfigError (key "output file", value = `path`, allowed = the step that failed and the
+/// @throws IoError (the path, the step that failed and the
 ///         OS error, e.g. "No such file or directory") if the folder is missing or not writable,
 ///         the disk is full, or `path` is an existing folder. The temporary file is removed.
 void write_file_atomically(const std::filesystem::path& path, std::string_view contents);
@@ -32,7 +32,7 @@ void write_file_atomically(const std::filesystem::path& path, std::string_view c
 class AtomicFileWriter {
  public:
   /// Creates the temporary file next to `path`.
-  /// @throws ConfigError (key "output file", value = `path`) if the temporary file cannot be
+  /// @throws IoError if the temporary file cannot be
   ///         created (missing or unwritable folder, `path` without a file name, ...).
   explicit AtomicFileWriter(const std::filesystem::path& path);
   /// Removes the temporary file unless commit() succeeded. Never throws.
@@ -50,7 +50,7 @@ class AtomicFileWriter {
   /// Flushes, fsyncs and closes the temporary file, then renames it over the target.
   /// Afterwards the writer is closed whether or not this succeeded.
   /// @pre the writer is open (commit() may be called only once).
-  /// @throws ConfigError (key "output file", value = target path, allowed = the failed step and
+  /// @throws IoError (the target path, the failed step and
   ///         the OS error) if any write, the fsync or the rename failed; the temporary file is
   ///         removed and the target is left untouched.
   void commit();

@@ -1,5 +1,7 @@
 #pragma once
-/// @file Error types of wflab (STYLE §6): the library throws, only apps/ maps to exit codes.
+/// @file Error types of wflab (STYLE §6): the library throws, only apps/ maps to exit codes:
+/// ConfigError 2 (bad input), NumericalError 3, IoError 4 (an output cannot be written), anything
+/// else 5 (an internal error).
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -43,6 +45,20 @@ class NumericalError : public std::runtime_error {
   double time_s_;
   std::string where_;
   std::string detail_;
+};
+
+/// An output that cannot be written: a folder that cannot be created, a full disk, no permission.
+/// CLI exit code 4. Bad *input* files (missing, unreadable, malformed) are ConfigErrors.
+class IoError : public std::runtime_error {
+ public:
+  /// @param path the file or folder, @param reason what failed and the system's message.
+  IoError(std::string path, std::string reason);
+  [[nodiscard]] const std::string& path() const noexcept { return path_; }
+  [[nodiscard]] const std::string& reason() const noexcept { return reason_; }
+
+ private:
+  std::string path_;
+  std::string reason_;
 };
 
 }  // namespace wflab

@@ -98,7 +98,7 @@ RunResult run_case(const RunRequest& r, control::Controller& controller, const P
   if (r.out_dir) {
     std::filesystem::create_directories(*r.out_dir, ec);
     if (ec || !std::filesystem::is_directory(*r.out_dir))
-      throw ConfigError("--out", r.out_dir->string(), "a folder that exists or can be created (" + ec.message() + ")");
+      throw IoError(r.out_dir->string(), "the output folder cannot be created (" + (ec ? ec.message() : "not a folder") + ")");
   }
   res.timeseries = io::TimeseriesRecorder(n, extra_columns(controller));
   // Snapshots go to a temporary folder during the run; commit() below, with the other results.
@@ -124,8 +124,9 @@ RunResult run_case(const RunRequest& r, control::Controller& controller, const P
         try {
           snapshots->commit(partial_snaps);
           if (failed) failed->snapshots_dir = partial_snaps, failed->snapshots = snapshots->size();
-        } catch (const ConfigError&) {
-          // The failure is what is reported; a folder that cannot be moved is left out.
+        } catch (const IoError& e) {
+          // The numerical failure is what is reported; the folder's problem is said, not dropped.
+          if (failed) failed->snapshots_error = e.what();
         }
       }
     }

@@ -48,6 +48,7 @@ struct FailedRun {
   std::optional<std::filesystem::path> steps_file;      ///< failed_run_steps_before_failure.csv
   std::optional<std::filesystem::path> snapshots_dir;   ///< failed_run_snapshots_before_failure/
   std::size_t snapshots = 0;
+  std::string snapshots_error;  ///< why the snapshots could not be kept ("" if they were, or there were none)
 };
 
 /// Runs the request with `controller` (reset() here with the run's ControlSetup). Results go to

@@ -43,7 +43,7 @@ inline constexpr std::uint32_t kCheckpointFormatVersion = 1;
 ///
 /// @pre state.nx, state.ny > 0 and u, v, p each hold nx*ny values (checked, abort otherwise).
 /// @throws NumericalError if the state holds a NaN or Inf (such a file could not be loaded).
-/// @throws ConfigError (key "output file", value = `path`) if the file cannot be written.
+/// @throws IoError if the file cannot be written.
 void save_checkpoint(const std::filesystem::path& path, const model::FlowState& state,
                      std::uint64_t case_fingerprint);
 

@@ -47,7 +47,7 @@ class TimeseriesRecorder {
 
   /// Writes the header line and every recorded row to `path` (atomically). Times are written in
   /// fixed notation so that integer times read "6000", not "6e+03".
-  /// @throws ConfigError (key "output file", value = `path`) if the file cannot be written.
+  /// @throws IoError if the file cannot be written.
   void write_csv(const std::filesystem::path& path) const;
 
   /// The column names of the header, in order.
@@ -80,14 +80,14 @@ class TimeseriesRecorder {
 ///
 /// @pre state.nx == grid.nx(), state.ny == grid.ny() and u, v have nx*ny entries (checked, abort
 ///      otherwise).
-/// @throws ConfigError (key "output file", value = `path`) if the file cannot be written.
+/// @throws IoError if the file cannot be written.
 void write_fields_csv(const std::filesystem::path& path, const model::Grid& grid,
                       const model::FlowState& state);
 
 /// Writes `doc` as pretty-printed JSON (2-space indent, trailing newline), atomically.
 /// Invalid UTF-8 in strings is replaced by U+FFFD rather than failing the whole file; NaN and Inf
 /// numbers are written as null (JSON has no representation for them).
-/// @throws ConfigError (key "output file", value = `path`) if the file cannot be written.
+/// @throws IoError if the file cannot be written.
 void write_json(const std::filesystem::path& path, const nlohmann::json& doc);
 
 }  // namespace wflab::io

@@ -57,7 +57,7 @@ SnapshotWriter::SnapshotWriter(std::filesystem::path target, const model::Grid& 
   std::error_code ec;
   std::filesystem::remove_all(temp_, ec);  // a stale folder of a killed process with our pid
   if (!std::filesystem::create_directory(temp_, ec) || ec)
-    throw ConfigError("output folder", temp_.string(), "a folder that can be created (" + ec.message() + ")");
+    throw IoError(temp_.string(), "the folder cannot be created (" + ec.message() + ")");
   index_ = "step,t_s,file";
   for (std::size_t t = 1; t <= n_turbines_; ++t) index_ += ",CT_" + std::to_string(t);
   for (std::size_t t = 1; t <= n_turbines_; ++t) index_ += ",yaw_" + std::to_string(t) + "_deg";
@@ -97,7 +97,7 @@ void SnapshotWriter::commit(const std::filesystem::path& target) {
   std::filesystem::remove_all(old, ec);
   if (std::filesystem::exists(target)) std::filesystem::rename(target, old, ec);
   if (!ec) std::filesystem::rename(temp_, target, ec);
-  if (ec) throw ConfigError("output folder", target.string(), "a folder that can be replaced (" + ec.message() + ")");
+  if (ec) throw IoError(target.string(), "the folder cannot be replaced (" + ec.message() + ")");
   committed_ = true;
   std::filesystem::remove_all(old, ec);
 }

@@ -36,7 +36,7 @@ class SnapshotWriter {
   /// @param every N: a snapshot at every step k with k % N == 0, and at k = total_steps
   /// @param total_steps K, the run's number of steps
   /// @pre n_turbines > 0, every > 0, total_steps >= 0 (checked, abort otherwise).
-  /// @throws ConfigError (key "output folder", value = the temporary folder) if it cannot be created.
+  /// @throws IoError if the temporary folder cannot be created.
   SnapshotWriter(std::filesystem::path target, const model::Grid& grid, std::size_t n_turbines, long every,
                  long total_steps);
   /// Removes the temporary folder unless commit() succeeded. Never throws.
@@ -46,12 +46,12 @@ class SnapshotWriter {
 
   /// Writes the snapshot of run step `step` if it is one of the snapshot steps; otherwise nothing.
   /// @pre commit() not called yet; applied has N entries (checked, abort otherwise).
-  /// @throws ConfigError (key "output file") if the field file cannot be written.
+  /// @throws IoError if the field file cannot be written.
   void observe(long step, const model::FlowState& state, const model::TurbineCommands& applied);
 
   /// Writes index.csv and moves the temporary folder to the target (an old target folder is
   /// removed first). Call once, after the run completed.
-  /// @throws ConfigError (key "output folder", value = target) if the folder cannot be moved.
+  /// @throws IoError if the folder cannot be moved.
   void commit();
   /// The same under another name (a failed run keeps its snapshots as
   /// `failed_run_snapshots_before_failure/`, never under the name of a complete run's).

@@ -14,6 +14,7 @@
 namespace fs = std::filesystem;
 using wflab::AtomicFileWriter;
 using wflab::ConfigError;
+using wflab::IoError;
 using wflab::write_file_atomically;
 
 namespace {
@@ -73,14 +74,13 @@ TEST_F(AtomicFile, WritesBinaryAndEmptyContent) {
   EXPECT_EQ(fs::file_size(dir_ / "empty"), 0U);
 }
 
-TEST_F(AtomicFile, MissingFolderIsConfigErrorNamingPathAndOsError) {
+TEST_F(AtomicFile, MissingFolderIsAnIoErrorNamingPathAndOsError) {
   const fs::path target = dir_ / "no_such_folder" / "out.csv";
   try {
     write_file_atomically(target, "x");
-    FAIL() << "expected ConfigError";
-  } catch (const ConfigError& e) {
-    ASSERT_EQ(e.issues().size(), 1U);
-    EXPECT_EQ(e.issues()[0].value, target.string());
+    FAIL() << "expected IoError";
+  } catch (const IoError& e) {
+    EXPECT_EQ(e.path(), target.string());
     const std::string msg = e.what();
     EXPECT_NE(msg.find(target.string()), std::string::npos) << msg;
     EXPECT_NE(msg.find("No such file or directory"), std::string::npos) << msg;
@@ -88,13 +88,13 @@ TEST_F(AtomicFile, MissingFolderIsConfigErrorNamingPathAndOsError) {
   EXPECT_TRUE(entries().empty());
 }
 
-TEST_F(AtomicFile, FolderThatIsAFileIsConfigError) {
+TEST_F(AtomicFile, FolderThatIsAFileIsAnIoError) {
   write_file_atomically(dir_ / "plain", "x");
   const fs::path target = dir_ / "plain" / "out.csv";
   try {
     write_file_atomically(target, "x");
-    FAIL() << "expected ConfigError";
-  } catch (const ConfigError& e) {
+    FAIL() << "expected IoError";
+  } catch (const IoError& e) {
     const std::string msg = e.what();
     EXPECT_NE(msg.find(target.string()), std::string::npos) << msg;
     EXPECT_NE(msg.find("Not a directory"), std::string::npos) << msg;
@@ -102,12 +102,12 @@ TEST_F(AtomicFile, FolderThatIsAFileIsConfigError) {
   EXPECT_EQ(entries(), std::vector<std::string>{"plain"});
 }
 
-TEST_F(AtomicFile, TargetThatIsAFolderIsConfigErrorAndRemovesTheTemporaryFile) {
+TEST_F(AtomicFile, TargetThatIsAFolderIsAnIoErrorAndRemovesTheTemporaryFile) {
   fs::create_directory(dir_ / "sub");
   try {
     write_file_atomically(dir_ / "sub", "x");
-    FAIL() << "expected ConfigError";
-  } catch (const ConfigError& e) {
+    FAIL() << "expected IoError";
+  } catch (const IoError& e) {
     const std::string msg = e.what();
     EXPECT_NE(msg.find((dir_ / "sub").string()), std::string::npos) << msg;
     EXPECT_NE(msg.find("renaming"), std::string::npos) << msg;

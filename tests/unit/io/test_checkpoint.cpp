@@ -280,12 +280,12 @@ TEST_F(Checkpoint, SaveRefusesANonFiniteState) {
   EXPECT_FALSE(fs::exists(file_));
 }
 
-TEST_F(Checkpoint, SaveIntoMissingFolderIsConfigError) {
+TEST_F(Checkpoint, SaveIntoMissingFolderIsAnIoError) {
   const fs::path target = dir_ / "missing" / "state.ckp";
   try {
     save_checkpoint(target, make_state(), kFingerprint);
-    FAIL() << "expected ConfigError";
-  } catch (const ConfigError& e) {
-    EXPECT_EQ(e.issues().at(0).value, target.string());
+    FAIL() << "expected IoError";
+  } catch (const wflab::IoError& e) {
+    EXPECT_EQ(e.path(), target.string());
   }
 }

@@ -133,13 +133,13 @@ TEST_F(Output, TimeseriesIntegerTimesAreWrittenAsIntegers) {
   EXPECT_EQ(split(lines[3])[0], "0.5");
 }
 
-TEST_F(Output, TimeseriesIntoMissingFolderIsConfigError) {
+TEST_F(Output, TimeseriesIntoMissingFolderIsAnIoError) {
   const TimeseriesRecorder rec(2);
   const fs::path target = dir_ / "missing" / "ts.csv";
   try {
     rec.write_csv(target);
-    FAIL() << "expected ConfigError";
-  } catch (const ConfigError& e) {
+    FAIL() << "expected IoError";
+  } catch (const wflab::IoError& e) {
     EXPECT_NE(std::string(e.what()).find(target.string()), std::string::npos) << e.what();
   }
 }
@@ -183,6 +183,6 @@ TEST_F(Output, JsonIsPrettyPrintedAndReadsBack) {
   EXPECT_EQ(nlohmann::json::parse(text), doc);
 }
 
-TEST_F(Output, JsonIntoMissingFolderIsConfigError) {
-  EXPECT_THROW(write_json(dir_ / "missing" / "run.json", nlohmann::json::object()), ConfigError);
+TEST_F(Output, JsonIntoMissingFolderIsAnIoError) {
+  EXPECT_THROW(write_json(dir_ / "missing" / "run.json", nlohmann::json::object()), wflab::IoError);
 }
