@@ -23,7 +23,7 @@
 #include "wflab/harness/metrics.hpp"
 #include "wflab/io/controller_config.hpp"
 #include "wflab/io/output.hpp"
-#include "wflab/io/suggest.hpp"
+#include "wflab/core/suggest.hpp"
 
 namespace wflab::cli {
 
@@ -183,8 +183,8 @@ int bench_command(const BenchOptions& o) {
   for (const auto& r : plan) labels.push_back(r.label);
   const auto check_label = [&](const std::string& key, const std::string& label) {
     if (std::find(labels.begin(), labels.end(), label) != labels.end()) return true;
-    const std::string hint = io::did_you_mean(label, labels);
-    issues.push_back({key, label, "one of " + io::join_names(labels) + (hint.empty() ? "" : "; " + hint)});
+    const std::string hint = did_you_mean(label, labels);
+    issues.push_back({key, label, "one of " + join_names(labels) + (hint.empty() ? "" : "; " + hint)});
     return false;
   };
   for (const auto& l : o.only) check_label("--only", l);

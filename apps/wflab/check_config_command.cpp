@@ -29,7 +29,7 @@ int check_config_command(const std::string& case_file) {
   std::printf("  grid %d x %d, dx = %.4g m, dy = %.4g m, %d unknowns (u %d, v %d, p %d)\n", g.nx(),
               g.ny(), g.dx(), g.dy(), g.n(), g.nu(), g.nv(), g.np());
   std::printf("  %zu turbines, D = %g m, linear solver %s\n", c.model.turbines.size(),
-              c.model.rotor_diameter, std::string(model::to_string(c.solver.linear_solver)).c_str());
+              c.model.rotor_diameter, std::string(solver::to_string(c.solver.linear_solver)).c_str());
   const double d = c.model.rotor_diameter;
   std::printf("  domain %g m x %g m = %.3g D x %.3g D, cells %.3g D x %.3g D (%.3g cells across a rotor)\n",
               g.length_x(), g.length_y(), g.length_x() / d, g.length_y() / d, g.dx() / d, g.dy() / d, d / g.dy());

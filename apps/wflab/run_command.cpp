@@ -9,6 +9,7 @@
 
 #include "commands.hpp"
 #include "progress.hpp"
+#include "wflab/control/fixed.hpp"
 #include "wflab/control/registry.hpp"
 #include "wflab/core/build_info.hpp"
 #include "wflab/core/error.hpp"
@@ -19,10 +20,11 @@
 #include "wflab/io/case_json.hpp"
 #include "wflab/io/checkpoint.hpp"
 #include "wflab/io/controller_config.hpp"
+#include "wflab/io/input_schedule.hpp"
 #include "wflab/io/inflow_schedule.hpp"
 #include "wflab/io/output.hpp"
 #include "wflab/io/snapshots.hpp"
-#include "wflab/io/suggest.hpp"
+#include "wflab/core/suggest.hpp"
 #include "wflab/model/wind_farm_model.hpp"
 
 namespace wflab::cli {
@@ -32,14 +34,14 @@ int run_command(const RunOptions& o) {
   io::CaseConfig config = load_case(o.case_file);
   if (o.inflow) config.model.inflow_schedule = io::read_inflow_csv(*o.inflow, "--inflow");
   if (o.linear_solver) {
-    const auto& names = model::linear_solver_names();
+    const auto& names = solver::linear_solver_names();
     const auto it = std::find(names.begin(), names.end(), *o.linear_solver);
     if (it == names.end()) {
-      const std::string hint = io::did_you_mean(*o.linear_solver, names);
+      const std::string hint = did_you_mean(*o.linear_solver, names);
       throw ConfigError("--linear-solver", *o.linear_solver,
-                        "one of " + io::join_names(names) + (hint.empty() ? "" : "; " + hint));
+                        "one of " + join_names(names) + (hint.empty() ? "" : "; " + hint));
     }
-    config.solver.linear_solver = static_cast<model::LinearSolverKind>(it - names.begin());
+    config.solver.linear_solver = static_cast<solver::LinearSolverKind>(it - names.begin());
   }
   const long steps = harness::steps_for(o.duration_s, config.model.dt, "--duration");
   if (o.snapshot_every < 0)
@@ -52,13 +54,30 @@ int run_command(const RunOptions& o) {
   const std::string controller_name = o.controller.value_or("fixed");
   if (!open_loop && controller_name != "fixed" && (o.ct || o.yaw_deg || o.inputs))
     throw ConfigError("--controller", controller_name, "--ct, --yaw and --inputs go with no --controller (or --controller fixed)");
-  control::Settings settings = o.controller_config ? io::load_controller_settings(*o.controller_config, controller_name)
-                                                   : control::Settings(controller_name);
-  if (o.ct) settings.set("ct", *o.ct);
-  if (o.yaw_deg) settings.set("yaw_deg", *o.yaw_deg);
-  if (o.inputs) settings.set("inputs", *o.inputs);
-  io::apply_overrides(settings, o.set, controller_name);
-  auto controller = control::make_controller(controller_name, settings);
+  if (config.model.turbines.empty())
+    throw ConfigError("--case", o.case_file, "a case with at least one turbine (wflab run records turbine data)");
+  std::optional<model::FlowState> start_state;
+  if (o.load_state) {
+    const model::Grid grid(config.model.length_x, config.model.length_y, config.model.nx, config.model.ny);
+    start_state = io::load_checkpoint(*o.load_state, grid.nx(), grid.ny(), grid.n(), io::physics_fingerprint(config.model),
+                                      "--load-state");
+  }
+  // --inputs, --ct and --yaw are parsed here (io/) into the typed schedule `fixed` applies.
+  std::unique_ptr<control::Controller> controller;
+  const std::size_t n = config.model.turbines.size();
+  if (o.inputs || o.ct || o.yaw_deg) {
+    if (o.controller_config || !o.set.empty())
+      throw ConfigError("--set", o.set.empty() ? *o.controller_config : o.set.front(),
+                        "no controller settings with --ct, --yaw or --inputs (they are the inputs)");
+    control::InputSchedule schedule = o.inputs ? io::read_input_schedule(*o.inputs, n, start_state ? start_state->time_s : 0.0)
+                                               : io::constant_inputs(o.ct.value_or("2"), o.yaw_deg.value_or("0"), n);
+    controller = std::make_unique<control::Fixed>(std::move(schedule), o.inputs.value_or("constant --ct/--yaw"));
+  } else {
+    control::Settings settings = o.controller_config ? io::load_controller_settings(*o.controller_config, controller_name)
+                                                     : control::Settings(controller_name);
+    io::apply_overrides(settings, o.set, controller_name);
+    controller = control::make_controller(controller_name, settings);
+  }
   harness::Estimator check_estimator(o.estimator);  // an unknown name fails before anything runs
 
   harness::RunRequest req;
@@ -68,13 +87,7 @@ int run_command(const RunOptions& o) {
   req.open_loop = open_loop;
   req.estimator = o.estimator;
   req.steps = steps;
-  if (config.model.turbines.empty())
-    throw ConfigError("--case", o.case_file, "a case with at least one turbine (wflab run records turbine data)");
-  if (o.load_state) {
-    const model::Grid grid(config.model.length_x, config.model.length_y, config.model.nx, config.model.ny);
-    req.start_state = io::load_checkpoint(*o.load_state, grid.nx(), grid.ny(), grid.n(),
-                                          io::physics_fingerprint(config.model), "--load-state");
-  }
+  req.start_state = std::move(start_state);
   req.controller_meta = {{"overrides", o.set},
                          {"config_file", o.controller_config ? nlohmann::json(*o.controller_config) : nlohmann::json()}};
   req.run_meta = {{"duration_s", o.duration_s},

@@ -25,7 +25,7 @@
 #include "wflab/io/controller_config.hpp"
 #include "wflab/io/output.hpp"
 #include "wflab/io/scenario.hpp"
-#include "wflab/io/suggest.hpp"
+#include "wflab/core/suggest.hpp"
 
 namespace wflab::cli {
 
@@ -94,8 +94,8 @@ int scenario_bench_command(const BenchOptions& o) {
   for (const auto& r : scenario_plan()) labels.push_back(r.label);
   for (const auto& l : o.only)
     if (std::find(labels.begin(), labels.end(), l) == labels.end()) {
-      const std::string hint = io::did_you_mean(l, labels);
-      issues.push_back({"--only", l, "with --scenario one of " + io::join_names(labels) + (hint.empty() ? "" : "; " + hint)});
+      const std::string hint = did_you_mean(l, labels);
+      issues.push_back({"--only", l, "with --scenario one of " + join_names(labels) + (hint.empty() ? "" : "; " + hint)});
     }
   for (const auto& r : scenario_plan())
     if (r.label == "greedy" || o.only.empty() || std::find(o.only.begin(), o.only.end(), r.label) != o.only.end())

@@ -22,7 +22,7 @@ void BM_AmpcRtiUpdate(benchmark::State& st) {
   setup.n_turbines = 9;
   setup.initial_commands = model::TurbineCommands::uniform(9, 2.0, 0.0);
   setup.model_params = p;
-  setup.solver_options = test_support::solver_options(model::LinearSolverKind::gmres);
+  setup.solver_options = test_support::solver_options(solver::LinearSolverKind::gmres);
   c->reset(setup);
   model::WindFarmModel plant(p, setup.solver_options);
   auto state = greedy_state();

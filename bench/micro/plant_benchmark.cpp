@@ -13,7 +13,7 @@
 #include "wflab/solver/klu_solver.hpp"
 
 using namespace wflab;
-using model::LinearSolverKind;
+using solver::LinearSolverKind;
 
 namespace {
 const model::TurbineCommands& greedy() {

@@ -28,7 +28,7 @@ control::ControlSetup setup() {
   s.n_turbines = 9;
   s.initial_commands = paper().greedy;
   s.model_params = test_support::paper_params();
-  s.solver_options = test_support::solver_options(model::LinearSolverKind::gmres);
+  s.solver_options = test_support::solver_options(solver::LinearSolverKind::gmres);
   return s;
 }
 

@@ -56,7 +56,7 @@ int main(int argc, char** argv) {
   }
 
   const auto params = test_support::paper_params();
-  const auto options = test_support::solver_options(model::LinearSolverKind::gmres);
+  const auto options = test_support::solver_options(solver::LinearSolverKind::gmres);
   model::WindFarmModel plant(params, options);
   model::FlowState state = plant.initial_state();
   const std::size_t n = params.turbines.size();

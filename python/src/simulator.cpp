@@ -22,12 +22,12 @@ constexpr double kDegToRad = std::numbers::pi / 180.0;
 
 // An open-loop schedule from `inputs`: None (hold the last inputs), a (ct, yaw_deg) pair, a dict
 // {"t_s", "ct", "yaw_deg"} of rows, or the path of a schedule CSV (the CLI's --inputs).
-io::InputSchedule schedule_from(py::handle inputs, const Simulator& s, std::string& description) {
+control::InputSchedule schedule_from(py::handle inputs, const Simulator& s, std::string& description) {
   const std::size_t n = s.model->num_turbines();
   const double t0 = s.state.time_s;
   if (inputs.is_none()) {
     description = "python: the last inputs held";
-    io::InputSchedule sch;
+    control::InputSchedule sch;
     sch.times_s = {-std::numeric_limits<double>::infinity()};
     sch.commands = {s.commands};
     return sch;

@@ -31,7 +31,7 @@ EscRun esc_run() {
   EscRun r;
   {
     const auto params = test_support::paper_params();
-    model::WindFarmModel plant(params, test_support::solver_options(model::LinearSolverKind::gmres));
+    model::WindFarmModel plant(params, test_support::solver_options(solver::LinearSolverKind::gmres));
     auto state = plant.initial_state();
     const auto greedy = model::TurbineCommands::uniform(kN, 2.0, 0.0);
     for (int k = 0; k < 6000; ++k) plant.step(state, greedy);

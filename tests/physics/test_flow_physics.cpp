@@ -11,7 +11,7 @@
 #include "../support/small_cases.hpp"
 
 using namespace wflab;
-using model::LinearSolverKind;
+using solver::LinearSolverKind;
 
 namespace {
 double max_abs_diff(const std::vector<double>& a, const std::vector<double>& b) {
@@ -32,8 +32,8 @@ TEST(FlowPhysics, FreeStreamIsPreservedWithoutTurbines) {
     double du = 0, dv = 0;
     for (double x : s.u) du = std::max(du, std::abs(x - p.u_inf));
     for (double x : s.v) dv = std::max(dv, std::abs(x - p.v_inf));
-    EXPECT_LT(du, 1e-11 * p.u_inf) << model::to_string(kind);
-    EXPECT_LT(dv, 1e-11 * p.u_inf) << model::to_string(kind);
+    EXPECT_LT(du, 1e-11 * p.u_inf) << solver::to_string(kind);
+    EXPECT_LT(dv, 1e-11 * p.u_inf) << solver::to_string(kind);
   }
 }
 

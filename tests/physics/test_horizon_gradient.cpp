@@ -9,7 +9,7 @@
 #include "../support/small_cases.hpp"
 
 using namespace wflab;
-using model::LinearSolverKind;
+using solver::LinearSolverKind;
 
 namespace {
 
@@ -62,7 +62,7 @@ class HorizonGradient : public ::testing::TestWithParam<LinearSolverKind> {};
 
 TEST_P(HorizonGradient, AdjointEqualsFiniteDifferencesForCtAndYaw) {
   const auto p = test_support::tiny_two_turbine_case();
-  model::SolverOptions o;
+  solver::SolverOptions o;
   o.linear_solver = GetParam();
   model::HorizonPredictor h(p, o);
   const auto x0 = developed(p);
@@ -76,7 +76,7 @@ TEST_P(HorizonGradient, AdjointEqualsFiniteDifferencesForCtAndYaw) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Backends, HorizonGradient, ::testing::Values(LinearSolverKind::klu, LinearSolverKind::gmres),
-                         [](const auto& param_info) { return std::string(model::to_string(param_info.param)); });
+                         [](const auto& param_info) { return std::string(solver::to_string(param_info.param)); });
 
 TEST(HorizonGradient, OneStepHorizonReducesToDTransposeOnes) {
   const auto p = test_support::tiny_two_turbine_case();

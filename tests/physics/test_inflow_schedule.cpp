@@ -29,7 +29,7 @@ using model::TurbineCommands;
 namespace {
 constexpr double kDeg = std::numbers::pi / 180.0;
 
-model::SolverOptions gmres() { return {}; }
+solver::SolverOptions gmres() { return {}; }
 
 bool same_state(const FlowState& a, const FlowState& b) {
   return a.u == b.u && a.v == b.v && a.p == b.p && a.x == b.x && a.time_s == b.time_s;
@@ -110,8 +110,8 @@ TEST(InflowSchedule, AConstantObliqueScheduleIsTheCaseWithThatInflow) {
 
   // The linearisation of a model whose schedule turns from 0 to 4 deg, at a point under the 4 deg
   // inflow, is the one of the model built for 4 deg (its patterns hold more explicit zeros).
-  model::SolverOptions klu;
-  klu.linear_solver = model::LinearSolverKind::klu;
+  solver::SolverOptions klu;
+  klu.linear_solver = solver::LinearSolverKind::klu;
   model::ModelParams turning = p;
   turning.inflow_schedule = {{{0, 8.0, 0.0}, {100, u, v}}};
   model::WindFarmModel mn(native, klu), mt(turning, klu);

@@ -42,9 +42,9 @@ model::ModelParams small_case() {
   return p;
 }
 
-model::SolverOptions klu() {
-  model::SolverOptions o;
-  o.linear_solver = model::LinearSolverKind::klu;
+solver::SolverOptions klu() {
+  solver::SolverOptions o;
+  o.linear_solver = solver::LinearSolverKind::klu;
   return o;
 }
 

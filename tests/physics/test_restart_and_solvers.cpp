@@ -13,7 +13,7 @@
 #include "wflab/model/wind_farm_model.hpp"
 
 using namespace wflab;
-using model::LinearSolverKind;
+using solver::LinearSolverKind;
 
 namespace {
 bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
@@ -29,7 +29,7 @@ TEST_P(Restart, SavedThenLoadedRunContinuesBitIdentically) {
   auto cmd = model::TurbineCommands::uniform(9, 2.0, 0.0);
   cmd.yaw[1] = 0.2;
   const auto path = std::filesystem::temp_directory_path() /
-                    ("wflab_restart_" + std::string(model::to_string(GetParam())) + ".ckp");
+                    ("wflab_restart_" + std::string(solver::to_string(GetParam())) + ".ckp");
 
   model::WindFarmModel a(p, opts);
   auto s = a.initial_state();
@@ -50,7 +50,7 @@ TEST_P(Restart, SavedThenLoadedRunContinuesBitIdentically) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Backends, Restart, ::testing::Values(LinearSolverKind::klu, LinearSolverKind::gmres),
-                         [](const auto& param_info) { return std::string(model::to_string(param_info.param)); });
+                         [](const auto& param_info) { return std::string(solver::to_string(param_info.param)); });
 
 TEST(FastPath, GmresGivesTheDirectPowersOverTheSpinUp) {
   const auto p = test_support::paper_params();

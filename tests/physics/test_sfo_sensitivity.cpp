@@ -34,9 +34,9 @@ model::ModelParams case_params() {
   return p;
 }
 
-model::SolverOptions klu() {
-  model::SolverOptions o;
-  o.linear_solver = model::LinearSolverKind::klu;
+solver::SolverOptions klu() {
+  solver::SolverOptions o;
+  o.linear_solver = solver::LinearSolverKind::klu;
   return o;
 }
 

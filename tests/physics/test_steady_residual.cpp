@@ -16,7 +16,7 @@ using namespace wflab;
 namespace {
 struct SteadyCase {
   SteadyCase()
-      : model(test_support::paper_params(), test_support::solver_options(model::LinearSolverKind::gmres)),
+      : model(test_support::paper_params(), test_support::solver_options(solver::LinearSolverKind::gmres)),
         greedy(model::TurbineCommands::uniform(9, 2.0, 0.0)),
         state(model.initial_state()) {
     for (int k = 0; k < 6000; ++k) model.step(state, greedy);

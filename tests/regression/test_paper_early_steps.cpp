@@ -13,7 +13,7 @@ using test_support::expect_row;
 using test_support::kRelTol;
 using test_support::spec_table;
 
-class PaperGreedy : public ::testing::TestWithParam<model::LinearSolverKind> {};
+class PaperGreedy : public ::testing::TestWithParam<solver::LinearSolverKind> {};
 
 TEST_P(PaperGreedy, EarlyStepsMatchSpecTable) {
   model::WindFarmModel m(test_support::paper_params(), test_support::solver_options(GetParam()));
@@ -26,9 +26,9 @@ TEST_P(PaperGreedy, EarlyStepsMatchSpecTable) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Backends, PaperGreedy,
-                         ::testing::Values(model::LinearSolverKind::klu, model::LinearSolverKind::eigen_lu,
-                                           model::LinearSolverKind::gmres),
+                         ::testing::Values(solver::LinearSolverKind::klu, solver::LinearSolverKind::eigen_lu,
+                                           solver::LinearSolverKind::gmres),
                          [](const auto& param_info) {
-                           return std::string(model::to_string(param_info.param));
+                           return std::string(solver::to_string(param_info.param));
                          });
 

@@ -15,7 +15,7 @@ using test_support::spec_table;
 // The whole table and the greedy steady state of §7.2 (6000 steps, fast path).
 TEST(PaperGreedyLong, SpinUpMatchesSpecTableAndFields) {
   model::WindFarmModel m(test_support::paper_params(),
-                         test_support::solver_options(model::LinearSolverKind::gmres));
+                         test_support::solver_options(solver::LinearSolverKind::gmres));
   auto s = m.initial_state();
   const auto cmd = model::TurbineCommands::uniform(9, 2.0, 0.0);
   for (long k = 1; k <= 6000; ++k) {
@@ -46,7 +46,7 @@ TEST(PaperGreedyLong, SpinUpMatchesSpecTableAndFields) {
 // §7.3: T2 at +20 degrees, 1500 steps from uniform flow.
 TEST(PaperGreedyLong, YawedT2MatchesSpecSection73) {
   model::WindFarmModel m(test_support::paper_params(),
-                         test_support::solver_options(model::LinearSolverKind::gmres));
+                         test_support::solver_options(solver::LinearSolverKind::gmres));
   auto s = m.initial_state();
   auto cmd = model::TurbineCommands::uniform(9, 2.0, 0.0);
   cmd.yaw[1] = 20.0 * M_PI / 180.0;

@@ -25,7 +25,7 @@ control::ControlSetup setup() {
   s.n_turbines = 9;
   s.initial_commands = spin().greedy;
   s.model_params = test_support::paper_params();
-  s.solver_options = test_support::solver_options(model::LinearSolverKind::gmres);
+  s.solver_options = test_support::solver_options(solver::LinearSolverKind::gmres);
   return s;
 }
 
@@ -36,7 +36,7 @@ struct SfoRun {
 };
 
 SfoRun run_sfo(const control::SfoConfig& config, long steps) {
-  model::WindFarmModel plant(test_support::paper_params(), test_support::solver_options(model::LinearSolverKind::gmres));
+  model::WindFarmModel plant(test_support::paper_params(), test_support::solver_options(solver::LinearSolverKind::gmres));
   model::FlowState state = spin().state;
   control::Sfo sfo(config);
   const auto s = setup();

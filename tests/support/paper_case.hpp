@@ -15,8 +15,8 @@ inline model::ModelParams paper_params() {
   return p;
 }
 
-inline model::SolverOptions solver_options(model::LinearSolverKind kind) {
-  model::SolverOptions o;
+inline solver::SolverOptions solver_options(solver::LinearSolverKind kind) {
+  solver::SolverOptions o;
   o.linear_solver = kind;
   return o;
 }
@@ -25,7 +25,7 @@ inline model::SolverOptions solver_options(model::LinearSolverKind kind) {
 /// with the GMRES backend, made once per process (~2 s). `power`: the powers of the last step.
 struct GreedySpinUp {
   GreedySpinUp()
-      : model(paper_params(), solver_options(model::LinearSolverKind::gmres)),
+      : model(paper_params(), solver_options(solver::LinearSolverKind::gmres)),
         state(model.initial_state()),
         greedy(model::TurbineCommands::uniform(9, 2.0, 0.0)) {
     for (int k = 0; k < 6000; ++k) power = model.step(state, greedy).power;

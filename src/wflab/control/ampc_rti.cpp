@@ -64,7 +64,7 @@ AmpcRti::~AmpcRti() = default;
 void AmpcRti::reset(const ControlSetup& setup) {
   setup_ = setup;
   workers_.clear();
-  model::SolverOptions options = setup.solver_options;
+  solver::SolverOptions options = setup.solver_options;
   if (config_.krylov_rel_tol > 0) options.krylov_rel_tol = config_.krylov_rel_tol;
   for (long w = 0; w < config_.threads; ++w)
     workers_.push_back(std::make_unique<model::HorizonPredictor>(setup.model_params, options));

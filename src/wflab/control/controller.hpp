@@ -13,6 +13,7 @@
 
 #include "wflab/model/flow_state.hpp"
 #include "wflab/model/model_params.hpp"
+#include "wflab/solver/solver_options.hpp"
 #include "wflab/model/turbine_commands.hpp"
 
 namespace wflab::control {
@@ -33,7 +34,7 @@ struct ControlSetup {
   double start_time_s = 0.0;                 ///< time of the first call [s]
   model::TurbineCommands initial_commands;   ///< q_{-1}: the inputs applied before t = 0 (greedy)
   model::ModelParams model_params;           ///< for the controller's own model instance
-  model::SolverOptions solver_options;
+  solver::SolverOptions solver_options;
 };
 
 /// What the harness gives the controller at call k (controllers.md §0.1).

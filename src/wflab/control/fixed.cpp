@@ -1,40 +1,64 @@
 #include "wflab/control/fixed.hpp"
 
 #include <cmath>
+#include <limits>
 #include <numbers>
+#include <sstream>
 
 namespace wflab::control {
 
+namespace {
+constexpr double kDegToRad = std::numbers::pi / 180.0;
+
+std::string list_text(const std::vector<double>& v) {
+  std::ostringstream os;
+  os.precision(17);
+  for (std::size_t i = 0; i < v.size(); ++i) os << (i ? "," : "") << v[i];
+  return os.str();
+}
+}  // namespace
+
 Fixed::Fixed(Settings& s) {
-  // The lists are checked in reset(), when the number of turbines is known.
-  config_.ct = s.get_string("ct", config_.ct);
-  config_.yaw_deg = s.get_string("yaw_deg", config_.yaw_deg);
-  config_.inputs = s.get_string("inputs", config_.inputs);
-  if (!config_.inputs.empty() && (s.has("ct") || s.has("yaw_deg")))
-    s.add_issue("inputs", config_.inputs, "either inputs (a schedule) or constant ct/yaw_deg, not both");
+  config_.ct = s.get_double_list("ct", config_.ct);
+  config_.yaw_deg = s.get_double_list("yaw_deg", config_.yaw_deg);
 }
 
-Fixed::Fixed(io::InputSchedule schedule, std::string description)
-    : schedule_(std::move(schedule)), given_schedule_(true) {
-  config_.inputs = std::move(description);
-}
+Fixed::Fixed(InputSchedule schedule, std::string description)
+    : inputs_(std::move(description)), schedule_(std::move(schedule)), given_schedule_(true) {}
 
 void Fixed::reset(const ControlSetup& setup) {
+  const std::size_t n = setup.n_turbines;
   if (given_schedule_) {
     for (const auto& c : schedule_.commands)
-      if (c.ct_prime.size() != setup.n_turbines || c.yaw.size() != setup.n_turbines)
-        throw ConfigError("inputs", config_.inputs, "one C'_T and one yaw per turbine (" + std::to_string(setup.n_turbines) + ")");
+      if (c.ct_prime.size() != n || c.yaw.size() != n)
+        throw ConfigError("inputs", inputs_, "one C'_T and one yaw per turbine (" + std::to_string(n) + ")");
     return;
   }
-  schedule_ = config_.inputs.empty()
-                  ? io::constant_inputs(config_.ct, config_.yaw_deg, setup.n_turbines)
-                  : io::read_input_schedule(config_.inputs, setup.n_turbines, setup.start_time_s);
+  std::vector<ConfigIssue> issues;
+  const auto expand = [&](const std::vector<double>& v, const std::string& key) {
+    if (v.size() != 1 && v.size() != n)
+      issues.push_back({"fixed." + key, list_text(v), "one value, or one per turbine (" + std::to_string(n) + ")"});
+    return v.size() == n ? v : std::vector<double>(n, v.empty() ? 0.0 : v.front());
+  };
+  const auto ct = expand(config_.ct, "ct");
+  const auto yaw = expand(config_.yaw_deg, "yaw_deg");
+  for (std::size_t t = 0; t < n && issues.empty(); ++t) {
+    if (!(ct[t] >= 0.0 && ct[t] <= 10.0))
+      issues.push_back({"fixed.ct", list_text(config_.ct), "C'_T in [0, 10] (turbine " + std::to_string(t + 1) + ")"});
+    if (!(std::abs(yaw[t]) < 90.0))
+      issues.push_back({"fixed.yaw_deg", list_text(config_.yaw_deg), "-90 < yaw < 90 (turbine " + std::to_string(t + 1) + ")"});
+  }
+  if (!issues.empty()) throw ConfigError(std::move(issues));
+  model::TurbineCommands c;
+  c.ct_prime = ct;
+  for (double y : yaw) c.yaw.push_back(y * kDegToRad);
+  schedule_ = {{-std::numeric_limits<double>::infinity()}, {std::move(c)}};
 }
 
 model::TurbineCommands Fixed::update(const Measurements& m) { return schedule_.at(m.t_s); }
 
 nlohmann::json Fixed::config_json() const {
-  nlohmann::json j = {{"ct", config_.ct}, {"yaw_deg", config_.yaw_deg}, {"inputs", config_.inputs}};
+  nlohmann::json j = {{"ct", config_.ct}, {"yaw_deg", config_.yaw_deg}, {"inputs", inputs_}};
   nlohmann::json rows = nlohmann::json::array();
   for (std::size_t r = 0; r < schedule_.times_s.size(); ++r) {
     nlohmann::json yaw = nlohmann::json::array();

@@ -8,7 +8,7 @@
 #include "wflab/control/fixed.hpp"
 #include "wflab/control/greedy.hpp"
 #include "wflab/control/sfo.hpp"
-#include "wflab/io/suggest.hpp"
+#include "wflab/core/suggest.hpp"
 
 namespace wflab::control {
 
@@ -47,9 +47,9 @@ std::unique_ptr<Controller> make_controller(const std::string& name, Settings se
     return c;
   }
   const auto names = controller_names();
-  const std::string hint = io::did_you_mean(name, names);
+  const std::string hint = did_you_mean(name, names);
   throw ConfigError("--controller", name,
-                    "one of the registered controllers: " + io::join_names(names) + (hint.empty() ? "" : "; " + hint));
+                    "one of the registered controllers: " + join_names(names) + (hint.empty() ? "" : "; " + hint));
 }
 
 void project_onto_bounds(model::TurbineCommands& q, const Bounds& b) {

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <sstream>
 
-#include "wflab/io/suggest.hpp"
+#include "wflab/core/suggest.hpp"
 
 namespace wflab::control {
 
@@ -16,7 +16,7 @@ std::string trim(const std::string& s) {
   return s.substr(b, s.find_last_not_of(" \t") - b + 1);
 }
 std::string with_hint(std::string msg, const std::string& given, const std::vector<std::string>& allowed) {
-  const std::string hint = io::did_you_mean(given, allowed);
+  const std::string hint = did_you_mean(given, allowed);
   if (!hint.empty()) msg += "; " + hint;
   return msg;
 }
@@ -86,7 +86,7 @@ std::string Settings::get_choice(const std::string& key, const std::string& fall
   if (it == values_.end()) return fallback;
   const std::string t = trim(it->second);
   if (std::find(allowed.begin(), allowed.end(), t) != allowed.end()) return t;
-  add_issue(key, it->second, with_hint("one of " + io::join_names(allowed), t, allowed));
+  add_issue(key, it->second, with_hint("one of " + join_names(allowed), t, allowed));
   return fallback;
 }
 
@@ -116,7 +116,7 @@ void Settings::finish() {
   for (const auto& [key, value] : values_) {
     if (read_.count(key)) continue;
     issues_.push_back({key_path(key), value,
-                       with_hint("unknown key", key, known) + " (allowed: " + io::join_names(known) + ")"});
+                       with_hint("unknown key", key, known) + " (allowed: " + join_names(known) + ")"});
   }
   if (!issues_.empty()) {
     auto issues = std::move(issues_);

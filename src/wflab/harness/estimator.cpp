@@ -3,7 +3,7 @@
 #include <algorithm>
 
 #include "wflab/core/error.hpp"
-#include "wflab/io/suggest.hpp"
+#include "wflab/core/suggest.hpp"
 
 namespace wflab::harness {
 
@@ -12,8 +12,8 @@ std::vector<std::string> Estimator::names() { return {"perfect"}; }
 Estimator::Estimator(const std::string& name) : name_(name) {
   const auto n = names();
   if (std::find(n.begin(), n.end(), name) == n.end()) {
-    const std::string hint = io::did_you_mean(name, n);
-    throw ConfigError("estimator", name, "one of " + io::join_names(n) + (hint.empty() ? "" : "; " + hint));
+    const std::string hint = did_you_mean(name, n);
+    throw ConfigError("estimator", name, "one of " + join_names(n) + (hint.empty() ? "" : "; " + hint));
   }
 }
 

@@ -22,7 +22,7 @@
 #include "wflab/io/case_schema.hpp"
 #include "wflab/io/inflow_schedule.hpp"
 #include "wflab/io/scenario.hpp"
-#include "wflab/io/suggest.hpp"
+#include "wflab/core/suggest.hpp"
 #include "wflab/model/grid.hpp"
 #include "wflab/model/layout.hpp"
 
@@ -31,7 +31,7 @@ namespace wflab::io {
 using detail::FieldKind;
 using detail::FieldSpec;
 using detail::format_real;
-using model::LinearSolverKind;
+using solver::LinearSolverKind;
 
 namespace {
 
@@ -76,9 +76,9 @@ std::optional<double> numeric_value(const CaseConfig& c, const FieldSpec& f) {
     std::optional<double> operator()(double model::ModelParams::*p) const { return c.model.*p; }
     std::optional<double> operator()(int model::ModelParams::*p) const { return c.model.*p; }
     std::optional<double> operator()(bool model::ModelParams::*) const { return std::nullopt; }
-    std::optional<double> operator()(double model::SolverOptions::*p) const { return c.solver.*p; }
-    std::optional<double> operator()(int model::SolverOptions::*p) const { return c.solver.*p; }
-    std::optional<double> operator()(LinearSolverKind model::SolverOptions::*) const {
+    std::optional<double> operator()(double solver::SolverOptions::*p) const { return c.solver.*p; }
+    std::optional<double> operator()(int solver::SolverOptions::*p) const { return c.solver.*p; }
+    std::optional<double> operator()(LinearSolverKind solver::SolverOptions::*) const {
       return std::nullopt;
     }
   };
@@ -94,13 +94,13 @@ std::string value_text(const CaseConfig& c, const FieldSpec& f) {
     std::string operator()(bool model::ModelParams::*p) const {
       return c.model.*p ? "true" : "false";
     }
-    std::string operator()(double model::SolverOptions::*p) const {
+    std::string operator()(double solver::SolverOptions::*p) const {
       return format_real(c.solver.*p);
     }
-    std::string operator()(int model::SolverOptions::*p) const {
+    std::string operator()(int solver::SolverOptions::*p) const {
       return std::to_string(c.solver.*p);
     }
-    std::string operator()(LinearSolverKind model::SolverOptions::*p) const {
+    std::string operator()(LinearSolverKind solver::SolverOptions::*p) const {
       return std::string(to_string(c.solver.*p));
     }
   };
@@ -163,7 +163,7 @@ class CaseChecker {
         // A typed config can hold an enum value cast from an out-of-range integer.
         if (f.kind() == FieldKind::linear_solver && to_string(c_.solver.linear_solver).empty()) {
           add(path, std::to_string(static_cast<int>(c_.solver.linear_solver)),
-              "one of " + join_names(model::linear_solver_names()));
+              "one of " + join_names(solver::linear_solver_names()));
           continue;
         }
         good_.insert(path);
@@ -601,22 +601,22 @@ class CaseReader {
       void operator()(bool model::ModelParams::*p) const {
         if (auto v = r.read_bool(n, path, f.what)) c.model.*p = *v;
       }
-      void operator()(double model::SolverOptions::*p) const {
+      void operator()(double solver::SolverOptions::*p) const {
         if (auto v = r.read_real(n, path, f.what)) c.solver.*p = *v;
       }
-      void operator()(int model::SolverOptions::*p) const {
+      void operator()(int solver::SolverOptions::*p) const {
         if (auto v = r.read_int(n, path, f.what)) c.solver.*p = *v;
       }
-      void operator()(LinearSolverKind model::SolverOptions::*p) const {
+      void operator()(LinearSolverKind solver::SolverOptions::*p) const {
         const auto s = r.read_string(n, path, f.what);
         if (!s) return;
         if (const auto k = linear_solver_from_name(*s)) {
           c.solver.*p = *k;
           return;
         }
-        const std::string hint = did_you_mean(*s, model::linear_solver_names());
+        const std::string hint = did_you_mean(*s, solver::linear_solver_names());
         r.add(path, as_written(n),
-              std::string(f.what) + ": one of " + join_names(model::linear_solver_names()) +
+              std::string(f.what) + ": one of " + join_names(solver::linear_solver_names()) +
                   (hint.empty() ? "" : "; " + hint));
       }
     };

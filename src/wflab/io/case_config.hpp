@@ -30,6 +30,7 @@
 
 #include "wflab/core/error.hpp"
 #include "wflab/model/model_params.hpp"
+#include "wflab/solver/solver_options.hpp"
 
 namespace wflab::io {
 
@@ -37,7 +38,7 @@ namespace wflab::io {
 struct CaseConfig {
   std::string name;          ///< case name, written into run summaries
   model::ModelParams model;  ///< SI units, turbines in file order
-  model::SolverOptions solver;
+  solver::SolverOptions solver;
 
   /// Exact, member-wise.
   friend bool operator==(const CaseConfig&, const CaseConfig&) = default;

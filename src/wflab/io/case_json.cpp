@@ -12,9 +12,9 @@ nlohmann::json case_to_json(const CaseConfig& config) {
     nlohmann::json operator()(double model::ModelParams::*p) const { return c.model.*p; }
     nlohmann::json operator()(int model::ModelParams::*p) const { return c.model.*p; }
     nlohmann::json operator()(bool model::ModelParams::*p) const { return c.model.*p; }
-    nlohmann::json operator()(double model::SolverOptions::*p) const { return c.solver.*p; }
-    nlohmann::json operator()(int model::SolverOptions::*p) const { return c.solver.*p; }
-    nlohmann::json operator()(model::LinearSolverKind model::SolverOptions::*p) const {
+    nlohmann::json operator()(double solver::SolverOptions::*p) const { return c.solver.*p; }
+    nlohmann::json operator()(int solver::SolverOptions::*p) const { return c.solver.*p; }
+    nlohmann::json operator()(solver::LinearSolverKind solver::SolverOptions::*p) const {
       return std::string(to_string(c.solver.*p));
     }
   };

@@ -7,7 +7,7 @@
 #include <sstream>
 
 #include "wflab/io/case_schema.hpp"
-#include "wflab/io/suggest.hpp"
+#include "wflab/core/suggest.hpp"
 
 namespace wflab::io::detail {
 

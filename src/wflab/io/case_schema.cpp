@@ -6,7 +6,7 @@
 namespace wflab::io::detail {
 
 using model::ModelParams;
-using model::SolverOptions;
+using solver::SolverOptions;
 
 FieldKind FieldSpec::kind() const {
   struct Visitor {
@@ -15,7 +15,7 @@ FieldKind FieldSpec::kind() const {
     FieldKind operator()(bool ModelParams::*) const { return FieldKind::boolean; }
     FieldKind operator()(double SolverOptions::*) const { return FieldKind::real; }
     FieldKind operator()(int SolverOptions::*) const { return FieldKind::integer; }
-    FieldKind operator()(model::LinearSolverKind SolverOptions::*) const {
+    FieldKind operator()(solver::LinearSolverKind SolverOptions::*) const {
       return FieldKind::linear_solver;
     }
   };

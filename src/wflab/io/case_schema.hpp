@@ -10,14 +10,15 @@
 #include <vector>
 
 #include "wflab/model/model_params.hpp"
+#include "wflab/solver/solver_options.hpp"
 
 namespace wflab::io::detail {
 
 /// Which CaseConfig member a row fills.
 using FieldMember =
     std::variant<double model::ModelParams::*, int model::ModelParams::*,
-                 bool model::ModelParams::*, double model::SolverOptions::*,
-                 int model::SolverOptions::*, model::LinearSolverKind model::SolverOptions::*>;
+                 bool model::ModelParams::*, double solver::SolverOptions::*,
+                 int solver::SolverOptions::*, solver::LinearSolverKind solver::SolverOptions::*>;
 
 enum class FieldKind { real, integer, boolean, linear_solver };
 

@@ -51,12 +51,6 @@ void check_ranges(const std::string& key, double ct, double yaw_deg, std::vector
 }
 }  // namespace
 
-const model::TurbineCommands& InputSchedule::at(double t_s) const {
-  const auto it = std::upper_bound(times_s.begin(), times_s.end(), t_s);
-  const auto r = static_cast<std::size_t>(std::max<std::ptrdiff_t>(0, it - times_s.begin() - 1));
-  return commands[r];
-}
-
 std::vector<double> parse_per_turbine_list(const std::string& key, const std::string& text, std::size_t n) {
   const auto parts = split(text, ',');
   std::vector<double> values;

@@ -1,20 +1,15 @@
 #pragma once
-/// @file Open-loop turbine inputs: constants or a piecewise-constant schedule from CSV.
+/// @file Open-loop turbine inputs from CLI text, a CSV schedule or rows in memory, checked, as the
+/// typed control::InputSchedule the `fixed` controller applies.
 #include <string>
 #include <vector>
 
+#include "wflab/control/input_schedule.hpp"
 #include "wflab/model/turbine_commands.hpp"
 
 namespace wflab::io {
 
-/// Piecewise-constant inputs: row r holds from times[r] on (until the next row).
-struct InputSchedule {
-  std::vector<double> times_s;                   ///< strictly increasing [s]
-  std::vector<model::TurbineCommands> commands;  ///< yaw in rad
-  /// The commands that hold at time t_s (the last row with times_s <= t_s).
-  /// @pre t_s >= times_s.front()
-  [[nodiscard]] const model::TurbineCommands& at(double t_s) const;
-};
+using control::InputSchedule;
 
 /// Parses a list option such as "2" (every turbine) or "2,1.5,2" (one per turbine) into n values.
 /// @throws ConfigError naming `key` if the text is not numbers, or has neither 1 nor n entries.

@@ -1,2 +1,2 @@
-target_sources(wflab PRIVATE model_params.cpp grid.cpp layout.cpp mixing_length.cpp turbine.cpp discretization.cpp
+target_sources(wflab PRIVATE grid.cpp layout.cpp mixing_length.cpp turbine.cpp discretization.cpp
   linearization.cpp sensitivity.cpp steady_state.cpp wind_farm_model.cpp horizon.cpp)

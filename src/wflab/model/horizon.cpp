@@ -10,7 +10,7 @@
 
 namespace wflab::model {
 
-HorizonPredictor::HorizonPredictor(const ModelParams& params, const SolverOptions& options)
+HorizonPredictor::HorizonPredictor(const ModelParams& params, const solver::SolverOptions& options)
     : model_(params, options), lin_(model_) {
   ones_ = Eigen::VectorXd::Ones(static_cast<Eigen::Index>(model_.num_turbines()));
 }

@@ -13,6 +13,7 @@
 #include "wflab/model/flow_state.hpp"
 #include "wflab/model/linearization.hpp"
 #include "wflab/model/model_params.hpp"
+#include "wflab/solver/solver_options.hpp"
 #include "wflab/model/turbine_commands.hpp"
 #include "wflab/model/wind_farm_model.hpp"
 
@@ -31,7 +32,7 @@ struct AdjointOptions {
 
 class HorizonPredictor {
  public:
-  HorizonPredictor(const ModelParams& params, const SolverOptions& options);
+  HorizonPredictor(const ModelParams& params, const solver::SolverOptions& options);
 
   [[nodiscard]] std::size_t num_turbines() const { return model_.num_turbines(); }
   [[nodiscard]] const WindFarmModel& model() const { return model_; }

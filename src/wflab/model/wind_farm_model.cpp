@@ -10,7 +10,7 @@
 
 namespace wflab::model {
 
-WindFarmModel::WindFarmModel(const ModelParams& params, const SolverOptions& options)
+WindFarmModel::WindFarmModel(const ModelParams& params, const solver::SolverOptions& options)
     : params_(params),
       options_(options),
       grid_(params.length_x, params.length_y, params.nx, params.ny),

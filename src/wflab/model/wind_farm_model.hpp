@@ -11,6 +11,7 @@
 #include "wflab/model/grid.hpp"
 #include "wflab/model/layout.hpp"
 #include "wflab/model/model_params.hpp"
+#include "wflab/solver/solver_options.hpp"
 #include "wflab/model/turbine_commands.hpp"
 #include "wflab/solver/linear_solver.hpp"
 
@@ -27,13 +28,13 @@ class WindFarmModel {
   static constexpr double kDivergenceSpeedFactor = 3.0;
 
   /// @pre params validated by io/config (rotors inside the equations, grid >= 6 x 6).
-  WindFarmModel(const ModelParams& params, const SolverOptions& options);
+  WindFarmModel(const ModelParams& params, const solver::SolverOptions& options);
   ~WindFarmModel();
   WindFarmModel(const WindFarmModel&) = delete;
   WindFarmModel& operator=(const WindFarmModel&) = delete;
 
   [[nodiscard]] const ModelParams& params() const noexcept { return params_; }
-  [[nodiscard]] const SolverOptions& solver_options() const noexcept { return options_; }
+  [[nodiscard]] const solver::SolverOptions& solver_options() const noexcept { return options_; }
   [[nodiscard]] const Grid& grid() const noexcept { return grid_; }
   [[nodiscard]] const std::vector<RotorCells>& rotors() const noexcept { return rotors_; }
   [[nodiscard]] std::size_t num_turbines() const noexcept { return rotors_.size(); }
@@ -95,7 +96,7 @@ class WindFarmModel {
   [[nodiscard]] std::string unknown_name(int r) const;
 
   ModelParams params_;
-  SolverOptions options_;
+  solver::SolverOptions options_;
   Grid grid_;
   std::vector<RotorCells> rotors_;
   double divergence_speed_;  // kDivergenceSpeedFactor x the largest inflow speed (at least 1 m/s)

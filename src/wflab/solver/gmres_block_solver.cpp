@@ -19,7 +19,7 @@ int find_slot(const SparseMatrix& m, int row, int col) {
 }
 }  // namespace
 
-GmresBlockSolver::GmresBlockSolver(const model::SolverOptions& options)
+GmresBlockSolver::GmresBlockSolver(const solver::SolverOptions& options)
     : tol_(options.krylov_rel_tol),
       max_iter_(options.krylov_max_iter),
       restart_(options.krylov_restart),

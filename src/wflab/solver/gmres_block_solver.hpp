@@ -21,7 +21,7 @@
 #include <memory>
 #include <vector>
 
-#include "wflab/model/model_params.hpp"
+#include "wflab/solver/solver_options.hpp"
 #include "wflab/solver/linear_solver.hpp"
 
 namespace wflab::solver {
@@ -30,7 +30,7 @@ class KluSolver;
 
 class GmresBlockSolver final : public LinearSolver {
  public:
-  explicit GmresBlockSolver(const model::SolverOptions& options);
+  explicit GmresBlockSolver(const solver::SolverOptions& options);
   ~GmresBlockSolver() override;
   GmresBlockSolver(const GmresBlockSolver&) = delete;
   GmresBlockSolver& operator=(const GmresBlockSolver&) = delete;

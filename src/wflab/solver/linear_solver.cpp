@@ -6,13 +6,13 @@
 
 namespace wflab::solver {
 
-std::unique_ptr<LinearSolver> make_linear_solver(const model::SolverOptions& options) {
+std::unique_ptr<LinearSolver> make_linear_solver(const solver::SolverOptions& options) {
   switch (options.linear_solver) {
-    case model::LinearSolverKind::klu:
+    case solver::LinearSolverKind::klu:
       return std::make_unique<KluSolver>();
-    case model::LinearSolverKind::eigen_lu:
+    case solver::LinearSolverKind::eigen_lu:
       return std::make_unique<EigenSparseLuSolver>();
-    case model::LinearSolverKind::gmres:
+    case solver::LinearSolverKind::gmres:
       return std::make_unique<GmresBlockSolver>(options);
   }
   return nullptr;

@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include <string_view>
 
-#include "wflab/model/model_params.hpp"
+#include "wflab/solver/solver_options.hpp"
 
 namespace wflab::solver {
 
@@ -56,6 +56,6 @@ class LinearSolver {
 };
 
 /// The backend selected by options.linear_solver.
-[[nodiscard]] std::unique_ptr<LinearSolver> make_linear_solver(const model::SolverOptions& options);
+[[nodiscard]] std::unique_ptr<LinearSolver> make_linear_solver(const solver::SolverOptions& options);
 
 }  // namespace wflab::solver

@@ -15,7 +15,7 @@ using wflab::ConfigError;
 using wflab::ConfigIssue;
 using wflab::io::CaseConfig;
 using wflab::io::parse_case_yaml;
-using wflab::model::LinearSolverKind;
+using wflab::solver::LinearSolverKind;
 
 namespace {
 
@@ -164,7 +164,7 @@ TEST(CaseConfig, PaperCaseEqualsTheModelParamsDefaults) {
   wflab::model::ModelParams expected;
   expected.turbines = c.model.turbines;
   EXPECT_EQ(c.model, expected);
-  EXPECT_EQ(c.solver, wflab::model::SolverOptions{});
+  EXPECT_EQ(c.solver, wflab::solver::SolverOptions{});
 }
 
 TEST(CaseConfig, SingleTurbineSmallCaseIsTheSpec74Grid) {
@@ -202,7 +202,7 @@ farm: {turbines: []}
   expected.ny = 13;
   expected.rotor_diameter = 30.0;
   EXPECT_EQ(c.model, expected);
-  EXPECT_EQ(c.solver, wflab::model::SolverOptions{});
+  EXPECT_EQ(c.solver, wflab::solver::SolverOptions{});
 }
 
 TEST(CaseConfig, AcceptsTheYamlSpellingsOfNumbersAndBooleans) {

@@ -10,9 +10,9 @@
 using namespace wflab;
 
 namespace {
-model::SolverOptions gmres() {
-  model::SolverOptions o;
-  o.linear_solver = model::LinearSolverKind::gmres;
+solver::SolverOptions gmres() {
+  solver::SolverOptions o;
+  o.linear_solver = solver::LinearSolverKind::gmres;
   return o;
 }
 

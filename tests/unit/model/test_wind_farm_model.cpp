@@ -22,7 +22,7 @@ bool same_bits(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
 }  // namespace
 
 TEST(WindFarmModel, StateFromVectorRebuildsTheFieldsOfAStep) {
-  model::WindFarmModel m(test_support::small_two_turbine_case(), model::SolverOptions{});
+  model::WindFarmModel m(test_support::small_two_turbine_case(), solver::SolverOptions{});
   auto s = m.initial_state();
   const auto cmd = model::TurbineCommands::uniform(2, 2.0, 0.2);
   for (int k = 0; k < 40; ++k) m.step(s, cmd);
@@ -36,8 +36,8 @@ TEST(WindFarmModel, StateFromVectorRebuildsTheFieldsOfAStep) {
 }
 
 TEST(WindFarmModel, SteppingARebuiltStateIsBitIdentical) {
-  model::SolverOptions o;
-  o.linear_solver = model::LinearSolverKind::klu;
+  solver::SolverOptions o;
+  o.linear_solver = solver::LinearSolverKind::klu;
   model::WindFarmModel m(test_support::small_two_turbine_case(), o);
   auto s = m.initial_state();
   const auto cmd = model::TurbineCommands::uniform(2, 1.7, -0.1);
@@ -59,7 +59,7 @@ TEST(WindFarmModel, ARunawayFlowIsReportedAsADivergenceWithStepAndCell) {
   // flow), which then runs away; it is caught once a velocity passes 3 x the inflow speed.
   // (The paper case; in the small two-turbine case the reversed flow stays bounded.)
   const auto p = test_support::paper_params();
-  model::WindFarmModel m(p, test_support::solver_options(model::LinearSolverKind::gmres));
+  model::WindFarmModel m(p, test_support::solver_options(solver::LinearSolverKind::gmres));
   auto s = m.initial_state();
   const auto cmd = model::TurbineCommands::uniform(9, 10.0, 0.0);
   try {

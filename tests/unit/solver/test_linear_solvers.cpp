@@ -12,7 +12,7 @@ using namespace wflab;
 namespace {
 struct System {
   model::ModelParams params = test_support::paper_params();
-  model::WindFarmModel model{params, test_support::solver_options(model::LinearSolverKind::klu)};
+  model::WindFarmModel model{params, test_support::solver_options(solver::LinearSolverKind::klu)};
   model::Discretization disc{model.grid(), params, model.rotors()};
   Eigen::VectorXd b, bt;  // b = E x_true, bt = Eᵀ y_true with O(1) x_true, y_true
   System() {
@@ -32,7 +32,7 @@ TEST(LinearSolvers, AllBackendsSolveTheSystemAndItsTranspose) {
   const auto& a = sys.disc.matrix();
   solver::KluSolver klu;
   solver::EigenSparseLuSolver lu;
-  solver::GmresBlockSolver gmres(test_support::solver_options(model::LinearSolverKind::gmres));
+  solver::GmresBlockSolver gmres(test_support::solver_options(solver::LinearSolverKind::gmres));
   for (solver::LinearSolver* s : std::initializer_list<solver::LinearSolver*>{&klu, &lu, &gmres}) {
     s->analyze(a, sys.disc.blocks());
     s->factorize(a);
@@ -49,7 +49,7 @@ TEST(LinearSolvers, AllBackendsSolveTheSystemAndItsTranspose) {
 
 TEST(LinearSolvers, GmresSchurSolveInvertsTheReferenceSchurComplement) {
   System sys;
-  solver::GmresBlockSolver gmres(test_support::solver_options(model::LinearSolverKind::gmres));
+  solver::GmresBlockSolver gmres(test_support::solver_options(solver::LinearSolverKind::gmres));
   gmres.analyze(sys.disc.matrix(), sys.disc.blocks());
   const auto& s = gmres.schur_matrix();
   const Eigen::VectorXd truth = Eigen::VectorXd::LinSpaced(s.rows(), 0.0, 7.0).array().cos() + 0.2;

@@ -1,10 +1,10 @@
 #include <gtest/gtest.h>
 
-#include "wflab/io/suggest.hpp"
+#include "wflab/core/suggest.hpp"
 
-using wflab::io::closest_match;
-using wflab::io::did_you_mean;
-using wflab::io::edit_distance;
+using wflab::closest_match;
+using wflab::did_you_mean;
+using wflab::edit_distance;
 
 TEST(Suggest, EditDistanceCountsAdjacentSwapsAsOneEdit) {
   EXPECT_EQ(edit_distance("", ""), 0u);

@@ -5,7 +5,7 @@
 #include <string_view>
 #include <vector>
 
-namespace wflab::io {
+namespace wflab {
 
 /// Optimal-string-alignment distance between a and b: the number of single-character insertions,
 /// deletions, substitutions and swaps of two adjacent characters turning a into b
@@ -28,4 +28,4 @@ namespace wflab::io {
 /// The names separated by ", " ("klu, eigen_lu, gmres"), for "allowed: ..." messages.
 [[nodiscard]] std::string join_names(const std::vector<std::string>& names);
 
-}  // namespace wflab::io
+}  // namespace wflab

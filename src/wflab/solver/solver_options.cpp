@@ -1,6 +1,6 @@
-#include "wflab/model/model_params.hpp"
+#include "wflab/solver/solver_options.hpp"
 
-namespace wflab::model {
+namespace wflab::solver {
 
 std::string_view to_string(LinearSolverKind kind) {
   switch (kind) {
@@ -19,4 +19,4 @@ const std::vector<std::string>& linear_solver_names() {
   return names;
 }
 
-}  // namespace wflab::model
+}  // namespace wflab::solver

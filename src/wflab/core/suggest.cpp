@@ -1,10 +1,10 @@
-#include "wflab/io/suggest.hpp"
+#include "wflab/core/suggest.hpp"
 
 #include <algorithm>
 #include <cctype>
 #include <limits>
 
-namespace wflab::io {
+namespace wflab {
 
 std::size_t edit_distance(std::string_view a, std::string_view b) {
   // Three rolling rows: the transposition case looks two rows back.
@@ -66,4 +66,4 @@ std::string join_names(const std::vector<std::string>& names) {
   return out;
 }
 
-}  // namespace wflab::io
+}  // namespace wflab
