@@ -56,4 +56,13 @@ int scenario_bench_command(const BenchOptions& options);
 [[nodiscard]] io::CaseConfig load_case(const std::string& case_file);
 int check_config_command(const std::string& case_file);
 
+/// Options of `wflab plot` (the figures of python/wflab/plots.py).
+struct PlotOptions {
+  std::string run_dir;                    // a `wflab run` folder, or
+  std::optional<std::string> bench_dir;   // --bench DIR: a `wflab bench` folder
+  std::optional<std::string> out_dir;     // --out: where the figures go (default: <folder>/figures)
+};
+/// Runs plots.py with the Python the package is built for; returns its exit code (2: nothing to plot).
+int plot_command(const PlotOptions& options);
+
 }  // namespace wflab::cli

@@ -5,6 +5,7 @@
 #include <exception>
 
 #include "commands.hpp"
+#include "wflab/core/build_info.hpp"
 #include "wflab/core/error.hpp"
 
 namespace {
@@ -18,7 +19,10 @@ int main(int argc, char** argv) {
   using namespace wflab;
   CLI::App app{"wflab: dynamic wind-farm flow simulation (WFSim model) and closed-loop control"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "wflab 0.1.0");
+  const wflab::BuildInfo build = wflab::build_info();
+  app.set_version_flag("--version", "wflab " + build.version + " (" + build.git_commit + ", " + build.build_type + ", " +
+                                        build.compiler + ")");
+  app.option_defaults()->always_capture_default();  // --help shows every option's default
 
   cli::RunOptions run;
   auto* run_cmd = app.add_subcommand("run", "Simulate a case with constant or scheduled turbine inputs");
@@ -63,6 +67,12 @@ int main(int argc, char** argv) {
                         "(next to the case's folder) or a file; writes OUT/scenario_results.{json,md}");
   bench_cmd->add_flag("--quiet", bench.quiet, "No progress on stderr");
 
+  cli::PlotOptions plot;
+  auto* plot_cmd = app.add_subcommand("plot", "Figures of a run folder or of a bench folder (python/wflab/plots.py, matplotlib)");
+  plot_cmd->add_option("run_dir", plot.run_dir, "A `wflab run` output folder");
+  plot_cmd->add_option("--bench", plot.bench_dir, "A `wflab bench` output folder (the paper's figures)");
+  plot_cmd->add_option("--out", plot.out_dir, "Where the figures go (default: <folder>/figures)");
+
   std::string check_file;
   auto* check_cmd = app.add_subcommand("check-config", "Validate a case file and print its grid and turbine cells");
   check_cmd->add_option("file", check_file, "Case file (YAML)")->required();
@@ -84,6 +94,7 @@ int main(int argc, char** argv) {
     if (*run_cmd) return cli::run_command(run);
     if (*bench_cmd) return bench.scenario ? cli::scenario_bench_command(bench) : cli::bench_command(bench);
     if (*check_cmd) return cli::check_config_command(check_file);
+    if (*plot_cmd) return cli::plot_command(plot);
   } catch (const ConfigError& e) {
     std::fprintf(stderr, "wflab: error: %s\n", e.what());
     return kExitBadInput;

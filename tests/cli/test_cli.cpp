@@ -398,3 +398,24 @@ TEST_F(Cli, AnOutputThatCannotBeWrittenExitsWithCode4) {
   EXPECT_FALSE(fs::exists(path("out/summary.json"))) << "no summary that looks complete";
 }
 }  // namespace
+
+namespace {
+TEST_F(Cli, VersionNamesTheBuildAndPlotDrawsARunsFigures) {
+  const Result v = run_cli("--version");
+  EXPECT_EQ(v.code, 0);
+  EXPECT_EQ(v.output.rfind("wflab 0.", 0), 0u) << v.output;
+  EXPECT_NE(v.output.find("Release"), std::string::npos) << v.output;
+
+  ASSERT_EQ(run_cli("run --case " + small_case() + " --duration 5 --quiet --out " + path("run")).code, 0);
+  const Result p = run_cli("plot " + path("run") + " --out " + path("figs"));
+  EXPECT_EQ(p.code, 0) << p.output;
+  EXPECT_TRUE(fs::exists(path("figs/power.png"))) << p.output;
+  EXPECT_TRUE(fs::exists(path("figs/layout.png"))) << p.output;
+
+  expect_bad_input("plot " + path("no_such_run"), {"RUN_DIR", "no_such_run", "an existing output folder"});
+  const Result none = run_cli("plot");
+  EXPECT_EQ(none.code, 2) << none.output;
+  const Result help = run_cli("run --help");
+  EXPECT_NE(help.output.find("--estimator TEXT=perfect"), std::string::npos) << help.output;  // defaults are shown
+}
+}  // namespace
