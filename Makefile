@@ -5,7 +5,7 @@ ASAN      ?= build-asan
 CMAKE_ARGS ?=
 WERROR    ?= $(if $(CI),ON,OFF)
 
-.PHONY: all deps build test test-asan bench bench-micro bench-python bench-scaling clean
+.PHONY: all deps build test test-asan bench bench-micro bench-python bench-scaling docs clean
 
 all: build
 
@@ -54,6 +54,10 @@ bench-python: build
 # (3x3 .. 10x10 farms), fitted exponents and a log-log figure, into bench/out/scaling/.
 bench-scaling: build
 	@PYTHONPATH=$(BUILD)/python /usr/bin/python3 bench/scaling/scaling.py --out bench/out/scaling
+
+# docs/cases.md and docs/controllers.md from the code (a test fails when they are stale).
+docs: build
+	@/usr/bin/python3 scripts/make_reference_docs.py $(BUILD)/bin/wflab
 
 clean:
 	rm -rf $(BUILD) $(ASAN)

@@ -45,3 +45,8 @@ endif()
 # The layering of docs/architecture.md: an include against it fails this test.
 add_test(NAME architecture_layers COMMAND ${WFLAB_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_layers.py ${CMAKE_SOURCE_DIR})
 set_tests_properties(architecture_layers PROPERTIES LABELS quick)
+
+# docs/cases.md and docs/controllers.md are generated from the code (make docs): stale ones fail.
+add_test(NAME docs_reference_up_to_date
+  COMMAND ${WFLAB_PYTHON} ${CMAKE_SOURCE_DIR}/scripts/make_reference_docs.py $<TARGET_FILE:wflab_cli> --check)
+set_tests_properties(docs_reference_up_to_date PROPERTIES LABELS quick)

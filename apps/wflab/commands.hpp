@@ -56,6 +56,9 @@ int scenario_bench_command(const BenchOptions& options);
 [[nodiscard]] io::CaseConfig load_case(const std::string& case_file);
 int check_config_command(const std::string& case_file);
 
+/// `wflab reference cases` (docs/cases.md as Markdown) or `controllers` (the defaults as JSON).
+int reference_command(const std::string& what);
+
 /// Options of `wflab plot` (the figures of python/wflab/plots.py).
 struct PlotOptions {
   std::string run_dir;                    // a `wflab run` folder, or

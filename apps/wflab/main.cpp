@@ -73,6 +73,10 @@ int main(int argc, char** argv) {
   plot_cmd->add_option("--bench", plot.bench_dir, "A `wflab bench` output folder (the paper's figures)");
   plot_cmd->add_option("--out", plot.out_dir, "Where the figures go (default: <folder>/figures)");
 
+  std::string reference_what;
+  auto* ref_cmd = app.add_subcommand("reference", "Print a reference docs/ is generated from (make docs)");
+  ref_cmd->add_option("what", reference_what, "cases (Markdown) or controllers (the defaults, JSON)")->required();
+
   std::string check_file;
   auto* check_cmd = app.add_subcommand("check-config", "Validate a case file and print its grid and turbine cells");
   check_cmd->add_option("file", check_file, "Case file (YAML)")->required();
@@ -95,6 +99,7 @@ int main(int argc, char** argv) {
     if (*bench_cmd) return bench.scenario ? cli::scenario_bench_command(bench) : cli::bench_command(bench);
     if (*check_cmd) return cli::check_config_command(check_file);
     if (*plot_cmd) return cli::plot_command(plot);
+    if (*ref_cmd) return cli::reference_command(reference_what);
   } catch (const ConfigError& e) {
     std::fprintf(stderr, "wflab: error: %s\n", e.what());
     return kExitBadInput;
