@@ -1,7 +1,9 @@
 # AMPC-RTI with the paper's settings ([BENCH] §4.1) and the spec's proposals (controllers.md §2, §7).
 #   wflab run --case cases/paper_3x3.yaml --load-state SPINUP.ckp --controller ampc_rti \
 #             --controller-config cases/controllers/ampc_rti.yaml --duration 1000 --out OUT
-# Every key is shown with its default.
+# Every key is shown with its default. The author's rule of controllers.md §2.3a (all four candidates):
+#   --set step_normalisation=shared --set init_step_ct=4 --set dp_norm=0.002 --set freeze_rule=author
+#   --set ct_rate_limit_per_step=0.4 --set prediction_first_step_relaxed=true
 ampc_rti:
   horizon_steps: 200            # N_p (prediction horizon, steps of dt)
   control_horizon_steps: 200    # N_c <= N_p; inputs beyond N_c repeat the last
@@ -10,7 +12,29 @@ ampc_rti:
   init_step_ct: 1.0             # delta_nu: first C'_T step, normalised by max |gradient|
   init_step_yaw_deg: 10.0       # delta_gamma: first yaw step [deg]
   max_trials: 20                # m_max of the line search
-  dp_norm: 0.0                  # the author's no-change shortcut (relative); 0 = off
+  dp_norm: 0.0                  # the author's no-change shortcut (relative); 0 = off. [AMPC-code] AMPC.m:
+                                #   dP = |P(i,1)/P(i-1,1) - 1| of consecutive base powers, dP_norm = 0.002
+                                #   (WFAMPC_initialize.m); the line search runs only while dP > dP_norm
+  freeze_rule: author           # what the shortcut does (controllers.md §2.3a item 2):
+                                #   author = AMPC.m: skip the line search, apply q_0 (beta(:,1:Nr) =
+                                #   beta(:,1)), set `constant = 1` so the next call does NOT shift the
+                                #   sequence, alphai = alphai0;
+                                #   shift = wflab's earlier rule: skip the search, alpha_0, shift as usual
+  step_normalisation: separate  # separate = the paper's Eq. (13): alpha_nu = init_step_ct / max|g_nu|,
+                                #   alpha_gamma = init_step_yaw_deg / max|g_gamma| (values: a spec proposal);
+                                # shared = [AMPC-code] AMPC.m: alphai = 1/max|grad| of beta (= C'_T/4) only,
+                                #   and update_Phi is called with the same alphai (alphai_phi is computed
+                                #   and never used), so in C'_T units alpha_gamma = alpha_nu / 16 and the
+                                #   author's rule is init_step_ct = 4; init_step_yaw_deg is then unused
+  ct_rate_limit_per_step: 0.0   # |C'_T(j+1) - C'_T(j)| along every trial sequence, from the input applied
+                                #   last; 0 = off. [AMPC-code] 469ea29 update_beta.m: |dbeta| <= dbeta_max =
+                                #   0.1 (0.4 in C'_T) step by step from beta0, then betalim.m (clip to the
+                                #   bounds, limit again). The author starts from the shifted plan's first
+                                #   input; wflab from the applied one (controllers.md §2.3a item 3)
+  prediction_first_step_relaxed: false  # true: the first step of every prediction keeps 10 % of its
+                                #   solve (WFSim's k = 1 relaxation, wfsim-model.md §5.2 item 5), as in
+                                #   [AMPC-code] where every prediction is a fresh RunWFSim; the adjoint
+                                #   includes it. Needs time.start_uniform: true and solver.max_it: 1
   adjoint_indexing: exact       # exact | author (the author's one-step index shift)
   convective_jacobian_at: next_state   # next_state (exact gradient) | same_state (WFSim's)
   fixed_step_ct: 0.05           # step_rule fixed: C'_T step

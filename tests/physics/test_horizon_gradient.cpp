@@ -78,6 +78,32 @@ TEST_P(HorizonGradient, AdjointEqualsFiniteDifferencesForCtAndYaw) {
 INSTANTIATE_TEST_SUITE_P(Backends, HorizonGradient, ::testing::Values(LinearSolverKind::klu, LinearSolverKind::gmres),
                          [](const auto& param_info) { return std::string(model::to_string(param_info.param)); });
 
+TEST_P(HorizonGradient, AdjointIncludesTheRelaxedFirstPredictionStep) {
+  // controllers.md §2.3a item 4: every prediction's first step relaxed as WFSim's k = 1 step;
+  // the gradient of that horizon against its own finite differences.
+  const auto p = test_support::tiny_two_turbine_case();
+  model::SolverOptions o;
+  o.linear_solver = GetParam();
+  model::HorizonPredictor h(p, o);
+  h.set_first_step_relaxation(true);
+  const auto x0 = developed(p);
+  std::mt19937 rng(5);
+  for (std::size_t np : {2u, 10u}) {
+    const auto q = random_sequence(np, rng);
+    EXPECT_LT(relative_error(h, x0, q, true, true, rng), 1e-6) << "Np = " << np;
+    EXPECT_LT(relative_error(h, x0, q, true, false, rng), 1e-6) << "C'_T, Np = " << np;
+  }
+  // The relaxation is there: q_0's gradient differs from the unrelaxed horizon's.
+  const auto q = random_sequence(4, rng);
+  std::vector<Eigen::VectorXd> g_relaxed, g_plain;
+  h.simulate(x0, q, true);
+  h.gradient(q, {}, g_relaxed);
+  h.set_first_step_relaxation(false);
+  h.simulate(x0, q, true);
+  h.gradient(q, {}, g_plain);
+  EXPECT_GT((g_relaxed[0] - g_plain[0]).norm(), 1e-3 * g_plain[0].norm());
+}
+
 TEST(HorizonGradient, OneStepHorizonReducesToDTransposeOnes) {
   const auto p = test_support::tiny_two_turbine_case();
   model::HorizonPredictor h(p, {});

@@ -15,6 +15,9 @@ namespace wflab::control {
 
 namespace {
 constexpr double kDeg = std::numbers::pi / 180.0;
+// [AMPC-code] steps β = C'_T/4 and the yaw [deg] with one α: ΔC'_T = 4 α ∂J/∂β = 16 α ∂J/∂C'_T,
+// Δγ = α ∂J/∂γ, so in C'_T units α_γ = α_ν / 16 (controllers.md §2.3a item 1).
+constexpr double kSharedYawAlphaRatio = 1.0 / 16.0;
 
 double max_abs(const std::vector<Eigen::VectorXd>& g, Eigen::Index from, Eigen::Index count) {
   double m = 0;
@@ -33,6 +36,10 @@ AmpcRti::AmpcRti(Settings& s) {
   c.init_step_yaw_deg = s.get_double("init_step_yaw_deg", c.init_step_yaw_deg);
   c.max_trials = s.get_int("max_trials", c.max_trials);
   c.dp_norm = s.get_double("dp_norm", c.dp_norm);
+  c.freeze_rule = s.get_choice("freeze_rule", c.freeze_rule, {"author", "shift"});
+  c.step_normalisation = s.get_choice("step_normalisation", c.step_normalisation, {"separate", "shared"});
+  c.ct_rate_limit_per_step = s.get_double("ct_rate_limit_per_step", c.ct_rate_limit_per_step);
+  c.prediction_first_step_relaxed = s.get_bool("prediction_first_step_relaxed", c.prediction_first_step_relaxed);
   c.adjoint_indexing = s.get_choice("adjoint_indexing", c.adjoint_indexing, {"exact", "author"});
   c.convective_jacobian_at = s.get_choice("convective_jacobian_at", c.convective_jacobian_at, {"next_state", "same_state"});
   c.fixed_step_ct = s.get_double("fixed_step_ct", c.fixed_step_ct);
@@ -50,6 +57,9 @@ AmpcRti::AmpcRti(Settings& s) {
   if (!(c.init_step_yaw_deg >= 0)) s.add_issue("init_step_yaw_deg", str(c.init_step_yaw_deg), "a step in degrees >= 0");
   if (c.max_trials < 2) s.add_issue("max_trials", str(c.max_trials), "an integer >= 2 (the line search compares consecutive trials)");
   if (!(c.dp_norm >= 0)) s.add_issue("dp_norm", str(c.dp_norm), "a relative change >= 0 (0 disables the shortcut)");
+  if (!(c.ct_rate_limit_per_step >= 0) || !std::isfinite(c.ct_rate_limit_per_step))
+    s.add_issue("ct_rate_limit_per_step", str(c.ct_rate_limit_per_step),
+                "a C'_T change per step > 0 (the author's 0.4), or 0 for no rate limit");
   if (!(c.fixed_step_ct >= 0)) s.add_issue("fixed_step_ct", str(c.fixed_step_ct), "a step >= 0");
   if (!(c.fixed_step_yaw_deg >= 0)) s.add_issue("fixed_step_yaw_deg", str(c.fixed_step_yaw_deg), "a step in degrees >= 0");
   if (c.threads < 1 || c.threads > 2) s.add_issue("threads", str(c.threads), "1 or 2");
@@ -68,6 +78,15 @@ void AmpcRti::reset(const ControlSetup& setup) {
   if (config_.krylov_rel_tol > 0) options.krylov_rel_tol = config_.krylov_rel_tol;
   for (long w = 0; w < config_.threads; ++w)
     workers_.push_back(std::make_unique<model::HorizonPredictor>(setup.model_params, options));
+  for (auto& w : workers_) {
+    try {
+      w->set_first_step_relaxation(config_.prediction_first_step_relaxed);
+    } catch (const ConfigError&) {
+      throw ConfigError("ampc_rti.prediction_first_step_relaxed", "true",
+                        "false for this case: the relaxed first step is WFSim's first step of a uniform start with one "
+                        "iteration (time.start_uniform: true, solver.max_it: 1)");
+    }
+  }
   if (workers_.front()->num_turbines() != setup.n_turbines)
     throw ConfigError("ampc_rti", std::to_string(setup.n_turbines) + " turbines",
                       "a case whose model has the controller's number of turbines (" +
@@ -86,6 +105,7 @@ void AmpcRti::reset(const ControlSetup& setup) {
   since_optimise_ = 0;
   apply_index_ = 0;
   prev_base_ = 0;
+  hold_next_ = false;
 }
 
 void AmpcRti::shift(std::vector<model::TurbineCommands>& seq, long nr) {
@@ -157,7 +177,23 @@ void AmpcRti::trial_sequence(double alpha_ct, double alpha_yaw, std::vector<mode
       out[j].ct_prime[t] += alpha_ct * grad_[j][static_cast<Eigen::Index>(t)];
       out[j].yaw[t] += alpha_yaw * grad_[j][static_cast<Eigen::Index>(nt + t)] * kDeg;  // step in deg
     }
-    project_onto_bounds(out[j], setup_.bounds);
+    if (config_.ct_rate_limit_per_step == 0) project_onto_bounds(out[j], setup_.bounds);
+  }
+  if (config_.ct_rate_limit_per_step > 0) {  // [AMPC-code] update_beta.m, then betalim.m
+    limit_ct_rate(out);
+    for (auto& q : out) project_onto_bounds(q, setup_.bounds);
+    limit_ct_rate(out);
+  }
+}
+
+void AmpcRti::limit_ct_rate(std::vector<model::TurbineCommands>& seq) const {
+  const double r = config_.ct_rate_limit_per_step;
+  for (std::size_t t = 0; t < setup_.n_turbines; ++t) {
+    double prev = applied_.ct_prime[t];
+    for (auto& q : seq) {
+      q.ct_prime[t] = std::clamp(q.ct_prime[t], prev - r, prev + r);
+      prev = q.ct_prime[t];
+    }
   }
 }
 
@@ -192,8 +228,10 @@ double AmpcRti::fall_back(const model::FlowState& x0, const model::TurbineComman
   }
 }
 
-void AmpcRti::optimise(const model::FlowState& x0, const model::TurbineCommands& applied) {
+void AmpcRti::optimise(const model::FlowState& x0, const model::TurbineCommands& applied, bool shifted) {
   stats_ = {};
+  applied_ = applied;
+  hold_next_ = false;
   const long solves0 = [&] {
     long s = 0;
     for (auto& w : workers_) s += w->linear_solves();
@@ -209,7 +247,7 @@ void AmpcRti::optimise(const model::FlowState& x0, const model::TurbineCommands&
   // Warm starts: the trajectory the applied input came from (the previous call's accepted
   // trial, or its base), one step later.
   const bool warm = warm_.size() + 1 == full_[0].size();
-  if (warm && since_optimise_ > 0) {
+  if (warm && shifted) {
     const std::size_t r = std::min<std::size_t>(static_cast<std::size_t>(config_.receding_steps), warm_.size());
     std::rotate(warm_.begin(), warm_.begin() + static_cast<std::ptrdiff_t>(r), warm_.end());
     for (std::size_t j = warm_.size() - r; j < warm_.size(); ++j) warm_[j] = warm_[warm_.size() - r - 1];
@@ -264,8 +302,16 @@ void AmpcRti::optimise(const model::FlowState& x0, const model::TurbineCommands&
   bool warm_from_trial = false;  // warm_ holds the accepted trial's trajectory
   double accepted_lambda = 0;    // step length of the accepted trial (0: none)
   if (shortcut) {
+    // [AMPC-code] AMPC.m: no line search, α back to α_0; the author's freeze also applies q_0 for
+    // the N_r steps and does not shift before the next call.
     alpha_ct_ = alpha_ct0_;
     alpha_yaw_ = alpha_yaw0_;
+    stats_.frozen = 1;
+    if (config_.freeze_rule == "author") {
+      hold_next_ = true;
+      const std::size_t nr = std::min<std::size_t>(static_cast<std::size_t>(config_.receding_steps), nc);
+      for (std::size_t j = 1; j < nr; ++j) seq_[j] = seq_[0];
+    }
   } else {
     // Gradient projection for the normalisation: drop components pushing out of the box.
     std::vector<Eigen::VectorXd> gp = grad_;
@@ -281,14 +327,20 @@ void AmpcRti::optimise(const model::FlowState& x0, const model::TurbineCommands&
     }
     const double gmax_ct = max_abs(gp, 0, nt);
     const double gmax_yaw = max_abs(gp, nt, nt);
+    const bool shared = config_.step_normalisation == "shared";
+    // The step sizes α_ν, α_γ for first steps δ_ν, δ_γ (§2.3 step 1; shared: §2.3a item 1).
+    const auto alphas = [&](double delta_ct, double delta_yaw_deg) {
+      const double a_ct = gmax_ct > 0 ? delta_ct / gmax_ct : 0.0;
+      if (shared) return std::pair{a_ct, a_ct * kSharedYawAlphaRatio};
+      return std::pair{a_ct, gmax_yaw > 0 ? delta_yaw_deg / gmax_yaw : 0.0};
+    };
     if (config_.step_rule == "fixed") {
-      trial_sequence(gmax_ct > 0 ? config_.fixed_step_ct / gmax_ct : 0.0,
-                     gmax_yaw > 0 ? config_.fixed_step_yaw_deg / gmax_yaw : 0.0, accepted);
+      const auto [a_ct, a_yaw] = alphas(config_.fixed_step_ct, config_.fixed_step_yaw_deg);
+      trial_sequence(a_ct, a_yaw, accepted);
       stats_.accepted_trial = 1;
     } else {
       if (first_) {
-        alpha_ct0_ = gmax_ct > 0 ? config_.init_step_ct / gmax_ct : 0.0;
-        alpha_yaw0_ = gmax_yaw > 0 ? config_.init_step_yaw_deg / gmax_yaw : 0.0;
+        std::tie(alpha_ct0_, alpha_yaw0_) = alphas(config_.init_step_ct, config_.init_step_yaw_deg);
         alpha_ct_ = alpha_ct0_;
         alpha_yaw_ = alpha_yaw0_;
       }
@@ -395,8 +447,9 @@ void AmpcRti::optimise(const model::FlowState& x0, const model::TurbineCommands&
 
 model::TurbineCommands AmpcRti::update(const Measurements& m) {
   if (since_optimise_ % config_.receding_steps == 0) {
-    if (since_optimise_ > 0) shift(seq_, config_.receding_steps);
-    optimise(*m.flow_estimate, m.applied ? *m.applied : seq_.front());
+    const bool shifted = since_optimise_ > 0 && !hold_next_;
+    if (shifted) shift(seq_, config_.receding_steps);
+    optimise(*m.flow_estimate, m.applied ? *m.applied : seq_.front(), shifted);
     apply_index_ = 0;
   } else {
     ++apply_index_;
@@ -411,7 +464,7 @@ model::TurbineCommands AmpcRti::update(const Measurements& m) {
 std::vector<std::string> AmpcRti::signal_names() const {
   return {"horizon_power_Wstep", "accepted_power_Wstep", "trials", "accepted_trial", "forward_simulations",
           "linear_solves", "forward_s", "adjoint_s", "line_search_s", "krylov_forward", "krylov_adjoint",
-          "krylov_trials", "failed_trials", "reversed_trials", "base_failures"};
+          "krylov_trials", "failed_trials", "reversed_trials", "base_failures", "frozen"};
 }
 
 void AmpcRti::signals(std::span<double> out) const {
@@ -421,14 +474,14 @@ void AmpcRti::signals(std::span<double> out) const {
                       static_cast<double>(s.linear_solves), s.forward_s, s.adjoint_s, s.line_search_s,
                       static_cast<double>(s.krylov_forward), static_cast<double>(s.krylov_adjoint),
                       static_cast<double>(s.krylov_trials), static_cast<double>(s.failed_trials), static_cast<double>(s.reversed_trials),
-                      static_cast<double>(s.base_failures)};
+                      static_cast<double>(s.base_failures), static_cast<double>(s.frozen)};
   std::copy(v, v + std::min<std::size_t>(out.size(), std::size(v)), out.begin());
 }
 
 nlohmann::json AmpcRti::stats() const {
   const auto& s = stats_;
   return {{"forward_simulations", s.forward_simulations}, {"trials", s.trials}, {"linear_solves", s.linear_solves},
-          {"accepted_trial", s.accepted_trial}, {"failed_trials", s.failed_trials}, {"reversed_trials", s.reversed_trials}, {"base_failures", s.base_failures}, {"horizon_power_Wstep", s.horizon_power},
+          {"accepted_trial", s.accepted_trial}, {"failed_trials", s.failed_trials}, {"reversed_trials", s.reversed_trials}, {"base_failures", s.base_failures}, {"frozen", s.frozen}, {"horizon_power_Wstep", s.horizon_power},
           {"forward_s", s.forward_s}, {"adjoint_s", s.adjoint_s}, {"line_search_s", s.line_search_s}};
 }
 
@@ -439,7 +492,9 @@ nlohmann::json AmpcRti::config_json() const {
           {"init_step_yaw_deg", c.init_step_yaw_deg}, {"max_trials", c.max_trials}, {"dp_norm", c.dp_norm},
           {"adjoint_indexing", c.adjoint_indexing}, {"convective_jacobian_at", c.convective_jacobian_at},
           {"fixed_step_ct", c.fixed_step_ct}, {"fixed_step_yaw_deg", c.fixed_step_yaw_deg}, {"threads", c.threads},
-          {"reject_reversed_flow", c.reject_reversed_flow},
+          {"reject_reversed_flow", c.reject_reversed_flow}, {"freeze_rule", c.freeze_rule},
+          {"step_normalisation", c.step_normalisation}, {"ct_rate_limit_per_step", c.ct_rate_limit_per_step},
+          {"prediction_first_step_relaxed", c.prediction_first_step_relaxed},
           {"krylov_rel_tol", c.krylov_rel_tol > 0 ? c.krylov_rel_tol : setup_.solver_options.krylov_rel_tol}};
 }
 

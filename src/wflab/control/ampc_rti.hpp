@@ -25,6 +25,23 @@ struct AmpcRtiConfig {
   double init_step_yaw_deg = 10.0;   ///< δ_γ: first yaw step [deg]
   long max_trials = 20;              ///< m_max
   double dp_norm = 0.0;              ///< author's no-change shortcut (relative); 0 = off
+  /// What the no-change shortcut does when it fires (dp_norm > 0; controllers.md §2.3a item 2):
+  /// author = [AMPC-code] AMPC.m's freeze: apply q_0 of the current sequence (held for the N_r
+  /// steps), do not shift the sequence before the next call, α back to α_0; shift = hold the
+  /// sequence for this call only (no line search, α back to α_0), shifted as usual next call.
+  std::string freeze_rule = "author";
+  /// separate = the paper's Eq. (13): α_ν = δ_ν / max|g̃_ν|, α_γ = δ_γ / max|g̃_γ|;
+  /// shared = [AMPC-code]'s one α (controllers.md §2.3a item 1): α_ν = δ_ν / max|g̃_ν| and
+  /// α_γ = α_ν / 16 (the author steps β = C'_T/4 and the yaw in degrees with the same α; the
+  /// author's α = 1/max|g̃_β| is δ_ν = 4), init_step_yaw_deg unused.
+  std::string step_normalisation = "separate";
+  /// |C'_T,j+1 − C'_T,j| per step along every trial sequence, from the last applied input
+  /// ([AMPC-code] 469ea29 update_beta.m/betalim.m: |Δβ| <= 0.1, i.e. 0.4 in C'_T; controllers.md
+  /// §2.3a item 3): clamp, clip to the bounds, clamp again. 0 = off. Not on the fallback plans.
+  double ct_rate_limit_per_step = 0.0;
+  /// The first step of every prediction is WFSim's relaxed first step (α = 0.1), as when each
+  /// prediction is a fresh WFSim run (controllers.md §2.3a item 4); the adjoint includes it.
+  bool prediction_first_step_relaxed = false;
   std::string adjoint_indexing = "exact";            ///< exact | author
   std::string convective_jacobian_at = "next_state"; ///< next_state | same_state
   double fixed_step_ct = 0.05;       ///< step_rule fixed: C'_T step [-]
@@ -55,6 +72,7 @@ struct AmpcRtiStats {
   long krylov_trials = 0;     ///< Krylov iterations of all line-search trials
   long failed_trials = 0;     ///< trial predictions that broke down numerically (rejected)
   long reversed_trials = 0;   ///< trial predictions rejected for reversing a rotor's flow
+  long frozen = 0;            ///< 1: the no-change shortcut fired (no line search this call)
   long base_failures = 0;     ///< the kept plan broke down: replaced by holding the last inputs (1) or by greedy (2); 3: greedy breaks down too and is applied without an optimisation
 };
 
@@ -79,7 +97,10 @@ class AmpcRti final : public Controller {
   [[nodiscard]] const AmpcRtiStats& last_stats() const { return stats_; }
 
  private:
-  void optimise(const model::FlowState& x0, const model::TurbineCommands& applied);
+  /// `shifted`: the sequence was shifted since the last call (not after an author freeze).
+  void optimise(const model::FlowState& x0, const model::TurbineCommands& applied, bool shifted);
+  /// The C'_T rate limit along `seq` from the last applied input (ct_rate_limit_per_step).
+  void limit_ct_rate(std::vector<model::TurbineCommands>& seq) const;
   /// The last prediction of `worker` reversed a rotor's flow and reject_reversed_flow is on.
   [[nodiscard]] bool reversed(std::size_t worker) const;
   /// Base prediction of the fallback plans (hold the applied inputs, then greedy); sets seq_.
@@ -113,6 +134,8 @@ class AmpcRti final : public Controller {
   double alpha_ct_ = 0, alpha_yaw_ = 0, alpha_ct0_ = 0, alpha_yaw0_ = 0;
   bool first_ = true;
   double prev_base_ = 0;
+  bool hold_next_ = false;  // an author freeze fired: do not shift before the next call
+  model::TurbineCommands applied_;  // the inputs applied last (start of the C'_T rate limit)
   long since_optimise_ = 0;
   std::size_t apply_index_ = 0;
   AmpcRtiStats stats_;

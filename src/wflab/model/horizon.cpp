@@ -7,12 +7,21 @@
 #include <thread>
 
 #include "wflab/core/assert.hpp"
+#include "wflab/core/error.hpp"
 
 namespace wflab::model {
 
 HorizonPredictor::HorizonPredictor(const ModelParams& params, const SolverOptions& options)
-    : model_(params, options), lin_(model_) {
+    : model_(params, options), lin_(model_), params_start_uniform_(params.start_uniform), first_step_iterations_(options.max_it) {
   ones_ = Eigen::VectorXd::Ones(static_cast<Eigen::Index>(model_.num_turbines()));
+}
+
+void HorizonPredictor::set_first_step_relaxation(bool on) {
+  if (on && !(params_start_uniform_ && first_step_iterations_ == 1))
+    throw ConfigError("prediction_first_step_relaxed", "true",
+                      "false for this case: the relaxed first step is WFSim's k = 1 step of a uniform start with one "
+                      "iteration (time.start_uniform: true, solver.max_it: 1)");
+  relax_first_ = on ? kWfsimFirstStepRelaxation : 1.0;
 }
 
 double HorizonPredictor::simulate(const FlowState& x0, std::span<const TurbineCommands> q, bool store,
@@ -23,7 +32,11 @@ double HorizonPredictor::simulate(const FlowState& x0, std::span<const TurbineCo
   if (store && traj_.size() < np) traj_.resize(np);
   solutions_.resize(np - 1);
   work_ = x0;
-  if (work_.step == 0) work_.step = 1;  // no first-step relaxation inside a prediction
+  // The model relaxes the first step of a state that has never been stepped (step 0, spec §5.2):
+  // with relaxation asked for, the first step is taken as if the state were fresh (a new WFSim
+  // run), otherwise never. The step counter goes on from x0's either way.
+  const long step0 = x0.step;
+  work_.step = relax_first_ != 1.0 ? 0 : std::max(1L, x0.step);
   double total = 0.0;
   min_rotor_u_ = std::numeric_limits<double>::infinity();
   const auto account = [&](const TurbineOutputs& out) {
@@ -43,6 +56,7 @@ double HorizonPredictor::simulate(const FlowState& x0, std::span<const TurbineCo
         guess = &(*guesses)[j];
       }
       total += account(model_.step(work_, q[j], guess));
+      if (j == 0 && relax_first_ != 1.0) work_.step = step0 + 1;  // the model counted from 0
       solutions_[j] = work_.x;
       ++solves_;
       krylov_ += model_.last_solve_stats().iterations;
@@ -53,6 +67,7 @@ double HorizonPredictor::simulate(const FlowState& x0, std::span<const TurbineCo
     }
   }
   stored_ = store ? np : 0;
+  relax_first_stored_ = relax_first_;
   return total;
 }
 
@@ -142,7 +157,10 @@ void HorizonPredictor::gradient(std::span<const TurbineCommands> q, const Adjoin
     if (jj + 1 < np) {
       const Eigen::Map<const solver::SparseMatrix> b(bp.rows(), bp.cols(), bp.nonZeros(), bp.outerIndexPtr(),
                                                      bp.innerIndexPtr(), t.b_values.data());
-      g.noalias() += b.transpose() * psi_next_;
+      if (jj == 0 && relax_first_stored_ != 1.0)
+        g.noalias() += relax_first_stored_ * (b.transpose() * psi_next_);  // ∂X_1/∂q_0 = α E⁻¹ B_0
+      else
+        g.noalias() += b.transpose() * psi_next_;
     }
     grad[jj] = std::move(g);
     if (jj == 0) break;

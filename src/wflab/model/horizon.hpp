@@ -36,10 +36,23 @@ class HorizonPredictor {
   [[nodiscard]] std::size_t num_turbines() const { return model_.num_turbines(); }
   [[nodiscard]] const WindFarmModel& model() const { return model_; }
 
+  /// WFSim's relaxation of the first step with one iteration, α = 1 − 0.9^1 (wfsim-model.md §5.2
+  /// item 5): X_1 = (1 − α) X_0 + α X*_1, X*_1 the solve's solution.
+  static constexpr double kWfsimFirstStepRelaxation = 1.0 - 0.9;
+  /// on: the first step of every prediction is the model's own relaxed first step, as when each
+  /// prediction is a fresh WFSim run (controllers.md §2.3a item 4); off (the default): never
+  /// relaxed. gradient() differentiates the relaxed step (∂X_1/∂q_0 = α E(X_0)⁻¹ B_0).
+  /// @throws ConfigError with `on` unless the model's first step is one relaxed iteration
+  /// (start_uniform, max_it = 1), the only first step whose gradient this class knows.
+  void set_first_step_relaxation(bool on);
+  /// α of the first step of every prediction (1: not relaxed).
+  [[nodiscard]] double first_step_relaxation() const noexcept { return relax_first_; }
+
   /// 𝒥(Q) [W·step] from x0 over Q.size() steps. Needs Q.size() - 1 linear solves (the last
   /// state's power needs no solve). With store = true the trajectory X_0..X_{Np-1} is kept for
-  /// gradient(). The first step of a state that has never been stepped is not relaxed here
-  /// (unlike the plant's very first step, spec §5.2): predictions start from developed flows.
+  /// gradient(). The first step of a state that has never been stepped is not relaxed by the
+  /// model here (unlike the plant's very first step, spec §5.2): predictions start from developed
+  /// flows; set_first_step_relaxation() relaxes the first step of every prediction instead.
   /// guesses (optional, >= Q.size() - 1 entries): a reference trajectory G_1..G_{Np-1} (e.g. a
   /// neighbouring prediction) for the initial guesses of the solves; only the iterative backend
   /// uses them, and the result is a converged solve either way. With `shifted` the guess of
@@ -97,6 +110,10 @@ class HorizonPredictor {
   long solves_ = 0;
   long krylov_ = 0;
   double min_rotor_u_ = 0;
+  bool params_start_uniform_;
+  int first_step_iterations_;        // the model's Picard iterations of a fresh state's first step
+  double relax_first_ = 1.0;         // α of the first step of every prediction
+  double relax_first_stored_ = 1.0;  // α of the stored trajectory (gradient())
 };
 
 }  // namespace wflab::model

@@ -234,3 +234,205 @@ TEST(AmpcRti, APlanThatReversesARotorsFlowIsRejectedUnlessAskedNotTo) {
     EXPECT_EQ(a.last_stats().base_failures, std::string(reject) == "true" ? 1 : 0) << reject;
   }
 }
+
+// ---- The candidates of controllers.md §2.3a ----
+
+namespace {
+// One update of `c` from `state` with the greedy inputs applied last.
+model::TurbineCommands update_once(control::Controller& c, const model::WindFarmModel& plant, const model::FlowState& state,
+                                   const model::TurbineCommands& applied) {
+  const auto out = plant.outputs(state, applied);
+  return c.update(measurements(out, applied, state));
+}
+
+double max_abs_diff(const std::vector<model::TurbineCommands>& a, const std::vector<model::TurbineCommands>& b) {
+  double d = 0;
+  for (std::size_t j = 0; j < a.size(); ++j)
+    for (std::size_t t = 0; t < a[j].ct_prime.size(); ++t)
+      d = std::max({d, std::abs(a[j].ct_prime[t] - b[j].ct_prime[t]), std::abs(a[j].yaw[t] - b[j].yaw[t])});
+  return d;
+}
+}  // namespace
+
+TEST(AmpcRti, AuthorFreezeHoldsTheFirstInputAndDoesNotShift) {
+  // dp_norm = 1 fires the no-change shortcut at every call after the first (the base never
+  // changes by 100 %). The first call's line search leaves a sequence that varies along the
+  // horizon, so a shift is visible.
+  const auto p = test_support::tiny_two_turbine_case();
+  model::WindFarmModel plant(p, {});
+  const auto state = tiny_greedy_state(plant);
+  const auto setup = setup_for(p);
+  std::vector<model::TurbineCommands> seq1[2], seq3[2];
+  model::TurbineCommands q2[2], q3[2];
+  int i = 0;
+  for (const char* rule : {"author", "shift"}) {
+    auto c = ampc({{"horizon_steps", "20"}, {"control_horizon_steps", "20"}, {"threads", "1"}, {"dp_norm", "1"},
+                   {"freeze_rule", rule}});
+    auto& a = dynamic_cast<control::AmpcRti&>(*c);
+    c->reset(setup);
+    const auto q1 = update_once(*c, plant, state, setup.initial_commands);
+    EXPECT_EQ(a.last_stats().frozen, 0);
+    ASSERT_GT(a.last_stats().accepted_trial, 0) << "the test needs a first call that changes the sequence";
+    seq1[i] = a.sequence();
+    q2[i] = update_once(*c, plant, state, q1);
+    EXPECT_EQ(a.last_stats().frozen, 1) << rule;
+    EXPECT_EQ(a.last_stats().trials, 0) << rule;
+    q3[i] = update_once(*c, plant, state, q2[i]);
+    EXPECT_EQ(a.last_stats().frozen, 1) << rule;
+    seq3[i] = a.sequence();
+    ++i;
+  }
+  ASSERT_GT(std::abs(seq1[0][1].ct_prime[0] - seq1[0][2].ct_prime[0]), 1e-6) << "the sequence must vary along the horizon";
+  // Both rules shift once before the second call (its sequence was optimised): q_2 = q_1 of call 1.
+  for (int r = 0; r < 2; ++r) EXPECT_EQ(q2[r].ct_prime, seq1[r][1].ct_prime);
+  // author: held and not shifted — the third call applies the same input, the sequence is call 2's.
+  EXPECT_EQ(q3[0].ct_prime, q2[0].ct_prime);
+  EXPECT_EQ(q3[0].yaw, q2[0].yaw);
+  auto once = seq1[0];
+  control::AmpcRti::shift(once, 1);
+  EXPECT_EQ(max_abs_diff(seq3[0], once), 0.0);
+  // shift: the third call moves on along the sequence.
+  EXPECT_EQ(q3[1].ct_prime, seq1[1][2].ct_prime);
+  EXPECT_NE(q3[1].ct_prime, q2[1].ct_prime);
+}
+
+TEST(AmpcRti, CtRateLimitHoldsAlongTheHorizonFromTheAppliedInput) {
+  const auto p = test_support::tiny_two_turbine_case();
+  model::WindFarmModel plant(p, {});
+  const auto state = tiny_greedy_state(plant);
+  const auto setup = setup_for(p);
+  const double r = 0.01;
+  const auto largest_step = [&](const std::vector<model::TurbineCommands>& seq) {
+    double d = 0;
+    for (std::size_t t = 0; t < 2; ++t) {
+      double prev = setup.initial_commands.ct_prime[t];
+      for (const auto& q : seq) {
+        d = std::max(d, std::abs(q.ct_prime[t] - prev));
+        prev = q.ct_prime[t];
+      }
+    }
+    return d;
+  };
+  for (const char* limit : {"0.01", "0"}) {
+    auto c = ampc({{"horizon_steps", "20"}, {"control_horizon_steps", "20"}, {"threads", "1"},
+                   {"ct_rate_limit_per_step", limit}});
+    auto& a = dynamic_cast<control::AmpcRti&>(*c);
+    c->reset(setup);
+    const auto q = update_once(*c, plant, state, setup.initial_commands);
+    ASSERT_GT(a.last_stats().accepted_trial, 0) << limit;
+    if (std::string(limit) == "0") {
+      EXPECT_GT(largest_step(a.sequence()), 5 * r) << "without the limit the step must be larger than it";
+      continue;
+    }
+    EXPECT_LE(largest_step(a.sequence()), r * (1 + 1e-12));
+    EXPECT_LE(std::abs(q.ct_prime[0] - 2.0), r * (1 + 1e-12));
+    for (const auto& s : a.sequence())
+      for (double ct : s.ct_prime) EXPECT_TRUE(ct >= setup.bounds.ct_min && ct <= setup.bounds.ct_max);
+  }
+}
+
+TEST(AmpcRti, SharedStepNormalisationMovesYawBySixteenthOfTheCtStepPerUnitGradient) {
+  // One fixed step from the greedy sequence: ΔC'_T = α_ν g_ν and Δγ [deg] = α_γ g_γ [per deg],
+  // with α_ν = δ_ν / max|g_ν| and, shared, α_γ = α_ν / 16; separate, α_γ = δ_γ / max|g_γ|.
+  // The gradient comes from a predictor of its own.
+  const auto p = test_support::tiny_two_turbine_case();
+  model::WindFarmModel plant(p, {});
+  const auto state = tiny_greedy_state(plant);
+  const auto setup = setup_for(p);
+  const long np = 12;
+  model::HorizonPredictor h(p, {});
+  const std::vector<model::TurbineCommands> greedy(np, setup.initial_commands);
+  h.simulate(state, greedy, true);
+  std::vector<Eigen::VectorXd> g;
+  h.gradient(greedy, {}, g);
+  double gmax_ct = 0, gmax_yaw = 0;
+  for (const auto& v : g) {
+    gmax_ct = std::max(gmax_ct, v.head(2).cwiseAbs().maxCoeff());
+    gmax_yaw = std::max(gmax_yaw, v.tail(2).cwiseAbs().maxCoeff() * M_PI / 180.0);  // per degree
+  }
+  const double step_ct = 0.05, step_yaw = 0.5;
+  for (const char* norm : {"shared", "separate"}) {
+    auto c = ampc({{"horizon_steps", std::to_string(np)}, {"control_horizon_steps", std::to_string(np)},
+                   {"step_rule", "fixed"}, {"fixed_step_ct", "0.05"}, {"fixed_step_yaw_deg", "0.5"},
+                   {"step_normalisation", norm}, {"threads", "1"}});
+    auto& a = dynamic_cast<control::AmpcRti&>(*c);
+    c->reset(setup);
+    update_once(*c, plant, state, setup.initial_commands);
+    const double alpha_ct = step_ct / gmax_ct;
+    const double alpha_yaw = std::string(norm) == "shared" ? alpha_ct / 16 : step_yaw / gmax_yaw;
+    for (long j = 0; j < np; ++j) {
+      for (int t = 0; t < 2; ++t) {
+        const auto& q = a.sequence()[static_cast<std::size_t>(j)];
+        EXPECT_NEAR(q.ct_prime[t] - 2.0, alpha_ct * g[j][t], 1e-9 * step_ct) << norm << " j " << j;
+        const double dyaw_deg = q.yaw[t] * 180.0 / M_PI;
+        const double g_per_deg = g[j][2 + t] * M_PI / 180.0;
+        EXPECT_NEAR(dyaw_deg, alpha_yaw * g_per_deg, 1e-9 * std::abs(alpha_yaw * gmax_yaw)) << norm << " j " << j;
+      }
+    }
+  }
+}
+
+TEST(AmpcRti, RelaxedFirstPredictionStepIsTheModelsFirstStepRelaxation) {
+  const auto p = test_support::tiny_two_turbine_case();
+  model::WindFarmModel plant(p, {});
+  const auto state = tiny_greedy_state(plant);
+  ASSERT_GT(state.step, 0);
+  const std::vector<model::TurbineCommands> q = {{{1.8, 2.2}, {0.1, -0.1}}, {{1.9, 2.0}, {0.0, 0.05}}, {{2.0, 2.0}, {0.0, 0.0}}};
+  // Spec wfsim-model.md §5.2 item 5: X_1 = 0.9 X_0 + 0.1 X*_1 with X*_1 the unrelaxed step's solve.
+  auto unrelaxed = state;
+  plant.step(unrelaxed, q[0]);
+  const Eigen::VectorXd expected = 0.9 * state.x + 0.1 * unrelaxed.x;
+  // The model's own first step of a fresh state.
+  auto fresh = state;
+  fresh.step = 0;
+  plant.step(fresh, q[0]);
+  model::HorizonPredictor h(p, {});
+  h.set_first_step_relaxation(true);
+  const double j_relaxed = h.simulate(state, q, false);
+  EXPECT_LT((h.solutions()[0] - expected).norm(), 1e-12 * expected.norm());
+  EXPECT_LT((h.solutions()[0] - fresh.x).norm(), 1e-12 * expected.norm());
+  // The second step is not relaxed: it is the model's step from X_1.
+  auto x1 = fresh;
+  x1.step = 7;
+  plant.step(x1, q[1]);
+  EXPECT_LT((h.solutions()[1] - x1.x).norm(), 1e-12 * x1.x.norm());
+  h.set_first_step_relaxation(false);
+  EXPECT_GT(std::abs(h.simulate(state, q, false) - j_relaxed), 1e-6 * j_relaxed);
+
+  // The controller's predictions with the option: its base horizon power is the relaxed one.
+  const auto setup = setup_for(p);
+  const std::vector<model::TurbineCommands> greedy(10, setup.initial_commands);
+  model::HorizonPredictor hr(p, {});
+  hr.set_first_step_relaxation(true);
+  const double base_relaxed = hr.simulate(state, greedy, false);
+  for (const char* on : {"true", "false"}) {
+    auto c = ampc({{"horizon_steps", "10"}, {"control_horizon_steps", "10"}, {"threads", "1"},
+                   {"prediction_first_step_relaxed", on}});
+    auto& a = dynamic_cast<control::AmpcRti&>(*c);
+    c->reset(setup);
+    update_once(*c, plant, state, setup.initial_commands);
+    if (std::string(on) == "true")
+      EXPECT_NEAR(a.last_stats().horizon_power, base_relaxed, 1e-9 * base_relaxed);
+    else
+      EXPECT_GT(std::abs(a.last_stats().horizon_power - base_relaxed), 1e-6 * base_relaxed);
+  }
+  // Only WFSim's one-iteration first step of a uniform start is known to the adjoint.
+  auto steady = p;
+  steady.start_uniform = false;
+  auto c = ampc({{"horizon_steps", "5"}, {"control_horizon_steps", "5"}, {"prediction_first_step_relaxed", "true"}});
+  EXPECT_THROW(c->reset(setup_for(steady)), ConfigError);
+}
+
+TEST(AmpcRti, BadCandidateOptionsNameKeyValueAndWhatIsAllowed) {
+  try {
+    (void)ampc({{"step_normalisation", "one"}, {"freeze_rule", "hold"}, {"ct_rate_limit_per_step", "-0.4"},
+                {"prediction_first_step_relaxed", "maybe"}});
+    FAIL();
+  } catch (const ConfigError& e) {
+    const std::string m = e.what();
+    for (const char* f : {"ampc_rti.step_normalisation = one", "separate", "shared", "ampc_rti.freeze_rule = hold", "author",
+                          "ampc_rti.ct_rate_limit_per_step = -0.4", "0 for no rate limit",
+                          "ampc_rti.prediction_first_step_relaxed = maybe"})
+      EXPECT_NE(m.find(f), std::string::npos) << f << " in\n" << m;
+  }
+}
