@@ -5,7 +5,7 @@ ASAN      ?= build-asan
 CMAKE_ARGS ?=
 WERROR    ?= $(if $(CI),ON,OFF)
 
-.PHONY: all deps build test test-asan bench bench-micro clean
+.PHONY: all deps build test test-asan bench bench-micro bench-ampc-study clean
 
 all: build
 
@@ -31,6 +31,15 @@ test-asan: deps
 # BENCH_ARGS: extra `wflab bench` options, e.g. BENCH_ARGS="--only greedy,sfo,esc".
 bench: build
 	@BENCH_ARGS="$(BENCH_ARGS)" bash bench/run_bench.sh $(BUILD)
+
+# The AMPC study of issue 10 (controllers.md §2.3a): the author's rule, each factor flipped, the
+# separate-α candidates and SFO, 1000 s each from the greedy spin-up, into bench/out/ampc_study/
+# (results.md: "AMPC study" table), then docs/figures/fig7_ampc_study.png. Not in `make bench`;
+# about 30-40 minutes. Exit code 3 of wflab bench (a run diverged) is a result, not a failure.
+bench-ampc-study: build
+	@rc=0; $(BUILD)/bin/wflab bench --case cases/paper_3x3.yaml --out bench/out/ampc_study --only ampc_study || rc=$$?; \
+	  if [ $$rc -ne 0 ] && [ $$rc -ne 3 ]; then exit $$rc; fi
+	@/usr/bin/python3 python/wflab/plots.py --ampc-study bench/out/ampc_study --out docs/figures
 
 # Every micro-benchmark (plant incl. the 400 x 200 grid, linearization, SFO, ESC, AMPC-RTI),
 # median of 5, into bench/out/micro/ (plant_summary.md after a `make bench`); about 15 minutes.

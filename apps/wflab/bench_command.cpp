@@ -40,7 +40,29 @@ struct BenchRun {
   std::vector<std::string> set;  ///< controller overrides (key=value)
   std::string paper_method;  ///< the paper's method this run reproduces ("" for a sensitivity run)
   bool by_default = true;    ///< false: runs only when named in --only (keeps `make bench` under 10 min)
+  std::string group = "";    ///< --only GROUP runs every run of the group (e.g. ampc_study)
 };
+
+/// The group of the AMPC study (controllers.md §2.3a; issue 10): `wflab bench --only ampc_study`.
+constexpr const char* kAmpcStudy = "ampc_study";
+
+/// [AMPC-code]'s rule, every candidate of controllers.md §2.3a: one α (in C'_T units α_ν = 4 /
+/// max|g̃_ν|, α_γ = α_ν / 16), the no-change freeze (dp_norm 0.002, no shift), the C'_T rate limit
+/// 0.4 per step along the horizon, the relaxed first prediction step.
+const std::vector<std::string> kAuthorRule = {"step_normalisation=shared", "init_step_ct=4",
+                                              "dp_norm=0.002",            "freeze_rule=author",
+                                              "ct_rate_limit_per_step=0.4", "prediction_first_step_relaxed=true"};
+
+/// The author's rule with the settings `flip` replaced (same key) or added.
+std::vector<std::string> author_rule_with(const std::vector<std::string>& flip) {
+  std::vector<std::string> set = kAuthorRule;
+  for (const auto& f : flip) {
+    const std::string key = f.substr(0, f.find('='));
+    const auto it = std::find_if(set.begin(), set.end(), [&](const std::string& s) { return s.substr(0, s.find('=')) == key; });
+    if (it != set.end()) *it = f; else set.push_back(f);
+  }
+  return set;
+}
 
 /// The benchmark's runs, in the order they run. Run lengths: controllers.md §4.3 (greedy over
 /// the longest horizon; ESC ×10 for 20 000 s as in §3.2's account of it).
@@ -58,6 +80,26 @@ std::vector<BenchRun> bench_plan() {
       {"ampc_rti_fixed_step", "ampc_rti",
        "step_rule = fixed (0.05 C'_T, 0.5 deg per update; controllers.md §2.3's alternative, no line search)", 1000,
        {"step_rule=fixed"}, "", false},
+      // The AMPC study: every run 1000 s from the spin-up state, N_p = N_c = 200, N_r = 1 (defaults).
+      {"ampc_study_author", "ampc_rti",
+       "author's rule: shared α (δ_ν = 4, α_γ = α_ν/16), freeze (dp_norm 0.002), C'_T rate limit 0.4, relaxed first step",
+       1000, kAuthorRule, "", false, kAmpcStudy},
+      {"ampc_study_author_separate", "ampc_rti",
+       "author's rule, separate α: δ_ν = 4, δ_γ = 1° (the author's unused alphai_phi)", 1000,
+       author_rule_with({"step_normalisation=separate", "init_step_yaw_deg=1"}), "", false, kAmpcStudy},
+      {"ampc_study_author_no_freeze", "ampc_rti", "author's rule without the freeze (dp_norm = 0)", 1000,
+       author_rule_with({"dp_norm=0"}), "", false, kAmpcStudy},
+      {"ampc_study_author_no_rate_limit", "ampc_rti", "author's rule without the C'_T rate limit", 1000,
+       author_rule_with({"ct_rate_limit_per_step=0"}), "", false, kAmpcStudy},
+      {"ampc_study_author_unrelaxed", "ampc_rti", "author's rule with unrelaxed first prediction steps", 1000,
+       author_rule_with({"prediction_first_step_relaxed=false"}), "", false, kAmpcStudy},
+      {"ampc_study_separate_yaw_1deg", "ampc_rti", "separate α, δ_ν = 1, δ_γ = 1° (no freeze, rate limit or relaxation)",
+       1000, {"init_step_ct=1", "init_step_yaw_deg=1"}, "", false, kAmpcStudy},
+      {"ampc_study_spec_delta", "ampc_rti",
+       "spec §2.3 proposal: separate α, δ_ν = 1, δ_γ = 10° (no freeze, rate limit or relaxation)", 1000,
+       {"init_step_ct=1", "init_step_yaw_deg=10"}, "", false, kAmpcStudy},
+      {"ampc_study_sfo", "sfo", "SFO, paper settings, over the study's 1000 s (reference curve)", 1000, {}, "", false,
+       kAmpcStudy},
   };
 }
 
@@ -124,6 +166,43 @@ json before_failure(const fs::path& dir) {
           {"r_max", r_max}};
 }
 
+/// The AMPC study's numbers of one run (complete or failed) from its per-step CSV: the gain over
+/// `p_greedy_w` of the step starting at 50, 100, 250 s after the start, max |yaw|, the fallbacks
+/// (updates with base_failures 1: hold the last inputs, 2: greedy, 3: greedy without an
+/// optimisation), the updates the freeze held, the per-update median and R_max.
+json study_metrics(const fs::path& csv, double p_greedy_w, double dt, std::size_t n_turbines) {
+  const auto p = read_column(csv, "P_total_W");
+  const auto t = read_column(csv, "update_s");
+  const auto failures = read_column(csv, "base_failures");
+  const auto frozen = read_column(csv, "frozen");
+  json gain_at = json::object();
+  for (const double at : {50.0, 100.0, 250.0}) {
+    const auto k = static_cast<std::size_t>(std::lround(at / dt));
+    gain_at[text(at)] = k < p.size() ? json(100.0 * (p[k] - p_greedy_w) / p_greedy_w) : json();
+  }
+  double max_yaw = 0;
+  for (std::size_t i = 1; i <= n_turbines; ++i)
+    for (double y : read_column(csv, "yaw_" + std::to_string(i) + "_deg")) max_yaw = std::max(max_yaw, std::abs(y));
+  long level[4] = {0, 0, 0, 0};
+  for (double f : failures)
+    if (f >= 1 && f <= 3) ++level[static_cast<int>(f)];
+  long held = 0;
+  for (double f : frozen) held += f > 0 ? 1 : 0;
+  double cum = 0, r_max = 0;
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    cum += t[k];
+    r_max = std::max(r_max, cum / (static_cast<double>(k + 1) * dt));
+  }
+  return {{"steps", p.size()},
+          {"gain_at_pct", gain_at},
+          {"max_abs_yaw_deg", max_yaw},
+          {"fallbacks", {{"hold", level[1]}, {"greedy", level[2]}, {"greedy_unoptimised", level[3]}}},
+          {"updates_frozen", held},
+          {"update_s_median", t.empty() ? json() : json(harness::median(t))},
+          {"R_max", t.empty() ? json() : json(r_max)},
+          {"P_greedy_W", p_greedy_w}};
+}
+
 json value_or_null(const json& j, const char* key) { return j.is_object() && j.contains(key) ? j[key] : json(); }
 
 /// The results.json record of a finished run, from its summary.json.
@@ -184,15 +263,24 @@ int bench_command(const BenchOptions& o) {
   const auto check_label = [&](const std::string& key, const std::string& label) {
     if (std::find(labels.begin(), labels.end(), label) != labels.end()) return true;
     const std::string hint = io::did_you_mean(label, labels);
-    issues.push_back({key, label, "one of " + io::join_names(labels) + (hint.empty() ? "" : "; " + hint)});
+    issues.push_back({key, label, "one of " + io::join_names(labels) + (key == "--only" ? " or a group (ampc_study)" : "") +
+                                      (hint.empty() ? "" : "; " + hint)});
     return false;
   };
-  for (const auto& l : o.only) check_label("--only", l);
+  std::vector<std::string> groups;
+  for (const auto& r : plan)
+    if (!r.group.empty() && std::find(groups.begin(), groups.end(), r.group) == groups.end()) groups.push_back(r.group);
+  for (const auto& l : o.only)
+    if (std::find(groups.begin(), groups.end(), l) == groups.end()) check_label("--only", l);
+  const auto named = [&](const BenchRun& r) {
+    return std::find(o.only.begin(), o.only.end(), r.label) != o.only.end() ||
+           (!r.group.empty() && std::find(o.only.begin(), o.only.end(), r.group) != o.only.end());
+  };
 
   std::vector<BenchRun> selected;
   std::vector<double> durations;
   for (const auto& r : plan) {
-    if (o.only.empty() ? !r.by_default : std::find(o.only.begin(), o.only.end(), r.label) == o.only.end()) continue;
+    if (o.only.empty() ? !r.by_default : !named(r)) continue;
     selected.push_back(r);
     durations.push_back(std::max(1.0, std::round(r.duration_s * o.duration_scale / dt)) * dt);
   }
@@ -280,6 +368,10 @@ int bench_command(const BenchOptions& o) {
                          {"wall_s", wall_s}};
   }
   write_results();
+  // The greedy power of the study's gains at given times: the spin-up's last step (steady to its
+  // rel_change_last_100s; each complete run's gain_pct uses its own greedy baseline instead).
+  const double p_greedy = results["spinup"]["P_total_W"].get<double>();
+  const std::size_t n_turbines = config.model.turbines.size();
 
   // (b) the runs, each from the spin-up's state.
   bool any_failed = false;
@@ -303,6 +395,7 @@ int bench_command(const BenchOptions& o) {
     try {
       run_command(r);
       json rec = run_record(run, durations[i], dir, w.seconds());
+      if (!run.group.empty()) rec["study"] = study_metrics(dir / "timeseries.csv", p_greedy, dt, n_turbines);
       print_line(o.quiet, "[%zu/%zu] %s done in %.1f s: gain %+.3f %%, update mean %.3g s\n", i + 2, total,
                  run.label.c_str(), rec["wall_s"].get<double>(), rec["gain_pct"].is_number() ? rec["gain_pct"].get<double>() : NAN,
                  rec["update_s_mean"].is_number() ? rec["update_s_mean"].get<double>() : NAN);
@@ -326,6 +419,9 @@ int bench_command(const BenchOptions& o) {
                                  {"files_left", left},
                                  {"before_failure", before_failure(dir)},
                                  {"wall_s", w.seconds()}});
+      if (!run.group.empty())
+        results["runs"].back()["study"] =
+            study_metrics(dir / "failed_run_steps_before_failure.csv", p_greedy, dt, n_turbines);
     }
     write_results();
   }

@@ -298,6 +298,39 @@ std::string render_results_markdown(const json& res) {
     md << "| " << esc(q.value("claim", "")) << " | " << cell(q["paper"]) << " | " << cell(q["wflab"]) << " | " << cell(q["agrees"])
        << " |\n";
 
+  bool study = false;
+  for (const auto& r : runs) study = study || r.contains("study");
+  if (study) {
+    md << "\n## AMPC study (controllers.md §2.3a; `wflab bench --only ampc_study`)\n\n";
+    md << "Every run 1000 s from the spin-up state, N_p = N_c = 200, N_r = 1. Gain at t: the power of the step "
+          "starting t s after the start against the spin-up's greedy power; last 100 s: the mean over the run's last "
+          "100 steps against its greedy baseline (complete runs only). Fallbacks: updates whose kept plan broke down "
+          "within the horizon, replaced by holding the last inputs / by greedy / greedy applied unoptimised.\n\n";
+    md << "| run | changes | diverged | gain at 50 s [%] | at 100 s [%] | at 250 s [%] | last 100 s [%] "
+          "| updates to settle (2 % band) | max \\|yaw\\| [deg] | fallbacks hold / greedy / unoptimised "
+          "| updates frozen | update median [s] | R_max |\n";
+    md << "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+    for (const auto& r : runs) {
+      if (!r.contains("study")) continue;
+      const json& st = r["study"];
+      const bool ok = r.value("status", "") == "ok";
+      const auto pct = [](double v) { return have(v) ? fmt("%+.2f", v) : std::string("—"); };
+      std::string settle = "—";
+      if (const json* b = ok ? band_of(r, kMainBand) : nullptr) {
+        settle = fixed(number(*b, "k_s"), 0);
+        if (!b->value("settled", false)) settle += " (not settled)";
+      }
+      const json& fb = st["fallbacks"];
+      md << "| " << r.value("label", "") << " | " << esc(r.value("changes", "")) << " | "
+         << (ok ? std::string("no") : "**yes, at " + fixed(number(r, "failed_at_s"), 0) + " s**") << " | "
+         << pct(number(st["gain_at_pct"], "50")) << " | " << pct(number(st["gain_at_pct"], "100")) << " | "
+         << pct(number(st["gain_at_pct"], "250")) << " | " << pct(ok ? number(r, "gain_pct") : kMissing) << " | " << settle
+         << " | " << fixed(number(st, "max_abs_yaw_deg"), 2) << " | " << fb.value("hold", 0L) << " / "
+         << fb.value("greedy", 0L) << " / " << fb.value("greedy_unoptimised", 0L) << " | " << st.value("updates_frozen", 0L)
+         << " | " << sig3(number(st, "update_s_median")) << " | " << sig3(number(st, "R_max")) << " |\n";
+    }
+  }
+
   bool header = false;
   for (const auto& r : runs) {
     if (r.value("status", "") == "ok") continue;

@@ -179,3 +179,72 @@ TEST_F(Bench, BadOptionsGiveExitCode2AndWriteNothing) {
   EXPECT_NE(r.output.find("missing.yaml"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(out()));
 }
+
+TEST_F(Bench, AmpcStudyGroupRunsEveryStudyRunWithItsSettingsAndTable) {
+  // 1000 s x 0.01 = 10 s per run: too short for the gain at 50 s (null, "—").
+  const Result r = run_cli(bench_args() + " --spinup 60 --only ampc_study --duration-scale 0.01");
+  ASSERT_TRUE(r.code == 0 || r.code == 3) << r.output;
+  const json res = json::parse(std::ifstream(out() / "results.json"));
+  const std::vector<std::string> study = {"ampc_study_author",           "ampc_study_author_separate",
+                                          "ampc_study_author_no_freeze", "ampc_study_author_no_rate_limit",
+                                          "ampc_study_author_unrelaxed", "ampc_study_separate_yaw_1deg",
+                                          "ampc_study_spec_delta",       "ampc_study_sfo"};
+  ASSERT_EQ(res["runs"].size(), study.size());
+  for (std::size_t i = 0; i < study.size(); ++i) {
+    const json& run = res["runs"][i];
+    SCOPED_TRACE(study[i]);
+    EXPECT_EQ(run["label"], study[i]);
+    ASSERT_TRUE(run.contains("study"));
+    const json& st = run["study"];
+    EXPECT_EQ(st["steps"], 10);
+    EXPECT_TRUE(st["gain_at_pct"]["50"].is_null());
+    expect_finite_number(st["max_abs_yaw_deg"], "max_abs_yaw_deg");
+    expect_finite_number(st["update_s_median"], "update_s_median");
+    expect_finite_number(st["R_max"], "R_max");
+    for (const char* k : {"hold", "greedy", "greedy_unoptimised"}) EXPECT_GE(st["fallbacks"][k].get<long>(), 0);
+  }
+  // Each flipped run differs from the author's rule in its one setting.
+  const auto config = [&](const std::string& label) {
+    return json::parse(std::ifstream(out() / label / "summary.json"))["controller"]["config"];
+  };
+  const json author = config("ampc_study_author");
+  EXPECT_EQ(author["step_normalisation"], "shared");
+  EXPECT_EQ(author["init_step_ct"], 4.0);
+  EXPECT_EQ(author["dp_norm"], 0.002);
+  EXPECT_EQ(author["freeze_rule"], "author");
+  EXPECT_EQ(author["ct_rate_limit_per_step"], 0.4);
+  EXPECT_EQ(author["prediction_first_step_relaxed"], true);
+  EXPECT_EQ(author["horizon_steps"], 200);
+  EXPECT_EQ(author["control_horizon_steps"], 200);
+  EXPECT_EQ(author["receding_steps"], 1);
+  const std::vector<std::pair<std::string, std::vector<std::string>>> flips = {
+      {"ampc_study_author_separate", {"step_normalisation", "init_step_yaw_deg"}},
+      {"ampc_study_author_no_freeze", {"dp_norm"}},
+      {"ampc_study_author_no_rate_limit", {"ct_rate_limit_per_step"}},
+      {"ampc_study_author_unrelaxed", {"prediction_first_step_relaxed"}}};
+  for (const auto& [label, keys] : flips) {
+    const json c = config(label);
+    for (const auto& [k, v] : author.items()) {
+      const bool flipped = std::find(keys.begin(), keys.end(), k) != keys.end();
+      EXPECT_EQ(c[k] != v, flipped) << label << ": " << k;
+    }
+  }
+  EXPECT_EQ(config("ampc_study_author_separate")["init_step_yaw_deg"], 1.0);
+  EXPECT_EQ(config("ampc_study_spec_delta")["init_step_yaw_deg"], 10.0);
+  EXPECT_EQ(config("ampc_study_separate_yaw_1deg")["init_step_yaw_deg"], 1.0);
+
+  std::ifstream md_in(out() / "results.md");
+  std::stringstream md;
+  md << md_in.rdbuf();
+  EXPECT_NE(md.str().find("## AMPC study"), std::string::npos);
+  for (const auto& label : study) EXPECT_NE(md.str().find("| " + label + " |"), std::string::npos) << label;
+  EXPECT_EQ(md.str().find("nan"), std::string::npos);
+}
+
+TEST_F(Bench, TheDefaultBenchHasNoStudyRuns) {
+  const Result r = run_cli(bench_args() + " --spinup 30 --duration-scale 0.001");
+  ASSERT_TRUE(r.code == 0 || r.code == 3) << r.output;
+  const json res = json::parse(std::ifstream(out() / "results.json"));
+  ASSERT_FALSE(res["runs"].empty());
+  for (const auto& run : res["runs"]) EXPECT_EQ(run["label"].get<std::string>().rfind("ampc_study", 0), std::string::npos) << run["label"];
+}
