@@ -726,16 +726,70 @@ def bench(folder, out):
                      ("AMPC-RTI flow", ampc_flow), ("movie", sfo_movie)])
 
 
+def fig_ampc_study(folder, path):
+    """The AMPC study (`wflab bench --only ampc_study`): the farm power of every study run, SFO's
+    and the greedy level in one panel; a diverged run drawn up to its failure, marked."""
+    res = read_json(os.path.join(folder, "results.json"))
+    if res is None:
+        note(f"{folder}/results.json missing; no AMPC study figure")
+        return 2
+    study = [r for r in res.get("runs", []) if "study" in r]
+    if not study:
+        note(f"{folder}: no AMPC study runs in results.json; no figure")
+        return 2
+    p_greedy = float((res.get("spinup") or {}).get("P_total_W") or float("nan")) / 1e6
+    fig, ax = plt.subplots(figsize=(10, 5.5))
+    ampc = [r for r in study if r.get("controller") == "ampc_rti"]
+    cmap = plt.get_cmap("tab10")
+    tops = []
+    for i, r in enumerate(study):
+        run = Run(os.path.join(folder, r.get("dir", r["label"])), r["label"])
+        if run.ts is None:
+            note(f"{r['label']}: no timeseries; left out")
+            continue
+        t, pw = run.time_since_start(), run.ts["P_total_W"] / 1e6
+        is_sfo = r.get("controller") == "sfo"
+        color = CONTROLLER_COLORS["sfo"] if is_sfo else cmap((ampc.index(r) + 1) % 10)
+        g = r.get("gain_pct")
+        label = r["label"].replace("ampc_study_", "") + (f" ({g:+.1f} % last 100 s)" if g is not None else "")
+        if r.get("status") != "ok":
+            label += f", diverged at {r.get('failed_at_s', float('nan')):g} s"
+            head = pw[: max(1, int(0.95 * len(pw)))]
+            tops.append(float(np.nanmax(head)))
+            ax.plot(t[-1:], [min(pw[-1], 1.15 * float(np.nanmax(head)))], marker="x", color=color, ms=8)
+        else:
+            tops.append(float(np.nanmax(pw)))
+        ax.plot(t, pw, color=color, lw=2.0 if is_sfo else 1.0, label=label, ls="-" if is_sfo or i % 2 == 0 else "--")
+    if np.isfinite(p_greedy):
+        ax.axhline(p_greedy, color=CONTROLLER_COLORS["greedy"], lw=1.0, ls=":", label=f"greedy ({p_greedy:.2f} MW)")
+    if tops:
+        ax.set_ylim(0.9 * p_greedy if np.isfinite(p_greedy) else None, 1.1 * max(tops))
+    ax.set_xlabel("time since the controller started [s]")
+    ax.set_ylabel("farm power [MW]")
+    ax.set_title("AMPC study (controllers.md §2.3a): every candidate from the greedy state, N$_p$ = N$_c$ = 200, N$_r$ = 1")
+    ax.legend(loc="upper left", fontsize=7.5, ncol=2)
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    save(fig, path)
+    return 0
+
+
 def main(argv=None):
     p = argparse.ArgumentParser(description="Figures from wflab output folders (matplotlib; ffmpeg for MP4).")
     p.add_argument("run_dir", nargs="?", help="a `wflab run` output folder")
     p.add_argument("--bench", metavar="DIR", help="a benchmark folder DIR/<label>/ of run folders")
+    p.add_argument("--ampc-study", metavar="DIR", help="an AMPC study folder (wflab bench --only ampc_study): "
+                   "fig7_ampc_study.png only")
     p.add_argument("--out", metavar="FIGDIR", help="where the figures go (default: <folder>/figures)")
     a = p.parse_args(argv)
-    if bool(a.run_dir) == bool(a.bench):
+    if sum(bool(x) for x in (a.run_dir, a.bench, a.ampc_study)) != 1:
         p.print_usage(sys.stderr)
-        note("give either RUN_DIR or --bench DIR")
+        note("give one of RUN_DIR, --bench DIR, --ampc-study DIR")
         return 2
+    if a.ampc_study:
+        out = a.out or os.path.join(a.ampc_study, "figures")
+        os.makedirs(out, exist_ok=True)
+        return fig_ampc_study(a.ampc_study, os.path.join(out, "fig7_ampc_study.png"))
     if a.bench:
         return bench(a.bench, a.out or os.path.join(a.bench, "figures"))
     if not os.path.isdir(a.run_dir):
