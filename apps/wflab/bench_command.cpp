@@ -76,7 +76,16 @@ std::vector<BenchRun> bench_plan() {
       {"esc", "esc", "paper settings (controller defaults = cases/controllers/esc.yaml)", 40000, {}, "ESC"},
       {"esc_gain_yaw_x10", "esc", "gain_yaw x10 = " + esc_x10.str() + " (controllers.md §3.2)", 20000,
        {"gain_yaw=" + esc_x10.str()}, ""},
-      {"ampc_rti", "ampc_rti", "paper settings (N_p = N_c = 200, N_r = 1)", 1000, {}, "AMPC-RTI"},
+      // The AMPC study's rule (README "AMPC study"): the first candidate, closest to the paper's Eq. (13)
+      // first, that completes 1000 s without a fallback. Measured: separate α with δ_γ = 1° diverges
+      // at 662 s, the author's rule with separate α needs 80 fallbacks; the author's rule has none.
+      {"ampc_rti", "ampc_rti",
+       "N_p = N_c = 200, N_r = 1, the author's rule (controllers.md §2.3a: shared α with δ_ν = 4, freeze at dp_norm "
+       "0.002, C'_T rate limit 0.4, relaxed first step), chosen by the AMPC study",
+       1000, kAuthorRule, "AMPC-RTI"},
+      {"ampc_rti_spec_delta", "ampc_rti",
+       "sensitivity: the spec's §2.3 proposal, separate α with δ_ν = 1, δ_γ = 10° (diverges)", 1000,
+       {"init_step_ct=1", "init_step_yaw_deg=10"}, ""},
       {"ampc_rti_fixed_step", "ampc_rti",
        "step_rule = fixed (0.05 C'_T, 0.5 deg per update; controllers.md §2.3's alternative, no line search)", 1000,
        {"step_rule=fixed"}, "", false},
@@ -390,7 +399,7 @@ int bench_command(const BenchOptions& o) {
     r.quiet = o.quiet;
     // The u-field movie of the SFO run (issue 5): about 200 frames.
     if (run.label == "sfo") r.snapshot_every = std::max(1L, std::lround(durations[i] / dt / 200.0));
-    if (run.label == "ampc_rti") r.snapshot_every = std::max(1L, std::lround(durations[i] / dt / 50.0));  // its flow (Fig. 6)
+    if (run.label == "ampc_rti" || run.label == "ampc_rti_spec_delta") r.snapshot_every = std::max(1L, std::lround(durations[i] / dt / 50.0));  // its flow (Fig. 6)
     const Stopwatch w;
     try {
       run_command(r);

@@ -1,7 +1,9 @@
 # AMPC-RTI with the paper's settings ([BENCH] §4.1) and the spec's proposals (controllers.md §2, §7).
 #   wflab run --case cases/paper_3x3.yaml --load-state SPINUP.ckp --controller ampc_rti \
 #             --controller-config cases/controllers/ampc_rti.yaml --duration 1000 --out OUT
-# Every key is shown with its default. The author's rule of controllers.md §2.3a (all four candidates):
+# `make bench`'s ampc_rti row runs the author's rule below (the AMPC study's choice, README "AMPC
+# study"); these defaults (the spec's delta proposal, separate alphas) are its ampc_rti_spec_delta row,
+# which diverges on the paper case. Every key is shown with its default. The author's rule of controllers.md §2.3a (all four candidates):
 #   --set step_normalisation=shared --set init_step_ct=4 --set dp_norm=0.002 --set freeze_rule=author
 #   --set ct_rate_limit_per_step=0.4 --set prediction_first_step_relaxed=true
 ampc_rti:

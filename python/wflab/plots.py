@@ -738,7 +738,7 @@ def fig_ampc_study(folder, path):
         note(f"{folder}: no AMPC study runs in results.json; no figure")
         return 2
     p_greedy = float((res.get("spinup") or {}).get("P_total_W") or float("nan")) / 1e6
-    fig, ax = plt.subplots(figsize=(10, 5.5))
+    fig, axes = plt.subplots(2, 1, figsize=(10, 9), gridspec_kw={"height_ratios": [3, 2]})
     ampc = [r for r in study if r.get("controller") == "ampc_rti"]
     cmap = plt.get_cmap("tab10")
     tops = []
@@ -752,23 +752,28 @@ def fig_ampc_study(folder, path):
         color = CONTROLLER_COLORS["sfo"] if is_sfo else cmap((ampc.index(r) + 1) % 10)
         g = r.get("gain_pct")
         label = r["label"].replace("ampc_study_", "") + (f" ({g:+.1f} % last 100 s)" if g is not None else "")
-        if r.get("status") != "ok":
+        failed = r.get("status") != "ok"
+        if failed:
             label += f", diverged at {r.get('failed_at_s', float('nan')):g} s"
-            head = pw[: max(1, int(0.95 * len(pw)))]
-            tops.append(float(np.nanmax(head)))
-            ax.plot(t[-1:], [min(pw[-1], 1.15 * float(np.nanmax(head)))], marker="x", color=color, ms=8)
+            tops.append(float(np.nanmax(pw[: max(1, int(0.95 * len(pw)))])))
         else:
             tops.append(float(np.nanmax(pw)))
-        ax.plot(t, pw, color=color, lw=2.0 if is_sfo else 1.0, label=label, ls="-" if is_sfo or i % 2 == 0 else "--")
-    if np.isfinite(p_greedy):
-        ax.axhline(p_greedy, color=CONTROLLER_COLORS["greedy"], lw=1.0, ls=":", label=f"greedy ({p_greedy:.2f} MW)")
+        for ax in axes:
+            ax.plot(t, pw, color=color, lw=2.0 if is_sfo else 1.0, label=label, ls="-" if is_sfo or i % 2 == 0 else "--")
+    for ax in axes:
+        if np.isfinite(p_greedy):
+            ax.axhline(p_greedy, color=CONTROLLER_COLORS["greedy"], lw=1.0, ls=":", label=f"greedy ({p_greedy:.2f} MW)")
+        ax.set_xlabel("time since the controller started [s]")
+        ax.set_ylabel("farm power [MW]")
+        ax.grid(alpha=0.3)
     if tops:
-        ax.set_ylim(0.9 * p_greedy if np.isfinite(p_greedy) else None, 1.1 * max(tops))
-    ax.set_xlabel("time since the controller started [s]")
-    ax.set_ylabel("farm power [MW]")
-    ax.set_title("AMPC study (controllers.md §2.3a): every candidate from the greedy state, N$_p$ = N$_c$ = 200, N$_r$ = 1")
-    ax.legend(loc="upper left", fontsize=7.5, ncol=2)
-    ax.grid(alpha=0.3)
+        axes[0].set_ylim(0.9 * p_greedy if np.isfinite(p_greedy) else None, 1.1 * max(tops))
+    axes[0].set_title("AMPC study (controllers.md §2.3a): every candidate from the greedy state, N$_p$ = N$_c$ = 200, "
+                      "N$_r$ = 1\n(diverged runs drawn up to their failure; the runaway leaves the axes)")
+    axes[0].legend(loc="upper left", fontsize=7.5, ncol=2)
+    axes[1].set_xlim(0, 100)
+    axes[1].set_ylim(0.9 * p_greedy if np.isfinite(p_greedy) else None, 1.35 * p_greedy if np.isfinite(p_greedy) else None)
+    axes[1].set_title("the first 100 s")
     fig.tight_layout()
     save(fig, path)
     return 0

@@ -24,7 +24,7 @@ using Result = wflab::test_support::ProcessResult;
 using wflab::test_support::run_cli;
 
 const std::vector<std::string> kLabels = {"greedy", "sfo", "sfo_step_yaw_3", "esc", "esc_gain_yaw_x10", "ampc_rti",
-                                          "ampc_rti_fixed_step"};
+                                          "ampc_rti_spec_delta", "ampc_rti_fixed_step"};
 
 class Bench : public ::testing::Test {
  protected:
@@ -77,7 +77,7 @@ void expect_no_temp_files(const fs::path& dir) {
 TEST_F(Bench, SmallCaseWritesEveryOutputWithFiniteMetrics) {
   const std::vector<std::pair<std::string, long>> lengths = {{"greedy", 60}, {"sfo", 20}, {"sfo_step_yaw_3", 20},
                                                              {"esc", 60},    {"esc_gain_yaw_x10", 40}, {"ampc_rti", 2},
-                                                             {"ampc_rti_fixed_step", 2}};
+                                                             {"ampc_rti_spec_delta", 2}, {"ampc_rti_fixed_step", 2}};
   std::string args = bench_args() + " --spinup 100 --only ";  // every run, the optional one too
   for (const auto& [label, s] : lengths) args += label + (label == lengths.back().first ? "" : ",");
   for (const auto& [label, s] : lengths) args += " --duration " + label + "=" + std::to_string(s);
@@ -125,6 +125,19 @@ TEST_F(Bench, SmallCaseWritesEveryOutputWithFiniteMetrics) {
     EXPECT_TRUE(fs::exists(d / "fields.csv"));
   }
   EXPECT_EQ(res["runs"][2]["overrides"], json::array({"step_yaw_deg=3"}));
+  // The ampc_rti row runs the author's rule (the AMPC study's choice); the spec's δ_γ = 10° is the
+  // sensitivity row.
+  const json ampc = json::parse(std::ifstream(out() / "ampc_rti/summary.json"))["controller"]["config"];
+  EXPECT_EQ(ampc["step_normalisation"], "shared");
+  EXPECT_EQ(ampc["freeze_rule"], "author");
+  EXPECT_EQ(ampc["dp_norm"], 0.002);
+  EXPECT_EQ(ampc["ct_rate_limit_per_step"], 0.4);
+  EXPECT_EQ(ampc["prediction_first_step_relaxed"], true);
+  EXPECT_EQ(res["runs"][5]["paper_method"], "AMPC-RTI");
+  const json spec = json::parse(std::ifstream(out() / "ampc_rti_spec_delta/summary.json"))["controller"]["config"];
+  EXPECT_EQ(spec["step_normalisation"], "separate");
+  EXPECT_EQ(spec["init_step_yaw_deg"], 10.0);
+  EXPECT_TRUE(res["runs"][6]["paper_method"].is_null());
   EXPECT_EQ(json::parse(std::ifstream(out() / "sfo_step_yaw_3/summary.json"))["controller"]["config"]["step_yaw_deg"], 3.0);
   EXPECT_DOUBLE_EQ(json::parse(std::ifstream(out() / "esc_gain_yaw_x10/summary.json"))["controller"]["config"]["gain_yaw"],
                    10.0 * json::parse(std::ifstream(out() / "esc/summary.json"))["controller"]["config"]["gain_yaw"].get<double>());
