@@ -89,6 +89,13 @@ std::vector<BenchRun> bench_plan() {
       {"ampc_rti_fixed_step", "ampc_rti",
        "step_rule = fixed (0.05 C'_T, 0.5 deg per update; controllers.md §2.3's alternative, no line search)", 1000,
        {"step_rule=fixed"}, "", false},
+      // Beyond the paper (issue 10 item 4): a terminal reward, w_T = N_p = 200 steps (the steady power
+      // of holding the last input counted for one more horizon), on the author's rule without the
+      // freeze (which would stop the optimisation after two updates).
+      {"ampc_rti_terminal", "ampc_rti",
+       "author's rule without the freeze, plus a terminal reward w_T = 200 steps from SFO's steady sensitivity at "
+       "the predicted terminal state (beyond the paper)",
+       3000, author_rule_with({"dp_norm=0", "terminal_weight=200"}), "", false},
       // The AMPC study: every run 1000 s from the spin-up state, N_p = N_c = 200, N_r = 1 (defaults).
       {"ampc_study_author", "ampc_rti",
        "author's rule: shared α (δ_ν = 4, α_γ = α_ν/16), freeze (dp_norm 0.002), C'_T rate limit 0.4, relaxed first step",

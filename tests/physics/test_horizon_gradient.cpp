@@ -104,6 +104,34 @@ TEST_P(HorizonGradient, AdjointIncludesTheRelaxedFirstPredictionStep) {
   EXPECT_GT((g_relaxed[0] - g_plain[0]).norm(), 1e-3 * g_plain[0].norm());
 }
 
+TEST_P(HorizonGradient, AdjointIncludesATerminalReward) {
+  // T(Q) = w sᵀ(q_{Np−1} − q_ref) (issue 10 item 4): the gradient of 𝒥 + T against central
+  // differences of re-simulated horizons, with a slope of the size of the horizon gradient.
+  const auto p = test_support::tiny_two_turbine_case();
+  model::SolverOptions o;
+  o.linear_solver = GetParam();
+  model::HorizonPredictor h(p, o);
+  const auto x0 = developed(p);
+  std::mt19937 rng(13);
+  for (std::size_t np : {2u, 9u}) {
+    const auto q = random_sequence(np, rng);
+    h.simulate(x0, q, true);
+    std::vector<Eigen::VectorXd> g;
+    h.gradient(q, {}, g);
+    Eigen::VectorXd slope(4);
+    slope << 2.0 * g[0][0], -1.5 * g[0][1], 40.0 * g[0][2], -30.0 * g[0][3];
+    h.set_terminal_reward(50.0, slope, random_sequence(1, rng)[0]);
+    EXPECT_LT(relative_error(h, x0, q, true, true, rng), 1e-6) << "Np = " << np;
+    EXPECT_LT(relative_error(h, x0, q, true, false, rng), 1e-6) << "C'_T, Np = " << np;
+    // The reward is there: the last input's gradient moved by w s.
+    std::vector<Eigen::VectorXd> gt;
+    h.simulate(x0, q, true);
+    h.gradient(q, {}, gt);
+    EXPECT_LT((gt[np - 1] - g[np - 1] - 50.0 * slope).norm(), 1e-9 * (50.0 * slope).norm());
+    h.clear_terminal_reward();
+  }
+}
+
 TEST(HorizonGradient, OneStepHorizonReducesToDTransposeOnes) {
   const auto p = test_support::tiny_two_turbine_case();
   model::HorizonPredictor h(p, {});

@@ -40,6 +40,7 @@ AmpcRti::AmpcRti(Settings& s) {
   c.step_normalisation = s.get_choice("step_normalisation", c.step_normalisation, {"separate", "shared"});
   c.ct_rate_limit_per_step = s.get_double("ct_rate_limit_per_step", c.ct_rate_limit_per_step);
   c.prediction_first_step_relaxed = s.get_bool("prediction_first_step_relaxed", c.prediction_first_step_relaxed);
+  c.terminal_weight = s.get_double("terminal_weight", c.terminal_weight);
   c.adjoint_indexing = s.get_choice("adjoint_indexing", c.adjoint_indexing, {"exact", "author"});
   c.convective_jacobian_at = s.get_choice("convective_jacobian_at", c.convective_jacobian_at, {"next_state", "same_state"});
   c.fixed_step_ct = s.get_double("fixed_step_ct", c.fixed_step_ct);
@@ -60,6 +61,8 @@ AmpcRti::AmpcRti(Settings& s) {
   if (!(c.ct_rate_limit_per_step >= 0) || !std::isfinite(c.ct_rate_limit_per_step))
     s.add_issue("ct_rate_limit_per_step", str(c.ct_rate_limit_per_step),
                 "a C'_T change per step > 0 (the author's 0.4), or 0 for no rate limit");
+  if (!(c.terminal_weight >= 0) || !std::isfinite(c.terminal_weight))
+    s.add_issue("terminal_weight", str(c.terminal_weight), "a weight in steps >= 0 (0: no terminal reward)");
   if (!(c.fixed_step_ct >= 0)) s.add_issue("fixed_step_ct", str(c.fixed_step_ct), "a step >= 0");
   if (!(c.fixed_step_yaw_deg >= 0)) s.add_issue("fixed_step_yaw_deg", str(c.fixed_step_yaw_deg), "a step in degrees >= 0");
   if (c.threads < 1 || c.threads > 2) s.add_issue("threads", str(c.threads), "1 or 2");
@@ -91,6 +94,8 @@ void AmpcRti::reset(const ControlSetup& setup) {
     throw ConfigError("ampc_rti", std::to_string(setup.n_turbines) + " turbines",
                       "a case whose model has the controller's number of turbines (" +
                           std::to_string(workers_.front()->num_turbines()) + ")");
+  steady_.reset();
+  if (config_.terminal_weight > 0) steady_ = std::make_unique<model::SteadySensitivity>(workers_.front()->model());
   // [BENCH] §4.1: the sequence starts greedy (the inputs held before t = 0).
   seq_.assign(static_cast<std::size_t>(config_.control_horizon_steps), setup.initial_commands);
   project_onto_bounds(seq_.front(), setup.bounds);
@@ -254,6 +259,7 @@ void AmpcRti::optimise(const model::FlowState& x0, const model::TurbineCommands&
     workers_[0]->shift_adjoint_warm_start(r);
   }
   double j0 = 0;
+  for (auto& w : workers_) w->clear_terminal_reward();  // the base is 𝒥 alone (its terminal term is 0)
   try {
     j0 = workers_[0]->simulate(x0, full_[0], true, warm ? &warm_ : nullptr, true);
     if (reversed(0)) j0 = fall_back(x0, applied);
@@ -285,6 +291,18 @@ void AmpcRti::optimise(const model::FlowState& x0, const model::TurbineCommands&
   base_solutions_ = workers_[0]->solutions();
   stats_.horizon_power = j0;
   sw.restart();
+  if (steady_) {
+    // Terminal reward: SFO's steady sensitivity at the base prediction's terminal state, with its
+    // last input as the reference; the gradient and every trial then include it.
+    const model::TurbineCommands& q_last = full_[0].back();
+    try {
+      steady_->linearize(workers_[0]->terminal_state(), q_last);
+      const Eigen::VectorXd& slope = steady_->adjoint(Eigen::VectorXd::Ones(nt));
+      for (auto& w : workers_) w->set_terminal_reward(config_.terminal_weight, slope, q_last);
+    } catch (const solver::LinearSolverFailure&) {
+      // K singular at this terminal state: no terminal reward this call.
+    }
+  }
   // The second worker, idle until the line search, assembles the adjoint's terms ahead of the sweep.
   workers_[0]->gradient(full_[0], adjoint_, grad_full_, workers_.size() > 1 ? workers_[1].get() : nullptr);
   grad_.resize(nc);
@@ -494,7 +512,7 @@ nlohmann::json AmpcRti::config_json() const {
           {"fixed_step_ct", c.fixed_step_ct}, {"fixed_step_yaw_deg", c.fixed_step_yaw_deg}, {"threads", c.threads},
           {"reject_reversed_flow", c.reject_reversed_flow}, {"freeze_rule", c.freeze_rule},
           {"step_normalisation", c.step_normalisation}, {"ct_rate_limit_per_step", c.ct_rate_limit_per_step},
-          {"prediction_first_step_relaxed", c.prediction_first_step_relaxed},
+          {"prediction_first_step_relaxed", c.prediction_first_step_relaxed}, {"terminal_weight", c.terminal_weight},
           {"krylov_rel_tol", c.krylov_rel_tol > 0 ? c.krylov_rel_tol : setup_.solver_options.krylov_rel_tol}};
 }
 

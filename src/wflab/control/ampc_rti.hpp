@@ -13,6 +13,7 @@
 #include "wflab/control/controller.hpp"
 #include "wflab/control/settings.hpp"
 #include "wflab/model/horizon.hpp"
+#include "wflab/model/sensitivity.hpp"
 
 namespace wflab::control {
 
@@ -42,6 +43,10 @@ struct AmpcRtiConfig {
   /// The first step of every prediction is WFSim's relaxed first step (α = 0.1), as when each
   /// prediction is a fresh WFSim run (controllers.md §2.3a item 4); the adjoint includes it.
   bool prediction_first_step_relaxed = false;
+  /// Terminal reward w_T [steps] (beyond [BENCH]; issue 10 item 4): w_T times the first-order
+  /// change of the steady power of holding the last input, from SFO's steady sensitivity S at the
+  /// base prediction's terminal state (model/horizon.hpp set_terminal_reward). 0 = none.
+  double terminal_weight = 0.0;
   std::string adjoint_indexing = "exact";            ///< exact | author
   std::string convective_jacobian_at = "next_state"; ///< next_state | same_state
   double fixed_step_ct = 0.05;       ///< step_rule fixed: C'_T step [-]
@@ -121,6 +126,7 @@ class AmpcRti final : public Controller {
   model::AdjointOptions adjoint_;
   ControlSetup setup_;
   std::vector<std::unique_ptr<model::HorizonPredictor>> workers_;  // one per thread
+  std::unique_ptr<model::SteadySensitivity> steady_;               // terminal reward's S (terminal_weight > 0)
   std::vector<model::TurbineCommands> seq_;                        // decision sequence q_0..q_{Nc-1}
   std::vector<std::vector<model::TurbineCommands>> full_;          // per worker: expanded to N_p
   std::vector<Eigen::VectorXd> grad_full_;

@@ -24,6 +24,19 @@ void HorizonPredictor::set_first_step_relaxation(bool on) {
   relax_first_ = on ? kWfsimFirstStepRelaxation : 1.0;
 }
 
+void HorizonPredictor::set_terminal_reward(double weight, const Eigen::VectorXd& slope, const TurbineCommands& q_ref) {
+  WFLAB_DEMAND(slope.size() == 2 * static_cast<Eigen::Index>(model_.num_turbines()));
+  WFLAB_DEMAND(q_ref.ct_prime.size() == model_.num_turbines() && q_ref.yaw.size() == model_.num_turbines());
+  terminal_weight_ = weight;
+  terminal_slope_ = slope;
+  terminal_ref_ = q_ref;
+}
+
+const FlowState& HorizonPredictor::terminal_state() const {
+  WFLAB_DEMAND(stored_ >= 1);
+  return traj_[stored_ - 1];
+}
+
 double HorizonPredictor::simulate(const FlowState& x0, std::span<const TurbineCommands> q, bool store,
                                   const std::vector<Eigen::VectorXd>* guesses, bool shifted, bool stop_at_reversal) {
   const std::size_t np = q.size();
@@ -68,6 +81,15 @@ double HorizonPredictor::simulate(const FlowState& x0, std::span<const TurbineCo
   }
   stored_ = store ? np : 0;
   relax_first_stored_ = relax_first_;
+  if (terminal_weight_ != 0) {
+    const TurbineCommands& ql = q[np - 1];
+    const std::size_t n = model_.num_turbines();
+    double t = 0;
+    for (std::size_t i = 0; i < n; ++i)
+      t += terminal_slope_[static_cast<Eigen::Index>(i)] * (ql.ct_prime[i] - terminal_ref_.ct_prime[i]) +
+           terminal_slope_[static_cast<Eigen::Index>(n + i)] * (ql.yaw[i] - terminal_ref_.yaw[i]);
+    total += terminal_weight_ * t;
+  }
   return total;
 }
 
@@ -162,6 +184,7 @@ void HorizonPredictor::gradient(std::span<const TurbineCommands> q, const Adjoin
       else
         g.noalias() += b.transpose() * psi_next_;
     }
+    if (jj + 1 == np && terminal_weight_ != 0) g.noalias() += terminal_weight_ * terminal_slope_;  // ∂T/∂q_{Np−1}
     grad[jj] = std::move(g);
     if (jj == 0) break;
     // E(X_{j-1})ᵀ ψ_j = C_jᵀ 1 + 𝒜_jᵀ ψ_{j+1}  (author: C_{j-1}ᵀ 1).

@@ -48,6 +48,17 @@ class HorizonPredictor {
   /// α of the first step of every prediction (1: not relaxed).
   [[nodiscard]] double first_step_relaxation() const noexcept { return relax_first_; }
 
+  /// A terminal reward added to 𝒥 by simulate() and to ∂𝒥/∂q_{Np−1} by gradient() (beyond
+  /// [BENCH], which has none; issue 10 item 4): T(Q) = w · sᵀ (q_{Np−1} − q_ref), s per unit C'_T
+  /// and per radian of yaw [W], w in steps. With s = Sᵀ1, SFO's steady sensitivity at a predicted
+  /// terminal state, and q_ref that prediction's last input, T is the first-order change of the
+  /// steady power of holding the last input, counted w times (sequential linearisation: s and
+  /// q_ref stay fixed until the next call).
+  void set_terminal_reward(double weight, const Eigen::VectorXd& slope, const TurbineCommands& q_ref);
+  void clear_terminal_reward() { terminal_weight_ = 0; }
+  /// X_{Np−1} of the last simulate(store = true).
+  [[nodiscard]] const FlowState& terminal_state() const;
+
   /// 𝒥(Q) [W·step] from x0 over Q.size() steps. Needs Q.size() - 1 linear solves (the last
   /// state's power needs no solve). With store = true the trajectory X_0..X_{Np-1} is kept for
   /// gradient(). The first step of a state that has never been stepped is not relaxed by the
@@ -112,6 +123,9 @@ class HorizonPredictor {
   double min_rotor_u_ = 0;
   bool params_start_uniform_;
   int first_step_iterations_;        // the model's Picard iterations of a fresh state's first step
+  double terminal_weight_ = 0;       // w of the terminal reward (0: none)
+  Eigen::VectorXd terminal_slope_;   // s (2N)
+  TurbineCommands terminal_ref_;     // q_ref
   double relax_first_ = 1.0;         // α of the first step of every prediction
   double relax_first_stored_ = 1.0;  // α of the stored trajectory (gradient())
 };

@@ -5,6 +5,7 @@
 #include "wflab/control/ampc_rti.hpp"
 #include "wflab/control/registry.hpp"
 #include "wflab/harness/closed_loop.hpp"
+#include "wflab/model/sensitivity.hpp"
 #include "../../support/small_cases.hpp"
 
 using namespace wflab;
@@ -435,4 +436,42 @@ TEST(AmpcRti, BadCandidateOptionsNameKeyValueAndWhatIsAllowed) {
                           "ampc_rti.prediction_first_step_relaxed = maybe"})
       EXPECT_NE(m.find(f), std::string::npos) << f << " in\n" << m;
   }
+}
+
+TEST(AmpcRti, TerminalRewardAddsTheSteadySensitivityAtThePredictedTerminalStateToTheLastInput) {
+  // One fixed step from the greedy sequence (separate normalisation): ΔC'_T,j = α_ν G_j with
+  // G = the horizon gradient plus, on the last input, w Sᵀ1 from SFO's steady sensitivity at
+  // X_{Np−1}, the state the greedy sequence reaches; α_ν = δ_ν / max|G_ν|. S computed here from a
+  // model stepped on its own.
+  const auto p = test_support::tiny_two_turbine_case();
+  model::WindFarmModel plant(p, {});
+  const auto state = tiny_greedy_state(plant);
+  auto setup = setup_for(p);
+  setup.initial_commands = model::TurbineCommands::uniform(2, 1.8, 0.0);  // not the optimum: S ≠ 0
+  const long np = 10;
+  const double w = 30.0;
+  model::HorizonPredictor h(p, {});
+  const std::vector<model::TurbineCommands> seq(np, setup.initial_commands);
+  h.simulate(state, seq, true);
+  std::vector<Eigen::VectorXd> g;
+  h.gradient(seq, {}, g);
+  auto xt = state;
+  for (long k = 0; k + 1 < np; ++k) plant.step(xt, setup.initial_commands);
+  model::SteadySensitivity sens(plant);
+  sens.linearize(xt, setup.initial_commands);
+  const Eigen::VectorXd s = sens.adjoint(Eigen::VectorXd::Ones(2));
+  g[np - 1] += w * s;
+  double gmax = 0;
+  for (const auto& v : g) gmax = std::max(gmax, v.head(2).cwiseAbs().maxCoeff());
+  ASSERT_GT(std::abs(w * s[0]), 0.1 * gmax) << "the test needs a terminal term that matters";
+  auto c = ampc({{"horizon_steps", std::to_string(np)}, {"control_horizon_steps", std::to_string(np)},
+                 {"step_rule", "fixed"}, {"fixed_step_ct", "0.05"}, {"threads", "1"}, {"terminal_weight", "30"}});
+  auto& a = dynamic_cast<control::AmpcRti&>(*c);
+  c->reset(setup);
+  update_once(*c, plant, state, setup.initial_commands);
+  for (long j = 0; j < np; ++j)
+    for (int t = 0; t < 2; ++t)
+      EXPECT_NEAR(a.sequence()[static_cast<std::size_t>(j)].ct_prime[t] - 1.8, 0.05 / gmax * g[j][t], 1e-7 * 0.05)
+          << "j " << j << " turbine " << t;
+  EXPECT_THROW((void)ampc({{"terminal_weight", "-1"}}), ConfigError);
 }
