@@ -39,6 +39,10 @@ ampc_rti:
                                 #   includes it. Needs time.start_uniform: true and solver.max_it: 1
   adjoint_indexing: exact       # exact | author (the author's one-step index shift)
   convective_jacobian_at: next_state   # next_state (exact gradient) | same_state (WFSim's)
+  terminal_weight: 0.0          # beyond the paper (issue 10 item 4): w_T [steps] times the first-order
+                                #   change of the steady power of holding the last input, S^T 1 (q_last -
+                                #   q_ref) with SFO's steady sensitivity S at the base prediction's terminal
+                                #   state; in every trial's value and in the last input's gradient. 0 = none
   fixed_step_ct: 0.05           # step_rule fixed: C'_T step
   fixed_step_yaw_deg: 0.5       # step_rule fixed: yaw step [deg]
   threads: 2                    # line-search trials evaluated concurrently (1 or 2)
