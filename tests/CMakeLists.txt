@@ -50,3 +50,13 @@ set_tests_properties(architecture_layers PROPERTIES LABELS quick)
 add_test(NAME docs_reference_up_to_date
   COMMAND ${WFLAB_PYTHON} ${CMAKE_SOURCE_DIR}/scripts/make_reference_docs.py $<TARGET_FILE:wflab_cli> --check)
 set_tests_properties(docs_reference_up_to_date PROPERTIES LABELS quick)
+
+# Every relative link of README.md and docs/ resolves.
+add_test(NAME docs_links COMMAND ${WFLAB_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_links.py ${CMAKE_SOURCE_DIR})
+set_tests_properties(docs_links PROPERTIES LABELS quick)
+if(WFLAB_BUILD_PYTHON)
+  # The command blocks of README.md and docs/ marked <!-- runnable --> run as written.
+  add_test(NAME docs_runnable_blocks
+    COMMAND ${WFLAB_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/docs/run_blocks.py ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR} ${WFLAB_PYTHON})
+  set_tests_properties(docs_runnable_blocks PROPERTIES LABELS quick TIMEOUT 900)
+endif()
