@@ -11,6 +11,7 @@
 #include <fstream>
 #include <numbers>
 
+#include "../support/config_issues.hpp"
 #include "../support/small_cases.hpp"
 #include "wflab/control/registry.hpp"
 #include "wflab/harness/closed_loop.hpp"
@@ -208,20 +209,8 @@ std::string case_text(const std::string& inflow) {
          "farm:\n  turbines:\n    - {x_m: 300, y_m: 420}\n";
 }
 
-std::vector<ConfigIssue> issues_of(const std::string& text) {
-  try {
-    (void)io::parse_case_yaml(text, "test.yaml");
-  } catch (const ConfigError& e) {
-    return e.issues();
-  }
-  return {};
-}
-
-bool has_issue(const std::vector<ConfigIssue>& is, const std::string& key, const std::string& value) {
-  for (const auto& i : is)
-    if (i.key == key && i.value == value) return true;
-  return false;
-}
+using test_support::case_issues;
+using test_support::has_issue;
 
 TEST(InflowScheduleConfig, ASchedulePointIsUVOrSpeedAndDirectionAndRoundTrips) {
   const auto c = io::parse_case_yaml(case_text("  u_ms: 8\n  schedule:\n    - {t_s: 0, u_ms: 8}\n"
@@ -239,15 +228,15 @@ TEST(InflowScheduleConfig, ASchedulePointIsUVOrSpeedAndDirectionAndRoundTrips) {
 }
 
 TEST(InflowScheduleConfig, BadPointsAreNamedWithTheirRowAndValue) {
-  const auto is = issues_of(case_text("  u_ms: 8\n  schedule:\n    - {t_s: 0, u_ms: 8}\n    - {t_s: 100, u_ms: 9}\n"
+  const auto is = case_issues(case_text("  u_ms: 8\n  schedule:\n    - {t_s: 0, u_ms: 8}\n    - {t_s: 100, u_ms: 9}\n"
                                       "    - {t_s: 50, u_ms: 9}\n    - {t_s: 200, u_ms: -1}\n"
                                       "    - {t_s: 300, speed_ms: 8, direction_deg: 45}\n    - {t_s: 400, u_ms: 8, w_ms: 1}\n"));
   EXPECT_TRUE(has_issue(is, "inflow.schedule[2].t_s", "50")) << is.size();
   EXPECT_TRUE(has_issue(is, "inflow.schedule[3].u_ms", "-1"));
   EXPECT_TRUE(has_issue(is, "inflow.schedule[4].direction_deg", "45.0"));
   EXPECT_TRUE(has_issue(is, "inflow.schedule[5].w_ms", "1"));
-  EXPECT_FALSE(issues_of(case_text("  u_ms: 8\n  schedule: []\n")).empty());
-  EXPECT_FALSE(issues_of(case_text("  u_ms: 8\n  schedule: [{t_s: 0, u_ms: 8}]\n  schedule_file: x.csv\n")).empty());
+  EXPECT_FALSE(case_issues(case_text("  u_ms: 8\n  schedule: []\n")).empty());
+  EXPECT_FALSE(case_issues(case_text("  u_ms: 8\n  schedule: [{t_s: 0, u_ms: 8}]\n  schedule_file: x.csv\n")).empty());
 }
 
 TEST(InflowScheduleConfig, ACsvNamesTheLineAndColumnOfABadRow) {

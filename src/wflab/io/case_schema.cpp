@@ -145,13 +145,16 @@ std::string format_real(double x) {
   return s;
 }
 
+std::string format_number(double x) {
+  std::string s = format_real(x);
+  if (s.ends_with(".0")) s.resize(s.size() - 2);
+  return s;
+}
+
 namespace {
 std::string bound_value(const FieldSpec& f, double v) {
   if (f.kind() == FieldKind::integer) return std::to_string(static_cast<long long>(v));
-  // Bounds are round numbers; print them without a trailing ".0" ("> 0", "in (0, 1)").
-  std::string s = format_real(v);
-  if (s.ends_with(".0")) s.resize(s.size() - 2);
-  return s;
+  return format_number(v);  // bounds are round numbers: "> 0", "in (0, 1)"
 }
 }  // namespace
 

@@ -69,6 +69,9 @@ struct SectionSpec {
 /// a reader sees a real number ("8.0", "2518.8", "1e-06").
 [[nodiscard]] std::string format_real(double x);
 
+/// The same without the ".0" of integral values ("5", "2518.8", "1e-06"): values in messages.
+[[nodiscard]] std::string format_number(double x);
+
 /// "must be > 0", "must be in (0, 1)", ... for the row's bounds ("" if unbounded).
 [[nodiscard]] std::string bound_text(const FieldSpec& f);
 

@@ -1,5 +1,7 @@
 #include "wflab/io/inflow_schedule.hpp"
 
+#include "wflab/io/case_schema.hpp"
+
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -32,12 +34,7 @@ bool parse(const std::string& t, double& out) {
   return ec == std::errc() && p == t.data() + t.size();
 }
 
-std::string num(double v) {
-  std::ostringstream os;
-  os.precision(17);
-  os << v;
-  return os.str();
-}
+std::string num(double v) { return detail::format_number(v); }
 }  // namespace
 
 model::InflowPoint inflow_point_from_speed(double t_s, double speed_ms, double direction_deg) {

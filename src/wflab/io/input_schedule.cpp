@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "wflab/core/error.hpp"
+#include "wflab/io/case_schema.hpp"
 
 namespace wflab::io {
 
@@ -156,12 +157,7 @@ InputSchedule read_input_schedule(const std::string& path, std::size_t n, double
 }
 
 namespace {
-std::string number_text(double v) {
-  std::ostringstream os;
-  os.precision(17);
-  os << v;
-  return os.str();
-}
+std::string number_text(double v) { return detail::format_number(v); }
 }  // namespace
 
 InputSchedule schedule_from_rows(const std::string& key, const std::vector<double>& times_s,

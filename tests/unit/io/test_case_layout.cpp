@@ -6,6 +6,7 @@
 #include <string>
 
 #include "wflab/io/case_config.hpp"
+#include "../../support/config_issues.hpp"
 #include "wflab/model/grid.hpp"
 #include "wflab/model/layout.hpp"
 
@@ -13,20 +14,8 @@ using namespace wflab;
 
 namespace {
 
-std::vector<ConfigIssue> issues_of(const std::string& text) {
-  try {
-    (void)io::parse_case_yaml(text, "test.yaml");
-  } catch (const ConfigError& e) {
-    return e.issues();
-  }
-  return {};
-}
-
-bool has(const std::vector<ConfigIssue>& is, const std::string& key, const std::string& value = "\x01") {
-  for (const auto& i : is)
-    if (i.key == key && (value == "\x01" || i.value == value)) return true;
-  return false;
-}
+using test_support::case_issues;
+using test_support::has_issue;
 
 TEST(CaseLayout, ThePapersFarmAsAGridHasThePaperCasesCells) {
   const auto paper = io::load_case_file(std::string(WFLAB_SOURCE_DIR) + "/cases/paper_3x3.yaml");
@@ -74,21 +63,21 @@ TEST(CaseLayout, AMarginDomainIsTheFarmsBoxPlusTheMarginsWithCellsNoLargerThanAs
 
 TEST(CaseLayout, BadDescriptionsNameTheirKeys) {
   const std::string rest = "inflow: {u_ms: 8.0}\nturbine: {diameter_m: 100}\n";
-  auto is = issues_of("domain: {length_x_m: 2000, length_y_m: 1000, nx: 40, ny: 20}\n" + rest +
+  auto is = case_issues("domain: {length_x_m: 2000, length_y_m: 1000, nx: 40, ny: 20}\n" + rest +
                       "farm:\n  grid: {rows: 0, columns: 2, spacing_x_D: -5, spacing_y_D: 3, origin_x_m: 300, origin_y: 3}\n");
-  EXPECT_TRUE(has(is, "farm.grid.rows", "0"));
-  EXPECT_TRUE(has(is, "farm.grid.spacing_x_D", "-5"));
-  EXPECT_TRUE(has(is, "farm.grid.origin_y", "3"));
-  EXPECT_TRUE(has(is, "farm.grid.origin_y_m", ""));
-  is = issues_of("domain: {margin_upstream_D: 3, margin_downstream_D: 8, margin_lateral_D: 3, cell_x_D: 0.4, nx: 50}\n" + rest +
+  EXPECT_TRUE(has_issue(is, "farm.grid.rows", "0"));
+  EXPECT_TRUE(has_issue(is, "farm.grid.spacing_x_D", "-5"));
+  EXPECT_TRUE(has_issue(is, "farm.grid.origin_y", "3"));
+  EXPECT_TRUE(has_issue(is, "farm.grid.origin_y_m", ""));
+  is = case_issues("domain: {margin_upstream_D: 3, margin_downstream_D: 8, margin_lateral_D: 3, cell_x_D: 0.4, nx: 50}\n" + rest +
                  "farm:\n  turbines: [{x_m: 0, y_m: 0}]\n");
-  EXPECT_TRUE(has(is, "domain.cell_y_D", ""));
-  EXPECT_TRUE(has(is, "domain.nx", "50"));
-  is = issues_of("domain: {length_x_m: 2000, length_y_m: 1000, nx: 40, ny: 20}\n" + rest +
+  EXPECT_TRUE(has_issue(is, "domain.cell_y_D", ""));
+  EXPECT_TRUE(has_issue(is, "domain.nx", "50"));
+  is = case_issues("domain: {length_x_m: 2000, length_y_m: 1000, nx: 40, ny: 20}\n" + rest +
                  "farm:\n  turbines: []\n  grid: {rows: 1, columns: 1, spacing_x_D: 5, spacing_y_D: 3, origin_x_m: 300, origin_y_m: 300}\n");
-  EXPECT_TRUE(has(is, "farm.turbines"));
+  EXPECT_TRUE(has_issue(is, "farm.turbines"));
   // A grid that puts a rotor outside the equations: the turbine and its cells are named.
-  is = issues_of("domain: {length_x_m: 2000, length_y_m: 1000, nx: 40, ny: 20}\n" + rest +
+  is = case_issues("domain: {length_x_m: 2000, length_y_m: 1000, nx: 40, ny: 20}\n" + rest +
                  "farm:\n  grid: {rows: 2, columns: 1, spacing_x_D: 30, spacing_y_D: 3, origin_x_m: 300, origin_y_m: 500}\n");
   ASSERT_FALSE(is.empty());
   EXPECT_EQ(is.front().key.rfind("farm.turbines[1]", 0), 0u) << is.front().key;
