@@ -82,8 +82,11 @@ TEST(InflowSchedule, AConstantScheduleIsBitIdenticalInTheClosedLoopWithSfo) {
   const auto names = r[0].timeseries.column_names();
   for (std::size_t k = 0; k < 30; ++k) {
     const auto a = r[0].timeseries.row(k), b = r[1].timeseries.row(k);
-    for (std::size_t col = 0; col < names.size(); ++col)
-      if (names[col] != "update_s") EXPECT_EQ(a[col], b[col]) << names[col] << " row " << k;
+    for (std::size_t col = 0; col < names.size(); ++col) {
+      if (names[col] != "update_s") {
+        EXPECT_EQ(a[col], b[col]) << names[col] << " row " << k;
+      }
+    }
   }
   EXPECT_TRUE(same_state(r[0].final_state, r[1].final_state));
 }

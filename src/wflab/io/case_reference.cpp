@@ -49,13 +49,22 @@ std::string case_reference_markdown() {
         "## Scalar keys\n\n"
         "| key | type | default | allowed | meaning |\n|---|---|---|---|---|\n";
   for (const auto& f : detail::case_fields()) {
+    // Built by appending: GCC 12 gives a false -Wrestrict for "literal" + std::string (PR 105329).
     std::string allowed = detail::bound_text(f);
-    if (allowed.starts_with("must be ")) allowed = allowed.substr(8);
+    if (allowed.starts_with("must be ")) allowed.erase(0, 8);
     if (f.kind() == detail::FieldKind::linear_solver) allowed = "klu, eigen_lu, gmres";
-    if (!f.why.empty()) allowed += (allowed.empty() ? "" : " ") + std::string("(") + std::string(f.why) + ")";
-    md << "| `" << f.path() << "` | " << type_name(f.kind()) << " | "
-       << (f.required ? "**required**" : "`" + default_text(defaults, f) + "`") << " | " << (allowed.empty() ? "any" : allowed)
-       << " | " << f.what << " |\n";
+    if (!f.why.empty()) {
+      if (!allowed.empty()) allowed += ' ';
+      allowed += '(';
+      allowed += f.why;
+      allowed += ')';
+    }
+    md << "| `" << f.path() << "` | " << type_name(f.kind()) << " | ";
+    if (f.required)
+      md << "**required**";
+    else
+      md << '`' << default_text(defaults, f) << '`';
+    md << " | " << (allowed.empty() ? std::string("any") : allowed) << " | " << f.what << " |\n";
   }
   md << "| `name` | string | the file's stem | non-empty | case name, written into run summaries |\n\n";
   md << "With a margin domain (below) `domain.length_x_m`, `length_y_m`, `nx`, `ny` are derived instead of given.\n\n"
