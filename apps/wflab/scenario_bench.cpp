@@ -187,7 +187,9 @@ int scenario_bench_command(const BenchOptions& o) {
           settled = k - w;
         }
         row["final_gain_pct"] = final_gain;
-        row["recovery_after_change_s"] = settled < p.size() ? json(static_cast<double>(settled - from) * dt) : json();
+        const bool reference = r.label == "greedy";  // its gain over itself is 0 throughout
+        row["recovery_after_change_s"] =
+            !reference && settled < p.size() ? json(static_cast<double>(settled - from) * dt) : json();
       }
     } catch (const NumericalError& e) {
       row["status"] = "failed";
