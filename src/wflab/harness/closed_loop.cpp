@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
+#include <random>
 #include <sstream>
 #include <string>
 
@@ -16,7 +18,28 @@ std::vector<std::string> extra_columns(const control::Controller& controller) {
   return cols;
 }
 
+std::vector<std::string> extra_columns(const control::Controller& controller, std::size_t n_turbines,
+                                       const Perturbations& perturb) {
+  auto cols = extra_columns(controller);
+  if (perturb.rate_limited()) {
+    for (std::size_t t = 1; t <= n_turbines; ++t) cols.push_back("ct_req_" + std::to_string(t));
+    for (std::size_t t = 1; t <= n_turbines; ++t) cols.push_back("yaw_req_" + std::to_string(t) + "_deg");
+  }
+  if (perturb.noisy()) cols.push_back("P_measured_total_W");
+  return cols;
+}
+
 namespace {
+// Moves each applied command at most the rate limit away from the previous applied one.
+void limit_rates(model::TurbineCommands& q, const model::TurbineCommands& prev, const Perturbations& p, double dt) {
+  const double dyaw = p.yaw_rate_deg_s * std::numbers::pi / 180.0 * dt;
+  for (std::size_t t = 0; t < q.ct_prime.size(); ++t) {
+    if (p.ct_rate_per_step > 0)
+      q.ct_prime[t] = std::clamp(q.ct_prime[t], prev.ct_prime[t] - p.ct_rate_per_step, prev.ct_prime[t] + p.ct_rate_per_step);
+    if (p.yaw_rate_deg_s > 0) q.yaw[t] = std::clamp(q.yaw[t], prev.yaw[t] - dyaw, prev.yaw[t] + dyaw);
+  }
+}
+
 // Clips q onto the bounds; counts the entries that were outside and records the ones on a bound.
 void enforce_bounds(model::TurbineCommands& q, const control::Bounds& b, ClosedLoopRecord& rec) {
   for (std::size_t t = 0; t < q.ct_prime.size(); ++t) {
@@ -28,7 +51,6 @@ void enforce_bounds(model::TurbineCommands& q, const control::Bounds& b, ClosedL
     if (y < b.yaw_min || y > b.yaw_max) ++rec.violations_yaw;
     y = std::clamp(y, b.yaw_min, b.yaw_max);
     if (y == b.yaw_min || y == b.yaw_max) ++rec.at_bound_yaw[t];
-    rec.max_abs_yaw_rad = std::max(rec.max_abs_yaw_rad, std::abs(y));
   }
 }
 }  // namespace
@@ -37,14 +59,18 @@ ClosedLoopRecord run_closed_loop(model::WindFarmModel& plant, model::FlowState& 
                                  control::Controller& controller, Estimator& estimator,
                                  const control::ControlSetup& setup, long steps,
                                  io::TimeseriesRecorder& recorder, const ProgressCallback& progress,
-                                 const StepObserver& observer) {
+                                 const StepObserver& observer, const Perturbations& perturb) {
   const std::size_t n = plant.num_turbines();
   ClosedLoopRecord rec;
   rec.at_bound_ct.assign(n, 0);
   rec.at_bound_yaw.assign(n, 0);
   for (auto* v : {&rec.t_s, &rec.p_total_w, &rec.update_s, &rec.plant_step_s}) v->reserve(static_cast<std::size_t>(steps));
-  const auto names = extra_columns(controller);
+  const auto names = extra_columns(controller, n, perturb);
   std::vector<double> extra(names.size(), 0.0);
+  const std::size_t n_signals = extra_columns(controller).size() - 3;
+  std::mt19937_64 noise_rng(perturb.noise_seed);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  std::vector<double> measured(n, 0.0);
 
   model::TurbineCommands prev = setup.initial_commands;
   model::TurbineOutputs out = plant.outputs(state, prev);  // P_{-1}
@@ -54,6 +80,10 @@ ClosedLoopRecord run_closed_loop(model::WindFarmModel& plant, model::FlowState& 
     m.k = k;
     m.t_s = state.time_s;
     m.power_w = out.power;
+    if (perturb.noisy()) {
+      for (std::size_t t = 0; t < n; ++t) measured[t] = out.power[t] * (1.0 + perturb.power_noise_rel_sigma * normal(noise_rng));
+      m.power_w = measured;
+    }
     m.applied = &prev;
     m.flow_estimate = wants_estimate ? &estimator.estimate(state) : nullptr;
 
@@ -80,6 +110,12 @@ ClosedLoopRecord run_closed_loop(model::WindFarmModel& plant, model::FlowState& 
                              "non-finite command");
     }
     enforce_bounds(q, setup.bounds, rec);
+    model::TurbineCommands requested;
+    if (perturb.rate_limited()) {
+      requested = q;
+      limit_rates(q, prev, perturb, plant.params().dt);
+    }
+    for (double y : q.yaw) rec.max_abs_yaw_rad = std::max(rec.max_abs_yaw_rad, std::abs(y));  // applied
 
     const auto [inflow_u, inflow_v] = plant.inflow_at(state.time_s);  // what step k uses (spec §10)
     const Stopwatch ps;
@@ -91,7 +127,17 @@ ClosedLoopRecord run_closed_loop(model::WindFarmModel& plant, model::FlowState& 
     extra[0] = inflow_u;
     extra[1] = inflow_v;
     extra[2] = update_s;
-    controller.signals(std::span<double>(extra).subspan(3));
+    controller.signals(std::span<double>(extra).subspan(3, n_signals));
+    std::size_t c = 3 + n_signals;
+    if (perturb.rate_limited()) {
+      for (std::size_t t = 0; t < n; ++t) extra[c++] = requested.ct_prime[t];
+      for (std::size_t t = 0; t < n; ++t) extra[c++] = requested.yaw[t] * 180.0 / std::numbers::pi;
+    }
+    if (perturb.noisy()) {
+      double s = 0;
+      for (double p : measured) s += p;
+      extra[c++] = s;
+    }
     recorder.record(state.time_s, out, q, extra);
     if (observer) observer(k + 1, state, q);
     prev = std::move(q);

@@ -2,6 +2,7 @@
 /// @file The closed-loop harness (STYLE §1, controllers.md §0.1): owns the plant, gives the
 /// controller only Measurements, enforces the input bounds (and counts violations), times every
 /// controller call, records every step.
+#include <cstdint>
 #include <functional>
 #include <string>
 #include <vector>
@@ -21,6 +22,24 @@ using ProgressCallback = std::function<void(long, long, const model::TurbineOutp
 /// already clipped onto the bounds). For recording (e.g. field snapshots); it sees the plant state
 /// read-only, and a controller never does.
 using StepObserver = std::function<void(long, const model::FlowState&, const model::TurbineCommands&)>;
+
+/// The ways a real farm differs from what its controller sees and commands (issue 13's robustness
+/// dimensions), applied by the harness between controller and plant, never inside the plant.
+/// The defaults perturb nothing: a run with them is bit-identical to one without.
+struct Perturbations {
+  /// Gaussian noise on every power the controller is given: P_meas = P (1 + sigma xi), xi ~ N(0, 1)
+  /// drawn per turbine and step from a generator seeded with noise_seed (0 = no noise).
+  double power_noise_rel_sigma = 0.0;
+  std::uint64_t noise_seed = 1;
+  /// Actuator rate limits on the applied commands: |yaw_k - yaw_{k-1}| <= yaw_rate_deg_s dt and
+  /// |C'_T,k - C'_T,k-1| <= ct_rate_per_step (0 = no limit). The requested command is clipped
+  /// onto the bounds first, then moved at most this far from the previously applied one.
+  double yaw_rate_deg_s = 0.0;
+  double ct_rate_per_step = 0.0;
+
+  [[nodiscard]] bool noisy() const { return power_noise_rel_sigma > 0.0; }
+  [[nodiscard]] bool rate_limited() const { return yaw_rate_deg_s > 0.0 || ct_rate_per_step > 0.0; }
+};
 
 /// Everything recorded by a run, per step k = 1..K (row k: the step from t_{k-1} to t_k).
 struct ClosedLoopRecord {
@@ -42,7 +61,10 @@ struct ClosedLoopRecord {
 /// plant steps. Before the first call P_{-1} = P(X_0, q_{-1}) with q_{-1} = setup.initial_commands.
 /// The recorder gets the columns of io::TimeseriesRecorder plus update_s and the controller's
 /// signals (construct it with extra_columns(controller)). `observer`, if given, is called after
-/// each step, before `progress`.
+/// each step, before `progress`. `perturb` adds measurement noise and actuator rate limits; the
+/// recorder then needs extra_columns(controller, n, perturb) (the requested commands when a rate
+/// limit is active, the measured total power when there is noise), and the controller is told
+/// the *applied* commands (Measurements::applied) and the *noisy* powers.
 /// @throws NumericalError from the plant, or if the controller returns a non-finite command.
 /// @throws ConfigError if the controller returns the wrong number of commands.
 /// @throws whatever `observer` throws (e.g. ConfigError when a snapshot cannot be written).
@@ -50,10 +72,15 @@ ClosedLoopRecord run_closed_loop(model::WindFarmModel& plant, model::FlowState& 
                                  control::Controller& controller, Estimator& estimator,
                                  const control::ControlSetup& setup, long steps,
                                  io::TimeseriesRecorder& recorder, const ProgressCallback& progress = {},
-                                 const StepObserver& observer = {});
+                                 const StepObserver& observer = {}, const Perturbations& perturb = {});
 
 /// The extra timeseries columns of a closed-loop run: "inflow_u_ms", "inflow_v_ms" (the inflow
 /// the step used, spec §10), "update_s", then the controller's signals.
 [[nodiscard]] std::vector<std::string> extra_columns(const control::Controller& controller);
+/// extra_columns(controller), then with a rate limit "ct_req_1".."ct_req_N", "yaw_req_1_deg"..
+/// (the commands the controller asked for, clipped onto the bounds, before the rate limit) and with
+/// noise "P_measured_total_W" (the sum of the powers the controller was given).
+[[nodiscard]] std::vector<std::string> extra_columns(const control::Controller& controller, std::size_t n_turbines,
+                                                     const Perturbations& perturb);
 
 }  // namespace wflab::harness

@@ -32,7 +32,7 @@ nlohmann::json bounds_json(const control::Bounds& b) {
 nlohmann::json metrics_against_greedy(const RunRequest& r, const model::FlowState& start,
                                       const control::ControlSetup& setup, const ClosedLoopRecord& rec,
                                       const control::Controller& controller) {
-  control::Settings gs("greedy");
+  control::Settings gs("greedy");  // greedy needs no model; setup.model_params may be the controller's
   auto greedy = control::make_controller("greedy", gs);
   greedy->reset(setup);
   model::WindFarmModel baseline_plant(r.config.model, r.config.solver);
@@ -47,6 +47,12 @@ nlohmann::json metrics_against_greedy(const RunRequest& r, const model::FlowStat
   mo.settle_average_steps = hint.settle_average_steps;
   mo.extra_final_windows = hint.extra_final_windows;
   nlohmann::json metrics = compute_metrics(rec.p_total_w, rec.update_s, g.p_total_w, mo).to_json();
+  double e = 0, eg = 0;
+  for (double p : rec.p_total_w) e += p;
+  for (double p : g.p_total_w) eg += p;
+  metrics["energy_MWh"] = e * mo.dt_s / 3.6e9;
+  metrics["greedy_energy_MWh"] = eg * mo.dt_s / 3.6e9;
+  metrics["energy_gain_pct"] = 100.0 * (e / eg - 1.0);  // over the whole run, not only the final window
   metrics["final_window_steps"] = mo.final_window_steps;
   metrics["settle_average_steps"] = mo.settle_average_steps;
   return metrics;
@@ -91,7 +97,27 @@ RunResult run_case(const RunRequest& r, control::Controller& controller, const P
   res.final_state = r.start_state ? *r.start_state : plant.initial_state();
   model::FlowState& state = res.final_state;
   const model::FlowState start_state = state;
-  const control::ControlSetup setup = make_setup(r.config, state.time_s, r.open_loop);
+  control::ControlSetup setup = make_setup(r.config, state.time_s, r.open_loop);
+  nlohmann::json robustness = {{"power_noise_rel_sigma", r.perturb.power_noise_rel_sigma},
+                               {"noise_seed", r.perturb.noise_seed},
+                               {"yaw_rate_deg_s", r.perturb.yaw_rate_deg_s},
+                               {"ct_rate_per_step", r.perturb.ct_rate_per_step},
+                               {"controller_model", "plant"}};
+  if (r.controller_model) {
+    const model::ModelParams& cm = *r.controller_model;
+    const model::ModelParams& pm = r.config.model;
+    if (cm.nx != pm.nx || cm.ny != pm.ny || cm.length_x != pm.length_x || cm.length_y != pm.length_y ||
+        cm.turbines.size() != pm.turbines.size())
+      throw ConfigError("controller model", std::to_string(cm.nx) + " x " + std::to_string(cm.ny) + " grid, " +
+                                                std::to_string(cm.turbines.size()) + " turbines",
+                        "the plant's grid (" + std::to_string(pm.nx) + " x " + std::to_string(pm.ny) +
+                            ", same lengths) and number of turbines (" + std::to_string(pm.turbines.size()) +
+                            "): the perfect estimator gives the controller the plant's state");
+    setup.model_params = cm;
+    robustness["controller_model"] = {{"force_scale", cm.force_scale}, {"power_scale", cm.power_scale},
+                                      {"lm_slope", cm.lm_slope}, {"u_inf_ms", cm.u_inf}, {"v_inf_ms", cm.v_inf},
+                                      {"equal_to_plant", cm == pm}};
+  }
   controller.reset(setup);
 
   std::error_code ec;
@@ -100,7 +126,7 @@ RunResult run_case(const RunRequest& r, control::Controller& controller, const P
     if (ec || !std::filesystem::is_directory(*r.out_dir))
       throw IoError(r.out_dir->string(), "the output folder cannot be created (" + (ec ? ec.message() : "not a folder") + ")");
   }
-  res.timeseries = io::TimeseriesRecorder(n, extra_columns(controller));
+  res.timeseries = io::TimeseriesRecorder(n, extra_columns(controller, n, r.perturb));
   // Snapshots go to a temporary folder during the run; commit() below, with the other results.
   std::optional<io::SnapshotWriter> snapshots;
   StepObserver on_state;
@@ -111,7 +137,8 @@ RunResult run_case(const RunRequest& r, control::Controller& controller, const P
   }
   const Stopwatch wall;
   try {
-    res.record = run_closed_loop(plant, state, controller, estimator, setup, r.steps, res.timeseries, progress, on_state);
+    res.record = run_closed_loop(plant, state, controller, estimator, setup, r.steps, res.timeseries, progress, on_state,
+                                 r.perturb);
   } catch (const NumericalError&) {
     // No results; the steps before the failure go to a file named as what it is, for diagnosis.
     if (failed) failed->steps_recorded = res.timeseries.n_rows();
@@ -158,6 +185,7 @@ RunResult run_case(const RunRequest& r, control::Controller& controller, const P
       {"case", io::case_to_json(r.config)},
       {"run", run},
       {"controller", ctrl},
+      {"robustness", robustness},
       {"solver_backend", std::string(plant.solver_name())},
       {"timing", {{"wall_s", wall_s}, {"median_step_s", median(rec.plant_step_s)}, {"mean_step_s", mean_step},
                   {"max_step_s", max_step}, {"update_s_median", median(rec.update_s)}}},

@@ -29,6 +29,12 @@ struct RunRequest {
   std::optional<model::FlowState> start_state;  ///< default: uniform flow (spec §5.1)
   nlohmann::json controller_meta = nlohmann::json::object();  ///< merged into summary["controller"]
   nlohmann::json run_meta = nlohmann::json::object();         ///< merged into summary["run"]
+  /// Measurement noise and actuator rate limits between controller and plant (default: none).
+  Perturbations perturb;
+  /// Model mismatch: the ModelParams the controller builds its own model from (default: the
+  /// plant's, config.model). Same grid and number of turbines as the plant (the perfect estimator
+  /// hands it the plant's state); c_f, c_p, lm_slope, the inflow, ... may differ.
+  std::optional<model::ModelParams> controller_model;
   long snapshot_every = 0;          ///< u, v every N steps into OUT/snapshots/ (needs out_dir)
   std::optional<std::filesystem::path> out_dir;   ///< result folder; none: nothing is written
   std::optional<std::filesystem::path> save_state;  ///< checkpoint of the final state
@@ -57,7 +63,10 @@ struct FailedRun {
 /// OUT/failed_run_steps_before_failure.csv (and the snapshots to
 /// OUT/failed_run_snapshots_before_failure/), `failed` says so, and the error is rethrown; on any
 /// other exception (e.g. from a Python controller) nothing is written and it is rethrown as is.
-/// @throws ConfigError if the case has no turbine or the controller cannot serve the setup.
+/// The greedy baseline of the metrics runs unperturbed (the farm as it is operated today).
+/// summary["robustness"] records request.perturb and the controller model's differences.
+/// @throws ConfigError if the case has no turbine, the controller cannot serve the setup, or the
+///   controller model has another grid or number of turbines than the plant.
 RunResult run_case(const RunRequest& request, control::Controller& controller,
                    const ProgressCallback& progress = {}, FailedRun* failed = nullptr);
 
