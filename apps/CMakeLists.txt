@@ -1,4 +1,13 @@
 add_executable(wflab_cli wflab/main.cpp wflab/run_command.cpp wflab/check_config_command.cpp
-  wflab/progress.cpp wflab/bench_command.cpp wflab/bench_report.cpp wflab/scenario_bench.cpp)
+  wflab/progress.cpp wflab/bench_command.cpp wflab/bench_report.cpp wflab/scenario_bench.cpp
+  wflab/sweep_command.cpp wflab/sweep_workers.cpp)
 set_target_properties(wflab_cli PROPERTIES OUTPUT_NAME wflab)
 target_link_libraries(wflab_cli PRIVATE wflab::wflab wflab_warnings CLI11::CLI11)
+# The sweep's figures: python/wflab/sweep_plots.py, run with /usr/bin/python3 (matplotlib only).
+target_compile_definitions(wflab_cli PRIVATE WFLAB_SWEEP_PLOTS="${CMAKE_SOURCE_DIR}/python/wflab/sweep_plots.py"
+  WFLAB_PLOT_PYTHON="${WFLAB_PYTHON}")
+if(WFLAB_WITH_MPI)
+  target_sources(wflab_cli PRIVATE wflab/sweep_mpi.cpp)
+  target_link_libraries(wflab_cli PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(wflab_cli PRIVATE WFLAB_HAVE_MPI=1)
+endif()

@@ -21,3 +21,12 @@ endif()
 if(WFLAB_BUILD_BENCH)
   find_package(benchmark REQUIRED)
 endif()
+
+# MPI for `mpirun -np N wflab sweep` (OpenMPI from Debian). Only apps/ sees it (STYLE §12a): the
+# library and `wflab sweep --jobs N` work without it. Default ON when MPI is found.
+set(MPI_CXX_SKIP_MPICXX ON)  # the C API only (the project enables no C compiler)
+find_package(MPI COMPONENTS CXX QUIET)
+option(WFLAB_WITH_MPI "Build wflab sweep with MPI (mpirun -np N wflab sweep ...)" ${MPI_CXX_FOUND})
+if(WFLAB_WITH_MPI AND NOT MPI_CXX_FOUND)
+  message(FATAL_ERROR "WFLAB_WITH_MPI=ON but no MPI was found (Debian: apt-get install libopenmpi-dev openmpi-bin)")
+endif()

@@ -51,6 +51,20 @@ int bench_command(const BenchOptions& options);
 /// `wflab bench --scenario NAME` (apps/wflab/scenario_bench.cpp): greedy, SFO, ESC, AMPC-RTI through
 /// cases/scenarios/NAME.yaml (next to the case file's folder) or a scenario file path.
 int scenario_bench_command(const BenchOptions& options);
+/// Options of `wflab sweep` (docs/sweeps.md).
+struct SweepOptions {
+  std::string sweep_file;
+  std::string out_dir;
+  int jobs = 1;             // worker processes on this machine (1: in this process)
+  bool quiet = false;
+  bool no_figures = false;  // skip the matplotlib figures
+};
+
+/// Runs a sweep file's scenarios (apps/wflab/sweep_command.cpp): serial, on --jobs N forked
+/// workers, or on the ranks of an MPI launch. Returns 0, or 3 if a scenario failed (its row says
+/// why; the others ran). @throws ConfigError for a bad sweep file or option (before anything
+/// runs), or if --out holds another sweep's results.
+int sweep_command(const SweepOptions& options);
 /// load_case_file, with the file's path in front of every validation issue's key.
 /// @throws ConfigError
 [[nodiscard]] io::CaseConfig load_case(const std::string& case_file);

@@ -63,6 +63,16 @@ int main(int argc, char** argv) {
                         "(next to the case's folder) or a file; writes OUT/scenario_results.{json,md}");
   bench_cmd->add_flag("--quiet", bench.quiet, "No progress on stderr");
 
+  cli::SweepOptions sweep;
+  auto* sweep_cmd = app.add_subcommand("sweep", "Run a sweep file's scenarios (a base case x dimensions; docs/sweeps.md): "
+                                                "one run folder each, OUT/results.{csv,json,md} and figures; resumable; "
+                                                "--jobs N local workers, or under mpirun -np N");
+  sweep_cmd->add_option("file", sweep.sweep_file, "Sweep file (YAML), e.g. cases/sweeps/speeds_small.yaml")->required();
+  sweep_cmd->add_option("--out", sweep.out_dir, "Output folder (created if missing; a rerun resumes it)")->required();
+  sweep_cmd->add_option("--jobs", sweep.jobs, "Worker processes on this machine (default 1; 1 under mpirun)");
+  sweep_cmd->add_flag("--quiet", sweep.quiet, "No progress on stderr");
+  sweep_cmd->add_flag("--no-figures", sweep.no_figures, "Do not run the matplotlib figure script");
+
   std::string check_file;
   auto* check_cmd = app.add_subcommand("check-config", "Validate a case file and print its grid and turbine cells");
   check_cmd->add_option("file", check_file, "Case file (YAML)")->required();
@@ -83,6 +93,7 @@ int main(int argc, char** argv) {
   try {
     if (*run_cmd) return cli::run_command(run);
     if (*bench_cmd) return bench.scenario ? cli::scenario_bench_command(bench) : cli::bench_command(bench);
+    if (*sweep_cmd) return cli::sweep_command(sweep);
     if (*check_cmd) return cli::check_config_command(check_file);
   } catch (const ConfigError& e) {
     std::fprintf(stderr, "wflab: error: %s\n", e.what());

@@ -1,0 +1,492 @@
+#include "wflab/sweep/sweep_plan.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "wflab/control/registry.hpp"
+#include "wflab/core/error.hpp"
+#include "wflab/harness/estimator.hpp"
+#include "wflab/harness/run.hpp"
+#include "wflab/io/checkpoint.hpp"
+#include "wflab/io/scenario.hpp"
+#include "wflab/io/suggest.hpp"
+
+namespace wflab::sweep {
+
+namespace {
+namespace fs = std::filesystem;
+using nlohmann::json;
+using Assignments = std::vector<std::pair<std::string, YAML::Node>>;
+
+const std::vector<std::string> kTopKeys = {"name", "description", "base_case", "spinup_s", "duration_s", "fixed",
+                                           "dimensions", "scenarios"};
+const std::vector<std::string> kCaseSections = {"domain", "time", "air", "inflow", "turbine", "turbulence", "solver", "farm"};
+
+std::string hex(std::uint64_t v) {
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(v));
+  return buf;
+}
+
+std::string as_text(const YAML::Node& n) {
+  if (n.IsScalar()) return n.Scalar();
+  YAML::Emitter e;
+  e << YAML::Flow << n;
+  return e.c_str();
+}
+
+json to_json(const YAML::Node& n) {
+  switch (n.Type()) {
+    case YAML::NodeType::Scalar: {
+      const std::string& s = n.Scalar();
+      if (n.Tag() == "!") return s;  // quoted: a string
+      if (s == "true") return true;
+      if (s == "false") return false;
+      long long i = 0;
+      auto [pi, ei] = std::from_chars(s.data(), s.data() + s.size(), i);
+      if (ei == std::errc() && pi == s.data() + s.size()) return i;
+      double d = 0;
+      auto [pd, ed] = std::from_chars(s.data(), s.data() + s.size(), d);
+      if (ed == std::errc() && pd == s.data() + s.size()) return d;
+      return s;
+    }
+    case YAML::NodeType::Sequence: {
+      json a = json::array();
+      for (const auto& c : n) a.push_back(to_json(c));
+      return a;
+    }
+    case YAML::NodeType::Map: {
+      json o = json::object();
+      for (const auto& kv : n) o[kv.first.Scalar()] = to_json(kv.second);
+      return o;
+    }
+    default:
+      return nullptr;
+  }
+}
+
+std::string first_segment(const std::string& key) { return key.substr(0, key.find('.')); }
+bool is_case_field(const std::string& key) {
+  return key.find('.') != std::string::npos &&
+         std::find(kCaseSections.begin(), kCaseSections.end(), first_segment(key)) != kCaseSections.end();
+}
+bool is_setting(const std::string& key) { return key.starts_with("settings.") && key.size() > 9; }
+
+// Flattens a controller settings map into dotted keys; lists become comma-separated text.
+void flatten_settings(const YAML::Node& n, const std::string& prefix, std::map<std::string, std::string>& out) {
+  if (n.IsMap()) {
+    for (const auto& kv : n) flatten_settings(kv.second, prefix.empty() ? kv.first.Scalar() : prefix + "." + kv.first.Scalar(), out);
+  } else if (n.IsSequence()) {
+    std::string s;
+    for (std::size_t i = 0; i < n.size(); ++i) s += (i ? "," : "") + as_text(n[i]);
+    out[prefix] = s;
+  } else {
+    out[prefix] = as_text(n);
+  }
+}
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return {};
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string sanitize(const std::string& s) {
+  std::string r;
+  for (char c : s) r += (std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-') ? c : '_';
+  return r.substr(0, 24);
+}
+
+class Resolver {
+ public:
+  fs::path sweep_dir;
+  std::string base_case;  // path as resolved (relative to the cwd)
+  double spinup_s = 0, duration_s = 0;
+
+  std::string resolve_path(const std::string& p) const {
+    return fs::path(p).is_absolute() ? p : (sweep_dir / p).lexically_normal().string();
+  }
+
+  // Resolves one scenario; problems go to `issues` with `where` in front of the key.
+  std::optional<ScenarioSpec> resolve(const Assignments& a, const std::string& where, std::vector<ConfigIssue>& issues) const {
+    const std::size_t before = issues.size();
+    auto issue = [&](const std::string& key, const std::string& value, const std::string& allowed) {
+      issues.push_back({where.empty() ? key : where + ": " + key, value, allowed});
+    };
+    auto number = [&](const std::string& key, const YAML::Node& n, double lo, bool lo_strict, double& out) {
+      const json j = to_json(n);
+      if (!j.is_number() || !std::isfinite(j.get<double>()) || (lo_strict ? !(j.get<double>() > lo) : !(j.get<double>() >= lo))) {
+        issue(key, as_text(n), std::string("a finite number ") + (lo_strict ? "> " : ">= ") + json(lo).dump());
+        return;
+      }
+      out = j.get<double>();
+    };
+
+    ScenarioSpec s;
+    std::string case_path = base_case;
+    YAML::Node controller_node;
+    for (const auto& [k, v] : a) {
+      s.values[k] = to_json(v);
+      if (k == "case") case_path = resolve_path(as_text(v));
+      if (k == "controller") controller_node = v;
+    }
+    s.case_file = case_path;
+
+    // The plant's case: the case file with the case fields set, through the strict reader.
+    YAML::Node root;
+    const std::string text = read_text(case_path);
+    if (text.empty()) {
+      issue("case", case_path, "a readable case file (paths relative to the sweep file)");
+    } else {
+      try {
+        root = YAML::Load(text);
+      } catch (const YAML::Exception& e) {
+        issue("case", case_path, "a valid YAML case file: " + e.msg);
+      }
+    }
+    bool have_case = false;
+    if (root.IsMap()) {
+      for (const auto& [k, v] : a) {
+        if (!is_case_field(k)) continue;
+        YAML::Node n = root;
+        std::size_t from = 0;
+        for (std::size_t dot = k.find('.'); dot != std::string::npos; from = dot + 1, dot = k.find('.', from)) {
+          YAML::Node child = n[k.substr(from, dot - from)];
+          n.reset(child);
+        }
+        n[k.substr(from)] = YAML::Clone(v);
+      }
+      YAML::Emitter e;
+      e << root;
+      try {
+        s.plant = io::parse_case_yaml(e.c_str(), case_path);
+        have_case = true;
+      } catch (const ConfigError& err) {
+        for (const auto& i : err.issues()) issue(i.key, i.value, i.allowed);
+      }
+    }
+
+    // Every other key.
+    const auto& allowed = scenario_keys();
+    for (const auto& [k, v] : a) {
+      if (is_case_field(k) || is_setting(k) || k == "case" || k == "controller") continue;
+      if (std::find(allowed.begin(), allowed.end(), k) == allowed.end()) {
+        std::vector<std::string> all = allowed;
+        for (const auto& c : kCaseSections) all.push_back(c + ".KEY");
+        const std::string hint = io::did_you_mean(k, allowed);
+        issue(k, as_text(v), "a case field (" + io::join_names(kCaseSections) + " . KEY) or one of " +
+                                 io::join_names(allowed) + (hint.empty() ? "" : "; " + hint));
+        continue;
+      }
+      if (k == "estimator") {
+        s.estimator = as_text(v);
+        try {
+          harness::Estimator check(s.estimator);
+        } catch (const ConfigError& err) {
+          for (const auto& i : err.issues()) issue(k, i.value, i.allowed);
+        }
+      } else if (k == "scenario") {
+        const std::string name = as_text(v);
+        if (name == "none") continue;
+        const std::string file = (name.find('/') != std::string::npos || name.ends_with(".yaml"))
+                                     ? resolve_path(name)
+                                     : (fs::path(case_path).parent_path() / "scenarios" / (name + ".yaml")).string();
+        try {
+          const io::Scenario sc = io::load_scenario_file(file);
+          s.inflow_scenario = sc.name;
+          s.inflow_scenario_file = file;
+          s.scenario_inflow = sc.inflow;
+        } catch (const ConfigError& err) {
+          for (const auto& i : err.issues()) issue(k, name, i.key + " = " + i.value + ": " + i.allowed);
+        }
+      } else if (k == "noise.power_rel_sigma") {
+        number(k, v, 0.0, false, s.perturb.power_noise_rel_sigma);
+      } else if (k == "noise.seed") {
+        const json j = to_json(v);
+        if (!j.is_number_integer() || j.get<long long>() < 0) issue(k, as_text(v), "an integer >= 0");
+        else s.perturb.noise_seed = static_cast<std::uint64_t>(j.get<long long>());
+      } else if (k == "limits.yaw_rate_deg_s") {
+        number(k, v, 0.0, false, s.perturb.yaw_rate_deg_s);
+      } else if (k == "limits.ct_rate_per_step") {
+        number(k, v, 0.0, false, s.perturb.ct_rate_per_step);
+      } else if (k == "mismatch.force_scale_rel") {
+        number(k, v, -1.0, true, s.mismatch.force_scale_rel);
+      } else if (k == "mismatch.power_scale_rel") {
+        number(k, v, -1.0, true, s.mismatch.power_scale_rel);
+      } else if (k == "mismatch.lm_slope_rel") {
+        number(k, v, -1.0, false, s.mismatch.lm_slope_rel);
+      } else if (k == "mismatch.u_ms_rel") {
+        number(k, v, -1.0, true, s.mismatch.u_ms_rel);
+      } else if (k == "mismatch.case") {
+        const std::string file = resolve_path(as_text(v));
+        try {
+          s.mismatch.controller_case = io::load_case_file(file);
+          s.mismatch.controller_case_file = file;
+        } catch (const ConfigError& err) {
+          for (const auto& i : err.issues()) issue(k, as_text(v), i.key + " = " + i.value + ": " + i.allowed);
+        }
+      }
+    }
+
+    // The controller and its settings, built once here so a bad setting fails before anything runs.
+    if (!controller_node) {
+      issue("controller", "", "a controller (one of " + io::join_names(control::controller_names()) +
+                                  ") in fixed, dimensions or every entry of scenarios");
+    } else if (controller_node.IsMap()) {
+      for (const auto& kv : controller_node) {
+        const std::string ck = kv.first.Scalar();
+        if (ck == "name") s.controller = as_text(kv.second);
+        else if (ck == "label") s.controller_label = sanitize(as_text(kv.second));
+        else if (ck == "settings") flatten_settings(kv.second, "", s.settings);
+        else issue("controller." + ck, as_text(kv.second), "name, label or settings");
+      }
+      if (s.controller.empty()) issue("controller.name", "", "a controller name (" + io::join_names(control::controller_names()) + ")");
+    } else {
+      s.controller = as_text(controller_node);
+    }
+    for (const auto& [k, v] : a)
+      if (is_setting(k)) s.settings[k.substr(9)] = as_text(v);
+    if (s.controller_label.empty()) s.controller_label = sanitize(s.controller);
+    if (!s.controller.empty()) {
+      control::Settings settings(s.controller);
+      for (const auto& [k, v] : s.settings) settings.set(k, v);
+      try {
+        (void)control::make_controller(s.controller, settings);
+      } catch (const ConfigError& err) {
+        for (const auto& i : err.issues()) issue("controller " + i.key, i.value, i.allowed);
+      }
+    }
+
+    if (have_case) {
+      const double dt = s.plant.model.dt;
+      try {
+        s.steps = harness::steps_for(duration_s, dt, "duration_s");
+        if (spinup_s > 0) s.spinup_steps = harness::steps_for(spinup_s, dt, "spinup_s");
+      } catch (const ConfigError& err) {
+        for (const auto& i : err.issues()) issue(i.key, i.value, i.allowed);
+      }
+      if (s.plant.model.turbines.empty()) issue("case", case_path, "a case with at least one turbine");
+      if (!s.inflow_scenario.empty() && !s.plant.model.inflow_schedule.empty())
+        issue("scenario", s.inflow_scenario, "a case with a constant inflow (the scenario brings the schedule)");
+      if (const auto& cc = s.mismatch.controller_case) {
+        const auto& p = s.plant.model;
+        if (cc->model.nx != p.nx || cc->model.ny != p.ny || cc->model.length_x != p.length_x ||
+            cc->model.length_y != p.length_y || cc->model.turbines.size() != p.turbines.size())
+          issue("mismatch.case", s.mismatch.controller_case_file,
+                "a case with the plant's grid and number of turbines (the perfect estimator hands the controller the plant's "
+                "state; a different grid resolution for the controller is not supported yet)");
+      }
+    }
+    if (issues.size() > before) return std::nullopt;
+
+    io::CaseConfig spin = s.plant;
+    spin.name = "spinup";
+    s.spinup_key = hex(io::fingerprint_bytes(io::case_to_yaml(spin) + "\nspinup_steps: " + std::to_string(s.spinup_steps)));
+    json canon = {{"plant", io::case_to_yaml(s.plant)}, {"controller", s.controller}, {"settings", s.settings},
+                  {"estimator", s.estimator}, {"scenario_file", s.inflow_scenario_file},
+                  {"steps", s.steps}, {"spinup_steps", s.spinup_steps},
+                  {"noise", {s.perturb.power_noise_rel_sigma, s.perturb.noise_seed}},
+                  {"limits", {s.perturb.yaw_rate_deg_s, s.perturb.ct_rate_per_step}},
+                  {"mismatch", {s.mismatch.force_scale_rel, s.mismatch.power_scale_rel, s.mismatch.lm_slope_rel, s.mismatch.u_ms_rel,
+                                s.mismatch.controller_case ? io::case_to_yaml(*s.mismatch.controller_case) : ""}}};
+    json pts = json::array();
+    for (const auto& p : s.scenario_inflow.points) pts.push_back({p.t_s, p.u, p.v});
+    canon["scenario_inflow"] = pts;
+    s.fingerprint = hex(io::fingerprint_bytes(canon.dump()));
+    return s;
+  }
+};
+
+std::vector<ConfigIssue> dedupe(std::vector<ConfigIssue> v) {
+  std::vector<ConfigIssue> out;
+  std::set<std::string> seen;
+  for (auto& i : v)
+    if (seen.insert(i.to_string()).second) out.push_back(std::move(i));
+  return out;
+}
+}  // namespace
+
+model::ModelParams Mismatch::apply(const model::ModelParams& plant) const {
+  model::ModelParams m = controller_case ? controller_case->model : plant;
+  if (controller_case) m.inflow_schedule = plant.inflow_schedule;  // the wind is the wind; its speed seen is u_ms_rel
+  m.force_scale *= 1.0 + force_scale_rel;
+  m.power_scale *= 1.0 + power_scale_rel;
+  m.lm_slope *= 1.0 + lm_slope_rel;
+  if (u_ms_rel != 0.0) {
+    m.u_inf *= 1.0 + u_ms_rel;
+    m.v_inf *= 1.0 + u_ms_rel;
+    for (auto& p : m.inflow_schedule.points) p.u *= 1.0 + u_ms_rel, p.v *= 1.0 + u_ms_rel;
+  }
+  return m;
+}
+
+std::vector<std::size_t> SweepPlan::spinup_owners() const {
+  std::vector<std::size_t> owners;
+  std::set<std::string> seen;
+  for (const auto& s : scenarios)
+    if (s.spinup_steps > 0 && seen.insert(s.spinup_key).second) owners.push_back(s.index);
+  return owners;
+}
+
+const std::vector<std::string>& scenario_keys() {
+  static const std::vector<std::string> keys = {"case", "controller", "settings.KEY", "scenario", "estimator",
+                                                "noise.power_rel_sigma", "noise.seed", "limits.yaw_rate_deg_s",
+                                                "limits.ct_rate_per_step", "mismatch.force_scale_rel",
+                                                "mismatch.power_scale_rel", "mismatch.lm_slope_rel", "mismatch.u_ms_rel",
+                                                "mismatch.case"};
+  return keys;
+}
+
+SweepPlan load_sweep_file(const std::string& path) {
+  const std::string text = read_text(path);
+  if (text.empty() && !fs::is_regular_file(path)) throw ConfigError(path, "", "no such sweep file (or it cannot be read)");
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(path, "", "not valid YAML: " + e.msg + (e.mark.is_null() ? "" : " at line " + std::to_string(e.mark.line + 1)));
+  }
+  if (!root.IsMap()) throw ConfigError(path, as_text(root), "a sweep is a mapping with the keys " + io::join_names(kTopKeys));
+
+  SweepPlan plan;
+  plan.file = path;
+  plan.name = fs::path(path).stem().string();
+  std::vector<ConfigIssue> issues;
+  Resolver r;
+  r.sweep_dir = fs::path(path).parent_path();
+  auto top_number = [&](const char* key, bool required, double& out) {
+    const YAML::Node n = root[key];
+    if (!n) {
+      if (required) issues.push_back({key, "", "a duration in seconds > 0"});
+      return;
+    }
+    const json j = to_json(n);
+    if (!j.is_number() || !std::isfinite(j.get<double>()) || j.get<double>() < 0 || (required && j.get<double>() == 0))
+      issues.push_back({key, as_text(n), required ? "a duration in seconds > 0" : "a duration in seconds >= 0 (0 = no spin-up)"});
+    else
+      out = j.get<double>();
+  };
+  for (const auto& kv : root) {
+    const std::string k = kv.first.Scalar();
+    if (std::find(kTopKeys.begin(), kTopKeys.end(), k) == kTopKeys.end()) {
+      const std::string hint = io::did_you_mean(k, kTopKeys);
+      issues.push_back({k, as_text(kv.second), "one of " + io::join_names(kTopKeys) + (hint.empty() ? "" : "; " + hint)});
+    }
+  }
+  if (root["name"]) plan.name = as_text(root["name"]);
+  if (root["description"]) plan.description = as_text(root["description"]);
+  if (!root["base_case"] || !root["base_case"].IsScalar()) issues.push_back({"base_case", "", "the path of a case file, relative to the sweep file"});
+  else r.base_case = r.resolve_path(root["base_case"].Scalar());
+  top_number("duration_s", true, plan.duration_s);
+  top_number("spinup_s", false, plan.spinup_s);
+  r.duration_s = plan.duration_s;
+  r.spinup_s = plan.spinup_s;
+
+  Assignments fixed;
+  if (const YAML::Node f = root["fixed"]) {
+    if (!f.IsMap()) issues.push_back({"fixed", as_text(f), "a mapping of key: value"});
+    else for (const auto& kv : f) fixed.emplace_back(kv.first.Scalar(), kv.second);
+  }
+  std::vector<std::pair<std::string, std::vector<YAML::Node>>> dims;
+  const YAML::Node d = root["dimensions"], list = root["scenarios"];
+  if (d && list) issues.push_back({"scenarios", "", "either dimensions (their product) or an explicit list of scenarios, not both"});
+  if (!d && !list) issues.push_back({"dimensions", "", "a mapping of key: [values] (or an explicit list under scenarios)"});
+  if (d) {
+    if (!d.IsMap()) {
+      issues.push_back({"dimensions", as_text(d), "a mapping of key: [values, ...]"});
+    } else {
+      for (const auto& kv : d) {
+        const std::string k = kv.first.Scalar();
+        if (!kv.second.IsSequence() || kv.second.size() == 0) {
+          issues.push_back({"dimensions." + k, as_text(kv.second), "a non-empty list of values"});
+          continue;
+        }
+        std::vector<YAML::Node> vals(kv.second.begin(), kv.second.end());
+        dims.emplace_back(k, vals);
+        plan.dimension_keys.push_back(k);
+      }
+    }
+  }
+  if (list && (!list.IsSequence() || list.size() == 0)) issues.push_back({"scenarios", as_text(list), "a non-empty list of mappings"});
+  if (!issues.empty()) throw ConfigError(dedupe(std::move(issues)));
+
+  // Each value alone first (with the first value of every other dimension), so a bad value is
+  // named by its place in the file, not by the scenarios it spoils.
+  std::vector<Assignments> all;
+  std::vector<std::string> wheres;
+  if (d) {
+    for (std::size_t di = 0; di < dims.size(); ++di) {
+      for (std::size_t vi = 0; vi < dims[di].second.size(); ++vi) {
+        Assignments a = fixed;
+        for (std::size_t o = 0; o < dims.size(); ++o) a.emplace_back(dims[o].first, o == di ? dims[o].second[vi] : dims[o].second[0]);
+        (void)r.resolve(a, "dimensions." + dims[di].first + "[" + std::to_string(vi) + "]", issues);
+      }
+    }
+    if (!issues.empty()) throw ConfigError(dedupe(std::move(issues)));
+    std::vector<std::size_t> idx(dims.size(), 0);
+    for (bool more = true; more;) {
+      Assignments a = fixed;
+      std::string where;
+      for (std::size_t o = 0; o < dims.size(); ++o) {
+        a.emplace_back(dims[o].first, dims[o].second[idx[o]]);
+        where += (o ? ", " : "scenario with ") + dims[o].first + " = " + as_text(dims[o].second[idx[o]]);
+      }
+      all.push_back(a);
+      wheres.push_back(where);
+      more = false;
+      for (std::size_t o = dims.size(); o-- > 0;) {
+        if (++idx[o] < dims[o].second.size()) { more = true; break; }
+        idx[o] = 0;
+      }
+    }
+  } else {
+    std::set<std::string> keys;
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      if (!list[i].IsMap()) {
+        issues.push_back({"scenarios[" + std::to_string(i) + "]", as_text(list[i]), "a mapping of key: value"});
+        continue;
+      }
+      Assignments a = fixed;
+      for (const auto& kv : list[i]) {
+        a.emplace_back(kv.first.Scalar(), kv.second);
+        if (keys.insert(kv.first.Scalar()).second) plan.dimension_keys.push_back(kv.first.Scalar());
+      }
+      all.push_back(a);
+      wheres.push_back("scenarios[" + std::to_string(i) + "]");
+    }
+  }
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    auto s = r.resolve(all[i], wheres[i], issues);
+    if (!s) continue;
+    s->index = plan.scenarios.size();
+    plan.scenarios.push_back(std::move(*s));
+  }
+  if (!issues.empty()) throw ConfigError(dedupe(std::move(issues)));
+
+  const int width = static_cast<int>(std::to_string(plan.scenarios.size() - 1).size());
+  std::string all_fp = plan.name;
+  std::set<std::string> fps;
+  for (auto& s : plan.scenarios) {
+    char num[32];
+    std::snprintf(num, sizeof num, "s%0*zu", width, s.index);
+    s.id = std::string(num) + "_" + s.controller_label + "_" + s.fingerprint.substr(0, 8);
+    all_fp += "|" + s.id + ":" + s.fingerprint;
+    if (!fps.insert(s.fingerprint).second)
+      issues.push_back({"scenario " + s.id, s.values.dump(), "scenarios that differ (this one repeats an earlier scenario)"});
+  }
+  if (!issues.empty()) throw ConfigError(dedupe(std::move(issues)));
+  plan.fingerprint = hex(io::fingerprint_bytes(all_fp));
+  return plan;
+}
+
+}  // namespace wflab::sweep

@@ -1,0 +1,250 @@
+#include "wflab/sweep/sweep_runner.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include "wflab/control/registry.hpp"
+#include "wflab/core/atomic_file.hpp"
+#include "wflab/core/build_info.hpp"
+#include "wflab/core/error.hpp"
+#include "wflab/core/timer.hpp"
+#include "wflab/harness/run.hpp"
+#include "wflab/io/checkpoint.hpp"
+#include "wflab/io/output.hpp"
+#include "wflab/io/scenario.hpp"
+#include "wflab/model/grid.hpp"
+
+namespace wflab::sweep {
+
+namespace {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+json read_json(const fs::path& p) {
+  std::ifstream in(p);
+  if (!in) return nullptr;
+  try {
+    return json::parse(in);
+  } catch (const json::exception&) {
+    return nullptr;
+  }
+}
+
+model::FlowState load_spinup(const ScenarioSpec& s, const fs::path& out) {
+  const auto& m = s.plant.model;
+  const model::Grid grid(m.length_x, m.length_y, m.nx, m.ny);
+  return io::load_checkpoint(spinup_dir(s, out) / "state.ckp", grid.nx(), grid.ny(), grid.n(), io::physics_fingerprint(m),
+                             "spin-up checkpoint");
+}
+
+// A number for the CSV: shortest text that reads back to the same double (bit for bit).
+std::string num(const json& v) {
+  if (v.is_null()) return "";
+  if (v.is_number_float()) {
+    char buf[40];
+    const auto r = std::to_chars(buf, buf + sizeof buf, v.get<double>());  // shortest round-trip form
+    return std::string(buf, r.ptr);
+  }
+  if (v.is_string()) return v.get<std::string>();
+  return v.dump();
+}
+
+std::string csv_field(std::string s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char c : s) q += (c == '"') ? std::string("\"\"") : std::string(1, c == '\n' ? ' ' : c);
+  return q + "\"";
+}
+
+std::string fmt(const json& v, int digits = 4) {
+  if (!v.is_number()) return v.is_null() ? "—" : (v.is_string() ? v.get<std::string>() : v.dump());
+  if (v.is_number_integer()) return v.dump();
+  std::ostringstream os;
+  os.precision(digits);
+  os << v.get<double>();
+  return os.str();
+}
+
+const std::vector<std::string> kMetricColumns = {"gain_pct", "energy_gain_pct", "energy_MWh", "greedy_energy_MWh",
+                                                 "final_P_W", "max_abs_yaw_deg", "violations_ct", "violations_yaw",
+                                                 "update_s_median", "R_max", "wall_s"};
+}  // namespace
+
+const std::vector<std::string>& timing_columns() {
+  static const std::vector<std::string> t = {"update_s_median", "R_max", "wall_s"};
+  return t;
+}
+
+void prepare_output(const SweepPlan& plan, const fs::path& out) {
+  std::error_code ec;
+  fs::create_directories(out, ec);
+  if (ec || !fs::is_directory(out))
+    throw IoError(out.string(), "the output folder cannot be created (" + (ec ? ec.message() : std::string("not a folder")) + ")");
+  const fs::path f = out / "sweep.json";
+  if (fs::exists(f)) {
+    const json old = read_json(f);
+    const std::string old_fp = old.is_object() && old.contains("fingerprint") ? old["fingerprint"].get<std::string>() : "unreadable";
+    if (old_fp != plan.fingerprint)
+      throw ConfigError("--out", out.string(),
+                        "a new folder, or one holding this very sweep: it holds the results of another sweep ('" +
+                            (old.is_object() && old.contains("name") ? old["name"].get<std::string>() : std::string("?")) +
+                            "', fingerprint " + old_fp + "; this one is " + plan.fingerprint + "); results are never mixed");
+    return;
+  }
+  json scenarios = json::array();
+  for (const auto& s : plan.scenarios)
+    scenarios.push_back({{"id", s.id}, {"values", s.values}, {"fingerprint", s.fingerprint}, {"spinup", s.spinup_key}});
+  io::write_json(f, {{"name", plan.name}, {"file", plan.file}, {"fingerprint", plan.fingerprint},
+                     {"dimensions", plan.dimension_keys}, {"spinup_s", plan.spinup_s}, {"duration_s", plan.duration_s},
+                     {"scenarios", scenarios}});
+}
+
+fs::path spinup_dir(const ScenarioSpec& s, const fs::path& out) { return out / "spinups" / s.spinup_key; }
+
+bool spinup_ready(const ScenarioSpec& s, const fs::path& out) {
+  if (s.spinup_steps == 0) return true;
+  try {
+    (void)load_spinup(s, out);
+    return true;
+  } catch (const ConfigError&) {
+    return false;
+  }
+}
+
+void run_spinup(const ScenarioSpec& s, const fs::path& out) {
+  harness::RunRequest req;
+  req.config = s.plant;
+  req.case_file = s.case_file;
+  req.controller_name = "greedy";
+  req.compare_with_greedy = false;
+  req.steps = s.spinup_steps;
+  req.out_dir = spinup_dir(s, out);
+  req.save_state = spinup_dir(s, out) / "state.ckp";
+  req.run_meta = {{"sweep_spinup", s.spinup_key}};
+  auto g = control::make_controller("greedy", control::Settings("greedy"));
+  (void)harness::run_case(req, *g);
+}
+
+std::optional<json> completed_row(const ScenarioSpec& s, const fs::path& out) {
+  const fs::path dir = out / s.id;
+  const json row = read_json(dir / "row.json");
+  if (!row.is_object() || row.value("fingerprint", "") != s.fingerprint || !row.contains("status")) return std::nullopt;
+  if (row["status"] == "ok" && !(fs::is_regular_file(dir / "summary.json") && fs::is_regular_file(dir / "timeseries.csv") &&
+                                 read_json(dir / "summary.json").is_object()))
+    return std::nullopt;
+  return row;
+}
+
+json run_scenario(const SweepPlan& plan, const ScenarioSpec& s, const fs::path& out) {
+  const fs::path dir = out / s.id;
+  std::error_code ec;
+  fs::remove_all(dir, ec);  // a broken leftover: the folder holds this run only
+  json row = {{"id", s.id}, {"index", s.index}, {"fingerprint", s.fingerprint}, {"values", s.values},
+              {"controller", s.controller_label}, {"status", "ok"}};
+  const Stopwatch wall;
+  try {
+    harness::RunRequest req;
+    req.config = s.plant;
+    req.case_file = s.case_file;
+    req.controller_name = s.controller;
+    req.estimator = s.estimator;
+    req.steps = s.steps;
+    if (s.spinup_steps > 0) req.start_state = load_spinup(s, out);
+    const double t0 = req.start_state ? req.start_state->time_s : 0.0;
+    if (!s.inflow_scenario.empty()) {
+      io::Scenario sc;
+      sc.inflow = s.scenario_inflow;
+      req.config.model.inflow_schedule = sc.inflow_from(t0);
+    }
+    req.perturb = s.perturb;
+    if (s.mismatch.active()) req.controller_model = s.mismatch.apply(req.config.model);
+    req.out_dir = dir;
+    req.controller_meta = {{"settings", s.settings}};
+    req.run_meta = {{"sweep", plan.name}, {"sweep_fingerprint", plan.fingerprint}, {"scenario", s.id},
+                    {"values", s.values}, {"inflow_scenario", s.inflow_scenario},
+                    {"spinup", s.spinup_steps > 0 ? json((spinup_dir(s, out) / "state.ckp").string()) : json()}};
+    control::Settings settings(s.controller);
+    for (const auto& [k, v] : s.settings) settings.set(k, v);
+    auto c = control::make_controller(s.controller, settings);
+    const harness::RunResult res = harness::run_case(req, *c);
+    const json& m = res.summary["metrics"];
+    for (const char* k : {"gain_pct", "energy_gain_pct", "energy_MWh", "greedy_energy_MWh", "update_s_median", "R_max"})
+      row[k] = m.at(k);
+    row["final_P_W"] = res.summary.at("final").at("P_total_W");
+    for (const char* k : {"max_abs_yaw_deg", "violations_ct", "violations_yaw"}) row[k] = res.summary.at("bounds").at(k);
+  } catch (const NumericalError& e) {
+    row["status"] = "failed";
+    row["error"] = e.what();
+  } catch (const ConfigError& e) {
+    row["status"] = "failed";
+    row["error"] = e.what();
+  }
+  row["wall_s"] = wall.seconds();
+  fs::create_directories(dir, ec);
+  io::write_json(dir / "row.json", row);
+  return row;
+}
+
+void write_results(const SweepPlan& plan, const std::vector<json>& rows, const fs::path& out) {
+  std::vector<std::string> dims;  // the controller has its own column (its label)
+  for (const auto& k : plan.dimension_keys)
+    if (k != "controller") dims.push_back(k);
+  // CSV: one row per scenario, numbers in round-trip form.
+  std::ostringstream csv;
+  csv << "id";
+  for (const auto& k : dims) csv << "," << csv_field(k);
+  csv << ",controller,status";
+  for (const auto& k : kMetricColumns) csv << "," << k;
+  csv << ",error\n";
+  json doc_rows = json::array();
+  int failed = 0;
+  for (const auto& r : rows) {
+    csv << r["id"].get<std::string>();
+    for (const auto& k : dims) csv << "," << csv_field(r["values"].contains(k) ? num(r["values"][k]) : "");
+    csv << "," << csv_field(r["controller"].get<std::string>()) << "," << r["status"].get<std::string>();
+    for (const auto& k : kMetricColumns) csv << "," << (r.contains(k) ? num(r[k]) : "");
+    csv << "," << csv_field(r.value("error", "")) << "\n";
+    failed += r["status"] != "ok";
+    doc_rows.push_back(r);
+  }
+  write_file_atomically(out / "results.csv", csv.str());
+
+  const BuildInfo b = build_info();
+  io::write_json(out / "results.json", {{"sweep", {{"name", plan.name}, {"description", plan.description}, {"file", plan.file},
+                                                   {"fingerprint", plan.fingerprint}, {"dimensions", plan.dimension_keys},
+                                                   {"spinup_s", plan.spinup_s}, {"duration_s", plan.duration_s}}},
+                                        {"wflab", {{"version", b.version}, {"git_commit", b.git_commit}, {"build_type", b.build_type}}},
+                                        {"machine", {{"cpu", cpu_model()}, {"logical_cores", logical_cores()}}},
+                                        {"scenarios", rows.size()}, {"failed", failed}, {"rows", doc_rows}});
+
+  std::ostringstream md;
+  md << "# Sweep `" << plan.name << "`" << (plan.description.empty() ? "" : ": " + plan.description) << "\n\n"
+     << rows.size() << " scenarios (" << failed << " failed) from `" << plan.file << "`, each " << plan.duration_s
+     << " s after a greedy spin-up of " << plan.spinup_s << " s; wflab " << b.version << " (" << b.git_commit << "), "
+     << cpu_model() << ".\n\n| scenario |";
+  for (const auto& k : dims) md << " " << k << " |";
+  md << " controller | status | gain [%] | energy vs greedy [%] | max yaw [deg] | update median [s] | R_max |\n|---|";
+  for (std::size_t i = 0; i < dims.size(); ++i) md << "---|";
+  md << "---|---|---|---|---|---|---|\n";
+  for (const auto& r : rows) {
+    md << "| " << r["id"].get<std::string>() << " |";
+    for (const auto& k : dims) md << " " << (r["values"].contains(k) ? fmt(r["values"][k]) : "") << " |";
+    md << " " << r["controller"].get<std::string>() << " | ";
+    if (r["status"] != "ok") {
+      std::string e = r.value("error", "");
+      for (char& c : e) if (c == '|' || c == '\n') c = ' ';
+      md << "failed: " << e << " | | | | | |\n";
+      continue;
+    }
+    md << "ok | " << fmt(r["gain_pct"]) << " | " << fmt(r["energy_gain_pct"]) << " | " << fmt(r["max_abs_yaw_deg"], 3) << " | "
+       << fmt(r["update_s_median"], 3) << " | " << fmt(r["R_max"], 3) << " |\n";
+  }
+  md << "\ngain: final-window mean power against greedy from the same state (controllers.md §5); energy: Σ P dt over "
+        "the whole run against greedy's.\n";
+  write_file_atomically(out / "results.md", md.str());
+}
+
+}  // namespace wflab::sweep

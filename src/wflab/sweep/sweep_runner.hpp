@@ -1,0 +1,54 @@
+#pragma once
+/// @file Running one task of a sweep and merging the rows (STYLE §12a): a spin-up or a scenario,
+/// each through harness::run_case, each in its own folder under the sweep's output folder:
+///
+///     OUT/sweep.json              the resolved sweep and its fingerprint (a folder holds one sweep)
+///     OUT/spinups/<key>/          greedy spin-up run folder + state.ckp, shared by equal plants
+///     OUT/<scenario id>/          an ordinary run folder + row.json (written last: the mark of a
+///                                 complete scenario)
+///     OUT/results.{csv,json,md}   one row per scenario, in scenario order
+///
+/// Every function here is independent of which process calls it and in which order, so results
+/// do not depend on the number of workers. No MPI, no processes: apps/ schedules.
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <vector>
+
+#include "wflab/sweep/sweep_plan.hpp"
+
+namespace wflab::sweep {
+
+/// Creates OUT and writes OUT/sweep.json, or checks that an existing one is this sweep's.
+/// @throws ConfigError (key "--out") if OUT holds another sweep (different fingerprint).
+/// @throws IoError if OUT cannot be created or written.
+void prepare_output(const SweepPlan& plan, const std::filesystem::path& out);
+
+/// The spin-up folder of scenario `s` (OUT/spinups/<key>).
+[[nodiscard]] std::filesystem::path spinup_dir(const ScenarioSpec& s, const std::filesystem::path& out);
+
+/// True if the spin-up checkpoint of `s` exists and loads for its plant.
+[[nodiscard]] bool spinup_ready(const ScenarioSpec& s, const std::filesystem::path& out);
+
+/// Runs the greedy spin-up of `s` from uniform flow and saves its checkpoint.
+/// @throws NumericalError if it fails (the scenarios that need it then become failed rows).
+void run_spinup(const ScenarioSpec& s, const std::filesystem::path& out);
+
+/// The row of a complete scenario folder (row.json of this very scenario), or none if the folder
+/// is missing, incomplete or of another scenario (then it is to be run again).
+[[nodiscard]] std::optional<nlohmann::json> completed_row(const ScenarioSpec& s, const std::filesystem::path& out);
+
+/// Runs scenario `s` into OUT/<id>/ (a leftover folder is removed first) from its spin-up's
+/// checkpoint and returns its row, also written to OUT/<id>/row.json. A numerical failure or a
+/// value the controller refuses at reset is a row with status "failed" and the error.
+/// @throws IoError if the results cannot be written.
+[[nodiscard]] nlohmann::json run_scenario(const SweepPlan& plan, const ScenarioSpec& s, const std::filesystem::path& out);
+
+/// Columns of results.csv whose values are wall-clock timings (they differ between runs).
+[[nodiscard]] const std::vector<std::string>& timing_columns();
+
+/// Writes OUT/results.csv, results.json and results.md from one row per scenario (in plan order).
+/// @pre rows.size() == plan.scenarios.size()
+void write_results(const SweepPlan& plan, const std::vector<nlohmann::json>& rows, const std::filesystem::path& out);
+
+}  // namespace wflab::sweep
