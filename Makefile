@@ -5,7 +5,7 @@ ASAN      ?= build-asan
 CMAKE_ARGS ?=
 WERROR    ?= $(if $(CI),ON,OFF)
 
-.PHONY: all deps build test test-asan bench bench-micro bench-python bench-scaling clean
+.PHONY: all deps build test test-asan bench bench-micro bench-python bench-scaling bench-robustness clean
 
 all: build
 
@@ -54,6 +54,16 @@ bench-python: build
 # (3x3 .. 10x10 farms), fitted exponents and a log-log figure, into bench/out/scaling/.
 bench-scaling: build
 	@PYTHONPATH=$(BUILD)/python /usr/bin/python3 bench/scaling/scaling.py --out bench/out/scaling
+
+# SFO, ESC and AMPC-RTI on the paper case under c_f mismatch (+-10 %), 1 % power noise and a 0.3 deg/s
+# yaw rate limit, each alone (docs/sweeps.md): a sweep on JOBS workers (resumable: rerun to continue),
+# then a table and a figure in bench/out/<sweep name>/. Hours on two cores with the paper's run
+# lengths; ROBUSTNESS=cases/sweeps/robustness_paper_short.yaml for a first look.
+ROBUSTNESS ?= cases/sweeps/robustness_paper.yaml
+bench-robustness: build
+	@out=bench/out/$$(basename $(ROBUSTNESS) .yaml); \
+	  $(BUILD)/bin/wflab sweep $(ROBUSTNESS) --out $$out --jobs $(JOBS) || [ $$? -eq 3 ]; \
+	  /usr/bin/python3 bench/robustness/robustness_table.py $$out
 
 clean:
 	rm -rf $(BUILD) $(ASAN)

@@ -26,6 +26,8 @@ wflab_add_test(cli test_cli)
 wflab_add_test(cli test_plots)
 wflab_add_test(cli test_bench)
 wflab_add_test(unit/harness test_closed_loop)
+wflab_add_test(unit/harness test_perturbations)
+wflab_add_test(cli test_sweep)
 wflab_add_test(unit/solver test_linear_solvers)
 wflab_add_test(physics test_horizon_gradient)
 wflab_add_test(unit/control test_ampc_rti)
@@ -40,4 +42,9 @@ if(WFLAB_BUILD_PYTHON)
     set_tests_properties(python_${name} PROPERTIES LABELS quick TIMEOUT 600
       ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;WFLAB_CLI=$<TARGET_FILE:wflab_cli>;WFLAB_SOURCE_DIR=${CMAKE_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1")
   endforeach()
+endif()
+
+# The sweep's MPI check runs the CLI under mpiexec when wflab is built with MPI.
+if(WFLAB_WITH_MPI)
+  target_compile_definitions(cli_test_sweep PRIVATE WFLAB_TEST_MPIEXEC="${MPIEXEC_EXECUTABLE}")
 endif()

@@ -71,19 +71,20 @@ ClosedLoopRecord run_closed_loop(model::WindFarmModel& plant, model::FlowState& 
   std::mt19937_64 noise_rng(perturb.noise_seed);
   std::normal_distribution<double> normal(0.0, 1.0);
   std::vector<double> measured(n, 0.0);
+  // What the controller will be told of `out`: drawn once per step, right after it.
+  const auto measure = [&](const model::TurbineOutputs& o) {
+    for (std::size_t t = 0; t < n; ++t) measured[t] = o.power[t] * (1.0 + perturb.power_noise_rel_sigma * normal(noise_rng));
+  };
 
   model::TurbineCommands prev = setup.initial_commands;
   model::TurbineOutputs out = plant.outputs(state, prev);  // P_{-1}
+  if (perturb.noisy()) measure(out);
   const bool wants_estimate = controller.needs_flow_estimate();
   for (long k = 0; k < steps; ++k) {
     control::Measurements m;
     m.k = k;
     m.t_s = state.time_s;
-    m.power_w = out.power;
-    if (perturb.noisy()) {
-      for (std::size_t t = 0; t < n; ++t) measured[t] = out.power[t] * (1.0 + perturb.power_noise_rel_sigma * normal(noise_rng));
-      m.power_w = measured;
-    }
+    m.power_w = perturb.noisy() ? std::span<const double>(measured) : std::span<const double>(out.power);
     m.applied = &prev;
     m.flow_estimate = wants_estimate ? &estimator.estimate(state) : nullptr;
 
@@ -120,6 +121,7 @@ ClosedLoopRecord run_closed_loop(model::WindFarmModel& plant, model::FlowState& 
     const auto [inflow_u, inflow_v] = plant.inflow_at(state.time_s);  // what step k uses (spec §10)
     const Stopwatch ps;
     out = plant.step(state, q);
+    if (perturb.noisy()) measure(out);
     rec.plant_step_s.push_back(ps.seconds());
     rec.t_s.push_back(state.time_s);
     rec.p_total_w.push_back(out.total_power());

@@ -79,7 +79,7 @@ ClosedLoopRecord run_closed_loop(model::WindFarmModel& plant, model::FlowState& 
 [[nodiscard]] std::vector<std::string> extra_columns(const control::Controller& controller);
 /// extra_columns(controller), then with a rate limit "ct_req_1".."ct_req_N", "yaw_req_1_deg"..
 /// (the commands the controller asked for, clipped onto the bounds, before the rate limit) and with
-/// noise "P_measured_total_W" (the sum of the powers the controller was given).
+/// noise "P_measured_total_W" (row k: the noisy P_k the controller is given at the next call).
 [[nodiscard]] std::vector<std::string> extra_columns(const control::Controller& controller, std::size_t n_turbines,
                                                      const Perturbations& perturb);
 

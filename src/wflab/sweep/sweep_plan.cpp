@@ -133,6 +133,8 @@ class Resolver {
     };
 
     ScenarioSpec s;
+    double duration = duration_s;  // the sweep's, unless the scenario sets its own
+    double scenario_duration = 0;  // an inflow scenario's own length, if nothing else is given
     std::string case_path = base_case;
     YAML::Node controller_node;
     for (const auto& [k, v] : a) {
@@ -188,7 +190,9 @@ class Resolver {
                                  io::join_names(allowed) + (hint.empty() ? "" : "; " + hint));
         continue;
       }
-      if (k == "estimator") {
+      if (k == "duration_s") {
+        number(k, v, 0.0, true, duration);
+      } else if (k == "estimator") {
         s.estimator = as_text(v);
         try {
           harness::Estimator check(s.estimator);
@@ -206,6 +210,7 @@ class Resolver {
           s.inflow_scenario = sc.name;
           s.inflow_scenario_file = file;
           s.scenario_inflow = sc.inflow;
+          scenario_duration = sc.duration_s;
         } catch (const ConfigError& err) {
           for (const auto& i : err.issues()) issue(k, name, i.key + " = " + i.value + ": " + i.allowed);
         }
@@ -270,7 +275,9 @@ class Resolver {
     if (have_case) {
       const double dt = s.plant.model.dt;
       try {
-        s.steps = harness::steps_for(duration_s, dt, "duration_s");
+        if (duration == 0) duration = scenario_duration;
+        if (duration > 0) s.steps = harness::steps_for(duration, dt, "duration_s");
+        else issue("duration_s", "", "a run length in seconds > 0: the sweep's duration_s, the scenario's, or its inflow scenario's");
         if (spinup_s > 0) s.spinup_steps = harness::steps_for(spinup_s, dt, "spinup_s");
       } catch (const ConfigError& err) {
         for (const auto& i : err.issues()) issue(i.key, i.value, i.allowed);
@@ -339,7 +346,7 @@ std::vector<std::size_t> SweepPlan::spinup_owners() const {
 }
 
 const std::vector<std::string>& scenario_keys() {
-  static const std::vector<std::string> keys = {"case", "controller", "settings.KEY", "scenario", "estimator",
+  static const std::vector<std::string> keys = {"case", "controller", "settings.KEY", "scenario", "estimator", "duration_s",
                                                 "noise.power_rel_sigma", "noise.seed", "limits.yaw_rate_deg_s",
                                                 "limits.ct_rate_per_step", "mismatch.force_scale_rel",
                                                 "mismatch.power_scale_rel", "mismatch.lm_slope_rel", "mismatch.u_ms_rel",
@@ -367,12 +374,12 @@ SweepPlan load_sweep_file(const std::string& path) {
   auto top_number = [&](const char* key, bool required, double& out) {
     const YAML::Node n = root[key];
     if (!n) {
-      if (required) issues.push_back({key, "", "a duration in seconds > 0"});
+      (void)required;
       return;
     }
     const json j = to_json(n);
     if (!j.is_number() || !std::isfinite(j.get<double>()) || j.get<double>() < 0 || (required && j.get<double>() == 0))
-      issues.push_back({key, as_text(n), required ? "a duration in seconds > 0" : "a duration in seconds >= 0 (0 = no spin-up)"});
+      issues.push_back({key, as_text(n), required ? "a duration in seconds > 0" : "a duration in seconds >= 0"});
     else
       out = j.get<double>();
   };
@@ -387,8 +394,9 @@ SweepPlan load_sweep_file(const std::string& path) {
   if (root["description"]) plan.description = as_text(root["description"]);
   if (!root["base_case"] || !root["base_case"].IsScalar()) issues.push_back({"base_case", "", "the path of a case file, relative to the sweep file"});
   else r.base_case = r.resolve_path(root["base_case"].Scalar());
-  top_number("duration_s", true, plan.duration_s);
+  top_number("duration_s", false, plan.duration_s);
   top_number("spinup_s", false, plan.spinup_s);
+  if (root["duration_s"] && plan.duration_s == 0) issues.push_back({"duration_s", "0", "a run length in seconds > 0"});
   r.duration_s = plan.duration_s;
   r.spinup_s = plan.spinup_s;
 

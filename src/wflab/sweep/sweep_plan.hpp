@@ -17,7 +17,7 @@
 /// (`inflow.u_ms`, `domain.nx`, `turbine.force_scale`, `farm.grid.rows`, ...), `case` (a case
 /// file replacing base_case), `controller` (a name, or {name, label, settings}), `settings.KEY`
 /// (one controller setting), `scenario` (an inflow scenario NAME of cases/scenarios/, a file, or
-/// none), `estimator`, `noise.power_rel_sigma`, `noise.seed`, `limits.yaw_rate_deg_s`,
+/// none), `estimator`, `duration_s` (this scenario's run length), `noise.power_rel_sigma`, `noise.seed`, `limits.yaw_rate_deg_s`,
 /// `limits.ct_rate_per_step`, `mismatch.force_scale_rel`, `mismatch.power_scale_rel`,
 /// `mismatch.lm_slope_rel`, `mismatch.u_ms_rel`, `mismatch.case`.
 #include <cstdint>

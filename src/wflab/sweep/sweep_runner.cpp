@@ -222,8 +222,9 @@ void write_results(const SweepPlan& plan, const std::vector<json>& rows, const f
 
   std::ostringstream md;
   md << "# Sweep `" << plan.name << "`" << (plan.description.empty() ? "" : ": " + plan.description) << "\n\n"
-     << rows.size() << " scenarios (" << failed << " failed) from `" << plan.file << "`, each " << plan.duration_s
-     << " s after a greedy spin-up of " << plan.spinup_s << " s; wflab " << b.version << " (" << b.git_commit << "), "
+     << rows.size() << " scenarios (" << failed << " failed) from `" << plan.file << "`, "
+     << (plan.duration_s > 0 ? "each " + fmt(plan.duration_s, 8) + " s" : std::string("of their own lengths"))
+     << " after a greedy spin-up of " << plan.spinup_s << " s; wflab " << b.version << " (" << b.git_commit << "), "
      << cpu_model() << ".\n\n| scenario |";
   for (const auto& k : dims) md << " " << k << " |";
   md << " controller | status | gain [%] | energy vs greedy [%] | max yaw [deg] | update median [s] | R_max |\n|---|";

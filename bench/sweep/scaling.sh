@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# The sweep's scaling and overhead targets (issue 13): wall time of bench/sweep/scaling_16.yaml
+# serial, with --jobs 2 and under mpirun -np 3 (2 worker ranks), and the coordinator's overhead
+# per scenario from bench/sweep/overhead_64.yaml. Usage: bash bench/sweep/scaling.sh [BUILD_DIR]
+set -euo pipefail
+build=${1:-build}
+out=bench/out/sweep_scaling
+rm -rf "$out"
+mkdir -p "$out"
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+t() { local s=$(date +%s.%N); "$@" > /dev/null 2> "$out/last.log" || [ $? -eq 3 ]; echo "$(date +%s.%N) - $s" | bc; }
+# The spin-up is shared: make it once so that every timing below is the 16 scenarios only.
+"$build/bin/wflab" sweep bench/sweep/scaling_16.yaml --out "$out/warm" --quiet --no-figures
+for mode in serial jobs2 mpi3; do
+  rm -rf "$out/$mode"; mkdir -p "$out/$mode"; cp -r "$out/warm/spinups" "$out/warm/sweep.json" "$out/$mode/"
+done
+ts=$(t "$build/bin/wflab" sweep bench/sweep/scaling_16.yaml --out "$out/serial" --no-figures)
+tj=$(t "$build/bin/wflab" sweep bench/sweep/scaling_16.yaml --out "$out/jobs2" --jobs 2 --no-figures)
+cj=$(grep -o 'coordinator [0-9.]* ms' "$out/last.log" || true)
+tm=$(t mpirun -np 3 --oversubscribe "$build/bin/wflab" sweep bench/sweep/scaling_16.yaml --out "$out/mpi3" --no-figures)
+cm=$(grep -o 'coordinator [0-9.]* ms' "$out/last.log" || true)
+to=$(t "$build/bin/wflab" sweep bench/sweep/overhead_64.yaml --out "$out/overhead1" --no-figures)
+toj=$(t "$build/bin/wflab" sweep bench/sweep/overhead_64.yaml --out "$out/overhead2" --jobs 2 --no-figures)
+coj=$(grep -o 'coordinator [0-9.]* ms' "$out/last.log" || true)
+same=$(for m in serial jobs2 mpi3; do cut -d, -f1-12 "$out/$m/results.csv" | md5sum; done | sort -u | wc -l)
+{
+  echo "machine: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2), $(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg)"
+  echo "scaling_16 (16 x SFO 1500 s): serial $ts s, --jobs 2 $tj s (ratio to serial/2: $(echo "scale=3; $tj / ($ts / 2)" | bc); $cj per result), mpirun -np 3 $tm s (ratio $(echo "scale=3; $tm / ($ts / 2)" | bc); $cm per result)"
+  echo "overhead_64 (64 one-step runs): serial $to s ($(echo "scale=1; 1000 * $to / 64" | bc) ms per scenario, everything included), --jobs 2 $toj s ($coj per result)"
+  echo "results.csv metrics identical across serial, --jobs 2, mpirun: $([ "$same" = 1 ] && echo yes || echo NO)"
+} | tee "$out/scaling.txt"

@@ -1,0 +1,242 @@
+// `wflab sweep` as a user meets it: the same results serial, on --jobs 2 and under mpirun; a
+// scenario is an ordinary `wflab run`; a killed sweep resumes without redoing finished
+// scenarios; a bad sweep file is exit 2 before anything runs, naming the key and the value.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "../support/run_process.hpp"
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using wflab::test_support::run_cli;
+using wflab::test_support::run_process;
+
+namespace {
+
+std::string read(const fs::path& p) {
+  std::ifstream in(p);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// results.csv without the wall-clock columns (update_s_median, R_max, wall_s).
+std::string without_timings(const std::string& csv) {
+  std::istringstream in(csv);
+  std::string line, out;
+  std::vector<bool> keep;
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::string cell;
+    std::istringstream ls(line);
+    while (std::getline(ls, cell, ',')) f.push_back(cell);
+    if (keep.empty())
+      for (const auto& name : f) keep.push_back(name != "update_s_median" && name != "R_max" && name != "wall_s");
+    for (std::size_t i = 0; i < f.size(); ++i)
+      if (i < keep.size() && keep[i]) out += f[i] + ",";
+    out += "\n";
+  }
+  return out;
+}
+
+class Sweep : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("wflab_sweep_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    write("case.yaml", "name: small\n"
+                       "domain: {length_x_m: 1500, length_y_m: 800, nx: 30, ny: 16}\n"
+                       "inflow: {u_ms: 8.0}\n"
+                       "turbine: {diameter_m: 100}\n"
+                       "solver: {linear_solver: gmres}\n"
+                       "farm:\n  turbines:\n    - {x_m: 300, y_m: 420}\n    - {x_m: 800, y_m: 380}\n");
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+  std::string write(const std::string& name, const std::string& text) const {
+    std::ofstream(path(name)) << text;
+    return path(name);
+  }
+  // Six short scenarios: two speeds x {greedy, sfo with 1 % noise, esc with a yaw rate limit}.
+  std::string six_scenarios(const std::string& name = "sweep.yaml", double duration_s = 60) const {
+    return write(name, "name: six\nbase_case: case.yaml\nspinup_s: 100\nduration_s: " + std::to_string(duration_s) +
+                           "\n"
+                           "scenarios:\n"
+                           "  - {inflow.u_ms: 8, controller: greedy}\n"
+                           "  - {inflow.u_ms: 8, controller: sfo, noise.power_rel_sigma: 0.01, noise.seed: 3}\n"
+                           "  - {inflow.u_ms: 8, controller: esc, limits.yaw_rate_deg_s: 0.3}\n"
+                           "  - {inflow.u_ms: 9, controller: sfo, mismatch.force_scale_rel: 0.1}\n"
+                           "  - {inflow.u_ms: 9, controller: sfo, limits.ct_rate_per_step: 0.01}\n"
+                           "  - {inflow.u_ms: 9, controller: esc}\n");
+  }
+  void expect_bad_input(const std::string& sweep_text, const std::vector<std::string>& fragments) {
+    const std::string f = write("bad.yaml", sweep_text);
+    const auto r = run_cli("sweep " + f + " --out " + path("out") + " --no-figures");
+    EXPECT_EQ(r.code, 2) << r.output;
+    for (const auto& s : fragments) EXPECT_NE(r.output.find(s), std::string::npos) << "missing '" << s << "' in:\n" << r.output;
+    EXPECT_FALSE(fs::exists(path("out"))) << "bad input must run and write nothing";
+  }
+  fs::path dir_;
+};
+
+}  // namespace
+
+TEST_F(Sweep, JobsTwoAndMpiGiveTheSameResultsAsSerial) {
+  const std::string f = six_scenarios();
+  const auto serial = run_cli("sweep " + f + " --out " + path("serial") + " --quiet --no-figures");
+  ASSERT_EQ(serial.code, 0) << serial.output;
+  const auto jobs = run_cli("sweep " + f + " --out " + path("jobs") + " --jobs 2 --quiet --no-figures");
+  ASSERT_EQ(jobs.code, 0) << jobs.output;
+  const std::string reference = without_timings(read(path("serial") + "/results.csv"));
+  EXPECT_EQ(std::count(reference.begin(), reference.end(), '\n'), 7);  // header + 6 rows
+  EXPECT_EQ(reference.find("failed"), std::string::npos) << reference;
+  EXPECT_EQ(without_timings(read(path("jobs") + "/results.csv")), reference);
+#ifdef WFLAB_TEST_MPIEXEC
+  const auto mpi = run_process("OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 timeout 120 " +
+                               std::string(WFLAB_TEST_MPIEXEC) + " -np 3 --oversubscribe " + WFLAB_CLI + " sweep " + f +
+                               " --out " + path("mpi") + " --quiet --no-figures");
+  ASSERT_EQ(mpi.code, 0) << mpi.output;
+  EXPECT_EQ(without_timings(read(path("mpi") + "/results.csv")), reference);
+#else
+  GTEST_SKIP() << "wflab built without MPI: the mpirun part is skipped";
+#endif
+}
+
+TEST_F(Sweep, AScenarioIsTheSameAsAPlainRunFromTheSpinUp) {
+  const std::string f = write("plain.yaml", "base_case: case.yaml\nspinup_s: 100\nduration_s: 40\n"
+                                            "fixed: {controller: sfo, noise.power_rel_sigma: 0, limits.yaw_rate_deg_s: 0,\n"
+                                            "        limits.ct_rate_per_step: 0, mismatch.force_scale_rel: 0}\n"
+                                            "dimensions:\n  inflow.u_ms: [8]\n");
+  const auto r = run_cli("sweep " + f + " --out " + path("out") + " --quiet --no-figures");
+  ASSERT_EQ(r.code, 0) << r.output;
+  const json sweep = json::parse(read(path("out") + "/sweep.json"));
+  const std::string id = sweep["scenarios"][0]["id"], key = sweep["scenarios"][0]["spinup"];
+  const auto plain = run_cli("run --case " + path("case.yaml") + " --controller sfo --duration 40 --load-state " + path("out") +
+                             "/spinups/" + key + "/state.ckp --out " + path("plain") + " --quiet");
+  ASSERT_EQ(plain.code, 0) << plain.output;
+  // Every column but the controller's timing, bit for bit.
+  const std::string a = read(path("out") + "/" + id + "/timeseries.csv"), b = read(path("plain") + "/timeseries.csv");
+  auto drop_update = [](const std::string& csv) {
+    std::istringstream in(csv);
+    std::string line, out;
+    long col = -1;
+    while (std::getline(in, line)) {
+      std::vector<std::string> cells;
+      std::string c;
+      std::istringstream ls(line);
+      while (std::getline(ls, c, ',')) cells.push_back(c);
+      if (col < 0) col = std::find(cells.begin(), cells.end(), "update_s") - cells.begin();
+      for (long i = 0; i < static_cast<long>(cells.size()); ++i)
+        if (i != col) out += cells[static_cast<std::size_t>(i)] + ",";
+      out += "\n";
+    }
+    return out;
+  };
+  EXPECT_GT(a.size(), 1000u);
+  EXPECT_EQ(drop_update(a), drop_update(b));
+  const json sa = json::parse(read(path("out") + "/" + id + "/summary.json")), sb = json::parse(read(path("plain") + "/summary.json"));
+  EXPECT_EQ(sa["metrics"]["gain_pct"], sb["metrics"]["gain_pct"]);
+}
+
+TEST_F(Sweep, AKilledSweepResumesWithoutRedoingFinishedScenarios) {
+  const std::string f = six_scenarios("sweep.yaml", 200);
+  const std::string pidfile = path("pid");
+  ASSERT_EQ(std::system((std::string(WFLAB_CLI) + " sweep " + f + " --out " + path("out") + " --quiet --no-figures >/dev/null 2>&1 & echo $! > " +
+                         pidfile).c_str()),
+            0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  const pid_t pid = std::stoi(read(pidfile));
+  auto rows_done = [&] {
+    int n = 0;
+    if (fs::exists(path("out")))
+      for (const auto& e : fs::directory_iterator(path("out"))) n += fs::exists(e.path() / "row.json");
+    return n;
+  };
+  const auto t0 = std::chrono::steady_clock::now();
+  while (rows_done() < 2 && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(60))
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  ASSERT_EQ(::kill(pid, SIGKILL), 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  const int done = rows_done();
+  ASSERT_GE(done, 2);
+  ASSERT_LT(done, 6) << "the sweep finished before it could be killed; the test needs longer scenarios";
+  EXPECT_FALSE(fs::exists(path("out") + "/results.csv"));
+  std::map<std::string, std::string> before;
+  for (const auto& e : fs::directory_iterator(path("out")))
+    if (fs::exists(e.path() / "row.json")) before[e.path().filename()] = read(e.path() / "row.json");
+
+  const auto r = run_cli("sweep " + f + " --out " + path("out") + " --no-figures");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find(std::to_string(done) + " already done, " + std::to_string(6 - done) + " to run"), std::string::npos) << r.output;
+  for (const auto& [id, row] : before) EXPECT_EQ(read(path("out") + "/" + id + "/row.json"), row) << id << " was run again";
+  const json res = json::parse(read(path("out") + "/results.json"));
+  ASSERT_EQ(res["rows"].size(), 6u);
+  for (const auto& row : res["rows"]) EXPECT_EQ(row["status"], "ok") << row.dump();
+}
+
+TEST_F(Sweep, AnotherSweepIntoTheSameFolderIsRefused) {
+  ASSERT_EQ(run_cli("sweep " + six_scenarios() + " --out " + path("out") + " --quiet --no-figures").code, 0);
+  const std::string results = read(path("out") + "/results.csv");
+  const auto entries = std::distance(fs::directory_iterator(path("out")), fs::directory_iterator());
+  const std::string other = write("other.yaml", "base_case: case.yaml\nduration_s: 10\nfixed: {controller: greedy}\n"
+                                                "dimensions:\n  inflow.u_ms: [8, 9]\n");
+  const auto r = run_cli("sweep " + other + " --out " + path("out") + " --no-figures");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("--out"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("another sweep"), std::string::npos) << r.output;
+  EXPECT_EQ(read(path("out") + "/results.csv"), results);  // nothing mixed in
+  EXPECT_EQ(std::distance(fs::directory_iterator(path("out")), fs::directory_iterator()), entries);
+}
+
+TEST_F(Sweep, AFailedScenarioIsAFailedRowAndTheOthersRun) {
+  // fixed with three C'_T for two turbines: refused at reset, when the farm is known.
+  const std::string f = write("fail.yaml", "base_case: case.yaml\nduration_s: 10\n"
+                                           "dimensions:\n  controller: [greedy, {name: fixed, label: bad, settings: {ct: '1,1,1'}}, sfo]\n");
+  const auto r = run_cli("sweep " + f + " --out " + path("out") + " --no-figures");
+  EXPECT_EQ(r.code, 3) << r.output;
+  const json res = json::parse(read(path("out") + "/results.json"));
+  ASSERT_EQ(res["rows"].size(), 3u);
+  EXPECT_EQ(res["rows"][0]["status"], "ok");
+  EXPECT_EQ(res["rows"][1]["status"], "failed");
+  EXPECT_NE(res["rows"][1]["error"].get<std::string>().find("1,1,1"), std::string::npos) << res["rows"][1].dump();
+  EXPECT_EQ(res["rows"][2]["status"], "ok");
+}
+
+TEST_F(Sweep, UnknownFieldIsExit2NamingIt) {
+  expect_bad_input("base_case: case.yaml\nduration_s: 10\nfixed: {controller: greedy}\ndimensons:\n  inflow.u_ms: [8]\n",
+                   {"dimensons", "did you mean 'dimensions'"});
+  expect_bad_input("base_case: case.yaml\nduration_s: 10\nfixed: {controller: greedy}\ndimensions:\n  noise.sigma: [0.01]\n",
+                   {"noise.sigma", "noise.power_rel_sigma"});
+  expect_bad_input("base_case: case.yaml\nduration_s: 10\nfixed: {controller: greedy}\ndimensions:\n  inflow.speed: [8]\n",
+                   {"inflow.speed"});
+}
+
+TEST_F(Sweep, EmptyDimensionIsExit2NamingIt) {
+  expect_bad_input("base_case: case.yaml\nduration_s: 10\nfixed: {controller: greedy}\ndimensions:\n  inflow.u_ms: []\n",
+                   {"dimensions.inflow.u_ms", "a non-empty list"});
+}
+
+TEST_F(Sweep, InvalidValueIsExit2NamingItsPlace) {
+  expect_bad_input("base_case: case.yaml\nduration_s: 10\nfixed: {controller: greedy}\ndimensions:\n  inflow.u_ms: [8, -3]\n",
+                   {"dimensions.inflow.u_ms[1]", "-3"});
+  expect_bad_input("base_case: case.yaml\nduration_s: 10\ndimensions:\n  controller: [sfo, sfoo]\n",
+                   {"dimensions.controller[1]", "sfoo"});
+  expect_bad_input("base_case: case.yaml\nduration_s: 10\nfixed: {controller: sfo}\ndimensions:\n  limits.yaw_rate_deg_s: [0.3, -1]\n",
+                   {"dimensions.limits.yaw_rate_deg_s[1]", "-1", ">= 0"});
+  expect_bad_input("base_case: case.yaml\nduration_s: 10\nfixed: {controller: sfo}\ndimensions:\n  settings.step_yaw_dg: [3]\n",
+                   {"step_yaw_dg"});
+  expect_bad_input("base_case: case.yaml\nduration_s: 10.5\nfixed: {controller: sfo}\ndimensions:\n  inflow.u_ms: [8]\n",
+                   {"duration_s", "10.5"});
+}
