@@ -183,8 +183,6 @@ class Resolver {
     for (const auto& [k, v] : a) {
       if (is_case_field(k) || is_setting(k) || k == "case" || k == "controller") continue;
       if (std::find(allowed.begin(), allowed.end(), k) == allowed.end()) {
-        std::vector<std::string> all = allowed;
-        for (const auto& c : kCaseSections) all.push_back(c + ".KEY");
         const std::string hint = io::did_you_mean(k, allowed);
         issue(k, as_text(v), "a case field (" + io::join_names(kCaseSections) + " . KEY) or one of " +
                                  io::join_names(allowed) + (hint.empty() ? "" : "; " + hint));
