@@ -106,16 +106,17 @@ RunResult run_case(const RunRequest& r, control::Controller& controller, const P
   if (r.controller_model) {
     const model::ModelParams& cm = *r.controller_model;
     const model::ModelParams& pm = r.config.model;
-    if (cm.nx != pm.nx || cm.ny != pm.ny || cm.length_x != pm.length_x || cm.length_y != pm.length_y ||
-        cm.turbines.size() != pm.turbines.size())
-      throw ConfigError("controller model", std::to_string(cm.nx) + " x " + std::to_string(cm.ny) + " grid, " +
+    if (cm.length_x != pm.length_x || cm.length_y != pm.length_y || cm.turbines.size() != pm.turbines.size())
+      throw ConfigError("controller model", std::to_string(cm.length_x) + " x " + std::to_string(cm.length_y) + " m, " +
                                                 std::to_string(cm.turbines.size()) + " turbines",
-                        "the plant's grid (" + std::to_string(pm.nx) + " x " + std::to_string(pm.ny) +
-                            ", same lengths) and number of turbines (" + std::to_string(pm.turbines.size()) +
-                            "): the perfect estimator gives the controller the plant's state");
+                        "the plant's domain lengths (" + std::to_string(pm.length_x) + " x " + std::to_string(pm.length_y) +
+                            " m) and number of turbines (" + std::to_string(pm.turbines.size()) +
+                            "): the estimator maps the plant's state onto the controller's grid");
+    if (cm.nx != pm.nx || cm.ny != pm.ny) estimator.resample_to(pm, cm, r.config.solver);
     setup.model_params = cm;
     robustness["controller_model"] = {{"force_scale", cm.force_scale}, {"power_scale", cm.power_scale},
                                       {"lm_slope", cm.lm_slope}, {"u_inf_ms", cm.u_inf}, {"v_inf_ms", cm.v_inf},
+                                      {"nx", cm.nx}, {"ny", cm.ny}, {"estimate_resampled", estimator.resamples()},
                                       {"equal_to_plant", cm == pm}};
   }
   controller.reset(setup);

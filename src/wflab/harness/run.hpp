@@ -32,8 +32,9 @@ struct RunRequest {
   /// Measurement noise and actuator rate limits between controller and plant (default: none).
   Perturbations perturb;
   /// Model mismatch: the ModelParams the controller builds its own model from (default: the
-  /// plant's, config.model). Same grid and number of turbines as the plant (the perfect estimator
-  /// hands it the plant's state); c_f, c_p, lm_slope, the inflow, ... may differ.
+  /// plant's, config.model). Same domain lengths and number of turbines as the plant; c_f, c_p,
+  /// lm_slope, the inflow, the turbine positions and the grid resolution may differ (on another
+  /// grid the estimator interpolates the plant's state onto it, Estimator::resample_to).
   std::optional<model::ModelParams> controller_model;
   long snapshot_every = 0;          ///< u, v every N steps into OUT/snapshots/ (needs out_dir)
   std::optional<std::filesystem::path> out_dir;   ///< result folder; none: nothing is written
@@ -66,7 +67,7 @@ struct FailedRun {
 /// The greedy baseline of the metrics runs unperturbed (the farm as it is operated today).
 /// summary["robustness"] records request.perturb and the controller model's differences.
 /// @throws ConfigError if the case has no turbine, the controller cannot serve the setup, or the
-///   controller model has another grid or number of turbines than the plant.
+///   controller model has other domain lengths or another number of turbines than the plant.
 RunResult run_case(const RunRequest& request, control::Controller& controller,
                    const ProgressCallback& progress = {}, FailedRun* failed = nullptr);
 

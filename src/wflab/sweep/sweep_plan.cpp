@@ -231,6 +231,7 @@ class Resolver {
       } else if (k == "mismatch.u_ms_rel") {
         number(k, v, -1.0, true, s.mismatch.u_ms_rel);
       } else if (k == "mismatch.case") {
+        if (as_text(v) == "none") continue;
         const std::string file = resolve_path(as_text(v));
         try {
           s.mismatch.controller_case = io::load_case_file(file);
@@ -285,11 +286,10 @@ class Resolver {
         issue("scenario", s.inflow_scenario, "a case with a constant inflow (the scenario brings the schedule)");
       if (const auto& cc = s.mismatch.controller_case) {
         const auto& p = s.plant.model;
-        if (cc->model.nx != p.nx || cc->model.ny != p.ny || cc->model.length_x != p.length_x ||
-            cc->model.length_y != p.length_y || cc->model.turbines.size() != p.turbines.size())
+        if (cc->model.length_x != p.length_x || cc->model.length_y != p.length_y || cc->model.turbines.size() != p.turbines.size())
           issue("mismatch.case", s.mismatch.controller_case_file,
-                "a case with the plant's grid and number of turbines (the perfect estimator hands the controller the plant's "
-                "state; a different grid resolution for the controller is not supported yet)");
+                "a case with the plant's domain lengths and number of turbines (its grid resolution may differ: the "
+                "estimator interpolates the plant's state onto it)");
       }
     }
     if (issues.size() > before) return std::nullopt;

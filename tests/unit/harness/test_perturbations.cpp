@@ -10,6 +10,7 @@
 #include "wflab/control/registry.hpp"
 #include "wflab/harness/closed_loop.hpp"
 #include "wflab/harness/run.hpp"
+#include "wflab/model/grid.hpp"
 #include "../../support/small_cases.hpp"
 
 using namespace wflab;
@@ -186,11 +187,56 @@ TEST(Perturbations, MismatchedControllerModelGoesToTheControllerNotThePlant) {
 
   auto bad = sfo_request(2);
   bad.controller_model = bad.config.model;
-  bad.controller_model->nx += 2;
+  bad.controller_model->length_x += 100;
   try {
     (void)run_sfo(bad);
-    FAIL() << "a controller model on another grid must be refused";
+    FAIL() << "a controller model of another domain must be refused";
   } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("32 x 16"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("domain lengths"), std::string::npos) << e.what();
   }
+}
+
+TEST(Perturbations, EstimateOnAnotherGridInterpolatesLinearFieldsExactly) {
+  const auto p = test_support::small_two_turbine_case();  // 30 x 16
+  auto c = p;
+  c.nx = 45, c.ny = 21;
+  model::WindFarmModel plant(p, {});
+  model::FlowState s = plant.initial_state();
+  const model::Grid g(p.length_x, p.length_y, p.nx, p.ny);
+  for (int i = 1; i <= p.nx; ++i)
+    for (int j = 1; j <= p.ny; ++j) {
+      const auto k = static_cast<std::size_t>(g.field(i, j));
+      s.u[k] = 8.0 + 0.001 * g.x(i) - 0.002 * g.y(j);
+      s.v[k] = 0.5 - 0.0003 * g.y(j);
+      s.p[k] = 0.01 * g.x(i) + 0.02 * g.y(j);
+    }
+  s.time_s = 123.0;
+  harness::Estimator est("perfect");
+  est.resample_to(p, c, {});
+  ASSERT_TRUE(est.resamples());
+  const auto& e = est.estimate(s);
+  ASSERT_EQ(e.nx, 45);
+  ASSERT_EQ(e.ny, 21);
+  EXPECT_EQ(e.time_s, 123.0);
+  const model::Grid gc(c.length_x, c.length_y, c.nx, c.ny);
+  EXPECT_EQ(e.x.size(), gc.n());
+  for (int i = 1; i <= c.nx; ++i)
+    for (int j = 1; j <= c.ny; ++j) {
+      const auto k = static_cast<std::size_t>(gc.field(i, j));
+      ASSERT_NEAR(e.u[k], 8.0 + 0.001 * gc.x(i) - 0.002 * gc.y(j), 1e-12) << i << "," << j;
+      ASSERT_NEAR(e.v[k], 0.5 - 0.0003 * gc.y(j), 1e-12);
+      ASSERT_NEAR(e.p[k], 0.01 * gc.x(i) + 0.02 * gc.y(j), 1e-10);
+    }
+}
+
+TEST(Perturbations, ControllerOnACoarserGridRunsAgainstTheFinePlant) {
+  auto r = sfo_request(20);
+  r.controller_model = r.config.model;
+  r.controller_model->nx = 24;
+  r.controller_model->ny = 13;
+  const auto res = run_sfo(r);
+  EXPECT_TRUE(res.summary["robustness"]["controller_model"]["estimate_resampled"].get<bool>());
+  EXPECT_EQ(res.summary["case"]["domain"]["nx"], 30);  // the plant keeps its grid
+  EXPECT_TRUE(std::isfinite(res.summary["metrics"]["gain_pct"].get<double>()));
+  EXPECT_GT(res.summary["bounds"]["max_abs_yaw_deg"].get<double>(), 0.0);  // SFO acted on its coarse gradient
 }
