@@ -8,8 +8,9 @@ Reads SWEEP_DIR/results.json and writes into FIGDIR (default SWEEP_DIR/figures):
 - gain_vs_<dim>.png: gain over greedy against a numeric dimension (inflow.u_ms if the sweep has
   it, else the first numeric one), one line per controller (and per value of the other
   dimensions, when there are any);
-- heatmap_<dim1>_<dim2>_<controller>.png: the gain over two numeric dimensions, one figure per
-  controller, when the sweep has at least two numeric dimensions.
+- heatmap_<dim1>_<dim2>_<controller>[_<other dim>_<value>...].png: the gain over the first two
+  numeric dimensions, one figure per controller and per value of every other dimension, when
+  the sweep has at least two numeric dimensions.
 
 Failed scenarios are left out (a gap in the line, a blank cell). Each file is written under a
 temporary name and renamed when complete. Exit 0, 1 if a figure failed, 2 if there is nothing
@@ -73,9 +74,16 @@ def gain_lines(rows, dims, x, figdir):
     _save(fig, os.path.join(figdir, f"gain_vs_{_safe(x)}.png"))
 
 
-def heatmaps(rows, a, b, figdir):
-    for ctrl in sorted({r["controller"] for r in rows}):
-        rs = [r for r in rows if r["controller"] == ctrl]
+def heatmaps(rows, dims, a, b, figdir):
+    """One heat map of the gain over (a, b) per controller and per value of every other dimension."""
+    others = [d for d in dims if d not in (a, b, "controller")]
+    groups = {}
+    for r in rows:
+        key = (r["controller"],) + tuple(json.dumps(r["values"].get(d)) for d in others)
+        groups.setdefault(key, []).append(r)
+    for key, rs in sorted(groups.items()):
+        ctrl = key[0]
+        rest = [(d, json.loads(v)) for d, v in zip(others, key[1:])]
         xa = sorted({r["values"][a] for r in rs})
         xb = sorted({r["values"][b] for r in rs})
         grid = [[float("nan")] * len(xa) for _ in xb]
@@ -88,13 +96,14 @@ def heatmaps(rows, a, b, figdir):
         ax.set_yticks(range(len(xb)), [str(v) for v in xb])
         ax.set_xlabel(a)
         ax.set_ylabel(b)
-        ax.set_title(f"{ctrl}: gain over greedy [%]")
+        ax.set_title(f"{ctrl}" + "".join(f", {d}={v}" for d, v in rest) + ": gain over greedy [%]", fontsize=9)
         for j, row in enumerate(grid):
             for i, v in enumerate(row):
                 if v == v:
                     ax.text(i, j, f"{v:.2f}", ha="center", va="center", color="w", fontsize=7)
         fig.colorbar(im, ax=ax)
-        _save(fig, os.path.join(figdir, f"heatmap_{_safe(a)}_{_safe(b)}_{_safe(ctrl)}.png"))
+        suffix = "".join(f"_{_safe(d)}_{_safe(str(v))}" for d, v in rest)
+        _save(fig, os.path.join(figdir, f"heatmap_{_safe(a)}_{_safe(b)}_{_safe(ctrl)}{suffix}.png"))
 
 
 def main(argv=None):
@@ -119,7 +128,7 @@ def main(argv=None):
     x = "inflow.u_ms" if "inflow.u_ms" in num else num[0]
     jobs = [lambda: gain_lines(rows, dims, x, figdir)]
     if len(num) >= 2:
-        jobs.append(lambda: heatmaps(rows, num[0], num[1], figdir))
+        jobs.append(lambda: heatmaps(rows, dims, num[0], num[1], figdir))
     for job in jobs:
         try:
             job()
