@@ -106,8 +106,26 @@ int sweep_command(const SweepOptions& o) {
     std::size_t finished = 0, failed = 0;
     const std::size_t total_tasks = spin_tasks.size() + scen_tasks.size();
     const Stopwatch since;
+    // The estimate of the time left: the steps still to run, each at the wall time per step
+    // measured so far for its controller (runs differ 100x in cost), shared by the workers.
+    std::set<std::size_t> pending;
+    for (const auto& t : scen_tasks) pending.insert(static_cast<std::size_t>(t.index));
+    std::map<std::string, std::pair<double, double>> cost;  // controller -> (wall s, steps)
+    const auto time_left = [&](double elapsed) {
+      double all_s = 0, all_steps = 0, left = 0;
+      for (const auto& [c, v] : cost) all_s += v.first, all_steps += v.second;
+      if (all_steps == 0) return elapsed / static_cast<double>(finished) * static_cast<double>(total_tasks - finished);
+      for (std::size_t i : pending) {
+        const auto& s = plan.scenarios[i];
+        const auto it = cost.find(s.controller);
+        const double per_step = it != cost.end() ? it->second.first / it->second.second : all_s / all_steps;
+        left += per_step * static_cast<double>(s.steps);
+      }
+      return left / static_cast<double>(workers);
+    };
     const SweepDone on_done = [&](const SweepTask& t, const std::string& text) {
       const auto& s = plan.scenarios[static_cast<std::size_t>(t.index)];
+      if (t.kind == 1) pending.erase(s.index);
       json r = json::parse(text, nullptr, false);
       if (r.is_discarded()) r = json({{"fatal", "an unreadable result"}});
       ++finished;
@@ -126,6 +144,11 @@ int sweep_command(const SweepOptions& o) {
         }
         rows[s.index] = r;
         failed += r["status"] != "ok";
+        if (r["status"] == "ok") {
+          auto& c = cost[s.controller];
+          c.first += r["wall_s"].get<double>();
+          c.second += static_cast<double>(s.steps);
+        }
         char buf[96];
         if (r["status"] == "ok")
           std::snprintf(buf, sizeof buf, "ok, gain %.3f %% (%.1f s)", r["gain_pct"].get<double>(), r["wall_s"].get<double>());
@@ -135,7 +158,7 @@ int sweep_command(const SweepOptions& o) {
       }
       if (!o.quiet) {
         const double el = since.seconds();
-        const double eta = el / static_cast<double>(finished) * static_cast<double>(total_tasks - finished);
+        const double eta = time_left(el);
         std::fprintf(stderr, "[%zu/%zu] %s; %zu failed, elapsed %s, about %s left\n", finished, total_tasks, what.c_str(), failed,
                      duration_text(el).c_str(), duration_text(eta).c_str());
       }
