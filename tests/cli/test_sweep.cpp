@@ -240,3 +240,20 @@ TEST_F(Sweep, InvalidValueIsExit2NamingItsPlace) {
   expect_bad_input("base_case: case.yaml\nduration_s: 10.5\nfixed: {controller: sfo}\ndimensions:\n  inflow.u_ms: [8]\n",
                    {"duration_s", "10.5"});
 }
+
+TEST_F(Sweep, BrokenScenarioFoldersAreRunAgain) {
+  const std::string f = six_scenarios("sweep.yaml", 20);
+  ASSERT_EQ(run_cli("sweep " + f + " --out " + path("out") + " --quiet --no-figures").code, 0);
+  const std::string reference = without_timings(read(path("out") + "/results.csv"));
+  const json sweep = json::parse(read(path("out") + "/sweep.json"));
+  const std::string a = sweep["scenarios"][1]["id"], b = sweep["scenarios"][4]["id"], c = sweep["scenarios"][5]["id"];
+  fs::remove(path("out") + "/" + a + "/summary.json");              // a result file missing
+  std::ofstream(path("out") + "/" + b + "/row.json") << "{\"id\": ";  // a half-written row
+  const std::string kept = read(path("out") + "/" + c + "/row.json");
+  const auto r = run_cli("sweep " + f + " --out " + path("out") + " --no-figures");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("4 already done, 2 to run"), std::string::npos) << r.output;
+  EXPECT_TRUE(fs::exists(path("out") + "/" + a + "/summary.json"));
+  EXPECT_EQ(read(path("out") + "/" + c + "/row.json"), kept);
+  EXPECT_EQ(without_timings(read(path("out") + "/results.csv")), reference);
+}
