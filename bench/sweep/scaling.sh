@@ -22,10 +22,14 @@ cm=$(grep -o 'coordinator [0-9.]* ms' "$out/last.log" || true)
 to=$(t "$build/bin/wflab" sweep bench/sweep/overhead_64.yaml --out "$out/overhead1" --no-figures)
 toj=$(t "$build/bin/wflab" sweep bench/sweep/overhead_64.yaml --out "$out/overhead2" --jobs 2 --no-figures)
 coj=$(grep -o 'coordinator [0-9.]* ms' "$out/last.log" || true)
+# Workers kept busy: the scenarios' own wall times summed, over (workers x the sweep's wall time).
+busy() { /usr/bin/python3 -c "import json; d = json.load(open('$out/$1/results.json')); print(round(sum(r['wall_s'] for r in d['rows']), 2))"; }
+bs=$(busy serial); bj=$(busy jobs2); bm=$(busy mpi3)
 same=$(for m in serial jobs2 mpi3; do cut -d, -f1-12 "$out/$m/results.csv" | md5sum; done | sort -u | wc -l)
 {
   echo "machine: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2), $(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg)"
   echo "scaling_16 (16 x SFO 1500 s): serial $ts s, --jobs 2 $tj s (ratio to serial/2: $(echo "scale=3; $tj / ($ts / 2)" | bc); $cj per result), mpirun -np 3 $tm s (ratio $(echo "scale=3; $tm / ($ts / 2)" | bc); $cm per result)"
+  echo "sum of the scenarios' own wall times: serial $bs s, --jobs 2 $bj s (workers busy $(echo "scale=3; $bj / (2 * $tj)" | bc) of the time), mpirun $bm s (busy $(echo "scale=3; $bm / (2 * $tm)" | bc))"
   echo "overhead_64 (64 one-step runs): serial $to s ($(echo "scale=1; 1000 * $to / 64" | bc) ms per scenario, everything included), --jobs 2 $toj s ($coj per result)"
   echo "results.csv metrics identical across serial, --jobs 2, mpirun: $([ "$same" = 1 ] && echo yes || echo NO)"
 } | tee "$out/scaling.txt"
