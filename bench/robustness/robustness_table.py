@@ -71,7 +71,12 @@ def main(argv):
     w = 0.8 / len(VARIANTS)
     for j, (key, label) in enumerate(VARIANTS):
         ys = [table[c][key]["gain_pct"] if key in table[c] and table[c][key]["status"] == "ok" else float("nan") for c in ctrls]
-        ax.bar([i + (j - (len(VARIANTS) - 1) / 2) * w for i in range(len(ctrls))], ys, w, label=label)
+        xs = [i + (j - (len(VARIANTS) - 1) / 2) * w for i in range(len(ctrls))]
+        bars = ax.bar(xs, ys, w, label=label)
+        for x, c in zip(xs, ctrls):
+            r = table[c].get(key)
+            if r is not None and r["status"] != "ok":  # a failed run: marked, not drawn as a zero
+                ax.text(x, 1, "failed", rotation=90, ha="center", va="bottom", fontsize=7, color=bars.patches[0].get_facecolor())
     ax.set_xticks(range(len(ctrls)), ctrls)
     ax.set_ylabel("gain over greedy [%]")
     ax.axhline(0, color="0.5", lw=0.8)
