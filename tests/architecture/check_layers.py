@@ -16,9 +16,10 @@ ALLOWED = {
     "control": {"core", "solver", "model"},
     "io": {"core", "solver", "model", "control"},
     "harness": {"core", "solver", "model", "control", "io"},
+    "sweep": {"core", "solver", "model", "control", "io", "harness"},
 }
 FOREIGN = {  # library headers and the only layers that may include them
-    "yaml-cpp/": {"io"},
+    "yaml-cpp/": {"io", "sweep"},  # sweep/: its file reader (sweep_plan.cpp), to move into io/
     "mpi.h": set(),
     "pybind11/": set(),
     "CLI/": set(),

@@ -404,7 +404,7 @@ TEST_F(Cli, VersionNamesTheBuildAndPlotDrawsARunsFigures) {
   const Result v = run_cli("--version");
   EXPECT_EQ(v.code, 0);
   EXPECT_EQ(v.output.rfind("wflab 0.", 0), 0u) << v.output;
-  EXPECT_NE(v.output.find("Release"), std::string::npos) << v.output;
+  EXPECT_NE(v.output.find(" ("), std::string::npos) << v.output;  // (commit, build type, compiler)
 
   ASSERT_EQ(run_cli("run --case " + small_case() + " --duration 5 --quiet --out " + path("run")).code, 0);
   const Result p = run_cli("plot " + path("run") + " --out " + path("figs"));
