@@ -21,9 +21,11 @@ build: deps $(BUILD)/CMakeCache.txt
 test: build
 	@cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
-# Unit tests under AddressSanitizer + UndefinedBehaviorSanitizer (long tests excluded).
+# Unit tests under AddressSanitizer + UndefinedBehaviorSanitizer (long tests excluded), without the
+# Python package (its tests need an unsanitized interpreter) and without MPI (OpenMPI's own
+# allocations trip LeakSanitizer; the MPI path is tested in the normal build).
 test-asan: deps
-	@cmake -S . -B $(ASAN) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DWFLAB_SANITIZE=ON -DWFLAB_BUILD_BENCH=OFF -DWFLAB_BUILD_PYTHON=OFF \
+	@cmake -S . -B $(ASAN) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DWFLAB_SANITIZE=ON -DWFLAB_BUILD_BENCH=OFF -DWFLAB_BUILD_PYTHON=OFF -DWFLAB_WITH_MPI=OFF \
 	  -DWFLAB_WERROR=$(WERROR) >/dev/null
 	@cmake --build $(ASAN) -j $(JOBS)
 	@cd $(ASAN) && ctest --output-on-failure -j $(JOBS) -LE long
