@@ -168,18 +168,16 @@ std::vector<double> read_column(const fs::path& csv, const std::string& name) {
 
 /// Per-update times of the steps a failed run kept (failed_run_steps_before_failure.csv): how fast
 /// the controller was up to the failure. Null without the file or the column.
-json before_failure(const fs::path& dir) {
+json before_failure(const fs::path& dir, double dt) {
   const auto t = read_column(dir / "failed_run_steps_before_failure.csv", "update_s");
   if (t.empty()) return nullptr;
-  double cum = 0, r_max = 0;
-  for (std::size_t k = 0; k < t.size(); ++k) {
-    cum += t[k];
-    r_max = std::max(r_max, cum / static_cast<double>(k + 1));  // dt = 1 update per step (R_k, controllers.md §5)
-  }
+  const auto r_k = harness::real_time_ratio(t, dt);  // one update per step (R_k, controllers.md §5)
+  double cum = 0;
+  for (double x : t) cum += x;
   std::vector<double> first(t.begin(), t.begin() + static_cast<std::ptrdiff_t>(std::min<std::size_t>(100, t.size())));
   return {{"steps", t.size()}, {"update_s_median", harness::median(t)}, {"update_s_mean", cum / static_cast<double>(t.size())},
           {"update_s_max", *std::max_element(t.begin(), t.end())}, {"update_s_median_first_100", harness::median(first)},
-          {"r_max", r_max}};
+          {"r_max", *std::max_element(r_k.begin(), r_k.end())}};
 }
 
 /// The AMPC study's numbers of one run (complete or failed) from its per-step CSV: the gain over
@@ -204,18 +202,14 @@ json study_metrics(const fs::path& csv, double p_greedy_w, double dt, std::size_
     if (f >= 1 && f <= 3) ++level[static_cast<int>(f)];
   long held = 0;
   for (double f : frozen) held += f > 0 ? 1 : 0;
-  double cum = 0, r_max = 0;
-  for (std::size_t k = 0; k < t.size(); ++k) {
-    cum += t[k];
-    r_max = std::max(r_max, cum / (static_cast<double>(k + 1) * dt));
-  }
+  const auto r_k = harness::real_time_ratio(t, dt);
   return {{"steps", p.size()},
           {"gain_at_pct", gain_at},
           {"max_abs_yaw_deg", max_yaw},
           {"fallbacks", {{"hold", level[1]}, {"greedy", level[2]}, {"greedy_unoptimised", level[3]}}},
           {"updates_frozen", held},
           {"update_s_median", t.empty() ? json() : json(harness::median(t))},
-          {"R_max", t.empty() ? json() : json(r_max)},
+          {"R_max", t.empty() ? json() : json(*std::max_element(r_k.begin(), r_k.end()))},
           {"P_greedy_W", p_greedy_w}};
 }
 
@@ -433,7 +427,7 @@ int bench_command(const BenchOptions& o) {
                                  {"failed_at_s", e.time_s() - results["spinup"]["end_time_s"].get<double>()},
                                  {"dir", run.label},
                                  {"files_left", left},
-                                 {"before_failure", before_failure(dir)},
+                                 {"before_failure", before_failure(dir, dt)},
                                  {"wall_s", w.seconds()}});
       if (!run.group.empty())
         results["runs"].back()["study"] =

@@ -76,7 +76,7 @@ int run_command(const RunOptions& o) {
     control::Settings settings = o.controller_config ? io::load_controller_settings(*o.controller_config, controller_name)
                                                      : control::Settings(controller_name);
     io::apply_overrides(settings, o.set, controller_name);
-    controller = control::make_controller(controller_name, settings);
+    controller = control::make_controller(controller_name, settings, "--controller");
   }
   harness::Estimator check_estimator(o.estimator);  // an unknown name fails before anything runs
 

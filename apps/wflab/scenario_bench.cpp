@@ -157,13 +157,11 @@ int scenario_bench_command(const BenchOptions& o) {
       const auto p = column(res.timeseries, "P_total_W");
       const auto upd = column(res.timeseries, "update_s");
       if (r.label == "greedy") greedy_p = p;
-      const double energy_mwh = sum(p, 0, p.size()) * dt / 3.6e9;
       row["status"] = "ok";
-      row["energy_MWh"] = energy_mwh;
+      row["energy_MWh"] = harness::energy_mwh(p, dt);
       row["update_s_median"] = harness::median(upd);
-      double cum = 0, r_max = 0;
-      for (std::size_t k = 0; k < upd.size(); ++k) cum += upd[k], r_max = std::max(r_max, cum / ((static_cast<double>(k) + 1) * dt));
-      row["R_max"] = r_max;
+      const auto r_k = harness::real_time_ratio(upd, dt);
+      row["R_max"] = *std::max_element(r_k.begin(), r_k.end());
       row["final_P_W"] = p.back();
       row["max_abs_yaw_deg"] = res.summary["bounds"]["max_abs_yaw_deg"];
       if (!greedy_p.empty()) {

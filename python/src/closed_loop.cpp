@@ -16,7 +16,6 @@
 #include "wflab/control/registry.hpp"
 #include "wflab/harness/run.hpp"
 #include "wflab/io/checkpoint.hpp"
-#include "wflab/core/suggest.hpp"
 
 namespace wflab::py {
 
@@ -166,13 +165,6 @@ py::tuple run(const io::CaseConfig& config, py::handle controller, py::handle se
   std::unique_ptr<control::Controller> c;
   if (py::isinstance<py::str>(controller)) {
     req.controller_name = controller.cast<std::string>();
-    const auto names = control::controller_names();
-    if (std::find(names.begin(), names.end(), req.controller_name) == names.end()) {
-      const std::string hint = did_you_mean(req.controller_name, names);
-      throw ConfigError("controller", req.controller_name,
-                        "a registered controller (" + join_names(names) + ")" + (hint.empty() ? "" : "; " + hint) +
-                            ", or an object with reset(setup) and update(measurements)");
-    }
     control::Settings s(req.controller_name);
     if (!settings.is_none()) {
       if (!py::isinstance<py::dict>(settings))

@@ -39,7 +39,7 @@ std::vector<std::string> controller_names() {
   return names;
 }
 
-std::unique_ptr<Controller> make_controller(const std::string& name, Settings settings) {
+std::unique_ptr<Controller> make_controller(const std::string& name, Settings settings, const std::string& key) {
   for (const auto& [n, f] : registry()) {
     if (n != name) continue;
     auto c = f(settings);
@@ -48,7 +48,7 @@ std::unique_ptr<Controller> make_controller(const std::string& name, Settings se
   }
   const auto names = controller_names();
   const std::string hint = did_you_mean(name, names);
-  throw ConfigError("--controller", name,
+  throw ConfigError(key, name,
                     "one of the registered controllers: " + join_names(names) + (hint.empty() ? "" : "; " + hint));
 }
 

@@ -14,7 +14,9 @@ namespace wflab::control {
 [[nodiscard]] std::vector<std::string> controller_names();
 
 /// Builds the controller `name` from its settings (keys without the "name." prefix).
+/// @param key what named the controller, for the message of an unknown name ("--controller" on the CLI)
 /// @throws ConfigError for an unknown name (listing all) or bad settings (key, value, allowed).
-[[nodiscard]] std::unique_ptr<Controller> make_controller(const std::string& name, Settings settings);
+[[nodiscard]] std::unique_ptr<Controller> make_controller(const std::string& name, Settings settings,
+                                                          const std::string& key = "controller");
 
 }  // namespace wflab::control

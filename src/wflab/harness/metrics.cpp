@@ -54,6 +54,12 @@ double median(std::vector<double> v) {
   return 0.5 * (*mid + *std::max_element(v.begin(), mid));
 }
 
+double energy_mwh(const std::vector<double>& p_total_w, double dt_s) {
+  double e = 0;
+  for (double p : p_total_w) e += p;
+  return e * dt_s / 3.6e9;
+}
+
 std::vector<double> real_time_ratio(const std::vector<double>& update_s, double dt_s) {
   std::vector<double> r(update_s.size());
   double c = 0;

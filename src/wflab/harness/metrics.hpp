@@ -40,6 +40,9 @@ struct RunMetrics {
 [[nodiscard]] RunMetrics compute_metrics(const std::vector<double>& p_total, const std::vector<double>& update_s,
                                          const std::vector<double>& greedy_p_total, const MetricsOptions& options);
 
+/// The energy of a run [MWh]: Σ P_k · dt over its steps.
+[[nodiscard]] double energy_mwh(const std::vector<double>& p_total_w, double dt_s);
+
 /// The real-time ratio R_k for k = 1..K.
 [[nodiscard]] std::vector<double> real_time_ratio(const std::vector<double>& update_s, double dt_s);
 

@@ -47,11 +47,9 @@ nlohmann::json metrics_against_greedy(const RunRequest& r, const model::FlowStat
   mo.settle_average_steps = hint.settle_average_steps;
   mo.extra_final_windows = hint.extra_final_windows;
   nlohmann::json metrics = compute_metrics(rec.p_total_w, rec.update_s, g.p_total_w, mo).to_json();
-  double e = 0, eg = 0;
-  for (double p : rec.p_total_w) e += p;
-  for (double p : g.p_total_w) eg += p;
-  metrics["energy_MWh"] = e * mo.dt_s / 3.6e9;
-  metrics["greedy_energy_MWh"] = eg * mo.dt_s / 3.6e9;
+  const double e = energy_mwh(rec.p_total_w, mo.dt_s), eg = energy_mwh(g.p_total_w, mo.dt_s);
+  metrics["energy_MWh"] = e;
+  metrics["greedy_energy_MWh"] = eg;
   metrics["energy_gain_pct"] = 100.0 * (e / eg - 1.0);  // over the whole run, not only the final window
   metrics["final_window_steps"] = mo.final_window_steps;
   metrics["settle_average_steps"] = mo.settle_average_steps;
