@@ -58,6 +58,7 @@ struct SweepOptions {
   int jobs = 1;             // worker processes on this machine (1: in this process)
   bool quiet = false;
   bool no_figures = false;  // skip the matplotlib figures
+  bool retry_failed = false;  // a rerun also redoes the scenarios whose rows say failed
 };
 
 /// Runs a sweep file's scenarios (apps/wflab/sweep_command.cpp): serial, on --jobs N forked

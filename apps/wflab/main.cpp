@@ -85,6 +85,9 @@ int main(int argc, char** argv) {
   sweep_cmd->add_option("--jobs", sweep.jobs, "Worker processes on this machine (default 1; 1 under mpirun)");
   sweep_cmd->add_flag("--quiet", sweep.quiet, "No progress on stderr");
   sweep_cmd->add_flag("--no-figures", sweep.no_figures, "Do not run the matplotlib figure script");
+  sweep_cmd->add_flag("--retry-failed", sweep.retry_failed,
+                      "On a rerun, run the scenarios whose rows say failed again (they are kept otherwise: a failure "
+                      "is deterministic for the same wflab)");
 
   std::string check_file;
   auto* check_cmd = app.add_subcommand("check-config", "Validate a case file and print its grid and turbine cells");

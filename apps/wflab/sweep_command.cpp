@@ -82,9 +82,16 @@ int sweep_command(const SweepOptions& o) {
   };
   try {
     sweep::prepare_output(plan, out);
-    std::size_t done_before = 0;
+    std::size_t done_before = 0, failed_kept = 0, failed_retried = 0;
     for (const auto& s : plan.scenarios) {
-      if (auto r = sweep::completed_row(s, out)) rows[s.index] = *r, ++done_before;
+      auto r = sweep::completed_row(s, out);
+      if (!r) continue;
+      if ((*r)["status"] != "ok" && o.retry_failed) {
+        ++failed_retried;
+        continue;
+      }
+      failed_kept += (*r)["status"] != "ok";
+      rows[s.index] = *r, ++done_before;
     }
     std::set<std::string> needed;
     for (const auto& s : plan.scenarios)
@@ -100,6 +107,11 @@ int sweep_command(const SweepOptions& o) {
       std::fprintf(stderr, "wflab sweep %s: %zu scenarios, %zu already done, %zu to run (%zu spin-ups) on %d %s -> %s\n",
                    plan.name.c_str(), n, done_before, scen_tasks.size(), spin_tasks.size(), workers,
                    use_mpi ? "MPI ranks" : (workers == 1 ? "process" : "worker processes"), out.c_str());
+    if (!o.quiet && failed_kept > 0)
+      std::fprintf(stderr, "wflab sweep %s: %zu of the done scenarios failed before and are kept as failed rows "
+                   "(--retry-failed runs them again)\n", plan.name.c_str(), failed_kept);
+    if (!o.quiet && failed_retried > 0)
+      std::fprintf(stderr, "wflab sweep %s: %zu failed scenarios run again (--retry-failed)\n", plan.name.c_str(), failed_retried);
 
     SweepDispatchStats stats;
     std::map<std::string, std::string> spin_errors;

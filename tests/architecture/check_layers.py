@@ -19,7 +19,7 @@ ALLOWED = {
     "sweep": {"core", "solver", "model", "control", "io", "harness"},
 }
 FOREIGN = {  # library headers and the only layers that may include them
-    "yaml-cpp/": {"io", "sweep"},  # sweep/: its file reader (sweep_plan.cpp), to move into io/
+    "yaml-cpp/": {"io"},
     "mpi.h": set(),
     "pybind11/": set(),
     "CLI/": set(),

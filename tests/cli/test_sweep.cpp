@@ -212,6 +212,21 @@ TEST_F(Sweep, AFailedScenarioIsAFailedRowAndTheOthersRun) {
   EXPECT_EQ(res["rows"][1]["status"], "failed");
   EXPECT_NE(res["rows"][1]["error"].get<std::string>().find("1,1,1"), std::string::npos) << res["rows"][1].dump();
   EXPECT_EQ(res["rows"][2]["status"], "ok");
+
+  // A rerun keeps the failed row (a failure is deterministic) and says so; --retry-failed runs it again.
+  const auto again = run_cli("sweep " + f + " --out " + path("out") + " --no-figures");
+  EXPECT_EQ(again.code, 3) << again.output;
+  EXPECT_NE(again.output.find("3 already done, 0 to run"), std::string::npos) << again.output;
+  EXPECT_NE(again.output.find("1 of the done scenarios failed before"), std::string::npos) << again.output;
+  const std::string failed_row = path("out") + "/" + res["rows"][1]["id"].get<std::string>() + "/row.json";
+  fs::remove(path("out") + "/results.json");
+  std::ofstream(failed_row, std::ios::app) << " ";  // marks the old row: a retried scenario writes a new one
+  const auto retried = run_cli("sweep " + f + " --out " + path("out") + " --no-figures --retry-failed");
+  EXPECT_EQ(retried.code, 3) << retried.output;
+  EXPECT_NE(retried.output.find("2 already done, 1 to run"), std::string::npos) << retried.output;
+  EXPECT_NE(retried.output.find("1 failed scenarios run again"), std::string::npos) << retried.output;
+  EXPECT_NE(read(failed_row).back(), ' ') << "the failed scenario was not run again";
+  EXPECT_EQ(json::parse(read(path("out") + "/results.json"))["rows"][1]["status"], "failed");
 }
 
 TEST_F(Sweep, UnknownFieldIsExit2NamingIt) {

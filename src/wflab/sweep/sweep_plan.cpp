@@ -1,7 +1,5 @@
 #include "wflab/sweep/sweep_plan.hpp"
 
-#include <yaml-cpp/yaml.h>
-
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -17,6 +15,7 @@
 #include "wflab/harness/run.hpp"
 #include "wflab/io/checkpoint.hpp"
 #include "wflab/io/scenario.hpp"
+#include "wflab/io/yaml_tree.hpp"
 #include "wflab/core/suggest.hpp"
 
 namespace wflab::sweep {
@@ -24,7 +23,8 @@ namespace wflab::sweep {
 namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
-using Assignments = std::vector<std::pair<std::string, YAML::Node>>;
+using nlohmann::ordered_json;
+using Assignments = std::vector<std::pair<std::string, ordered_json>>;
 
 const std::vector<std::string> kTopKeys = {"name", "description", "base_case", "spinup_s", "duration_s", "fixed",
                                            "dimensions", "scenarios"};
@@ -36,42 +36,10 @@ std::string hex(std::uint64_t v) {
   return buf;
 }
 
-std::string as_text(const YAML::Node& n) {
-  if (n.IsScalar()) return n.Scalar();
-  YAML::Emitter e;
-  e << YAML::Flow << n;
-  return e.c_str();
-}
+std::string as_text(const ordered_json& n) { return io::json_text(n); }
 
-json to_json(const YAML::Node& n) {
-  switch (n.Type()) {
-    case YAML::NodeType::Scalar: {
-      const std::string& s = n.Scalar();
-      if (n.Tag() == "!") return s;  // quoted: a string
-      if (s == "true") return true;
-      if (s == "false") return false;
-      long long i = 0;
-      auto [pi, ei] = std::from_chars(s.data(), s.data() + s.size(), i);
-      if (ei == std::errc() && pi == s.data() + s.size()) return i;
-      double d = 0;
-      auto [pd, ed] = std::from_chars(s.data(), s.data() + s.size(), d);
-      if (ed == std::errc() && pd == s.data() + s.size()) return d;
-      return s;
-    }
-    case YAML::NodeType::Sequence: {
-      json a = json::array();
-      for (const auto& c : n) a.push_back(to_json(c));
-      return a;
-    }
-    case YAML::NodeType::Map: {
-      json o = json::object();
-      for (const auto& kv : n) o[kv.first.Scalar()] = to_json(kv.second);
-      return o;
-    }
-    default:
-      return nullptr;
-  }
-}
+// A value as the (key-sorted) JSON of run records.
+json plain(const ordered_json& n) { return json::parse(n.dump()); }
 
 std::string first_segment(const std::string& key) { return key.substr(0, key.find('.')); }
 bool is_case_field(const std::string& key) {
@@ -81,24 +49,19 @@ bool is_case_field(const std::string& key) {
 bool is_setting(const std::string& key) { return key.starts_with("settings.") && key.size() > 9; }
 
 // Flattens a controller settings map into dotted keys; lists become comma-separated text.
-void flatten_settings(const YAML::Node& n, const std::string& prefix, std::map<std::string, std::string>& out) {
-  if (n.IsMap()) {
-    for (const auto& kv : n) flatten_settings(kv.second, prefix.empty() ? kv.first.Scalar() : prefix + "." + kv.first.Scalar(), out);
-  } else if (n.IsSequence()) {
+void flatten_settings(const ordered_json& n, const std::string& prefix, std::map<std::string, std::string>& out) {
+  if (n.is_object()) {
+    for (const auto& [k, v] : n.items()) flatten_settings(v, prefix.empty() ? k : prefix + "." + k, out);
+  } else if (n.is_array()) {
     std::string s;
-    for (std::size_t i = 0; i < n.size(); ++i) s += (i ? "," : "") + as_text(n[i]);
+    for (std::size_t i = 0; i < n.size(); ++i) {
+      if (i) s += ',';
+      s += as_text(n[i]);
+    }
     out[prefix] = s;
   } else {
     out[prefix] = as_text(n);
   }
-}
-
-std::string read_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return {};
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 
 std::string sanitize(const std::string& s) {
@@ -123,10 +86,9 @@ class Resolver {
     auto issue = [&](const std::string& key, const std::string& value, const std::string& allowed) {
       issues.push_back({where.empty() ? key : where + ": " + key, value, allowed});
     };
-    auto number = [&](const std::string& key, const YAML::Node& n, double lo, bool lo_strict, double& out) {
-      const json j = to_json(n);
+    auto number = [&](const std::string& key, const ordered_json& j, double lo, bool lo_strict, double& out) {
       if (!j.is_number() || !std::isfinite(j.get<double>()) || (lo_strict ? !(j.get<double>() > lo) : !(j.get<double>() >= lo))) {
-        issue(key, as_text(n), std::string("a finite number ") + (lo_strict ? "> " : ">= ") + json(lo).dump());
+        issue(key, as_text(j), std::string("a finite number ") + (lo_strict ? "> " : ">= ") + json(lo).dump());
         return;
       }
       out = j.get<double>();
@@ -136,46 +98,24 @@ class Resolver {
     double duration = duration_s;  // the sweep's, unless the scenario sets its own
     double scenario_duration = 0;  // an inflow scenario's own length, if nothing else is given
     std::string case_path = base_case;
-    YAML::Node controller_node;
+    const ordered_json* controller_node = nullptr;
+    std::vector<std::pair<std::string, ordered_json>> case_fields;
     for (const auto& [k, v] : a) {
-      s.values[k] = to_json(v);
+      s.values[k] = plain(v);
       if (k == "case") case_path = resolve_path(as_text(v));
-      if (k == "controller") controller_node = v;
+      if (k == "controller") controller_node = &v;
+      if (is_case_field(k)) case_fields.emplace_back(k, v);
     }
     s.case_file = case_path;
 
-    // The plant's case: the case file with the case fields set, through the strict reader.
-    YAML::Node root;
-    const std::string text = read_text(case_path);
-    if (text.empty()) {
-      issue("case", case_path, "a readable case file (paths relative to the sweep file)");
-    } else {
-      try {
-        root = YAML::Load(text);
-      } catch (const YAML::Exception& e) {
-        issue("case", case_path, "a valid YAML case file: " + e.msg);
-      }
-    }
+    // The plant's case: the case file with the case fields set, through the strict case reader.
     bool have_case = false;
-    if (root.IsMap()) {
-      for (const auto& [k, v] : a) {
-        if (!is_case_field(k)) continue;
-        YAML::Node n = root;
-        std::size_t from = 0;
-        for (std::size_t dot = k.find('.'); dot != std::string::npos; from = dot + 1, dot = k.find('.', from)) {
-          YAML::Node child = n[k.substr(from, dot - from)];
-          n.reset(child);
-        }
-        n[k.substr(from)] = YAML::Clone(v);
-      }
-      YAML::Emitter e;
-      e << root;
-      try {
-        s.plant = io::parse_case_yaml(e.c_str(), case_path);
-        have_case = true;
-      } catch (const ConfigError& err) {
-        for (const auto& i : err.issues()) issue(i.key, i.value, i.allowed);
-      }
+    try {
+      s.plant = io::load_case_with_fields(case_path, case_fields);
+      have_case = true;
+    } catch (const ConfigError& err) {
+      for (const auto& i : err.issues())
+        issue(i.key, i.value, i.key == "case" ? i.allowed + " (paths relative to the sweep file)" : i.allowed);
     }
 
     // Every other key.
@@ -215,9 +155,8 @@ class Resolver {
       } else if (k == "noise.power_rel_sigma") {
         number(k, v, 0.0, false, s.perturb.power_noise_rel_sigma);
       } else if (k == "noise.seed") {
-        const json j = to_json(v);
-        if (!j.is_number_integer() || j.get<long long>() < 0) issue(k, as_text(v), "an integer >= 0");
-        else s.perturb.noise_seed = static_cast<std::uint64_t>(j.get<long long>());
+        if (!v.is_number_integer() || v.get<long long>() < 0) issue(k, as_text(v), "an integer >= 0");
+        else s.perturb.noise_seed = static_cast<std::uint64_t>(v.get<long long>());
       } else if (k == "limits.yaw_rate_deg_s") {
         number(k, v, 0.0, false, s.perturb.yaw_rate_deg_s);
       } else if (k == "limits.ct_rate_per_step") {
@@ -246,17 +185,16 @@ class Resolver {
     if (!controller_node) {
       issue("controller", "", "a controller (one of " + join_names(control::controller_names()) +
                                   ") in fixed, dimensions or every entry of scenarios");
-    } else if (controller_node.IsMap()) {
-      for (const auto& kv : controller_node) {
-        const std::string ck = kv.first.Scalar();
-        if (ck == "name") s.controller = as_text(kv.second);
-        else if (ck == "label") s.controller_label = sanitize(as_text(kv.second));
-        else if (ck == "settings") flatten_settings(kv.second, "", s.settings);
-        else issue("controller." + ck, as_text(kv.second), "name, label or settings");
+    } else if (controller_node->is_object()) {
+      for (const auto& [ck, cv] : controller_node->items()) {
+        if (ck == "name") s.controller = as_text(cv);
+        else if (ck == "label") s.controller_label = sanitize(as_text(cv));
+        else if (ck == "settings") flatten_settings(cv, "", s.settings);
+        else issue("controller." + ck, as_text(cv), "name, label or settings");
       }
       if (s.controller.empty()) issue("controller.name", "", "a controller name (" + join_names(control::controller_names()) + ")");
     } else {
-      s.controller = as_text(controller_node);
+      s.controller = as_text(*controller_node);
     }
     for (const auto& [k, v] : a)
       if (is_setting(k)) s.settings[k.substr(9)] = as_text(v);
@@ -353,15 +291,9 @@ const std::vector<std::string>& scenario_keys() {
 }
 
 SweepPlan load_sweep_file(const std::string& path) {
-  const std::string text = read_text(path);
-  if (text.empty() && !fs::is_regular_file(path)) throw ConfigError(path, "", "no such sweep file (or it cannot be read)");
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw ConfigError(path, "", "not valid YAML: " + e.msg + (e.mark.is_null() ? "" : " at line " + std::to_string(e.mark.line + 1)));
-  }
-  if (!root.IsMap()) throw ConfigError(path, as_text(root), "a sweep is a mapping with the keys " + join_names(kTopKeys));
+  if (!fs::is_regular_file(path)) throw ConfigError(path, "", "no such sweep file (or it cannot be read)");
+  const ordered_json root = io::load_yaml_as_json(path);
+  if (!root.is_object()) throw ConfigError(path, as_text(root), "a sweep is a mapping with the keys " + join_names(kTopKeys));
 
   SweepPlan plan;
   plan.file = path;
@@ -370,67 +302,65 @@ SweepPlan load_sweep_file(const std::string& path) {
   Resolver r;
   r.sweep_dir = fs::path(path).parent_path();
   auto top_number = [&](const char* key, bool required, double& out) {
-    const YAML::Node n = root[key];
-    if (!n) {
-      (void)required;
-      return;
-    }
-    const json j = to_json(n);
+    if (!root.contains(key)) return;
+    const ordered_json& j = root[key];
     if (!j.is_number() || !std::isfinite(j.get<double>()) || j.get<double>() < 0 || (required && j.get<double>() == 0))
-      issues.push_back({key, as_text(n), required ? "a duration in seconds > 0" : "a duration in seconds >= 0"});
+      issues.push_back({key, as_text(j), required ? "a duration in seconds > 0" : "a duration in seconds >= 0"});
     else
       out = j.get<double>();
   };
-  for (const auto& kv : root) {
-    const std::string k = kv.first.Scalar();
+  for (const auto& [k, v] : root.items()) {
     if (std::find(kTopKeys.begin(), kTopKeys.end(), k) == kTopKeys.end()) {
       const std::string hint = did_you_mean(k, kTopKeys);
-      issues.push_back({k, as_text(kv.second), "one of " + join_names(kTopKeys) + (hint.empty() ? "" : "; " + hint)});
+      issues.push_back({k, as_text(v), "one of " + join_names(kTopKeys) + (hint.empty() ? "" : "; " + hint)});
     }
   }
-  if (root["name"]) plan.name = as_text(root["name"]);
-  if (root["description"]) plan.description = as_text(root["description"]);
-  if (!root["base_case"] || !root["base_case"].IsScalar()) issues.push_back({"base_case", "", "the path of a case file, relative to the sweep file"});
-  else r.base_case = r.resolve_path(root["base_case"].Scalar());
+  if (root.contains("name")) plan.name = as_text(root["name"]);
+  if (root.contains("description")) plan.description = as_text(root["description"]);
+  if (!root.contains("base_case") || !root["base_case"].is_string())
+    issues.push_back({"base_case", root.contains("base_case") ? as_text(root["base_case"]) : "", "the path of a case file, relative to the sweep file"});
+  else r.base_case = r.resolve_path(root["base_case"].get<std::string>());
   top_number("duration_s", false, plan.duration_s);
   top_number("spinup_s", false, plan.spinup_s);
-  if (root["duration_s"] && plan.duration_s == 0) issues.push_back({"duration_s", "0", "a run length in seconds > 0"});
+  if (root.contains("duration_s") && plan.duration_s == 0) issues.push_back({"duration_s", "0", "a run length in seconds > 0"});
   r.duration_s = plan.duration_s;
   r.spinup_s = plan.spinup_s;
 
   Assignments fixed;
-  if (const YAML::Node f = root["fixed"]) {
-    if (!f.IsMap()) issues.push_back({"fixed", as_text(f), "a mapping of key: value"});
-    else for (const auto& kv : f) fixed.emplace_back(kv.first.Scalar(), kv.second);
+  if (root.contains("fixed")) {
+    const ordered_json& f = root["fixed"];
+    if (!f.is_object()) issues.push_back({"fixed", as_text(f), "a mapping of key: value"});
+    else for (const auto& [k, v] : f.items()) fixed.emplace_back(k, v);
   }
-  std::vector<std::pair<std::string, std::vector<YAML::Node>>> dims;
-  const YAML::Node d = root["dimensions"], list = root["scenarios"];
-  if (d && list) issues.push_back({"scenarios", "", "either dimensions (their product) or an explicit list of scenarios, not both"});
-  if (!d && !list) issues.push_back({"dimensions", "", "a mapping of key: [values] (or an explicit list under scenarios)"});
-  if (d) {
-    if (!d.IsMap()) {
+  std::vector<std::pair<std::string, std::vector<ordered_json>>> dims;
+  const bool has_d = root.contains("dimensions"), has_list = root.contains("scenarios");
+  static const ordered_json none;
+  const ordered_json& d = has_d ? root["dimensions"] : none;
+  const ordered_json& list = has_list ? root["scenarios"] : none;
+  if (has_d && has_list) issues.push_back({"scenarios", "", "either dimensions (their product) or an explicit list of scenarios, not both"});
+  if (!has_d && !has_list) issues.push_back({"dimensions", "", "a mapping of key: [values] (or an explicit list under scenarios)"});
+  if (has_d) {
+    if (!d.is_object()) {
       issues.push_back({"dimensions", as_text(d), "a mapping of key: [values, ...]"});
     } else {
-      for (const auto& kv : d) {
-        const std::string k = kv.first.Scalar();
-        if (!kv.second.IsSequence() || kv.second.size() == 0) {
-          issues.push_back({"dimensions." + k, as_text(kv.second), "a non-empty list of values"});
+      for (const auto& [k, v] : d.items()) {
+        if (!v.is_array() || v.empty()) {
+          issues.push_back({"dimensions." + k, as_text(v), "a non-empty list of values"});
           continue;
         }
-        std::vector<YAML::Node> vals(kv.second.begin(), kv.second.end());
-        dims.emplace_back(k, vals);
+        dims.emplace_back(k, std::vector<ordered_json>(v.begin(), v.end()));
         plan.dimension_keys.push_back(k);
       }
     }
   }
-  if (list && (!list.IsSequence() || list.size() == 0)) issues.push_back({"scenarios", as_text(list), "a non-empty list of mappings"});
+  if (has_list && (!list.is_array() || list.empty())) issues.push_back({"scenarios", as_text(list), "a non-empty list of mappings"});
   if (!issues.empty()) throw ConfigError(dedupe(std::move(issues)));
 
   // Each value alone first (with the first value of every other dimension), so a bad value is
   // named by its place in the file, not by the scenarios it spoils.
   std::vector<Assignments> all;
   std::vector<std::string> wheres;
-  if (d) {
+  if (has_d) {
     for (std::size_t di = 0; di < dims.size(); ++di) {
       for (std::size_t vi = 0; vi < dims[di].second.size(); ++vi) {
         Assignments a = fixed;
@@ -458,14 +388,14 @@ SweepPlan load_sweep_file(const std::string& path) {
   } else {
     std::set<std::string> keys;
     for (std::size_t i = 0; i < list.size(); ++i) {
-      if (!list[i].IsMap()) {
+      if (!list[i].is_object()) {
         issues.push_back({"scenarios[" + std::to_string(i) + "]", as_text(list[i]), "a mapping of key: value"});
         continue;
       }
       Assignments a = fixed;
-      for (const auto& kv : list[i]) {
-        a.emplace_back(kv.first.Scalar(), kv.second);
-        if (keys.insert(kv.first.Scalar()).second) plan.dimension_keys.push_back(kv.first.Scalar());
+      for (const auto& [k, v] : list[i].items()) {
+        a.emplace_back(k, v);
+        if (keys.insert(k).second) plan.dimension_keys.push_back(k);
       }
       all.push_back(a);
       wheres.push_back("scenarios[" + std::to_string(i) + "]");
