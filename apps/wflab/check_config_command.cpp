@@ -38,14 +38,24 @@ int check_config_command(const std::string& case_file) {
                 c.model.inflow_schedule.points.front().t_s, c.model.inflow_schedule.points.back().t_s);
   const auto rotors = model::locate_rotors(g, c.model);
   for (std::size_t t = 0; t < rotors.size(); ++t) {
-    std::printf("  T%zu at (%g, %g) m: column %d, rotor rows %d..%d (%d cells)\n", t + 1, c.model.turbines[t].x,
-                c.model.turbines[t].y, rotors[t].column, rotors[t].j_lo, rotors[t].j_hi, rotors[t].count());
+    const auto& tp = c.model.turbines[t];
+    std::string own;
+    if (tp.diameter || tp.force_scale || tp.power_scale) {
+      char b[160];
+      std::snprintf(b, sizeof b, "; its own D = %g m, c_f = %g, c_p = %g", c.model.diameter_of(t), c.model.force_scale_of(t),
+                    c.model.power_scale_of(t));
+      own = b;
+    }
+    std::printf("  T%zu at (%g, %g) m: column %d, rotor rows %d..%d (%d cells)%s\n", t + 1, tp.x, tp.y, rotors[t].column,
+                rotors[t].j_lo, rotors[t].j_hi, rotors[t].count(), own.c_str());
   }
   // Resolution warnings: legal cases that are likely not what the user wants.
   std::vector<std::string> warnings;
   char buf[256];
-  if (!rotors.empty() && d / g.dy() < 2.0 - 1e-9) {
-    std::snprintf(buf, sizeof buf, "a rotor spans %.3g cells in y (< 2): the wake's shape is resolved coarsely", d / g.dy());
+  double d_min = c.model.turbines.empty() ? d : c.model.diameter_of(0);
+  for (std::size_t t = 0; t < c.model.turbines.size(); ++t) d_min = std::min(d_min, c.model.diameter_of(t));
+  if (!rotors.empty() && d_min / g.dy() < 2.0 - 1e-9) {
+    std::snprintf(buf, sizeof buf, "a rotor spans %.3g cells in y (< 2): the wake's shape is resolved coarsely", d_min / g.dy());
     warnings.emplace_back(buf);
   }
   if (!rotors.empty() && g.dx() > d / 2 + 1e-9) {

@@ -42,6 +42,17 @@ model::ModelParams small_case() {
   return p;
 }
 
+// small_case with rotors of their own: T1 a larger D, T2 its own c_f, T3 its own D and c_p.
+// Every derivative below must hold turbine by turbine with each rotor's own values.
+model::ModelParams own_rotors_case() {
+  model::ModelParams p = small_case();
+  p.turbines[0].diameter = 330;
+  p.turbines[1].force_scale = 1.3;
+  p.turbines[2].diameter = 180;
+  p.turbines[2].power_scale = 0.7;
+  return p;
+}
+
 solver::SolverOptions klu() {
   solver::SolverOptions o;
   o.linear_solver = solver::LinearSolverKind::klu;
@@ -141,9 +152,10 @@ double kink_margin(const model::WindFarmModel& m, const FlowState& s) {
   return margin;
 }
 
-class LinearizationFd : public ::testing::Test {
+// Parameter: false = small_case (one D, c_f, c_p), true = own_rotors_case.
+class LinearizationFd : public ::testing::TestWithParam<bool> {
  protected:
-  LinearizationFd() : model_(small_case(), klu()), lin_(model_), res_(model_), rng_(20240611) {
+  LinearizationFd() : model_(GetParam() ? own_rotors_case() : small_case(), klu()), lin_(model_), res_(model_), rng_(20240611) {
     auto s = model_.initial_state();
     const auto q = commands();
     for (int k = 0; k < 150; ++k) model_.step(s, q);
@@ -179,7 +191,7 @@ class LinearizationFd : public ::testing::Test {
 };
 }  // namespace
 
-TEST_F(LinearizationFd, ConvectiveJacobianIsTheDerivativeOfEY) {
+TEST_P(LinearizationFd, ConvectiveJacobianIsTheDerivativeOfEY) {
   const auto q = commands();
   const auto& je = lin_.assemble_convective_jacobian(at_, y_);
   for (int k = 0; k < kDirections; ++k) {
@@ -189,7 +201,7 @@ TEST_F(LinearizationFd, ConvectiveJacobianIsTheDerivativeOfEY) {
   }
 }
 
-TEST_F(LinearizationFd, RhsJacobianIsTheDerivativeOfB) {
+TEST_P(LinearizationFd, RhsJacobianIsTheDerivativeOfB) {
   const auto q = commands();
   const auto& db = lin_.assemble_rhs_jacobian(at_, q);
   for (int k = 0; k < kDirections; ++k) {
@@ -199,7 +211,7 @@ TEST_F(LinearizationFd, RhsJacobianIsTheDerivativeOfB) {
   }
 }
 
-TEST_F(LinearizationFd, RhsJacobianOfTheForcingAloneMatches) {
+TEST_P(LinearizationFd, RhsJacobianOfTheForcingAloneMatches) {
   // The forcing rows are a small part of ∂b/∂X: check them separately, in directions that
   // only move the rotor-cell velocities.
   const auto q = commands();
@@ -217,7 +229,7 @@ TEST_F(LinearizationFd, RhsJacobianOfTheForcingAloneMatches) {
   }
 }
 
-TEST_F(LinearizationFd, StateMatrixIsMinusTheResidualJacobian) {
+TEST_P(LinearizationFd, StateMatrixIsMinusTheResidualJacobian) {
   // ∂R/∂X (Y, X, q) = −𝒜(X, q; Y), with Y the next state (the AMPC case).
   const auto q = commands();
   const auto& a = lin_.assemble_state_matrix(at_, q, y_);
@@ -228,7 +240,7 @@ TEST_F(LinearizationFd, StateMatrixIsMinusTheResidualJacobian) {
   }
 }
 
-TEST_F(LinearizationFd, SteadyJacobianIsTheDerivativeOfTheSteadyResidual) {
+TEST_P(LinearizationFd, SteadyJacobianIsTheDerivativeOfTheSteadyResidual) {
   const auto q = commands();
   const auto& kmat = lin_.assemble_steady_jacobian(at_, q);
   for (int k = 0; k < kDirections; ++k) {
@@ -238,7 +250,7 @@ TEST_F(LinearizationFd, SteadyJacobianIsTheDerivativeOfTheSteadyResidual) {
   }
 }
 
-TEST_F(LinearizationFd, SteadyJacobianIsEMinusTheStateMatrixAtYEqualX) {
+TEST_P(LinearizationFd, SteadyJacobianIsEMinusTheStateMatrixAtYEqualX) {
   const auto q = commands();
   model::Discretization d(model_.grid(), model_.params(), model_.rotors());
   d.assemble(at_.u, at_.v, at_.u, at_.v, true, q);
@@ -248,7 +260,7 @@ TEST_F(LinearizationFd, SteadyJacobianIsEMinusTheStateMatrixAtYEqualX) {
   EXPECT_LT(diff.coeffs().cwiseAbs().maxCoeff(), 1e-12 * scale);
 }
 
-TEST_F(LinearizationFd, InputMatrixIsTheDerivativeOfBInEveryInput) {
+TEST_P(LinearizationFd, InputMatrixIsTheDerivativeOfBInEveryInput) {
   // Each input alone (C'_T per unit, yaw per radian), then random directions in q.
   const auto q = commands();
   const Eigen::MatrixXd b = lin_.assemble_input_matrix(at_, q);
@@ -267,7 +279,7 @@ TEST_F(LinearizationFd, InputMatrixIsTheDerivativeOfBInEveryInput) {
   }
 }
 
-TEST_F(LinearizationFd, PowerJacobiansAreTheDerivativesOfThePlantPower) {
+TEST_P(LinearizationFd, PowerJacobiansAreTheDerivativesOfThePlantPower) {
   const auto q = commands();
   lin_.assemble_power_jacobians(at_, q);
   const auto& c = lin_.power_state_jacobian();
@@ -303,7 +315,7 @@ TEST_F(LinearizationFd, PowerJacobiansAreTheDerivativesOfThePlantPower) {
   }
 }
 
-TEST_F(LinearizationFd, PatternsAreFixedAndHaveNoPressureColumns) {
+TEST_P(LinearizationFd, PatternsAreFixedAndHaveNoPressureColumns) {
   const auto q = commands();
   lin_.assemble_steady_linearization(at_, q);
   const auto& kmat = lin_.steady_jacobian();
@@ -323,7 +335,7 @@ TEST_F(LinearizationFd, PatternsAreFixedAndHaveNoPressureColumns) {
     EXPECT_EQ(m->outerIndexPtr()[m->cols()] - m->outerIndexPtr()[first_p], 0);
 }
 
-TEST_F(LinearizationFd, SteadyJacobianHasTheSpecsExtraEntries) {
+TEST_P(LinearizationFd, SteadyJacobianHasTheSpecsExtraEntries) {
   // controllers.md §0.3 "Sparsity pattern": u rows contain u(i+1, J−1) (the T_s shift), and the
   // v rows of the three forcing columns contain the rotor cells u(i_t, j), v(i_t, j), v(i_t, j+1).
   const auto& kmat = lin_.assemble_steady_jacobian(at_, commands());
@@ -342,6 +354,9 @@ TEST_F(LinearizationFd, SteadyJacobianHasTheSpecsExtraEntries) {
     EXPECT_TRUE(has(r, g.v_unknown(c.column, c.j_hi + 1)));
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(Rotors, LinearizationFd, ::testing::Values(false, true),
+                         [](const ::testing::TestParamInfo<bool>& i) { return i.param ? "OwnRotors" : "CaseRotors"; });
 
 TEST(Linearization, OverlappingRotorsFollowTheOverwriteRule) {
   // Two turbines sharing forcing cells: the later one's forcing replaces the earlier one's

@@ -219,18 +219,22 @@ class CaseChecker {
     if (!grid_ok || !good("turbine.diameter_m") || ts.empty()) return;
 
     const model::Grid grid(m.length_x, m.length_y, m.nx, m.ny);
-    const double d = m.rotor_diameter;
-    if (d < grid.dy()) {
-      const auto ny_needed = static_cast<long long>(std::ceil(m.length_y / d)) + 1;
-      add("turbine.diameter_m", text("turbine.diameter_m", format_real(d)),
-          "rotor diameter D = " + fmt(d) + " m covers less than one cell (dy = " + fmt(grid.dy()) +
-              " m): refine ny to at least " + std::to_string(ny_needed) +
-              " or use a larger diameter");
+    std::set<std::string> too_small;
+    for (std::size_t t = 0; t < ts.size(); ++t) {
+      const double d = m.diameter_of(t);
+      const std::string key = ts[t].diameter ? turbine_path(t) + ".diameter_m" : "turbine.diameter_m";
+      if (d < grid.dy() && too_small.insert(key).second) {
+        const auto ny_needed = static_cast<long long>(std::ceil(m.length_y / d)) + 1;
+        add(key, text(key, format_real(d)),
+            "rotor diameter D = " + fmt(d) + " m covers less than one cell (dy = " + fmt(grid.dy()) +
+                " m): refine ny to at least " + std::to_string(ny_needed) + " or use a larger diameter");
+      }
     }
 
     std::vector<std::pair<std::size_t, model::RotorCells>> fitted;
     for (std::size_t t = 0; t < ts.size(); ++t) {
       if (!placed[t]) continue;
+      const double d = m.diameter_of(t);
       const auto cells = model::locate_rotor(grid, ts[t], d);
       const bool col_ok = check_column(t, grid, cells);
       const bool rows_ok = check_rows(t, grid, cells, d);
@@ -792,6 +796,18 @@ class CaseReader {
         check_keys(entry, path, detail::turbine_keys(), "in a turbine");
         read_coordinate(entry, path + ".x_m", "turbine x position [m]", pos.x);
         read_coordinate(entry, path + ".y_m", "turbine y position [m]", pos.y);
+        // This rotor's own D, c_f, c_p (optional; the turbine section's otherwise).
+        const std::pair<const char*, std::optional<double>*> own[] = {
+            {"diameter_m", &pos.diameter}, {"force_scale", &pos.force_scale}, {"power_scale", &pos.power_scale}};
+        for (const auto& [key, slot] : own) {
+          const std::string k = path + "." + key;
+          if (const YAML::Node n = entry[key]) {
+            if (auto v = read_real(n, k, "this turbine's own value")) {
+              if (*v > 0.0) *slot = *v;
+              else add(k, as_written(n), "this turbine's own value: must be > 0");
+            }
+          }
+        }
       }
       c.model.turbines.push_back(pos);
     }
@@ -967,7 +983,11 @@ std::string case_to_yaml(const CaseConfig& config) {
   } else {
     out += "  turbines:\n";
     for (const auto& t : config.model.turbines) {
-      out += "    - {x_m: " + format_real(t.x) + ", y_m: " + format_real(t.y) + "}\n";
+      out += "    - {x_m: " + format_real(t.x) + ", y_m: " + format_real(t.y);
+      if (t.diameter) out += ", diameter_m: " + format_real(*t.diameter);
+      if (t.force_scale) out += ", force_scale: " + format_real(*t.force_scale);
+      if (t.power_scale) out += ", power_scale: " + format_real(*t.power_scale);
+      out += "}\n";
     }
   }
   return out;

@@ -29,7 +29,13 @@ nlohmann::json case_to_json(const CaseConfig& config) {
     j["inflow"]["schedule"] = std::move(pts);
   }
   nlohmann::json turbines = nlohmann::json::array();
-  for (const auto& t : config.model.turbines) turbines.push_back({{"x_m", t.x}, {"y_m", t.y}});
+  for (const auto& t : config.model.turbines) {
+    nlohmann::json e = {{"x_m", t.x}, {"y_m", t.y}};
+    if (t.diameter) e["diameter_m"] = *t.diameter;
+    if (t.force_scale) e["force_scale"] = *t.force_scale;
+    if (t.power_scale) e["power_scale"] = *t.power_scale;
+    turbines.push_back(std::move(e));
+  }
   j["farm"]["turbines"] = std::move(turbines);
   return j;
 }

@@ -72,6 +72,8 @@ std::string case_reference_markdown() {
         "Either a list or a grid (not both):\n\n"
         "| key | type | meaning |\n|---|---|---|\n"
         "| `farm.turbines` | list of `{x_m, y_m}` | rotor centres [m] in turbine order; `[]` for none |\n"
+        "| `farm.turbines[i].diameter_m`, `.force_scale`, `.power_scale` | number > 0, optional | this turbine's own D, "
+        "c_f, c_p (an extension: WFSim has one of each per case); the turbine section's otherwise |\n"
         "| `farm.grid.rows` | integer in [1, 1000] | rows along x (the first row meets the wind) |\n"
         "| `farm.grid.columns` | integer in [1, 1000] | turbines per row (along y) |\n"
         "| `farm.grid.spacing_x_D` | number > 0 | row spacing [rotor diameters] |\n"

@@ -133,7 +133,7 @@ const std::vector<std::string>& root_keys() {
 }
 
 const std::vector<std::string>& turbine_keys() {
-  static const std::vector<std::string> keys{"x_m", "y_m"};
+  static const std::vector<std::string> keys{"x_m", "y_m", "diameter_m", "force_scale", "power_scale"};
   return keys;
 }
 

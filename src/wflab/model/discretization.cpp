@@ -17,13 +17,19 @@ int find_slot(const solver::SparseMatrix& m, int row, int col) {
   WFLAB_DEMAND(it != end && *it == row);
   return static_cast<int>(it - m.innerIndexPtr());
 }
+std::vector<ActuatorParams> actuators_of(const ModelParams& p) {
+  std::vector<ActuatorParams> out;
+  for (std::size_t t = 0; t < p.turbines.size(); ++t)
+    out.push_back({p.rho, p.force_scale_of(t), p.power_scale_of(t), p.diameter_of(t)});
+  return out;
+}
 }  // namespace
 
 Discretization::Discretization(const Grid& grid, const ModelParams& params, std::vector<RotorCells> rotors)
     : grid_(grid),
       params_(params),
       rotors_(std::move(rotors)),
-      actuator_{params.rho, params.force_scale, params.power_scale, params.rotor_diameter},
+      actuators_(actuators_of(params)),
       mixing_length_angle_(mixing_length_angle(params.u_inf, params.v_inf)),
       mixing_length_(mixing_length_field(grid, params, mixing_length_angle_)),
       m_(params.rho * grid.dx() * grid.dy() / (params.dt / 2.0)),  // tau = h/2 (spec §2.4)
@@ -211,7 +217,7 @@ void Discretization::add_turbine_sources(std::span<const double> u, std::span<co
   for (std::size_t t = 0; t < rotors_.size(); ++t) {
     const RotorCells& c = rotors_[t];
     const std::span<double> thrust(thrust_.data(), static_cast<std::size_t>(c.count()));
-    evaluate_rotor(grid_, u, v, c, commands.ct_prime[t], commands.yaw[t], actuator_, thrust);
+    evaluate_rotor(grid_, u, v, c, commands.ct_prime[t], commands.yaw[t], actuators_[t], thrust);
     const double dir = phi_in + commands.yaw[t];
     const double cx = std::cos(dir);
     const double sy = std::sin(dir);

@@ -48,7 +48,8 @@ class Discretization {
   [[nodiscard]] const std::vector<double>& mixing_length() const noexcept { return mixing_length_; }
   /// Time-term coefficient m = ρΔxΔy/tau with tau = h/2 [kg/s].
   [[nodiscard]] double time_coefficient() const noexcept { return m_; }
-  [[nodiscard]] const ActuatorParams& actuator() const noexcept { return actuator_; }
+  /// Turbine t's actuator-disk constants.
+  [[nodiscard]] const ActuatorParams& actuator(std::size_t t) const noexcept { return actuators_[t]; }
 
  private:
   struct RowSlots {  // value positions of the five momentum-stencil entries (-1: not in the row)
@@ -61,7 +62,7 @@ class Discretization {
   Grid grid_;
   ModelParams params_;
   std::vector<RotorCells> rotors_;
-  ActuatorParams actuator_;
+  std::vector<ActuatorParams> actuators_;  // one per turbine
   double mixing_length_angle_;  // the frame angle mixing_length_ was built for
   std::vector<double> mixing_length_;
   double m_;

@@ -32,7 +32,8 @@ RotorCells locate_rotor(const Grid& grid, const TurbinePosition& pos, double dia
 std::vector<RotorCells> locate_rotors(const Grid& grid, const ModelParams& params) {
   std::vector<RotorCells> out;
   out.reserve(params.turbines.size());
-  for (const auto& t : params.turbines) out.push_back(locate_rotor(grid, t, params.rotor_diameter));
+  for (std::size_t t = 0; t < params.turbines.size(); ++t)
+    out.push_back(locate_rotor(grid, params.turbines[t], params.diameter_of(t)));
   return out;
 }
 

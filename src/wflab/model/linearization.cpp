@@ -141,7 +141,7 @@ Linearization::Linearization(const Grid& grid, const ModelParams& params, std::v
     bool turning = false;
     for (const auto& p : params_.inflow_schedule.points) turning = turning || mixing_length_angle(p.u, p.v) != angle0;
     if (turning) {
-      const double reach = std::hypot(params_.d_upper, params_.rotor_diameter / 2) + std::hypot(grid_.dx(), grid_.dy());
+      const double reach = std::hypot(params_.d_upper, params_.max_diameter() / 2) + std::hypot(grid_.dx(), grid_.dy());
       for (int i = 1; i <= nx; ++i)
         for (int j = 1; j <= ny; ++j)
           for (const auto& t : params_.turbines)
@@ -400,10 +400,10 @@ void Linearization::emit_rhs(Sink& sink, const FlowState& at, const TurbineComma
   }
   if (rotors_.empty()) return;
   const double phi_in = inflow_angle(grid_, at.u, at.v);
-  const ActuatorParams& a = disc_.actuator();
   const double dy = grid_.dy();
   for (const Source& s : sources_) {
     const auto t = static_cast<std::size_t>(s.turbine);
+    const ActuatorParams& a = disc_.actuator(t);
     const RotorCells& c = rotors_[t];
     const double cos_yaw = std::cos(commands.yaw[t]);
     const double g = a.force_scale * 0.5 * a.rho * commands.ct_prime[t] * cos_yaw * cos_yaw;
@@ -424,12 +424,12 @@ void Linearization::emit_input(Sink& sink, const FlowState& at, const TurbineCom
   if (rotors_.empty()) return;
   const int nt = num_turbines();
   const double phi_in = inflow_angle(grid_, at.u, at.v);
-  const ActuatorParams& a = disc_.actuator();
   const double dy = grid_.dy();
   auto U = [&](int i, int j) { return at.u[static_cast<std::size_t>(grid_.field(i, j))]; };
   auto V = [&](int i, int j) { return at.v[static_cast<std::size_t>(grid_.field(i, j))]; };
   for (const Source& s : sources_) {
     const auto t = static_cast<std::size_t>(s.turbine);
+    const ActuatorParams& a = disc_.actuator(t);
     const RotorCells& c = rotors_[t];
     const double ub = U(c.column, s.j);
     const double vb = 0.5 * (V(c.column, s.j) + V(c.column, s.j + 1));
@@ -452,7 +452,6 @@ void Linearization::emit_input(Sink& sink, const FlowState& at, const TurbineCom
 // ∂P/∂ū_J = c_p ½ρA C'_T (1/n_t) 3 cos³γ U_J ū_J, and ½ of ∂P/∂v̄_J on each of the two v faces.
 template <class Sink>
 void Linearization::emit_power(Sink& sink, const FlowState& at, const TurbineCommands& commands) const {
-  const ActuatorParams& a = disc_.actuator();
   auto U = [&](int i, int j) { return at.u[static_cast<std::size_t>(grid_.field(i, j))]; };
   auto V = [&](int i, int j) { return at.v[static_cast<std::size_t>(grid_.field(i, j))]; };
   auto du = [&](int row, int i, int j, double c) {
@@ -464,6 +463,7 @@ void Linearization::emit_power(Sink& sink, const FlowState& at, const TurbineCom
   for (int t = 0; t < num_turbines(); ++t) {
     const auto tt = static_cast<std::size_t>(t);
     const RotorCells& c = rotors_[tt];
+    const ActuatorParams& a = disc_.actuator(tt);
     const double cos_yaw = std::cos(commands.yaw[tt]);
     const double k = a.power_scale * 0.5 * a.rho * a.area() * commands.ct_prime[tt] * 3.0 * cos_yaw *
                      cos_yaw * cos_yaw / c.count();
@@ -520,7 +520,7 @@ void Linearization::assemble_power_jacobians(const FlowState& at, const TurbineC
       const double speed = std::sqrt(ub * ub + vb * vb);
       sum_u3 += speed * speed * speed;
     }
-    const ActuatorParams& a = disc_.actuator();
+    const ActuatorParams& a = disc_.actuator(tt);
     const double k = a.power_scale * 0.5 * a.rho * a.area() * sum_u3 / c.count();
     const double cg = std::cos(commands.yaw[tt]);
     const double sg = std::sin(commands.yaw[tt]);

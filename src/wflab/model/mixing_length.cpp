@@ -14,10 +14,10 @@ std::vector<double> mixing_length_field(const Grid& grid, const ModelParams& par
   const int ny = grid.ny();
   const double c = std::cos(theta);
   const double s = std::sin(theta);
-  const double half_d = params.rotor_diameter / 2;
-
   std::vector<double> raw(static_cast<std::size_t>(nx * ny), 0.0);
-  for (const auto& t : params.turbines) {
+  for (std::size_t k = 0; k < params.turbines.size(); ++k) {
+    const TurbinePosition& t = params.turbines[k];
+    const double half_d = params.diameter_of(k) / 2;
     for (int i = 1; i <= nx; ++i) {
       for (int j = 1; j <= ny; ++j) {
         const double dx = grid.x_mid(i) - t.x;

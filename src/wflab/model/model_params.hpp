@@ -2,6 +2,7 @@
 /// @file Parameters of the WFSim flow model (spec/wfsim-model.md §6). Plain values, SI units,
 /// fixed after construction of a WindFarmModel. Defaults are the paper's benchmark case. How each
 /// step is solved is solver::SolverOptions (solver/solver_options.hpp).
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -10,10 +11,17 @@
 
 namespace wflab::model {
 
-/// Rotor centre of one turbine [m], in domain coordinates (x streamwise from the inflow).
+/// Rotor centre of one turbine [m], in domain coordinates (x streamwise from the inflow), and
+/// its own rotor values where they differ from the case's (an extension: WFSim has one D, c_f
+/// and c_p per case). Unset = ModelParams::rotor_diameter, force_scale, power_scale.
 struct TurbinePosition {
+  TurbinePosition() = default;
+  TurbinePosition(double x_m, double y_m) : x(x_m), y(y_m) {}
   double x = 0.0;
   double y = 0.0;
+  std::optional<double> diameter;     ///< D [m] of this rotor
+  std::optional<double> force_scale;  ///< c_f of this rotor
+  std::optional<double> power_scale;  ///< c_p of this rotor
   friend bool operator==(const TurbinePosition&, const TurbinePosition&) = default;
 };
 
@@ -36,7 +44,7 @@ struct ModelParams {
   /// uses its value at the start of the step, and a run from uniform flow starts at its t = 0 value.
   InflowSchedule inflow_schedule;
 
-  double rotor_diameter = 126.4;  ///< D [m], same for all turbines
+  double rotor_diameter = 126.4;  ///< D [m] of every turbine that does not set its own
   double force_scale = 1.9;       ///< c_f, thrust scaling (spec §4.2)
   double power_scale = 0.99;      ///< c_p, power scaling (spec §4.3)
 
@@ -45,6 +53,17 @@ struct ModelParams {
   double d_upper = 1000.0; ///< end of the ramp [m]
 
   std::vector<TurbinePosition> turbines;  ///< rotor centres, in the order of all per-turbine data
+
+  /// Turbine t's D, c_f, c_p (its own, or the case's).
+  [[nodiscard]] double diameter_of(std::size_t t) const { return turbines[t].diameter.value_or(rotor_diameter); }
+  [[nodiscard]] double force_scale_of(std::size_t t) const { return turbines[t].force_scale.value_or(force_scale); }
+  [[nodiscard]] double power_scale_of(std::size_t t) const { return turbines[t].power_scale.value_or(power_scale); }
+  /// The largest rotor diameter of the farm (rotor_diameter without turbines).
+  [[nodiscard]] double max_diameter() const {
+    double d = turbines.empty() ? rotor_diameter : 0.0;
+    for (std::size_t t = 0; t < turbines.size(); ++t) d = diameter_of(t) > d ? diameter_of(t) : d;
+    return d;
+  }
 
   /// Exact, member-wise (a config read back from its own YAML must compare equal).
   friend bool operator==(const ModelParams&, const ModelParams&) = default;

@@ -25,13 +25,15 @@ SteadySensitivity::SteadySensitivity(const WindFarmModel& model, OutputJacobian 
     : lin_(model),
       output_(output),
       rotors_(model.rotors()),
-      power_coefficient_(model.discretization().actuator().power_scale * 0.5 *
-                         model.discretization().actuator().rho * model.discretization().actuator().area()),
       klu_(std::make_unique<solver::KluSolver>(sensitivity_klu_options())),
       refinement_(refinement) {
   WFLAB_DEMAND(refinement_.refactor_every >= 1 && refinement_.max_steps >= 1);
   const Grid& g = model.grid();
   const int nt = lin_.num_turbines();
+  for (int tb = 0; tb < nt; ++tb) {
+    const ActuatorParams& a = model.discretization().actuator(static_cast<std::size_t>(tb));
+    power_coefficient_.push_back(a.power_scale * 0.5 * a.rho * a.area());
+  }
   std::vector<Eigen::Triplet<double, int>> t;
   for (int tb = 0; tb < nt; ++tb) {
     const RotorCells& c = rotors_[static_cast<std::size_t>(tb)];
@@ -81,10 +83,11 @@ void SteadySensitivity::assemble_simplified_outputs(const FlowState& at, const T
     const double cg = std::cos(commands.yaw[tt]);
     const double cg3 = cg * cg * cg;
     const double ct = commands.ct_prime[tt];
-    const double dp_du = 3.0 * power_coefficient_ * ct * ubar * ubar * cg3 / n;
+    const double pc = power_coefficient_[tt];
+    const double dp_du = 3.0 * pc * ct * ubar * ubar * cg3 / n;
     for (std::size_t k = first; k < cell; ++k) c_simplified_.coeffRef(tb, rotor_u_unknowns_[k]) = dp_du;
-    d_simplified_(tb, tb) = power_coefficient_ * ubar * ubar * ubar * cg3;  // P̃ / C'_T
-    d_simplified_(tb, nt + tb) = -3.0 * power_coefficient_ * ct * ubar * ubar * ubar * cg * cg * std::sin(commands.yaw[tt]);
+    d_simplified_(tb, tb) = pc * ubar * ubar * ubar * cg3;  // P̃ / C'_T
+    d_simplified_(tb, nt + tb) = -3.0 * pc * ct * ubar * ubar * ubar * cg * cg * std::sin(commands.yaw[tt]);
   }
 }
 

@@ -112,7 +112,7 @@ class SteadySensitivity {
   OutputJacobian output_;
   std::vector<RotorCells> rotors_;
   std::vector<int> rotor_u_unknowns_;  // u unknowns of the rotor cells, turbine by turbine
-  double power_coefficient_;           // c_p ½ρA [kg/m]
+  std::vector<double> power_coefficient_;  // c_p ½ρA [kg/m] of each turbine
   std::unique_ptr<solver::KluSolver> klu_;
   AdjointRefinement refinement_;
   bool analyzed_ = false;

@@ -8,7 +8,7 @@
 
 namespace wflab::model {
 
-/// Constants of the actuator disk shared by all turbines.
+/// Constants of one turbine's actuator disk (ModelParams: the case's, or the turbine's own).
 struct ActuatorParams {
   double rho = 1.2;           ///< [kg/m^3]
   double force_scale = 1.9;   ///< c_f

@@ -152,7 +152,7 @@ TurbineOutputs WindFarmModel::outputs(const FlowState& state, const TurbineComma
   out.rotor_u.resize(rotors_.size());
   for (std::size_t t = 0; t < rotors_.size(); ++t) {
     const auto e = evaluate_rotor(grid_, state.u, state.v, rotors_[t], commands.ct_prime[t],
-                                  commands.yaw[t], disc_.actuator(), {});
+                                  commands.yaw[t], disc_.actuator(t), {});
     out.power[t] = e.power;
     out.rotor_u[t] = e.rotor_u;
   }

@@ -131,7 +131,6 @@ TEST(SteadySensitivity, SimplifiedOutputJacobiansDifferentiateTheSurrogatePower)
   model::SteadySensitivity sens(s.plant, model::OutputJacobian::simplified);
   sens.linearize(s.state, s.applied);
   const auto& g = s.plant.grid();
-  const auto& a = s.plant.discretization().actuator();
   auto surrogate = [&](const Eigen::VectorXd& x, const TurbineCommands& q) {
     Eigen::VectorXd p(3);
     for (int t = 0; t < 3; ++t) {
@@ -139,6 +138,7 @@ TEST(SteadySensitivity, SimplifiedOutputJacobiansDifferentiateTheSurrogatePower)
       double ubar = 0;
       for (int j = c.j_lo; j <= c.j_hi; ++j) ubar += x[g.u_unknown(c.column, j)] / c.count();
       const double ue = ubar * std::cos(q.yaw[static_cast<std::size_t>(t)]);
+      const auto& a = s.plant.discretization().actuator(static_cast<std::size_t>(t));
       p[t] = a.power_scale * 0.5 * a.rho * a.area() * q.ct_prime[static_cast<std::size_t>(t)] * ue * ue * ue;
     }
     return p;
