@@ -5,7 +5,7 @@ ASAN      ?= build-asan
 CMAKE_ARGS ?=
 WERROR    ?= $(if $(CI),ON,OFF)
 
-.PHONY: all deps build test test-asan bench bench-micro bench-python bench-scaling bench-ampc-study bench-robustness docs clean
+.PHONY: all deps build test test-asan bench bench-micro bench-python bench-scaling bench-ampc-study bench-robustness bench-speed docs clean
 
 all: build
 
@@ -65,6 +65,13 @@ bench-python: build
 # (3x3 .. 10x10 farms), fitted exponents and a log-log figure, into bench/out/scaling/.
 bench-scaling: build
 	@PYTHONPATH=$(BUILD)/python /usr/bin/python3 bench/scaling/scaling.py --out bench/out/scaling
+
+# Speed of this build against another wflab binary (issue 17): the plant from uniform flow and in
+# AMPC-RTI's transient, SFO and AMPC-RTI updates, medians of interleaved runs and their ratios, into
+# bench/out/speed/speed.md. BASELINE=path/to/bin/wflab (e.g. a build of main in another worktree).
+bench-speed: build
+	@if [ -z "$(BASELINE)" ]; then echo "make bench-speed BASELINE=path/to/bin/wflab [REPS=5]"; exit 2; fi
+	@/usr/bin/python3 bench/speed/compare.py --baseline "$(BASELINE)" --candidate $(BUILD)/bin/wflab --reps $(or $(REPS),5) --out bench/out/speed
 
 # docs/cases.md and docs/controllers.md from the code (a test fails when they are stale).
 docs: build

@@ -10,6 +10,6 @@ sfo:
   step_yaw_deg: 10              # alpha_gamma of yaw_deg <- yaw_deg - alpha dJ/dyaw_deg [deg^2]
   plant_steps_per_update: 1     # one update every T plant steps
   relinearize_every: 1          # fresh S every M updates (multi-timescale SFO, §1.4)
-  sensitivity_solve: forward    # forward (2N solves, S kept) | adjoint (one transposed solve)
+  sensitivity_solve: adjoint    # adjoint (one transposed solve for S^T 1, all SFO needs) | forward (2N solves, S kept)
   output_jacobian: exact        # exact | simplified (the author's surrogate power)
-  adjoint_refactor_every: 1     # extension: with adjoint, factorize K every R calls, refine in between
+  adjoint_refactor_every: 10    # extension: with adjoint, factorize K every R calls, refine in between (1 with forward)

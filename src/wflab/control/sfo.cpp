@@ -64,12 +64,15 @@ SfoConfig read(Settings& s) {
   c.step_yaw_deg = s.get_double("step_yaw_deg", c.step_yaw_deg);
   c.plant_steps_per_update = s.get_int("plant_steps_per_update", c.plant_steps_per_update);
   c.relinearize_every = s.get_int("relinearize_every", c.relinearize_every);
-  c.sensitivity_solve = s.get_choice("sensitivity_solve", "forward", solve_names()) == "adjoint"
-                            ? SensitivitySolve::adjoint
-                            : SensitivitySolve::forward;
+  c.sensitivity_solve =
+      s.get_choice("sensitivity_solve", std::string(to_string(c.sensitivity_solve)), solve_names()) == "adjoint"
+          ? SensitivitySolve::adjoint
+          : SensitivitySolve::forward;
   c.output_jacobian = s.get_choice("output_jacobian", "exact", output_names()) == "simplified"
                           ? model::OutputJacobian::simplified
                           : model::OutputJacobian::exact;
+  // The default R belongs to the adjoint mode; the forward mode factorizes every K.
+  if (c.sensitivity_solve == SensitivitySolve::forward && !s.has("adjoint_refactor_every")) c.adjoint_refactor_every = 1;
   c.adjoint_refactor_every = s.get_int("adjoint_refactor_every", c.adjoint_refactor_every);
   check(c, s);
   return c;

@@ -56,14 +56,18 @@ struct SfoConfig {
   double step_yaw_deg = 10.0;       ///< α_γ of γ_deg ← γ_deg − α_γ ∂J/∂γ_deg [deg²] (>= 0)
   long plant_steps_per_update = 1;  ///< T: one update every T plant steps (>= 1)
   long relinearize_every = 1;       ///< M: fresh S every M updates (>= 1; 1 = the benchmark)
-  SensitivitySolve sensitivity_solve = SensitivitySolve::forward;
+  /// adjoint (the default): one transposed solve for Sᵀ1, all the update needs; forward: the
+  /// whole S (2N solves).
+  SensitivitySolve sensitivity_solve = SensitivitySolve::adjoint;
   model::OutputJacobian output_jacobian = model::OutputJacobian::exact;
   /// Extension (not in controllers.md): with sensitivity_solve = adjoint, factorize K only at
   /// every R-th relinearisation and solve Kᵀλ = Cᵀ1 in between by iterative refinement with the
   /// last factorization, warm-started from the previous λ (model::AdjointRefinement, relative
-  /// residual 1e-12). S stays fresh; only the solver is reused. 1 = a direct solve every time
-  /// (the default, history-free). Must be 1 with forward.
-  long adjoint_refactor_every = 1;
+  /// residual 1e-12). S stays fresh (a new K, B, C, D every update); only the factorization is
+  /// reused. 1 = a direct solve every time (history-free). Default 10: on the paper case the
+  /// update takes 0.2x the forward mode's time and the powers over 3000 s stay within 3e-12 of
+  /// it (docs/performance.md). Must be 1 with forward (read() makes it 1 there unless it is set).
+  long adjoint_refactor_every = 10;
 };
 
 /// The same settings with every yaw quantity in radians: what the update law uses.
@@ -75,9 +79,9 @@ struct SfoCoefficients {
   double step_yaw = 0.0;    ///< α_γ,rad of γ_rad ← γ_rad − α_γ,rad ∂J/∂γ_rad [rad²]
   long plant_steps_per_update = 1;
   long relinearize_every = 1;
-  SensitivitySolve sensitivity_solve = SensitivitySolve::forward;
+  SensitivitySolve sensitivity_solve = SensitivitySolve::adjoint;
   model::OutputJacobian output_jacobian = model::OutputJacobian::exact;
-  long adjoint_refactor_every = 1;
+  long adjoint_refactor_every = 10;
 
   /// μ_γ,rad = μ_γ (180/π)², α_γ,rad = α_γ (π/180)² (controllers.md §0.2); the rest copied.
   [[nodiscard]] static SfoCoefficients from_config(const SfoConfig& config);

@@ -163,6 +163,8 @@ TEST(SteadySensitivity, SimplifiedOutputJacobiansDifferentiateTheSurrogatePower)
 TEST(Sfo, ForwardAndAdjointModesGiveTheSameTrajectory) {
   SfoConfig c;
   c.step_yaw_deg = 300;  // large, so that the yaw moves visibly in 40 steps
+  c.sensitivity_solve = control::SensitivitySolve::forward;
+  c.adjoint_refactor_every = 1;
   Sfo forward(c);
   c.sensitivity_solve = control::SensitivitySolve::adjoint;
   Sfo adjoint(c);
@@ -262,6 +264,8 @@ TEST(Sfo, UpdatesEveryTStepsAndRelinearizesEveryMUpdates) {
   c.plant_steps_per_update = 2;
   c.relinearize_every = 3;
   c.step_yaw_deg = 300;
+  c.sensitivity_solve = control::SensitivitySolve::forward;  // 2N = 6 solves per refresh
+  c.adjoint_refactor_every = 1;
   Sfo sfo(c);
   Start s;
   const auto setup = setup_for(s.applied);
@@ -320,7 +324,7 @@ TEST(Sfo, RegistryBuildsItAndConfigJsonHasEveryField) {
   EXPECT_TRUE(c->needs_flow_estimate());
   const auto j = c->config_json();
   EXPECT_EQ(j.size(), 10u);
-  EXPECT_EQ(j["adjoint_refactor_every"].get<long>(), 1);
+  EXPECT_EQ(j["adjoint_refactor_every"].get<long>(), 10);  // the adjoint mode's default
   EXPECT_EQ(j["p_ref_w"].get<double>(), 18e6);
   EXPECT_EQ(j["mu"].get<double>(), 2.8e-3);
   EXPECT_EQ(j["mu_yaw_per_deg2"].get<double>(), 1.5e-5);
@@ -388,6 +392,7 @@ TEST(Sfo, AdjointRefinementBetweenFactorizationsGivesTheDirectTrajectory) {
   SfoConfig c;
   c.step_yaw_deg = 300;
   c.sensitivity_solve = control::SensitivitySolve::adjoint;
+  c.adjoint_refactor_every = 1;
   Sfo direct(c);
   c.adjoint_refactor_every = 10;
   Sfo refined(c);
@@ -411,7 +416,11 @@ TEST(Sfo, AdjointRefinementBetweenFactorizationsGivesTheDirectTrajectory) {
     }
   }
   const std::string msg = message_of([] {
-    (void)control::make_controller("sfo", settings({{"adjoint_refactor_every", "5"}}));  // forward
+    (void)control::make_controller("sfo", settings({{"sensitivity_solve", "forward"}, {"adjoint_refactor_every", "5"}}));
   });
   EXPECT_NE(msg.find("sfo.adjoint_refactor_every = 5"), std::string::npos) << msg;
+  // The default R = 10 is the adjoint mode's: forward alone takes R = 1 (it factorizes every K).
+  const auto fwd = control::make_controller("sfo", settings({{"sensitivity_solve", "forward"}}))->config_json();
+  EXPECT_EQ(fwd["adjoint_refactor_every"].get<long>(), 1);
+  EXPECT_EQ(control::make_controller("sfo", settings({}))->config_json()["sensitivity_solve"].get<std::string>(), "adjoint");
 }
