@@ -46,6 +46,14 @@ naming the key path, the value and what is allowed, and no Case is made.)")
             return xy;
           },
           "Rotor centres [(x_m, y_m), ...] in turbine order.")
+      .def_property_readonly(
+          "turbine_diameters_m",
+          [](const CaseConfig& c) {
+            std::vector<double> d;
+            for (std::size_t t = 0; t < c.model.turbines.size(); ++t) d.push_back(c.model.diameter_of(t));
+            return d;
+          },
+          "Each turbine's rotor diameter [m] (its own farm.turbines[i].diameter_m, or the case's).")
       .def("__eq__", [](const CaseConfig& a, const CaseConfig& b) { return a == b; })
       .def("__repr__", [](const CaseConfig& c) {
         return "<wflab.Case '" + c.name + "': " + std::to_string(c.model.nx) + " x " + std::to_string(c.model.ny) +

@@ -21,12 +21,22 @@ def test_from_dict_fills_defaults_and_names_the_case():
     assert wflab.Case.from_dict(d, source="mine").name == "mine"
 
 
+def test_a_turbine_of_its_own_size_round_trips_through_the_dict():
+    d = small_case_dict()
+    d["farm"]["turbines"][1]["diameter_m"] = 150.0
+    c = wflab.Case.from_dict(d)
+    assert c.turbine_diameters_m[1] == 150.0
+    assert c.turbine_diameters_m[0] == c.rotor_diameter_m
+    assert wflab.Case.from_dict(c.to_dict()) == c
+
+
 @pytest.mark.parametrize("change, key, value", [
     (lambda d: d["domain"].update(nx="50"), "domain.nx", "50"),
     (lambda d: d["domain"].update(nxx=50), "domain.nxx", ""),
     (lambda d: d["farm"]["turbines"].append({"x_m": 5000.0, "y_m": 700.0}), "farm.turbines[3].x_m", "5000"),
     (lambda d: d["inflow"].update(u_ms=-8.0), "inflow.u_ms", "-8"),
     (lambda d: d["domain"].pop("ny"), "domain.ny", ""),
+    (lambda d: d["farm"]["turbines"][0].update(power_scale=0), "farm.turbines[0].power_scale", "0"),
 ])
 def test_bad_dicts_are_config_errors_naming_key_and_value(change, key, value):
     d = small_case_dict()
