@@ -6,6 +6,7 @@
 // differences in test_linearization.cpp (Rotors/LinearizationFd.*/OwnRotors).
 #include <gtest/gtest.h>
 
+#include "../support/paper_case.hpp"
 #include "../support/small_cases.hpp"
 #include "wflab/io/case_config.hpp"
 #include "wflab/model/layout.hpp"
@@ -15,19 +16,13 @@
 using namespace wflab;
 
 namespace {
-solver::SolverOptions klu() {
-  solver::SolverOptions o;
-  o.linear_solver = solver::LinearSolverKind::klu;
-  return o;
-}
-
 struct Result {
   model::FlowState state;
   model::TurbineOutputs out;
 };
 
 Result run(const model::ModelParams& p, int steps, const model::TurbineCommands& q) {
-  model::WindFarmModel m(p, klu());
+  model::WindFarmModel m(p, test_support::solver_options(solver::LinearSolverKind::klu));
   Result r{m.initial_state(), {}};
   for (int k = 0; k < steps; ++k) r.out = m.step(r.state, q);
   return r;
