@@ -3,13 +3,16 @@
 // the plan, one after another (never concurrently, so the per-update times are clean), each from
 // that checkpoint; then OUT/results.json and OUT/results.md from the runs' summary.json files.
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <system_error>
 #include <vector>
 
 #include "bench_report.hpp"
@@ -149,7 +152,10 @@ std::vector<std::string> split_csv(const std::string& line) {
   }
 }
 
-/// A named column of a CSV file with a header row (empty if the file or the column is missing).
+/// A named column of a CSV file wflab wrote, with a header row (empty if the file or the column
+/// is missing: a failed run keeps no timeseries, an older run lacks a signal).
+/// @throws IoError (read back) if a row lacks the column or a cell is not a number (empty,
+///         truncated, text): the file was damaged after it was written.
 std::vector<double> read_column(const fs::path& csv, const std::string& name) {
   std::ifstream in(csv);
   std::string line;
@@ -159,11 +165,35 @@ std::vector<double> read_column(const fs::path& csv, const std::string& name) {
   const auto it = std::find(header.begin(), header.end(), name);
   if (it == header.end()) return v;
   const auto col = static_cast<std::size_t>(it - header.begin());
-  while (std::getline(in, line)) {
+  for (long row = 1; std::getline(in, line); ++row) {
     const auto f = split_csv(line);
-    if (col < f.size()) v.push_back(std::stod(f[col]));
+    const auto where = [&] { return "row " + std::to_string(row) + ", column " + name + ": "; };
+    if (col >= f.size())
+      throw IoError(csv.string(),
+                    where() + "missing (" + std::to_string(f.size()) + " of " + std::to_string(header.size()) + " cells)",
+                    IoError::Operation::read_back);
+    const std::string& cell = f[col];
+    double x = NAN;
+    const auto [end, ec] = std::from_chars(cell.data(), cell.data() + cell.size(), x);
+    if (cell.empty() || ec != std::errc{} || end != cell.data() + cell.size())
+      throw IoError(csv.string(), where() + (cell.empty() ? "empty cell" : "'" + cell + "' is not a number"),
+                    IoError::Operation::read_back);
+    v.push_back(x);
   }
   return v;
+}
+
+/// summary.json of a run folder, parsed.
+/// @throws IoError (read back) if it is missing or not valid JSON.
+json read_summary(const fs::path& dir) {
+  const fs::path path = dir / "summary.json";
+  std::ifstream in(path);
+  if (!in) throw IoError(path.string(), "missing or unreadable", IoError::Operation::read_back);
+  try {
+    return json::parse(in);
+  } catch (const json::exception& e) {
+    throw IoError(path.string(), std::string("not valid JSON (") + e.what() + ")", IoError::Operation::read_back);
+  }
 }
 
 /// Per-update times of the steps a failed run kept (failed_run_steps_before_failure.csv): how fast
@@ -216,35 +246,64 @@ json study_metrics(const fs::path& csv, double p_greedy_w, double dt, std::size_
 json value_or_null(const json& j, const char* key) { return j.is_object() && j.contains(key) ? j[key] : json(); }
 
 /// The results.json record of a finished run, from its summary.json.
+/// @throws IoError (read back) if summary.json is missing, malformed or lacks a section.
 json run_record(const BenchRun& run, double duration_s, const fs::path& dir, double wall_s) {
-  const json s = json::parse(std::ifstream(dir / "summary.json"));
-  const json& m = s["metrics"];
-  const json& b = s["bounds"];
+  const json s = read_summary(dir);
+  const auto section = [&](const char* key) -> const json& {
+    if (!s.is_object() || !s.contains(key) || !s[key].is_object())
+      throw IoError((dir / "summary.json").string(), std::string("not a run summary: no section '") + key + "'",
+                    IoError::Operation::read_back);
+    return s[key];
+  };
+  const json& m = section("metrics");
+  const json& b = section("bounds");
+  const json& run_s = section("run");
+  const json& controller = section("controller");
+  const json& timing = section("timing");
+  const json& final_s = section("final");
   json r = {{"label", run.label},
             {"controller", run.controller},
             {"changes", run.changes},
             {"overrides", run.set},
             {"paper_method", run.paper_method.empty() ? json() : json(run.paper_method)},
             {"duration_s", duration_s},
-            {"steps", s["run"]["steps"]},
+            {"steps", value_or_null(run_s, "steps")},
             {"status", "ok"},
             {"error", nullptr},
             {"dir", dir.filename().string()},
             {"wall_s", wall_s},
-            {"threads", s["controller"]["threads"]},
-            {"estimator", s["controller"]["estimator"]},
-            {"plant_step_s_median", s["timing"]["median_step_s"]},
-            {"steps_at_bound_ct", b["steps_at_bound_ct"]},
-            {"steps_at_bound_yaw", b["steps_at_bound_yaw"]},
-            {"violations_ct", b["violations_ct"]},
-            {"violations_yaw", b["violations_yaw"]},
-            {"max_abs_yaw_deg", b["max_abs_yaw_deg"]},
-            {"P_last_step_W", s["final"]["P_total_W"]}};
+            {"threads", value_or_null(controller, "threads")},
+            {"estimator", value_or_null(controller, "estimator")},
+            {"plant_step_s_median", value_or_null(timing, "median_step_s")},
+            {"steps_at_bound_ct", value_or_null(b, "steps_at_bound_ct")},
+            {"steps_at_bound_yaw", value_or_null(b, "steps_at_bound_yaw")},
+            {"violations_ct", value_or_null(b, "violations_ct")},
+            {"violations_yaw", value_or_null(b, "violations_yaw")},
+            {"max_abs_yaw_deg", value_or_null(b, "max_abs_yaw_deg")},
+            {"P_last_step_W", value_or_null(final_s, "P_total_W")}};
   for (const char* key : {"gain_pct", "gain_last_step_pct", "gain_pct_other_windows", "final_window_steps", "P_final_W",
                           "P_greedy_W", "update_s_median", "update_s_mean", "update_s_max", "settle_s",
                           "cumulative_update_s_to_settle", "settling", "R_max", "R_final"})
     r[key] = value_or_null(m, key);
   return r;
+}
+
+/// Fault injection for the tests (hidden option --debug-damage LABEL=WHAT): damages a finished
+/// run's output the way a disk or another process could, before the bench reads it back.
+/// "summary": summary.json cut to half its length; "timeseries": the P_total_W cell of the first
+/// row of timeseries.csv emptied.
+void damage_run_output(const fs::path& dir, const std::string& what) {
+  const fs::path file = dir / (what == "summary" ? "summary.json" : "timeseries.csv");
+  std::ifstream in(file, std::ios::binary);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (what == "summary") {
+    text.resize(text.size() / 2);
+  } else {
+    const auto row = text.find('\n') + 1;         // the first data row
+    const auto a = text.find(',', row) + 1;        // P_total_W, the second column
+    text.erase(a, text.find(',', a) - a);
+  }
+  std::ofstream(file, std::ios::binary | std::ios::trunc) << text;
 }
 
 void print_line(bool quiet, const char* format, auto... args) {
@@ -313,6 +372,13 @@ int bench_command(const BenchOptions& o) {
     for (std::size_t i = 0; i < selected.size(); ++i)
       if (selected[i].label == label) durations[i] = seconds;
   }
+  for (const auto& d : o.debug_damage) {
+    const auto eq = d.find('=');
+    const std::string label = d.substr(0, eq);
+    const bool ran = std::any_of(selected.begin(), selected.end(), [&](const BenchRun& r) { return r.label == label; });
+    if (eq == std::string::npos || !ran || (d.substr(eq + 1) != "summary" && d.substr(eq + 1) != "timeseries"))
+      issues.push_back({"--debug-damage", d, "LABEL=summary or LABEL=timeseries, LABEL one of the runs that run"});
+  }
   for (const auto& r : selected) {  // the controllers' settings, as run_command() will build them
     try {
       control::Settings settings(r.controller);
@@ -328,7 +394,7 @@ int bench_command(const BenchOptions& o) {
   std::error_code ec;
   fs::create_directories(out, ec);
   if (ec || !fs::is_directory(out))
-    throw ConfigError("--out", o.out_dir, "a folder that exists or can be created (" + ec.message() + ")");
+    throw IoError(o.out_dir, "the output folder cannot be created (" + (ec ? ec.message() : std::string("not a folder")) + ")");
 
   const BuildInfo b = build_info();
   json results = {
@@ -366,11 +432,19 @@ int bench_command(const BenchOptions& o) {
     run_command(r);
     const double wall_s = w.seconds();
     const auto p = read_column(spin_dir / "timeseries.csv", "P_total_W");
+    if (p.empty())
+      throw IoError((spin_dir / "timeseries.csv").string(), "no P_total_W column or no rows", IoError::Operation::read_back);
     const double p_end = p.back();
     const double p_before = p[p.size() > 100 ? p.size() - 101 : 0];
-    const json spin_summary = json::parse(std::ifstream(spin_dir / "summary.json"));
+    const json spin_summary = read_summary(spin_dir);
+    const json end_time = spin_summary.is_object() && spin_summary.contains("run") && spin_summary["run"].is_object()
+                              ? value_or_null(spin_summary["run"], "end_time_s")
+                              : json();
+    if (!end_time.is_number())
+      throw IoError((spin_dir / "summary.json").string(), "not a run summary: no run.end_time_s",
+                    IoError::Operation::read_back);
     results["spinup"] = {{"dir", "spinup"},
-                         {"end_time_s", spin_summary["run"]["end_time_s"]},
+                         {"end_time_s", end_time},
                          {"checkpoint", "spinup/state.ckp"},
                          {"duration_s", o.spinup_s},
                          {"P_total_W", p_end},
@@ -383,8 +457,10 @@ int bench_command(const BenchOptions& o) {
   const double p_greedy = results["spinup"]["P_total_W"].get<double>();
   const std::size_t n_turbines = config.model.turbines.size();
 
-  // (b) the runs, each from the spin-up's state.
+  // (b) the runs, each from the spin-up's state. A run that fails (numerically, or its output
+  // cannot be written or read back) is a failed row with its error; the others still run.
   bool any_failed = false;
+  bool any_io_failed = false;
   for (std::size_t i = 0; i < selected.size(); ++i) {
     const BenchRun& run = selected[i];
     const fs::path dir = out / run.label;
@@ -402,8 +478,32 @@ int bench_command(const BenchOptions& o) {
     if (run.label == "sfo") r.snapshot_every = std::max(1L, std::lround(durations[i] / dt / 200.0));
     if (run.label == "ampc_rti" || run.label == "ampc_rti_spec_delta") r.snapshot_every = std::max(1L, std::lround(durations[i] / dt / 50.0));  // its flow (Fig. 6)
     const Stopwatch w;
+    // The row of a run that failed: what it kept for diagnosis, no results.
+    const auto failed_row = [&](const std::string& kind, const std::string& error, json failed_at_s) {
+      any_failed = true;
+      print_line(o.quiet, "[%zu/%zu] %s FAILED after %.1f s: %s\n", i + 2, total, run.label.c_str(), w.seconds(), error.c_str());
+      json left = json::array();
+      if (fs::is_directory(dir))
+        for (const auto& f : fs::directory_iterator(dir)) left.push_back(f.path().filename().string());
+      return json{{"label", run.label},
+                  {"controller", run.controller},
+                  {"changes", run.changes},
+                  {"overrides", run.set},
+                  {"paper_method", run.paper_method.empty() ? json() : json(run.paper_method)},
+                  {"duration_s", durations[i]},
+                  {"status", "failed"},
+                  {"error_kind", kind},
+                  {"error", error},
+                  {"failed_at_s", std::move(failed_at_s)},
+                  {"dir", run.label},
+                  {"files_left", left},
+                  {"before_failure", nullptr},
+                  {"wall_s", w.seconds()}};
+    };
     try {
       run_command(r);
+      for (const auto& d : o.debug_damage)
+        if (d.substr(0, d.find('=')) == run.label) damage_run_output(dir, d.substr(d.find('=') + 1));
       json rec = run_record(run, durations[i], dir, w.seconds());
       if (!run.group.empty()) rec["study"] = study_metrics(dir / "timeseries.csv", p_greedy, dt, n_turbines);
       print_line(o.quiet, "[%zu/%zu] %s done in %.1f s: gain %+.3f %%, update mean %.3g s\n", i + 2, total,
@@ -411,27 +511,18 @@ int bench_command(const BenchOptions& o) {
                  rec["update_s_mean"].is_number() ? rec["update_s_mean"].get<double>() : NAN);
       results["runs"].push_back(std::move(rec));
     } catch (const NumericalError& e) {
-      any_failed = true;
-      print_line(o.quiet, "[%zu/%zu] %s FAILED after %.1f s: %s\n", i + 2, total, run.label.c_str(), w.seconds(), e.what());
-      json left = json::array();  // whatever the failed run kept for diagnosis (no results)
-      if (fs::is_directory(dir))
-        for (const auto& f : fs::directory_iterator(dir)) left.push_back(f.path().filename().string());
-      results["runs"].push_back({{"label", run.label},
-                                 {"controller", run.controller},
-                                 {"changes", run.changes},
-                                 {"overrides", run.set},
-                                 {"paper_method", run.paper_method.empty() ? json() : json(run.paper_method)},
-                                 {"duration_s", durations[i]},
-                                 {"status", "failed"},
-                                 {"error", e.what()},
-                                 {"failed_at_s", e.time_s() - results["spinup"]["end_time_s"].get<double>()},
-                                 {"dir", run.label},
-                                 {"files_left", left},
-                                 {"before_failure", before_failure(dir, dt)},
-                                 {"wall_s", w.seconds()}});
-      if (!run.group.empty())
-        results["runs"].back()["study"] =
-            study_metrics(dir / "failed_run_steps_before_failure.csv", p_greedy, dt, n_turbines);
+      json row = failed_row("numerical", e.what(), e.time_s() - results["spinup"]["end_time_s"].get<double>());
+      try {  // the steps the failed run kept, if they can be read
+        row["before_failure"] = before_failure(dir, dt);
+        if (!run.group.empty())
+          row["study"] = study_metrics(dir / "failed_run_steps_before_failure.csv", p_greedy, dt, n_turbines);
+      } catch (const IoError& kept) {
+        row["error"] = row["error"].get<std::string>() + "; its kept steps cannot be read: " + kept.what();
+      }
+      results["runs"].push_back(std::move(row));
+    } catch (const IoError& e) {
+      any_io_failed = true;
+      results["runs"].push_back(failed_row("io", e.what(), nullptr));
     }
     write_results();
   }
@@ -440,7 +531,8 @@ int bench_command(const BenchOptions& o) {
   write_results();
   print_line(o.quiet, "wflab bench: %zu runs in %.1f s%s -> %s\n", selected.size(), wall.seconds(),
              any_failed ? " (some FAILED, see results.md)" : "", (out / "results.md").c_str());
-  return any_failed ? 3 : 0;
+  // An I/O failure is not a result (make bench-ampc-study accepts 3, a diverged run): it wins.
+  return any_io_failed ? 4 : any_failed ? 3 : 0;
 }
 
 }  // namespace wflab::cli

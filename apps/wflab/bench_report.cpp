@@ -336,8 +336,10 @@ std::string render_results_markdown(const json& res) {
     if (r.value("status", "") == "ok") continue;
     if (!header) md << "\n## Failed runs\n\n";
     header = true;
-    md << "- " << r.value("label", "") << ", at t = " << fixed(number(r, "failed_at_s"), 0)
-       << " s of the run (time since the end of the spin-up): " << r.value("error", "");
+    md << "- " << r.value("label", "");
+    if (have(number(r, "failed_at_s")))
+      md << ", at t = " << fixed(number(r, "failed_at_s"), 0) << " s of the run (time since the end of the spin-up)";
+    md << ": " << r.value("error", "");
     if (r.contains("files_left") && !r["files_left"].empty()) {
       md << " (left in " << r.value("dir", "") << "/:";
       for (const auto& f : r["files_left"]) md << " " << f.get<std::string>();

@@ -40,13 +40,17 @@ struct BenchOptions {
   std::vector<std::string> durations;  // "label=seconds" overrides, after the scale
   std::optional<std::string> scenario; // --scenario NAME: the controllers through a wind scenario
   bool quiet = false;
+  std::vector<std::string> debug_damage;  // hidden, for tests: LABEL=summary|timeseries (damage_run_output)
 };
 
 /// Spin-up, then every selected run one after another through run_command(); writes
-/// OUT/results.json and OUT/results.md. Returns 0, or 3 if a run failed numerically (recorded
-/// in the results; the other runs still run).
+/// OUT/results.json and OUT/results.md. A run that fails numerically, or whose output cannot be
+/// written or read back (a malformed summary.json, an empty CSV cell), is a failed row with its
+/// error (`error_kind` numerical or io); the other runs still run. Returns 0; 3 if a run failed
+/// numerically; 4 if a run's output could not be written or read back (4 wins over 3).
 /// @throws ConfigError for a bad option (before anything runs or is written)
 /// @throws NumericalError if the spin-up fails (no run can start without it)
+/// @throws IoError if OUT, the spin-up's output or results.json cannot be written or read back
 int bench_command(const BenchOptions& options);
 /// `wflab bench --scenario NAME` (apps/wflab/scenario_bench.cpp): greedy, SFO, ESC, AMPC-RTI through
 /// cases/scenarios/NAME.yaml (next to the case file's folder) or a scenario file path.

@@ -66,6 +66,9 @@ int main(int argc, char** argv) {
                         "Run greedy, sfo, esc and ampc_rti through a wind scenario instead: NAME of cases/scenarios/NAME.yaml "
                         "(next to the case's folder) or a file; writes OUT/scenario_results.{json,md}");
   bench_cmd->add_flag("--quiet", bench.quiet, "No progress on stderr");
+  // Fault injection for the tests (docs/testing.md), not shown by --help.
+  bench_cmd->add_option("--debug-damage", bench.debug_damage, "LABEL=summary|timeseries: damage a run's output")
+      ->group("");
 
   cli::PlotOptions plot;
   auto* plot_cmd = app.add_subcommand("plot", "Figures of a run folder or of a bench folder (python/wflab/plots.py, matplotlib)");

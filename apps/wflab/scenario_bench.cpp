@@ -80,6 +80,7 @@ int scenario_bench_command(const BenchOptions& o) {
   const double dt = config.model.dt;
   std::vector<ConfigIssue> issues;
   if (config.model.turbines.empty()) issues.push_back({"--case", o.case_file, "a case with at least one turbine"});
+  for (const auto& d : o.debug_damage) issues.push_back({"--debug-damage", d, "only without --scenario"});
   if (!config.model.inflow_schedule.empty())
     issues.push_back({"--case", o.case_file, "a case with a constant inflow (the scenario brings the schedule)"});
   long spin_steps = 0, steps = 0;

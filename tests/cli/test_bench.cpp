@@ -261,3 +261,42 @@ TEST_F(Bench, TheDefaultBenchHasNoStudyRuns) {
   ASSERT_FALSE(res["runs"].empty());
   for (const auto& run : res["runs"]) EXPECT_EQ(run["label"].get<std::string>().rfind("ampc_study", 0), std::string::npos) << run["label"];
 }
+
+TEST_F(Bench, ARunWhoseOutputCannotBeReadBackIsAFailedRowAndTheOtherRunsGoOn) {
+  // --debug-damage (hidden, fault injection): greedy's summary.json cut in half, the study run's
+  // timeseries.csv with an empty cell; sfo between them must still run and be recorded.
+  const Result r = run_cli(bench_args() +
+                           " --spinup 30 --only greedy,sfo,ampc_study_sfo --duration greedy=10 --duration sfo=5"
+                           " --duration ampc_study_sfo=5 --debug-damage greedy=summary --debug-damage ampc_study_sfo=timeseries");
+  EXPECT_EQ(r.code, 4) << "an unreadable run record is an I/O failure\n" << r.output;
+  const json res = json::parse(std::ifstream(out() / "results.json"));
+  EXPECT_TRUE(res["bench"]["complete"].get<bool>());
+  ASSERT_EQ(res["runs"].size(), 3u);
+  const json& greedy = res["runs"][0];
+  EXPECT_EQ(greedy["status"], "failed");
+  EXPECT_EQ(greedy["error_kind"], "io");
+  const std::string ge = greedy["error"].get<std::string>();
+  EXPECT_NE(ge.find("greedy/summary.json"), std::string::npos) << ge;
+  EXPECT_NE(ge.find("not valid JSON"), std::string::npos) << ge;
+  const json& sfo = res["runs"][1];
+  EXPECT_EQ(sfo["label"], "sfo");
+  EXPECT_EQ(sfo["status"], "ok");
+  expect_finite_number(sfo["gain_pct"], "sfo gain_pct");
+  const json& study = res["runs"][2];
+  EXPECT_EQ(study["status"], "failed");
+  EXPECT_EQ(study["error_kind"], "io");
+  const std::string se = study["error"].get<std::string>();
+  for (const char* f : {"ampc_study_sfo/timeseries.csv", "row 1", "P_total_W", "empty cell"})
+    EXPECT_NE(se.find(f), std::string::npos) << "missing '" << f << "' in " << se;
+  std::ifstream md_in(out() / "results.md");
+  std::stringstream md;
+  md << md_in.rdbuf();
+  EXPECT_NE(md.str().find("## Failed runs"), std::string::npos);
+  EXPECT_NE(md.str().find("- greedy: cannot read back"), std::string::npos) << md.str();
+  EXPECT_NE(md.str().find("- ampc_study_sfo: cannot read back"), std::string::npos) << md.str();
+  EXPECT_EQ(md.str().find("nan"), std::string::npos);
+
+  fs::remove_all(out());
+  expect_bad_option("--only sfo --debug-damage esc=summary", {"--debug-damage", "esc=summary"});
+  expect_bad_option("--only sfo --debug-damage sfo=fields", {"--debug-damage", "sfo=fields"});
+}

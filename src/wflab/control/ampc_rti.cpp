@@ -354,8 +354,10 @@ void AmpcRti::optimise(const model::FlowState& x0, const model::TurbineCommands&
     };
     if (config_.step_rule == "fixed") {
       const auto [a_ct, a_yaw] = alphas(config_.fixed_step_ct, config_.fixed_step_yaw_deg);
+      // No trial is simulated: the plan is applied as the step makes it, so there is no accepted
+      // trial and no predicted power of it to report (NaN = not computed).
       trial_sequence(a_ct, a_yaw, accepted);
-      stats_.accepted_trial = 1;
+      accepted_power = std::numeric_limits<double>::quiet_NaN();
     } else {
       if (first_) {
         std::tie(alpha_ct0_, alpha_yaw0_) = alphas(config_.init_step_ct, config_.init_step_yaw_deg);

@@ -69,9 +69,10 @@ struct AmpcRtiStats {
   long forward_simulations = 0;
   long trials = 0;            ///< L
   long linear_solves = 0;
-  long accepted_trial = 0;    ///< m of the accepted sequence, 0 = no change
+  long accepted_trial = 0;    ///< m of the accepted trial; 0 = none (no change, or step_rule fixed: no trial)
   double horizon_power = 0;   ///< 𝒥_0 of the shifted sequence [W·step]
-  double accepted_power = 0;  ///< 𝒥 of the accepted sequence
+  /// 𝒥 of the accepted sequence [W·step]; NaN with step_rule fixed (the plan is applied unsimulated)
+  double accepted_power = 0;
   double forward_s = 0, adjoint_s = 0, line_search_s = 0;
   long krylov_forward = 0, krylov_adjoint = 0;  ///< Krylov iterations of the base prediction / adjoint
   long krylov_trials = 0;     ///< Krylov iterations of all line-search trials

@@ -41,8 +41,11 @@ std::string numerical_message(long step, double time_s, const std::string& where
 }
 }  // namespace
 
-IoError::IoError(std::string path, std::string reason)
-    : std::runtime_error("cannot write '" + path + "': " + reason), path_(std::move(path)), reason_(std::move(reason)) {}
+IoError::IoError(std::string path, std::string reason, Operation op)
+    : std::runtime_error((op == Operation::write ? "cannot write '" : "cannot read back '") + path + "': " + reason),
+      path_(std::move(path)),
+      reason_(std::move(reason)),
+      op_(op) {}
 
 NumericalError::NumericalError(long step, double time_s, std::string where, std::string detail)
     : std::runtime_error(numerical_message(step, time_s, where, detail)),

@@ -47,18 +47,24 @@ class NumericalError : public std::runtime_error {
   std::string detail_;
 };
 
-/// An output that cannot be written: a folder that cannot be created, a full disk, no permission.
-/// CLI exit code 4. Bad *input* files (missing, unreadable, malformed) are ConfigErrors.
+/// An output that cannot be written (a folder that cannot be created, a full disk, no
+/// permission), or one wflab wrote that cannot be read back (damaged after it was written: a
+/// malformed summary.json, an empty CSV cell). CLI exit code 4. Bad *input* files (missing,
+/// unreadable, malformed) are ConfigErrors.
 class IoError : public std::runtime_error {
  public:
+  /// What failed on the path.
+  enum class Operation { write, read_back };
   /// @param path the file or folder, @param reason what failed and the system's message.
-  IoError(std::string path, std::string reason);
+  IoError(std::string path, std::string reason, Operation op = Operation::write);
   [[nodiscard]] const std::string& path() const noexcept { return path_; }
   [[nodiscard]] const std::string& reason() const noexcept { return reason_; }
+  [[nodiscard]] Operation operation() const noexcept { return op_; }
 
  private:
   std::string path_;
   std::string reason_;
+  Operation op_;
 };
 
 }  // namespace wflab

@@ -2,6 +2,8 @@
 // the power from a greedy steady state within the horizon, strict configuration.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "wflab/control/ampc_rti.hpp"
 #include "wflab/control/registry.hpp"
 #include "wflab/harness/closed_loop.hpp"
@@ -474,4 +476,31 @@ TEST(AmpcRti, TerminalRewardAddsTheSteadySensitivityAtThePredictedTerminalStateT
       EXPECT_NEAR(a.sequence()[static_cast<std::size_t>(j)].ct_prime[t] - 1.8, 0.05 / gmax * g[j][t], 1e-7 * 0.05)
           << "j " << j << " turbine " << t;
   EXPECT_THROW((void)ampc({{"terminal_weight", "-1"}}), ConfigError);
+}
+
+TEST(AmpcRti, FixedStepRuleReportsNoTrialAndNoPowerOfTheUnsimulatedPlan) {
+  // step_rule fixed takes one projected step without simulating it: the only prediction of the
+  // call is the base, so no accepted trial and no accepted power may be reported for the step.
+  const auto p = test_support::tiny_two_turbine_case();
+  model::WindFarmModel plant(p, {});
+  const auto state = tiny_greedy_state(plant);
+  const auto setup = setup_for(p);
+  auto c = ampc({{"horizon_steps", "10"}, {"control_horizon_steps", "10"}, {"step_rule", "fixed"}, {"threads", "1"}});
+  auto& a = dynamic_cast<control::AmpcRti&>(*c);
+  c->reset(setup);
+  const auto before = a.sequence();
+  update_once(*c, plant, state, setup.initial_commands);
+  ASSERT_GT(max_abs_diff(before, a.sequence()), 1e-3) << "the test needs a step that changes the plan";
+  const auto& s = a.last_stats();
+  EXPECT_EQ(s.forward_simulations, 1);
+  EXPECT_EQ(s.trials, 0);
+  EXPECT_EQ(s.accepted_trial, 0);
+  EXPECT_TRUE(std::isfinite(s.horizon_power));
+  EXPECT_TRUE(std::isnan(s.accepted_power)) << "reported " << s.accepted_power << " for a plan never simulated";
+  std::vector<double> sig(c->signal_names().size());
+  c->signals(sig);
+  const auto names = c->signal_names();
+  const auto col = [&](const std::string& n) { return sig[static_cast<std::size_t>(std::find(names.begin(), names.end(), n) - names.begin())]; };
+  EXPECT_TRUE(std::isnan(col("accepted_power_Wstep")));
+  EXPECT_EQ(col("accepted_trial"), 0.0);
 }
