@@ -31,10 +31,10 @@ EscRun esc_run() {
   EscRun r;
   {
     const auto params = test_support::paper_params();
+    const auto& spin = test_support::greedy_spin_up();  // X_spin, the shared fixture
     model::WindFarmModel plant(params, test_support::solver_options(solver::LinearSolverKind::gmres));
-    auto state = plant.initial_state();
-    const auto greedy = model::TurbineCommands::uniform(kN, 2.0, 0.0);
-    for (int k = 0; k < 6000; ++k) plant.step(state, greedy);
+    auto state = spin.state;
+    const auto& greedy = spin.greedy;
     r.greedy_power_w = plant.outputs(state, greedy).total_power();
 
     control::Esc esc(r.config);

@@ -4,9 +4,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 
 #include "../support/paper_case.hpp"
+#include "wflab/model/discretization.hpp"
 #include "wflab/model/wind_farm_model.hpp"
 #include "../support/small_cases.hpp"
 
@@ -37,23 +39,36 @@ TEST(FlowPhysics, FreeStreamIsPreservedWithoutTurbines) {
   }
 }
 
-TEST(FlowPhysics, ContinuityRowsHoldToSolverPrecisionEveryStep) {
-  // Each continuity row of E X = rhs is a discrete mass balance of a pressure cell.
+TEST(FlowPhysics, MassIsConservedInEveryInteriorCellFromTheFaceFluxesEveryStep) {
+  // The mass balance of each interior pressure cell (I, J), 2 <= I <= Nx-2, 3 <= J <= Ny-2,
+  // computed from the u and v fields and the grid spacings alone (not through the Discretization
+  // under test): inflow minus outflow through its four faces, u on the x-faces (Δy each) and v on
+  // the y-faces (Δx each), is zero. The lateral fluxes carry WFSim's weight 2 (spec §2.9, the
+  // paper's E); the edge cells, where the scheme drops a face (J = 2, Ny-1, I = Nx-1), are left out.
   auto p = test_support::paper_params();
   model::WindFarmModel m(p, test_support::solver_options(LinearSolverKind::gmres));
-  model::Discretization disc(m.grid(), p, m.rotors());  // an independent assembly of E
   auto s = m.initial_state();
   const auto cmd = model::TurbineCommands::uniform(9, 2.0, 0.0);
   const auto& g = m.grid();
+  const int nx = g.nx(), ny = g.ny();
+  const auto at = [&](const std::vector<double>& f, int i, int j) {
+    return f[static_cast<std::size_t>((i - 1) * ny + (j - 1))];
+  };
+  const double scale = g.dy() * p.u_inf;  // a typical face flux [m^2/s]
   for (int k = 1; k <= 300; ++k) {
-    const auto before = s;
     m.step(s, cmd);
     if (k == 1) continue;  // relaxation mixes in the uniform start
-    // Rebuild E at the start of step k: the continuity block and its rhs do not depend on X.
-    disc.assemble(before.u, before.v, before.u, before.v, true, cmd);
-    const Eigen::VectorXd r = disc.matrix() * s.x - disc.rhs();
-    const double scale = g.dy() * p.u_inf;  // a typical face flux [m^2/s]
-    EXPECT_LT(r.tail(g.np()).cwiseAbs().maxCoeff(), 1e-9 * scale) << "step " << k;
+    double worst = 0;
+    for (int i = 2; i <= nx - 2; ++i)
+      for (int j = 3; j <= ny - 2; ++j) {
+        const double net_in = g.dy() * (at(s.u, i, j) - at(s.u, i + 1, j)) + 2.0 * g.dx() * (at(s.v, i, j) - at(s.v, i, j + 1));
+        worst = std::max(worst, std::abs(net_in));
+      }
+    EXPECT_LT(worst, 1e-9 * scale) << "step " << k;
+    // The flow is not trivially uniform: the check has something to conserve.
+    if (k == 300) {
+      EXPECT_GT(*std::max_element(s.v.begin(), s.v.end()), 1e-3 * p.u_inf);
+    }
   }
 }
 
@@ -128,16 +143,38 @@ TEST(FlowPhysics, TwoRunsAreBitIdentical) {
   }
 }
 
-TEST(FlowPhysics, SteadyFirstStepConvergesWithPicardIterations) {
-  // start_uniform = false: the first step is a steady (tau = inf) Picard solve (spec §5.2).
+TEST(FlowPhysics, SteadyFirstStepStopsAfterTwoPicardIterationsWithALowerResidual) {
+  // start_uniform = false: the first step is a steady (tau = inf) Picard loop (spec §5.2) that
+  // stops when the change ε stops falling. ε is measured on the relaxed update α (X* − X) with
+  // α = 1 − 0.9^it growing (0.1, 0.19, ...), so the second change is larger than the first and the
+  // loop stops after two iterations whatever max_it_steady allows: it does not converge. What it
+  // does, measured from outside the loop with the residual of the steady equations E(X) X − b(X)
+  // rebuilt at the step's result (no time term): the second iteration lowers the residual, and
+  // more allowed iterations change nothing.
   auto p = test_support::small_two_turbine_case();
   p.start_uniform = false;
-  model::WindFarmModel m(p, test_support::solver_options(LinearSolverKind::klu));
-  auto s = m.initial_state();
   const auto cmd = model::TurbineCommands::uniform(2, 2.0, 0.0);
-  m.step(s, cmd);
-  for (double x : s.u) EXPECT_TRUE(std::isfinite(x));
-  // The wake is already there after one step: the downstream rotor sees less than u_inf.
-  const auto out = m.outputs(s, cmd);
-  EXPECT_LT(out.rotor_u[1], 0.95 * p.u_inf);
+  std::vector<double> residual;
+  std::vector<Eigen::VectorXd> x;
+  for (int max_it : {1, 2, 50}) {
+    auto o = test_support::solver_options(LinearSolverKind::klu);
+    o.max_it_steady = max_it;
+    model::WindFarmModel m(p, o);
+    auto s = m.initial_state();
+    m.step(s, cmd);
+    for (double u : s.u) ASSERT_TRUE(std::isfinite(u));
+    model::Discretization d(m.grid(), p, m.rotors());
+    d.assemble(s.u, s.v, s.u, s.v, false, cmd);
+    const Eigen::VectorXd r = d.matrix() * s.x - d.rhs();
+    const int n_mom = m.grid().nu() + m.grid().nv();
+    residual.push_back(r.head(n_mom).norm() / d.rhs().head(n_mom).norm());
+    x.push_back(s.x);
+    // The wake is already there after one step: the downstream rotor sees less than u_inf.
+    if (max_it == 2) {
+      EXPECT_LT(m.outputs(s, cmd).rotor_u[1], 0.95 * p.u_inf);
+    }
+  }
+  EXPECT_LT(residual[1], 0.6 * residual[0]) << "the second iteration must reduce the steady residual";
+  EXPECT_TRUE(x[2] == x[1]) << "the loop must stop after two iterations (max_it_steady 50 = 2)";
+  EXPECT_FALSE(x[1] == x[0]);
 }

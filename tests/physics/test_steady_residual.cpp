@@ -14,21 +14,8 @@
 using namespace wflab;
 
 namespace {
-struct SteadyCase {
-  SteadyCase()
-      : model(test_support::paper_params(), test_support::solver_options(solver::LinearSolverKind::gmres)),
-        greedy(model::TurbineCommands::uniform(9, 2.0, 0.0)),
-        state(model.initial_state()) {
-    for (int k = 0; k < 6000; ++k) model.step(state, greedy);
-  }
-  model::WindFarmModel model;
-  model::TurbineCommands greedy;
-  model::FlowState state;
-};
-const SteadyCase& steady() {
-  static const SteadyCase c;
-  return c;
-}
+// The shared fixture: the paper layout and its 6000-step greedy spin-up (gmres), made once.
+const test_support::GreedySpinUp& steady() { return test_support::greedy_spin_up(); }
 
 // F_ss(X, q) = E X − (A X + b) with E and b built from the fields of `fields`; also ‖A X + b‖.
 struct Residual {

@@ -504,3 +504,39 @@ TEST(AmpcRti, FixedStepRuleReportsNoTrialAndNoPowerOfTheUnsimulatedPlan) {
   EXPECT_TRUE(std::isnan(col("accepted_power_Wstep")));
   EXPECT_EQ(col("accepted_trial"), 0.0);
 }
+
+TEST(AmpcRti, AcceptedPlanIsNotBelowTheBaseWhenBothAreResimulatedByAFreshPredictor) {
+  // Independent of what the controller logs: at each call, the shifted plan it started from (the
+  // base) and the plan it accepted are both predicted by a new HorizonPredictor from the same
+  // state, without warm starts; the accepted one's 𝒥 must not be lower.
+  const auto p = test_support::tiny_two_turbine_case();
+  model::WindFarmModel plant(p, {});
+  auto state = tiny_greedy_state(plant);
+  const long np = 25;
+  auto c = ampc({{"horizon_steps", std::to_string(np)}, {"control_horizon_steps", std::to_string(np)}});
+  auto& a = dynamic_cast<control::AmpcRti&>(*c);
+  const auto setup = setup_for(p);
+  c->reset(setup);
+  model::TurbineCommands applied = setup.initial_commands;
+  auto out = plant.outputs(state, applied);
+  int improved = 0;
+  for (long k = 0; k < 30; ++k) {
+    auto base = a.sequence();
+    if (k > 0) control::AmpcRti::shift(base, 1);
+    const auto q = c->update(measurements(out, applied, state));
+    const auto& s = a.last_stats();
+    if (s.base_failures == 0) {
+      model::HorizonPredictor fresh(p, setup.solver_options);
+      const double j_base = fresh.simulate(state, base, false);
+      const double j_accepted = fresh.simulate(state, a.sequence(), false);
+      EXPECT_GE(j_accepted, j_base * (1 - 1e-12)) << "call " << k;
+      if (s.accepted_trial > 0) {
+        EXPECT_NEAR(j_accepted, s.accepted_power, 1e-8 * std::abs(j_accepted)) << "call " << k << ": the logged 𝒥 is the applied plan's";
+        improved += j_accepted > j_base * (1 + 1e-9);
+      }
+    }
+    applied = q;
+    out = plant.step(state, q);
+  }
+  EXPECT_GE(improved, 10) << "the test needs calls that change the plan";
+}

@@ -245,6 +245,64 @@ TEST(Esc, SingleChannelEstimateConvergesWithBoundedRipple) {
   EXPECT_NEAR(0.5 * (hi - lo), ripple, 0.02 * ripple);
 }
 
+// The integrator against controllers.md §3.2 written out here, independently of Esc and of
+// FirstOrderFilter: from the measured total power alone, the Tustin high-pass (3.1) with
+// a_h = (2 − ω_h)/(2 + ω_h), demodulation with the dither of the previous command (3.2), the
+// Tustin low-pass (3.3), ĝ = (2/A) z in MW (per degree for yaw), and the projected integrator
+// (3.4), every step. Gains large enough that the estimates travel and reach the clip.
+TEST(Esc, IntegratorFollowsTheSpecRecursionsFromTheMeasuredPower) {
+  const std::size_t n = 3;
+  EscConfig c;
+  c.gain_ct = 2e-2;
+  c.gain_yaw = 40.0;
+  Esc esc(c);
+  const auto setup = setup_for(n);
+  const auto map = linear_map({0.8, -0.3, 0.5}, {0.01, -0.02, 0.005});
+  const double a_h = (2.0 - c.hpf_rad_s) / (2.0 + c.hpf_rad_s);
+  const double a_l = (2.0 - c.lpf_rad_s) / (2.0 + c.lpf_rad_s);
+  const double ct_lo = 0.5 + c.amp_ct, ct_hi = 2.5 - c.amp_ct, yaw_lo = -30 + c.amp_yaw_deg, yaw_hi = 30 - c.amp_yaw_deg;
+  std::vector<double> ct_hat(n, 2.0), yaw_hat_deg(n, 0.0), z_ct(n, 0.0), z_yaw(n, 0.0), xi_ct(n, 0.0), xi_yaw(n, 0.0);
+  double eta = 0, p_prev = NAN;
+  bool ct_clipped = false, yaw_clipped = false;
+  double travelled_yaw = 0;
+  model::TurbineCommands last_q = setup.initial_commands;
+  run_on_map(esc, setup, 4000, map, [&](long k, const model::TurbineCommands& q, const Esc& e) {
+    // P_{k−1}: what run_on_map measured, the map at q_{k−1} (q_{−1} = the initial commands).
+    std::vector<double> pw(n);
+    map(last_q, pw);
+    double p_mw = 0;
+    for (double x : pw) p_mw += x * 1e-6;
+    if (k == 0) p_prev = p_mw;  // P_{−2} := P_{−1}
+    eta = a_h * eta + 0.5 * (1.0 + a_h) * (p_mw - p_prev);
+    p_prev = p_mw;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double t_prev = static_cast<double>(k - 1);
+      const double xc = k > 0 ? eta * std::sin(e.ct_frequencies()[i] * t_prev) : 0.0;
+      const double xy = k > 0 ? eta * std::sin(e.yaw_frequencies()[i] * t_prev) : 0.0;
+      z_ct[i] = a_l * z_ct[i] + 0.5 * (1.0 - a_l) * (xc + xi_ct[i]);
+      z_yaw[i] = a_l * z_yaw[i] + 0.5 * (1.0 - a_l) * (xy + xi_yaw[i]);
+      xi_ct[i] = xc;
+      xi_yaw[i] = xy;
+      const double g_ct = 2.0 / c.amp_ct * z_ct[i];             // MW per unit C'_T
+      const double g_yaw = 2.0 / c.amp_yaw_deg * z_yaw[i];      // MW/deg
+      const double ct_new = ct_hat[i] + c.gain_ct * g_ct;
+      const double yaw_new = yaw_hat_deg[i] + c.gain_yaw * g_yaw;
+      ct_clipped = ct_clipped || ct_new > ct_hi || ct_new < ct_lo;
+      yaw_clipped = yaw_clipped || yaw_new > yaw_hi || yaw_new < yaw_lo;
+      ct_hat[i] = std::clamp(ct_new, ct_lo, ct_hi);
+      yaw_hat_deg[i] = std::clamp(yaw_new, yaw_lo, yaw_hi);
+      travelled_yaw = std::max(travelled_yaw, std::abs(yaw_hat_deg[i]));
+      ASSERT_NEAR(e.ct_estimate()[i], ct_hat[i], 1e-12) << "C'_T estimate " << i + 1 << ", call " << k;
+      ASSERT_NEAR(e.yaw_estimate()[i] / kDeg, yaw_hat_deg[i], 1e-10) << "yaw estimate " << i + 1 << ", call " << k;
+      ASSERT_NEAR(q.ct_prime[i], ct_hat[i] + c.amp_ct * std::sin(e.ct_frequencies()[i] * static_cast<double>(k)), 1e-12);
+    }
+    last_q = q;
+  });
+  EXPECT_TRUE(ct_clipped) << "the test needs an estimate that reaches the clip";
+  EXPECT_GT(travelled_yaw, 1.0) << "the test needs yaw estimates that travel";
+  EXPECT_TRUE(yaw_clipped) << "the test needs a yaw estimate that reaches the clip";
+}
+
 TEST(Esc, ConstantPowerLeavesEverythingAtTheInitialPointPlusDither) {
   Esc esc{EscConfig{}};
   const auto setup = setup_for(9);

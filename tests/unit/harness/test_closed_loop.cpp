@@ -228,3 +228,48 @@ TEST(Metrics, GainSettlingAndRealTimeRatioOfAKnownSeries) {
   EXPECT_DOUBLE_EQ(m.r_final, 0.5);
   EXPECT_DOUBLE_EQ(m.update_s_median, 0.5);
 }
+
+TEST(Metrics, VaryingUpdateTimesAveragingWindowsAndAnEvenCountMedian) {
+  // dt = 2 s, K = 200. P_k = 100 + k up to k = 100, then 200 + 0.1 (k − 100); greedy 100.
+  // Update times: 1 s for the first 10 calls, then 0.001 k s. Every expected number below is
+  // worked out by hand from controllers.md §5's definitions.
+  const double dt = 2.0;
+  std::vector<double> p, g(200, 100.0), upd;
+  for (int k = 1; k <= 200; ++k) {
+    p.push_back(k <= 100 ? 100.0 + k : 200.0 + 0.1 * (k - 100));
+    upd.push_back(k <= 10 ? 1.0 : 0.001 * k);
+  }
+  harness::MetricsOptions o;
+  o.dt_s = dt;
+  o.final_window_steps = 50;     // P̄_final = 200 + 0.1 · mean(51..100) = 207.55
+  o.settle_average_steps = 10;   // P̃_j = mean of P_{j−9..j}
+  o.extra_final_windows = {20};  // mean over 181..200 = 209.05
+  const auto m = harness::compute_metrics(p, upd, g, o);
+  EXPECT_NEAR(m.p_final_w, 207.55, 1e-12);
+  EXPECT_NEAR(m.gain_pct, 107.55, 1e-10);
+  ASSERT_EQ(m.gain_other_windows_pct.size(), 1u);
+  EXPECT_EQ(m.gain_other_windows_pct[0].first, 20);
+  EXPECT_NEAR(m.gain_other_windows_pct[0].second, 109.05, 1e-10);
+  EXPECT_NEAR(m.gain_last_step_pct, 110.0, 1e-10);
+  // 2 % band: |P̃_j − 207.55| <= 2.151; P̃_j = 200 + 0.1 (j − 104.5) for j > 110, so P̃_158 =
+  // 205.35 is the last one outside: k_s = 158, C_settle = 10 + 0.001 Σ_{11..158} j = 22.506.
+  EXPECT_EQ(m.settling[0].k_s, 158);
+  EXPECT_DOUBLE_EQ(m.settling[0].settle_s, 316.0);
+  EXPECT_NEAR(m.settling[0].cumulative_update_s, 22.506, 1e-10);
+  // R_k = Σ_{j<=k} t_j / (k dt): 0.5 for k <= 10 (the maximum); R_50 = 11.22 / 100;
+  // R_200 = 30.045 / 400.
+  const auto r = harness::real_time_ratio(upd, dt);
+  ASSERT_EQ(r.size(), 200u);
+  EXPECT_NEAR(r[0], 0.5, 1e-15);
+  EXPECT_NEAR(r[9], 0.5, 1e-15);
+  EXPECT_NEAR(r[49], 0.1122, 1e-12);
+  EXPECT_NEAR(r[199], 0.0751125, 1e-12);
+  EXPECT_NEAR(m.r_max, 0.5, 1e-15);
+  EXPECT_NEAR(m.r_final, 0.0751125, 1e-12);
+  // 200 times: 190 of 0.011..0.200 s and ten of 1 s; the middle two are 0.110 and 0.111.
+  EXPECT_NEAR(m.update_s_median, 0.1105, 1e-15);
+  EXPECT_NEAR(m.update_s_mean, 30.045 / 200, 1e-15);
+  EXPECT_EQ(m.update_s_max, 1.0);
+  EXPECT_EQ(harness::median({4.0, 1.0, 3.0, 2.0}), 2.5);
+  EXPECT_EQ(harness::median({5.0, 1.0, 3.0}), 3.0);
+}

@@ -3,6 +3,7 @@
 #include "wflab/model/grid.hpp"
 #include "wflab/model/layout.hpp"
 #include "wflab/model/mixing_length.hpp"
+#include "../../support/paper_case.hpp"
 
 using namespace wflab::model;
 
@@ -31,9 +32,7 @@ TEST(Grid, PressureOrderingSkipsTheTwoEmptyCells) {
 
 TEST(Layout, PaperTurbinesMapToTheSpecCells) {
   // spec/wfsim-model.md §6 table.
-  ModelParams p;
-  p.turbines = {{404.8, 1158.4}, {402.4, 779.2}, {400.0, 400.0}, {1036.8, 1154.3}, {1034.4, 775.2},
-                {1032.0, 396.0}, {1668.8, 1150.3}, {1666.3, 771.1}, {1663.9, 391.9}};
+  const ModelParams p = wflab::test_support::paper_params();
   const Grid g(p.length_x, p.length_y, p.nx, p.ny);
   const auto cells = locate_rotors(g, p);
   const int cols[9] = {9, 9, 9, 21, 21, 21, 33, 33, 33};
@@ -55,9 +54,7 @@ TEST(Layout, ExactTiesBreakToTheSmallerIndex) {
 }
 
 TEST(MixingLength, PaperFieldMatchesSpecSection3) {
-  ModelParams p;
-  p.turbines = {{404.8, 1158.4}, {402.4, 779.2}, {400.0, 400.0}, {1036.8, 1154.3}, {1034.4, 775.2},
-                {1032.0, 396.0}, {1668.8, 1150.3}, {1666.3, 771.1}, {1663.9, 391.9}};
+  const ModelParams p = wflab::test_support::paper_params();
   const Grid g(p.length_x, p.length_y, p.nx, p.ny);
   const auto l = mixing_length_field(g, p);
   double mx = 0;
