@@ -10,7 +10,6 @@
 
 using namespace wflab;
 using test_support::expect_row;
-using test_support::kRelTol;
 using test_support::spec_table;
 
 class PaperGreedy : public ::testing::TestWithParam<solver::LinearSolverKind> {};

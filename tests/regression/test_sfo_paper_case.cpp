@@ -2,7 +2,8 @@
 // common start X_spin (6000 s of greedy, gmres), then one SFO call per 1-s step with the perfect
 // estimator, run by the harness (timeline of controllers.md §0.1).
 //
-// * after 3000 s with the defaults the farm produces more than greedy, inputs in bounds;
+// * after 3000 s with the defaults the gain over greedy is the measured 78.95 % (±0.2 points),
+//   inputs in bounds;
 // * with step_yaw_deg = 30 it reaches the reference fixed point of controllers.md §1.3
 //   (P = 15.472 MW, from an independent implementation) within 0.5 %.
 #include <gtest/gtest.h>
@@ -52,13 +53,18 @@ SfoRun run_sfo(const control::SfoConfig& config, long steps) {
 }
 }  // namespace
 
-TEST(SfoPaperCaseLong, BeatsGreedyAfter3000sWithTheDefaults) {
+TEST(SfoPaperCaseLong, GainAfter3000sWithTheDefaultsIsTheMeasuredOne) {
   control::SfoConfig c;
   c.sensitivity_solve = control::SensitivitySolve::adjoint;  // the same trajectory, cheaper
   const SfoRun r = run_sfo(c, 3000);
   const double greedy = total(spin().power);
   EXPECT_NEAR(greedy, 7.6853e6, 1e3);  // controllers.md §4 / wfsim-model.md §7.2
-  EXPECT_GT(r.mean_last_100_s, greedy * 1.05) << r.mean_last_100_s;
+  // A regression band, not a proof (STYLE §9): the gain of the mean power over the last 100 s,
+  // measured 78.9514 % (issue 16, branch hardening from 27474ca, Release, GCC 12, this test).
+  // ±0.2 percentage points: far above round-off and backend differences (1e-9), far below what a
+  // changed step size or sensitivity does (step_yaw_deg 9.5 instead of 10: 76.88 %).
+  const double gain_pct = 100.0 * (r.mean_last_100_s / greedy - 1.0);
+  EXPECT_NEAR(gain_pct, 78.9514, 0.2) << "mean power of the last 100 s " << r.mean_last_100_s << " W";
   EXPECT_TRUE(r.in_bounds);
 }
 

@@ -1,6 +1,8 @@
 #pragma once
 // Test support: the printed numbers of spec/wfsim-model.md §7.2 (Octave run of the official
-// MATLAB WFSim: greedy from uniform flow, the paper case). Relative tolerance 2e-5.
+// MATLAB WFSim: greedy from uniform flow, the paper case). Relative tolerance 1e-5: the table
+// prints six significant digits per turbine, half a unit of the sixth digit is at most 5e-6
+// relative, and 1e-5 leaves a factor two for round-off (measured: at most 4.0e-6, at k = 100).
 #include <gtest/gtest.h>
 
 #include <map>
@@ -28,13 +30,15 @@ inline const std::map<long, Row>& spec_table() {
   };
   return t;
 }
+inline constexpr double kTableRelTol = 1e-5;
+/// For the numbers of spec §7.3 (test_paper_spin_up.cpp; not re-measured by issue 16).
 inline constexpr double kRelTol = 2e-5;
 
 inline void expect_row(long k, const model::TurbineOutputs& out) {
   const Row& row = spec_table().at(k);
-  EXPECT_NEAR(out.total_power(), row.total, kRelTol * row.total) << "total, k = " << k;
+  EXPECT_NEAR(out.total_power(), row.total, kTableRelTol * row.total) << "total, k = " << k;
   for (std::size_t t = 0; t < 9; ++t)
-    EXPECT_NEAR(out.power[t], row.p[t], kRelTol * row.p[t]) << "T" << t + 1 << ", k = " << k;
+    EXPECT_NEAR(out.power[t], row.p[t], kTableRelTol * row.p[t]) << "T" << t + 1 << ", k = " << k;
 }
 }  // namespace wflab::test_support
 
