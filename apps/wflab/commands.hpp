@@ -26,8 +26,12 @@ struct RunOptions {
   std::string estimator = "perfect";
   long snapshot_every = 0;                  // --snapshot-every N: u, v every N steps (0 = none)
   bool quiet = false;
+  long debug_internal_error_at_step = 0;    // hidden, for tests: an internal error after step K (0 = none)
 };
 
+/// `wflab run`. @throws ConfigError, NumericalError, IoError (exit 2, 3, 4); with
+/// --debug-internal-error-at-step K (fault injection for the tests) a std::logic_error from
+/// inside the run loop after step K, which main reports as an internal error (exit 5).
 int run_command(const RunOptions& options);
 
 /// Options of `wflab bench` (the paper's benchmark, controllers.md §4–§6).

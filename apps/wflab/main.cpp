@@ -48,6 +48,10 @@ int main(int argc, char** argv) {
                       "Write the u, v field, time and turbine commands every N steps (and at the first and last "
                       "step) to OUT/snapshots/ (0 = none)");
   run_cmd->add_flag("--quiet", run.quiet, "No progress or summary line on stderr");
+  // Fault injection for the tests (docs/testing.md), not shown by --help.
+  run_cmd->add_option("--debug-internal-error-at-step", run.debug_internal_error_at_step,
+                      "Throw an internal error from the run loop after step K")
+      ->group("");
 
   cli::BenchOptions bench;
   auto* bench_cmd = app.add_subcommand("bench", "The paper's benchmark: greedy spin-up, then every controller run "

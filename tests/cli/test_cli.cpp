@@ -396,6 +396,41 @@ TEST_F(Cli, AnOutputThatCannotBeWrittenExitsWithCode4) {
                            " --save-state /proc/wflab_cannot_write.ckp");
   EXPECT_EQ(s.code, 4) << s.output;
   EXPECT_FALSE(fs::exists(path("out/summary.json"))) << "no summary that looks complete";
+  // A folder under a regular file cannot be created by anyone, root included (chmod would not
+  // stop root, and the tests may run as root): run and bench both exit 4 and name the path.
+  const std::string file = write("a_regular_file", "not a folder\n");
+  for (const std::string cmd : {"run --duration 2", "bench --spinup 2 --only greedy --duration greedy=2"}) {
+    const Result t = run_cli(cmd + " --case " + small_case() + " --out " + file + "/sub --quiet");
+    EXPECT_EQ(t.code, 4) << cmd << "\n" << t.output;
+    EXPECT_NE(t.output.find("I/O failure"), std::string::npos) << t.output;
+    EXPECT_NE(t.output.find(file + "/sub"), std::string::npos) << t.output;
+  }
+}
+
+TEST_F(Cli, AnInternalErrorInsideTheRunLoopExitsWithCode5AndWritesNoResults) {
+  // No input reaches a broken invariant (each one found is a bug, fixed), so the path is tested by
+  // fault injection: --debug-internal-error-at-step K (hidden) throws an exception that is none of
+  // wflab's error kinds from inside the library's run loop after step K, as a failed invariant
+  // would. main reports it as an internal error, exit 5, and the run leaves no complete-looking
+  // results and no temporary files.
+  const Result r = run_cli("run --case " + small_case() + " --duration 20 --snapshot-every 5 --out " + path("out") +
+                           " --debug-internal-error-at-step 7");
+  EXPECT_EQ(r.code, 5) << r.output;
+  EXPECT_NE(r.output.find("internal error"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("after step 7"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(path("out/summary.json")));
+  EXPECT_FALSE(fs::exists(path("out/timeseries.csv")));
+  EXPECT_FALSE(fs::exists(path("out/snapshots")));
+  if (fs::exists(path("out"))) {
+    for (const auto& e : fs::recursive_directory_iterator(path("out")))
+      EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << "temp file left: " << e.path();
+  }
+  // The option itself is checked like any other.
+  const Result bad = run_cli("run --case " + small_case() + " --duration 2 --out " + path("o2") + " --debug-internal-error-at-step -1");
+  EXPECT_EQ(bad.code, 2) << bad.output;
+  EXPECT_NE(bad.output.find("--debug-internal-error-at-step = -1"), std::string::npos) << bad.output;
+  // Hidden: --help does not offer it.
+  EXPECT_EQ(run_cli("run --help").output.find("debug"), std::string::npos);
 }
 }  // namespace
 
