@@ -12,7 +12,10 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 option(WFLAB_BUILD_TESTS "Build the unit, physics and CLI tests" ON)
 option(WFLAB_BUILD_BENCH "Build the Google Benchmark micro benchmarks" ON)
 option(WFLAB_WERROR "Treat warnings as errors" OFF)
-option(WFLAB_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+# OFF; ON (= address): AddressSanitizer + UndefinedBehaviorSanitizer (make test-asan); thread:
+# ThreadSanitizer (make test-tsan). Both keep WFLAB_ASSERT checks on in optimised builds.
+set(WFLAB_SANITIZE OFF CACHE STRING "Sanitizers: OFF, ON/address (ASan + UBSan) or thread (TSan)")
+set_property(CACHE WFLAB_SANITIZE PROPERTY STRINGS OFF ON address thread)
 option(WFLAB_BUILD_PYTHON "Build the Python package (pybind11 module for WFLAB_PYTHON)" ON)
 set(WFLAB_PYTHON /usr/bin/python3 CACHE FILEPATH "The Python the package is built for (Debian's, with numpy)")
 if(WFLAB_BUILD_PYTHON)

@@ -5,7 +5,7 @@ ASAN      ?= build-asan
 CMAKE_ARGS ?=
 WERROR    ?= $(if $(CI),ON,OFF)
 
-.PHONY: all deps build test test-asan bench bench-micro bench-python bench-scaling bench-ampc-study bench-robustness docs clean
+.PHONY: all deps build test test-asan test-tsan bench bench-micro bench-python bench-scaling bench-ampc-study bench-robustness docs clean
 
 all: build
 
@@ -29,6 +29,17 @@ test-asan: deps
 	  -DWFLAB_WERROR=$(WERROR) >/dev/null
 	@cmake --build $(ASAN) -j $(JOBS)
 	@cd $(ASAN) && ctest --output-on-failure -j $(JOBS) -LE long
+
+# The multi-threaded code under ThreadSanitizer: the AMPC line search (trials on two threads) and
+# the adjoint's helper thread (model/horizon.cpp), through their quick tests; no Python, MPI or
+# benchmarks (as test-asan). WFLAB_ASSERT stays on.
+TSAN ?= build-tsan
+TSAN_TESTS ?= AmpcRti|HorizonAdjoint|HorizonWarmStart|HorizonGradient|Assert
+test-tsan: deps
+	@cmake -S . -B $(TSAN) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DWFLAB_SANITIZE=thread -DWFLAB_BUILD_BENCH=OFF -DWFLAB_BUILD_PYTHON=OFF -DWFLAB_WITH_MPI=OFF \
+	  -DWFLAB_WERROR=$(WERROR) >/dev/null
+	@cmake --build $(TSAN) -j $(JOBS)
+	@cd $(TSAN) && TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1" ctest --output-on-failure -j $(JOBS) -L quick -R '$(TSAN_TESTS)'
 
 # BENCH_ARGS: extra `wflab bench` options, e.g. BENCH_ARGS="--only greedy,sfo,esc".
 bench: build
@@ -81,4 +92,4 @@ bench-robustness: build
 	  /usr/bin/python3 bench/robustness/robustness_table.py $$out
 
 clean:
-	rm -rf $(BUILD) $(ASAN)
+	rm -rf $(BUILD) $(ASAN) $(TSAN)

@@ -2,6 +2,7 @@
 # sanitizer build); smoke marks a test that checks a tool runs end to end and writes parseable
 # output (the bench, the figures), not a fact about the results: `ctest -L smoke`.
 wflab_add_test(unit/core test_atomic_file)
+wflab_add_test(unit/core test_assert)
 wflab_add_test(unit/model test_grid)
 wflab_add_test(unit/model test_turbine)
 wflab_add_test(unit/model test_wind_farm_model)

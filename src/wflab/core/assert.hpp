@@ -1,5 +1,6 @@
 #pragma once
-/// @file Invariant checks (STYLE §6): WFLAB_DEMAND always on, WFLAB_ASSERT in debug builds.
+/// @file Invariant checks (STYLE §6): WFLAB_DEMAND always on, WFLAB_ASSERT in debug builds and
+/// in the sanitizer builds (WFLAB_KEEP_ASSERTS, set by CMake for WFLAB_SANITIZE).
 #include <cstdio>
 #include <cstdlib>
 
@@ -12,8 +13,10 @@
     }                                                                                      \
   } while (false)
 
-#ifdef NDEBUG
+#if defined(NDEBUG) && !defined(WFLAB_KEEP_ASSERTS)
+#define WFLAB_ASSERT_ENABLED 0
 #define WFLAB_ASSERT(cond) ((void)0)
 #else
+#define WFLAB_ASSERT_ENABLED 1
 #define WFLAB_ASSERT(cond) WFLAB_DEMAND(cond)
 #endif
