@@ -7,6 +7,7 @@
 #include <numbers>
 #include <thread>
 #include <tuple>
+#include <utility>
 
 #include "wflab/core/error.hpp"
 #include "wflab/core/timer.hpp"
@@ -79,29 +80,27 @@ void AmpcRti::reset(const ControlSetup& setup) {
   workers_.clear();
   solver::SolverOptions options = setup.solver_options;
   if (config_.krylov_rel_tol > 0) options.krylov_rel_tol = config_.krylov_rel_tol;
-  for (long w = 0; w < config_.threads; ++w)
-    workers_.push_back(std::make_unique<model::HorizonPredictor>(setup.model_params, options));
+  workers_.resize(static_cast<std::size_t>(config_.threads));
+  for (auto& w : workers_) w.predictor = std::make_unique<model::HorizonPredictor>(setup.model_params, options);
   for (auto& w : workers_) {
     try {
-      w->set_first_step_relaxation(config_.prediction_first_step_relaxed);
+      w.predictor->set_first_step_relaxation(config_.prediction_first_step_relaxed);
     } catch (const ConfigError&) {
       throw ConfigError("ampc_rti.prediction_first_step_relaxed", "true",
                         "false for this case: the relaxed first step is WFSim's first step of a uniform start with one "
                         "iteration (time.start_uniform: true, solver.max_it: 1)");
     }
   }
-  if (workers_.front()->num_turbines() != setup.n_turbines)
+  if (base().num_turbines() != setup.n_turbines)
     throw ConfigError("ampc_rti", std::to_string(setup.n_turbines) + " turbines",
                       "a case whose model has the controller's number of turbines (" +
-                          std::to_string(workers_.front()->num_turbines()) + ")");
+                          std::to_string(base().num_turbines()) + ")");
   steady_.reset();
-  if (config_.terminal_weight > 0) steady_ = std::make_unique<model::SteadySensitivity>(workers_.front()->model());
+  if (config_.terminal_weight > 0) steady_ = std::make_unique<model::SteadySensitivity>(base().model());
   // [BENCH] §4.1: the sequence starts greedy (the inputs held before t = 0).
   seq_.assign(static_cast<std::size_t>(config_.control_horizon_steps), setup.initial_commands);
   project_onto_bounds(seq_.front(), setup.bounds);
   for (auto& q : seq_) q = seq_.front();
-  full_.assign(workers_.size(), {});
-  guess_.assign(workers_.size(), {});
   base_solutions_.clear();
   prev_base_solutions_.clear();
   prev_step_ = 0;
@@ -126,22 +125,21 @@ void AmpcRti::expand(const std::vector<model::TurbineCommands>& decision,
   for (std::size_t j = 0; j < full.size(); ++j) full[j] = decision[std::min(j, decision.size() - 1)];
 }
 
-double AmpcRti::evaluate(std::size_t worker, const model::FlowState& x0,
-                         const std::vector<model::TurbineCommands>& decision, const std::vector<Eigen::VectorXd>& guess,
-                         std::vector<Eigen::VectorXd>& solutions) {
-  expand(decision, full_[worker]);
+double AmpcRti::evaluate(Worker& w, const model::FlowState& x0, const std::vector<model::TurbineCommands>& decision,
+                         std::vector<Eigen::VectorXd>& solutions) const {
+  expand(decision, w.full);
   try {
-    const double j = workers_[worker]->simulate(x0, full_[worker], false, &guess, true, config_.reject_reversed_flow);
-    if (config_.reject_reversed_flow && workers_[worker]->min_rotor_velocity() <= 0) {
-      reversed_trials_.fetch_add(1);
+    const double j = w.predictor->simulate(x0, w.full, false, &w.guess, true, config_.reject_reversed_flow);
+    if (config_.reject_reversed_flow && w.predictor->min_rotor_velocity() <= 0) {
+      ++w.reversed_trials;
       return -std::numeric_limits<double>::infinity();
     }
-    solutions = workers_[worker]->solutions();
+    solutions = w.predictor->solutions();
     return j;
   } catch (const NumericalError&) {
     // A trial step so large that the predicted flow breaks down is a rejected trial, not a
     // failure of the controller (STYLE §6): it can never be accepted.
-    failed_trials_.fetch_add(1);
+    ++w.failed_trials;
     return -std::numeric_limits<double>::infinity();
   }
 }
@@ -202,8 +200,8 @@ void AmpcRti::limit_ct_rate(std::vector<model::TurbineCommands>& seq) const {
   }
 }
 
-bool AmpcRti::reversed(std::size_t worker) const {
-  return config_.reject_reversed_flow && workers_[worker]->min_rotor_velocity() <= 0;
+bool AmpcRti::base_reversed() const {
+  return config_.reject_reversed_flow && workers_.front().predictor->min_rotor_velocity() <= 0;
 }
 
 double AmpcRti::fall_back(const model::FlowState& x0, const model::TurbineCommands& applied) {
@@ -216,11 +214,12 @@ double AmpcRti::fall_back(const model::FlowState& x0, const model::TurbineComman
     model::TurbineCommands hold = level == 1 ? applied : setup_.initial_commands;
     project_onto_bounds(hold, setup_.bounds);
     for (auto& q : seq_) q = hold;
-    expand(seq_, full_[0]);
+    Worker& w = workers_.front();
+    expand(seq_, w.full);
     stats_.base_failures = level;
     try {
-      const double j = workers_[0]->simulate(x0, full_[0], true, nullptr, false);
-      if (!reversed(0) || level == 2) return j;  // with greedy reversing too there is nothing safer
+      const double j = w.predictor->simulate(x0, w.full, true, nullptr, false);
+      if (!base_reversed() || level == 2) return j;  // with greedy reversing too there is nothing safer
     } catch (const NumericalError&) {
       if (level == 2) {
         // No plan survives the horizon, not even the baseline: apply the baseline without an
@@ -233,36 +232,40 @@ double AmpcRti::fall_back(const model::FlowState& x0, const model::TurbineComman
   }
 }
 
-void AmpcRti::optimise(const model::FlowState& x0, const model::TurbineCommands& applied, bool shifted) {
-  stats_ = {};
-  applied_ = applied;
-  hold_next_ = false;
-  const long solves0 = [&] {
-    long s = 0;
-    for (auto& w : workers_) s += w->linear_solves();
-    return s;
-  }();
-  const auto nt = static_cast<Eigen::Index>(setup_.n_turbines);
-  const std::size_t nc = seq_.size();
+long AmpcRti::linear_solves() const {
+  long s = 0;
+  for (const auto& w : workers_) s += w.predictor->linear_solves();
+  return s;
+}
 
-  // Base prediction of the shifted sequence and its adjoint gradient.
-  const long k0 = workers_[0]->krylov_iterations();
+void AmpcRti::finish_stats(long solves0) {
+  stats_.failed_trials = 0;
+  stats_.reversed_trials = 0;
+  for (auto& w : workers_) {
+    stats_.failed_trials += std::exchange(w.failed_trials, 0);
+    stats_.reversed_trials += std::exchange(w.reversed_trials, 0);
+  }
+  stats_.linear_solves = linear_solves() - solves0;
+}
+
+double AmpcRti::predict_base(const model::FlowState& x0, const model::TurbineCommands& applied, bool shifted, long k0) {
+  Worker& w = workers_.front();
   Stopwatch sw;
-  expand(seq_, full_[0]);
+  expand(seq_, w.full);
   // Warm starts: the trajectory the applied input came from (the previous call's accepted
   // trial, or its base), one step later.
-  const bool warm = warm_.size() + 1 == full_[0].size();
+  const bool warm = warm_.size() + 1 == w.full.size();
   if (warm && shifted) {
     const std::size_t r = std::min<std::size_t>(static_cast<std::size_t>(config_.receding_steps), warm_.size());
     std::rotate(warm_.begin(), warm_.begin() + static_cast<std::ptrdiff_t>(r), warm_.end());
     for (std::size_t j = warm_.size() - r; j < warm_.size(); ++j) warm_[j] = warm_[warm_.size() - r - 1];
-    workers_[0]->shift_adjoint_warm_start(r);
+    w.predictor->shift_adjoint_warm_start(r);
   }
   double j0 = 0;
-  for (auto& w : workers_) w->clear_terminal_reward();  // the base is 𝒥 alone (its terminal term is 0)
+  for (auto& x : workers_) x.predictor->clear_terminal_reward();  // the base is 𝒥 alone (its terminal term is 0)
   try {
-    j0 = workers_[0]->simulate(x0, full_[0], true, warm ? &warm_ : nullptr, true);
-    if (reversed(0)) j0 = fall_back(x0, applied);
+    j0 = w.predictor->simulate(x0, w.full, true, warm ? &warm_ : nullptr, true);
+    if (base_reversed()) j0 = fall_back(x0, applied);
   } catch (const NumericalError&) {
     // The kept plan breaks the model down within the horizon (the WFSim scheme fails or the flow
     // diverges, e.g. a rotor's flow reverses and runs away): replace it by the plan that changes
@@ -270,55 +273,197 @@ void AmpcRti::optimise(const model::FlowState& x0, const model::TurbineCommands&
     // (setup.initial_commands, the baseline), applied without an optimisation if even that fails.
     j0 = fall_back(x0, applied);
   }
-  stats_.krylov_forward = workers_[0]->krylov_iterations() - k0;
+  stats_.krylov_forward = w.predictor->krylov_iterations() - k0;
   stats_.forward_s = sw.seconds();
   stats_.forward_simulations = 1;
-  // Counters every update reports, whichever way it ends.
-  const auto count_solves = [&] {
-    stats_.failed_trials = failed_trials_.exchange(0);
-    stats_.reversed_trials = reversed_trials_.exchange(0);
-    long solves = 0;
-    for (auto& w : workers_) solves += w->linear_solves();
-    stats_.linear_solves = solves - solves0;
-  };
-  if (stats_.base_failures == 3) {  // nothing to optimise: greedy is applied as it is
-    warm_.clear();  // no trajectory to start the next prediction from
-    base_solutions_.clear();
-    prev_step_ = 0;
-    count_solves();
-    return;
-  }
-  base_solutions_ = workers_[0]->solutions();
-  stats_.horizon_power = j0;
-  sw.restart();
+  return j0;
+}
+
+void AmpcRti::adjoint_gradient(long k0) {
+  Worker& w = workers_.front();
+  const auto nt = static_cast<Eigen::Index>(setup_.n_turbines);
+  const std::size_t nc = seq_.size();
+  Stopwatch sw;
   if (steady_) {
     // Terminal reward: SFO's steady sensitivity at the base prediction's terminal state, with its
     // last input as the reference; the gradient and every trial then include it.
-    const model::TurbineCommands& q_last = full_[0].back();
+    const model::TurbineCommands& q_last = w.full.back();
     try {
-      steady_->linearize(workers_[0]->terminal_state(), q_last);
+      steady_->linearize(w.predictor->terminal_state(), q_last);
       const Eigen::VectorXd& slope = steady_->adjoint(Eigen::VectorXd::Ones(nt));
-      for (auto& w : workers_) w->set_terminal_reward(config_.terminal_weight, slope, q_last);
+      for (auto& x : workers_) x.predictor->set_terminal_reward(config_.terminal_weight, slope, q_last);
     } catch (const solver::LinearSolverFailure&) {
       // K singular at this terminal state: no terminal reward this call.
     }
   }
   // The second worker, idle until the line search, assembles the adjoint's terms ahead of the sweep.
-  workers_[0]->gradient(full_[0], adjoint_, grad_full_, workers_.size() > 1 ? workers_[1].get() : nullptr);
+  w.predictor->gradient(w.full, adjoint_, grad_full_, workers_.size() > 1 ? workers_[1].predictor.get() : nullptr);
   grad_.resize(nc);
   for (std::size_t j = 0; j < nc; ++j) grad_[j] = grad_full_[j];
   for (std::size_t j = nc; j < grad_full_.size(); ++j) grad_[nc - 1] += grad_full_[j];  // q_j = q_{Nc-1}
   for (auto& g : grad_) g.tail(nt) *= kDeg;  // yaw gradient per degree (controllers.md §0.2)
   stats_.adjoint_s = sw.seconds();
-  stats_.krylov_adjoint = workers_[0]->krylov_iterations() - k0 - stats_.krylov_forward;
-  sw.restart();
+  stats_.krylov_adjoint = w.predictor->krylov_iterations() - k0 - stats_.krylov_forward;
+}
 
+AmpcRti::Step AmpcRti::line_search(const model::FlowState& x0, double j0) {
+  const auto nt = static_cast<Eigen::Index>(setup_.n_turbines);
+  const std::size_t nc = seq_.size();
+  Step step;
+  step.power = j0;
+  // Gradient projection for the normalisation: drop components pushing out of the box.
+  std::vector<Eigen::VectorXd> gp = grad_;
+  const auto& b = setup_.bounds;
+  constexpr double eps = 1e-9;
+  for (std::size_t j = 0; j < nc; ++j) {
+    for (Eigen::Index t = 0; t < nt; ++t) {
+      const double c = seq_[j].ct_prime[static_cast<std::size_t>(t)];
+      if ((c >= b.ct_max - eps && gp[j][t] > 0) || (c <= b.ct_min + eps && gp[j][t] < 0)) gp[j][t] = 0;
+      const double y = seq_[j].yaw[static_cast<std::size_t>(t)];
+      if ((y >= b.yaw_max - eps && gp[j][nt + t] > 0) || (y <= b.yaw_min + eps && gp[j][nt + t] < 0)) gp[j][nt + t] = 0;
+    }
+  }
+  const double gmax_ct = max_abs(gp, 0, nt);
+  const double gmax_yaw = max_abs(gp, nt, nt);
+  const bool shared = config_.step_normalisation == "shared";
+  // The step sizes α_ν, α_γ for first steps δ_ν, δ_γ (§2.3 step 1; shared: §2.3a item 1).
+  const auto alphas = [&](double delta_ct, double delta_yaw_deg) {
+    const double a_ct = gmax_ct > 0 ? delta_ct / gmax_ct : 0.0;
+    if (shared) return std::pair{a_ct, a_ct * kSharedYawAlphaRatio};
+    return std::pair{a_ct, gmax_yaw > 0 ? delta_yaw_deg / gmax_yaw : 0.0};
+  };
+  if (config_.step_rule == "fixed") {
+    // No trial is simulated: the plan is applied as the step makes it, so there is no accepted
+    // trial and no predicted power of it to report (NaN = not computed).
+    const auto [a_ct, a_yaw] = alphas(config_.fixed_step_ct, config_.fixed_step_yaw_deg);
+    trial_sequence(a_ct, a_yaw, step.plan);
+    step.power = std::numeric_limits<double>::quiet_NaN();
+    return step;
+  }
+  if (first_) {
+    std::tie(alpha_ct0_, alpha_yaw0_) = alphas(config_.init_step_ct, config_.init_step_yaw_deg);
+    alpha_ct_ = alpha_ct0_;
+    alpha_yaw_ = alpha_yaw0_;
+  }
+  const double a_ct = 8.0 * alpha_ct_;
+  const double a_yaw = 8.0 * alpha_yaw_;
+  const long m_max = config_.max_trials;
+  // Step length λ_t = 2^-t · (8 α) of trial t along the raw gradient, in C'_T's α (yaw's α keeps
+  // a constant ratio to it), or in yaw's if C'_T is not updated.
+  const double lambda0 = a_ct > 0 ? a_ct : a_yaw;
+  const auto lambda_of = [&](long t) { return lambda0 * std::ldexp(1.0, static_cast<int>(-t)); };
+  std::vector<std::vector<model::TurbineCommands>> q(static_cast<std::size_t>(m_max) + 1);
+  std::vector<double> jm(static_cast<std::size_t>(m_max) + 1, 0.0);
+  trial_solutions_.resize(static_cast<std::size_t>(m_max) + 1);
+  std::vector<std::tuple<long, double, const std::vector<Eigen::VectorXd>*>> known;  // trials simulated so far
+  jm[0] = j0;
+  long stop = 0;        // m at which the rule stopped (0: ran out of trials)
+  long evaluated = 0;   // trials simulated (speculative ones included)
+  const std::size_t width = workers_.size();
+  long krylov0 = 0;
+  for (auto& w : workers_) krylov0 += w.predictor->krylov_iterations();
+  for (long m = 1; m <= m_max && stop == 0; m += static_cast<long>(width)) {
+    // Trials m, m+1 (one per worker) concurrently; each is an independent prediction.
+    const long last = std::min<long>(m + static_cast<long>(width) - 1, m_max);
+    for (long t = m; t <= last; ++t) {
+      const double f = std::ldexp(1.0, static_cast<int>(-t));
+      trial_sequence(a_ct * f, a_yaw * f, q[static_cast<std::size_t>(t)]);
+    }
+    // A trial's guess uses only the trials of earlier pairs (1-2, 3-4, ...), whatever the number
+    // of threads, so one and two threads compute the same numbers.
+    std::vector<std::pair<double, const std::vector<Eigen::VectorXd>*>> before;
+    for (const auto& [tk, lk, sk] : known)
+      if (tk < 2 * ((m - 1) / 2) + 1) before.emplace_back(lk, sk);
+    // Trial t on worker t − m: a thread writes only its worker, q's and jm's entry t and
+    // trial_solutions_[t]; everything else it reads is not written until the threads are joined.
+    const auto run = [&](long t) {
+      Worker& w = workers_[static_cast<std::size_t>(t - m)];
+      const auto ut = static_cast<std::size_t>(t);
+      trial_guess(lambda_of(t), before, w.guess);
+      jm[ut] = evaluate(w, x0, q[ut], trial_solutions_[ut]);
+    };
+    std::vector<std::thread> pool;
+    std::vector<std::exception_ptr> errors(width);
+    for (long t = m + 1; t <= last; ++t)
+      pool.emplace_back([&, t] {
+        try {
+          run(t);
+        } catch (...) {
+          errors[static_cast<std::size_t>(t - m)] = std::current_exception();
+        }
+      });
+    try {
+      run(m);
+    } catch (...) {
+      errors[0] = std::current_exception();
+    }
+    for (auto& th : pool) th.join();
+    for (auto& e : errors)
+      if (e) std::rethrow_exception(e);
+    evaluated += last - m + 1;
+    for (long t = m; t <= last; ++t)
+      if (std::isfinite(jm[static_cast<std::size_t>(t)]) && lambda0 > 0)
+        known.emplace_back(t, lambda_of(t), &trial_solutions_[static_cast<std::size_t>(t)]);
+    for (long t = m; t <= last; ++t) {
+      stats_.trials = t;
+      const auto ut = static_cast<std::size_t>(t);
+      if (t >= 2 && jm[ut - 1] > j0 && jm[ut] < jm[ut - 1]) {
+        stop = t;
+        break;
+      }
+    }
+  }
+  for (auto& w : workers_) stats_.krylov_trials += w.predictor->krylov_iterations();
+  stats_.krylov_trials -= krylov0;
+  const long l = stats_.trials;
+  alpha_ct_ = a_ct * std::ldexp(1.0, static_cast<int>(-l));  // the last trial's α
+  alpha_yaw_ = a_yaw * std::ldexp(1.0, static_cast<int>(-l));
+  stats_.forward_simulations += evaluated;
+  // The accepted trial: the last one before the power fell, or the smallest if every trial rose.
+  long accept = 0;
+  if (stop > 0)
+    accept = stop - 1;
+  else if (jm[static_cast<std::size_t>(m_max)] > j0)
+    accept = m_max;
+  if (accept > 0) {
+    const auto ua = static_cast<std::size_t>(accept);
+    step.lambda = lambda_of(accept);
+    step.plan = std::move(q[ua]);
+    warm_.swap(trial_solutions_[ua]);
+    step.from_trial = true;
+    step.power = jm[ua];
+    stats_.accepted_trial = accept;
+  }
+  return step;
+}
+
+void AmpcRti::optimise(const model::FlowState& x0, const model::TurbineCommands& applied, bool shifted) {
+  stats_ = {};
+  applied_ = applied;
+  hold_next_ = false;
+  const long solves0 = linear_solves();
+  const std::size_t nc = seq_.size();
+
+  // Base prediction of the shifted sequence (or of its fallback).
+  const long k0 = base().krylov_iterations();
+  const double j0 = predict_base(x0, applied, shifted, k0);
+  if (stats_.base_failures == 3) {  // nothing to optimise: greedy is applied as it is
+    warm_.clear();  // no trajectory to start the next prediction from
+    base_solutions_.clear();
+    prev_step_ = 0;
+    finish_stats(solves0);
+    return;
+  }
+  base_solutions_ = base().solutions();
+  stats_.horizon_power = j0;
+  // Its adjoint gradient.
+  adjoint_gradient(k0);
+  // The line search (or the fixed step), unless the no-change shortcut fires.
+  Stopwatch sw;
   const bool shortcut = config_.dp_norm > 0 && !first_ && std::abs(j0 - prev_base_) <= config_.dp_norm * std::abs(prev_base_);
   prev_base_ = j0;
-  std::vector<model::TurbineCommands> accepted;
-  double accepted_power = j0;
-  bool warm_from_trial = false;  // warm_ holds the accepted trial's trajectory
-  double accepted_lambda = 0;    // step length of the accepted trial (0: none)
+  Step step;
+  step.power = j0;
   if (shortcut) {
     // [AMPC-code] AMPC.m: no line search, α back to α_0; the author's freeze also applies q_0 for
     // the N_r steps and does not shift before the next call.
@@ -331,138 +476,18 @@ void AmpcRti::optimise(const model::FlowState& x0, const model::TurbineCommands&
       for (std::size_t j = 1; j < nr; ++j) seq_[j] = seq_[0];
     }
   } else {
-    // Gradient projection for the normalisation: drop components pushing out of the box.
-    std::vector<Eigen::VectorXd> gp = grad_;
-    const auto& b = setup_.bounds;
-    constexpr double eps = 1e-9;
-    for (std::size_t j = 0; j < nc; ++j) {
-      for (Eigen::Index t = 0; t < nt; ++t) {
-        const double c = seq_[j].ct_prime[static_cast<std::size_t>(t)];
-        if ((c >= b.ct_max - eps && gp[j][t] > 0) || (c <= b.ct_min + eps && gp[j][t] < 0)) gp[j][t] = 0;
-        const double y = seq_[j].yaw[static_cast<std::size_t>(t)];
-        if ((y >= b.yaw_max - eps && gp[j][nt + t] > 0) || (y <= b.yaw_min + eps && gp[j][nt + t] < 0)) gp[j][nt + t] = 0;
-      }
-    }
-    const double gmax_ct = max_abs(gp, 0, nt);
-    const double gmax_yaw = max_abs(gp, nt, nt);
-    const bool shared = config_.step_normalisation == "shared";
-    // The step sizes α_ν, α_γ for first steps δ_ν, δ_γ (§2.3 step 1; shared: §2.3a item 1).
-    const auto alphas = [&](double delta_ct, double delta_yaw_deg) {
-      const double a_ct = gmax_ct > 0 ? delta_ct / gmax_ct : 0.0;
-      if (shared) return std::pair{a_ct, a_ct * kSharedYawAlphaRatio};
-      return std::pair{a_ct, gmax_yaw > 0 ? delta_yaw_deg / gmax_yaw : 0.0};
-    };
-    if (config_.step_rule == "fixed") {
-      const auto [a_ct, a_yaw] = alphas(config_.fixed_step_ct, config_.fixed_step_yaw_deg);
-      // No trial is simulated: the plan is applied as the step makes it, so there is no accepted
-      // trial and no predicted power of it to report (NaN = not computed).
-      trial_sequence(a_ct, a_yaw, accepted);
-      accepted_power = std::numeric_limits<double>::quiet_NaN();
-    } else {
-      if (first_) {
-        std::tie(alpha_ct0_, alpha_yaw0_) = alphas(config_.init_step_ct, config_.init_step_yaw_deg);
-        alpha_ct_ = alpha_ct0_;
-        alpha_yaw_ = alpha_yaw0_;
-      }
-      const double a_ct = 8.0 * alpha_ct_;
-      const double a_yaw = 8.0 * alpha_yaw_;
-      const long m_max = config_.max_trials;
-      // Step length λ_t = 2^-t · (8 α) of trial t along the raw gradient, in C'_T's α (yaw's α keeps
-      // a constant ratio to it), or in yaw's if C'_T is not updated.
-      const double lambda0 = a_ct > 0 ? a_ct : a_yaw;
-      const auto lambda_of = [&](long t) { return lambda0 * std::ldexp(1.0, static_cast<int>(-t)); };
-      std::vector<std::vector<model::TurbineCommands>> q(static_cast<std::size_t>(m_max) + 1);
-      std::vector<double> jm(static_cast<std::size_t>(m_max) + 1, 0.0);
-      trial_solutions_.resize(static_cast<std::size_t>(m_max) + 1);
-      std::vector<std::tuple<long, double, const std::vector<Eigen::VectorXd>*>> known;  // trials simulated so far
-      jm[0] = j0;
-      long stop = 0;        // m at which the rule stopped (0: ran out of trials)
-      long evaluated = 0;   // trials simulated (speculative ones included)
-      const std::size_t width = workers_.size();
-      long krylov0 = 0;
-      for (auto& w : workers_) krylov0 += w->krylov_iterations();
-      for (long m = 1; m <= m_max && stop == 0; m += static_cast<long>(width)) {
-        // Trials m, m+1 (one per worker) concurrently; each is an independent prediction.
-        const long last = std::min<long>(m + static_cast<long>(width) - 1, m_max);
-        for (long t = m; t <= last; ++t) {
-          const double f = std::ldexp(1.0, static_cast<int>(-t));
-          trial_sequence(a_ct * f, a_yaw * f, q[static_cast<std::size_t>(t)]);
-        }
-        // A trial's guess uses only the trials of earlier pairs (1-2, 3-4, ...), whatever the number
-        // of threads, so one and two threads compute the same numbers.
-        std::vector<std::pair<double, const std::vector<Eigen::VectorXd>*>> before;
-        for (const auto& [tk, lk, sk] : known)
-          if (tk < 2 * ((m - 1) / 2) + 1) before.emplace_back(lk, sk);
-        const auto run = [&](long t) {
-          const auto w = static_cast<std::size_t>(t - m);
-          const auto ut = static_cast<std::size_t>(t);
-          trial_guess(lambda_of(t), before, guess_[w]);
-          jm[ut] = evaluate(w, x0, q[ut], guess_[w], trial_solutions_[ut]);
-        };
-        std::vector<std::thread> pool;
-        std::vector<std::exception_ptr> errors(width);
-        for (long t = m + 1; t <= last; ++t)
-          pool.emplace_back([&, t] {
-            try {
-              run(t);
-            } catch (...) {
-              errors[static_cast<std::size_t>(t - m)] = std::current_exception();
-            }
-          });
-        try {
-          run(m);
-        } catch (...) {
-          errors[0] = std::current_exception();
-        }
-        for (auto& th : pool) th.join();
-        for (auto& e : errors)
-          if (e) std::rethrow_exception(e);
-        evaluated += last - m + 1;
-        for (long t = m; t <= last; ++t)
-          if (std::isfinite(jm[static_cast<std::size_t>(t)]) && lambda0 > 0)
-            known.emplace_back(t, lambda_of(t), &trial_solutions_[static_cast<std::size_t>(t)]);
-        for (long t = m; t <= last; ++t) {
-          stats_.trials = t;
-          const auto ut = static_cast<std::size_t>(t);
-          if (t >= 2 && jm[ut - 1] > j0 && jm[ut] < jm[ut - 1]) {
-            stop = t;
-            break;
-          }
-        }
-      }
-      for (auto& w : workers_) stats_.krylov_trials += w->krylov_iterations();
-      stats_.krylov_trials -= krylov0;
-      const long l = stats_.trials;
-      alpha_ct_ = a_ct * std::ldexp(1.0, static_cast<int>(-l));  // the last trial's α
-      alpha_yaw_ = a_yaw * std::ldexp(1.0, static_cast<int>(-l));
-      stats_.forward_simulations += evaluated;
-      if (stop > 0) {
-        accepted_lambda = lambda_of(stop - 1);
-        accepted = std::move(q[static_cast<std::size_t>(stop - 1)]);
-        warm_.swap(trial_solutions_[static_cast<std::size_t>(stop - 1)]);
-        warm_from_trial = true;
-        accepted_power = jm[static_cast<std::size_t>(stop - 1)];
-        stats_.accepted_trial = stop - 1;
-      } else if (jm[static_cast<std::size_t>(m_max)] > j0) {
-        accepted_lambda = lambda_of(m_max);
-        accepted = std::move(q[static_cast<std::size_t>(m_max)]);
-        warm_.swap(trial_solutions_[static_cast<std::size_t>(m_max)]);
-        warm_from_trial = true;
-        accepted_power = jm[static_cast<std::size_t>(m_max)];
-        stats_.accepted_trial = m_max;
-      }
-    }
+    step = line_search(x0, j0);
     first_ = false;
   }
-  if (!accepted.empty()) seq_ = std::move(accepted);
-  if (!warm_from_trial) warm_ = base_solutions_;
+  if (!step.plan.empty()) seq_ = std::move(step.plan);
+  if (!step.from_trial) warm_ = base_solutions_;
   // Secant for the next call's first trials: only when this call's base was the shifted plan's own
   // prediction (no fallback) and a line-search step was taken.
-  prev_step_ = stats_.base_failures == 0 ? accepted_lambda : 0.0;
+  prev_step_ = stats_.base_failures == 0 ? step.lambda : 0.0;
   prev_base_solutions_.swap(base_solutions_);
-  stats_.accepted_power = accepted_power;
+  stats_.accepted_power = step.power;
   stats_.line_search_s = sw.seconds();
-  count_solves();
+  finish_stats(solves0);
 }
 
 model::TurbineCommands AmpcRti::update(const Measurements& m) {

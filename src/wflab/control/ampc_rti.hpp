@@ -5,7 +5,6 @@
 /// controller's own model from the flow estimate, get the adjoint gradient of the cumulative
 /// power (§2.2), then one projected-gradient step with the author's halving line search (§2.3),
 /// and apply the first input. One RTI iteration per sampling step.
-#include <atomic>
 #include <memory>
 #include <string>
 #include <vector>
@@ -103,17 +102,54 @@ class AmpcRti final : public Controller {
   [[nodiscard]] const AmpcRtiStats& last_stats() const { return stats_; }
 
  private:
+  /// One thread's share of the work: its own predictor (model, linear solver, scratch) and the
+  /// buffers of the prediction it runs. Worker 0 runs the base prediction and the adjoint (worker 1
+  /// helps it assemble); in the line search worker w runs trial m + w. No worker is touched by two
+  /// threads at once.
+  struct Worker {
+    std::unique_ptr<model::HorizonPredictor> predictor;
+    std::vector<model::TurbineCommands> full;  // the decision sequence expanded to N_p
+    std::vector<Eigen::VectorXd> guess;        // the trial's initial guesses
+    long failed_trials = 0;                    // this call's trials that broke the model down
+    long reversed_trials = 0;                  // this call's trials that reversed a rotor's flow
+  };
+  /// What the line search (or the fixed step) decided.
+  struct Step {
+    std::vector<model::TurbineCommands> plan;  // the new decision sequence (empty: keep the base)
+    double power = 0;                          // its 𝒥 (the base's if none; NaN if not simulated)
+    double lambda = 0;                         // step length of the accepted trial (0: none)
+    bool from_trial = false;                   // warm_ holds the accepted trial's trajectory
+  };
+
   /// `shifted`: the sequence was shifted since the last call (not after an author freeze).
+  /// Runs predict_base(), adjoint_gradient() and line_search() (or the author's freeze).
   void optimise(const model::FlowState& x0, const model::TurbineCommands& applied, bool shifted);
+  /// 𝒥_0 of the shifted sequence on worker 0 (its trajectory kept for the adjoint), or of the
+  /// fallback plan if it breaks the model down or reverses a rotor's flow (stats_.base_failures).
+  /// k0: worker 0's Krylov count before the call.
+  double predict_base(const model::FlowState& x0, const model::TurbineCommands& applied, bool shifted, long k0);
+  /// grad_ = ∂𝒥/∂q_j of the base prediction per decision variable (yaw per degree), with the
+  /// terminal reward if configured; worker 1, if any, assembles ahead of the sweep.
+  void adjoint_gradient(long k0);
+  /// The halving line search of §2.3 (trials two at a time on two workers), or step_rule fixed's
+  /// one unsimulated step.
+  Step line_search(const model::FlowState& x0, double j0);
+  /// Linear solves of every worker so far.
+  [[nodiscard]] long linear_solves() const;
+  /// The counters every update reports (trials rejected, linear solves), whichever way it ends.
+  void finish_stats(long solves0);
+  [[nodiscard]] model::HorizonPredictor& base() { return *workers_.front().predictor; }
   /// The C'_T rate limit along `seq` from the last applied input (ct_rate_limit_per_step).
   void limit_ct_rate(std::vector<model::TurbineCommands>& seq) const;
-  /// The last prediction of `worker` reversed a rotor's flow and reject_reversed_flow is on.
-  [[nodiscard]] bool reversed(std::size_t worker) const;
+  /// Worker 0's last prediction reversed a rotor's flow and reject_reversed_flow is on.
+  [[nodiscard]] bool base_reversed() const;
   /// Base prediction of the fallback plans (hold the applied inputs, then greedy); sets seq_.
   double fall_back(const model::FlowState& x0, const model::TurbineCommands& applied);
   void expand(const std::vector<model::TurbineCommands>& decision, std::vector<model::TurbineCommands>& full) const;
-  double evaluate(std::size_t worker, const model::FlowState& x0, const std::vector<model::TurbineCommands>& decision,
-                  const std::vector<Eigen::VectorXd>& guess, std::vector<Eigen::VectorXd>& solutions);
+  /// 𝒥 of a trial on worker `w` from its guesses w.guess (−∞ if rejected), its trajectory into
+  /// `solutions`. Touches only `w` and `solutions`: safe on one thread per worker.
+  double evaluate(Worker& w, const model::FlowState& x0, const std::vector<model::TurbineCommands>& decision,
+                  std::vector<Eigen::VectorXd>& solutions) const;
   /// Initial guesses (X_1..X_{Np-1}) for the trial at step length `lambda` (model/horizon.hpp,
   /// shifted): the base trajectory moved along the trajectory's tangent in the step length,
   /// estimated from the trials already simulated in this call (quadratic through the base and the
@@ -126,15 +162,13 @@ class AmpcRti final : public Controller {
   AmpcRtiConfig config_;
   model::AdjointOptions adjoint_;
   ControlSetup setup_;
-  std::vector<std::unique_ptr<model::HorizonPredictor>> workers_;  // one per thread
+  std::vector<Worker> workers_;                                    // one per thread
   std::unique_ptr<model::SteadySensitivity> steady_;               // terminal reward's S (terminal_weight > 0)
   std::vector<model::TurbineCommands> seq_;                        // decision sequence q_0..q_{Nc-1}
-  std::vector<std::vector<model::TurbineCommands>> full_;          // per worker: expanded to N_p
   std::vector<Eigen::VectorXd> grad_full_;
   std::vector<Eigen::VectorXd> base_solutions_;  // X_1..X_{Np-1} of the base prediction: the trials' guesses
   std::vector<Eigen::VectorXd> prev_base_solutions_;  // the previous call's base (for the secant guess)
   double prev_step_ = 0;  // step length λ the previous call accepted (0: none, no secant guess)
-  std::vector<std::vector<Eigen::VectorXd>> guess_;  // per worker: the trial's initial guesses
   std::vector<std::vector<Eigen::VectorXd>> trial_solutions_;  // X_1..X_{Np-1} of each trial
   std::vector<Eigen::VectorXd> warm_;  // trajectory of the sequence kept: the next base prediction's guesses
   std::vector<Eigen::VectorXd> grad_;                              // per decision variable (yaw per deg)
@@ -146,8 +180,6 @@ class AmpcRti final : public Controller {
   long since_optimise_ = 0;
   std::size_t apply_index_ = 0;
   AmpcRtiStats stats_;
-  std::atomic<long> failed_trials_{0};
-  std::atomic<long> reversed_trials_{0};
 };
 
 }  // namespace wflab::control
