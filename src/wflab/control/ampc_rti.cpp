@@ -1,6 +1,7 @@
 #include "wflab/control/ampc_rti.hpp"
 
 #include <algorithm>
+#include <array>
 #include <exception>
 #include <limits>
 #include <cmath>
@@ -27,23 +28,45 @@ double max_abs(const std::vector<Eigen::VectorXd>& g, Eigen::Index from, Eigen::
 }
 }  // namespace
 
+namespace {
+/// One choice option: the config names in enum order, read with Settings::get_choice.
+template <typename E, std::size_t N>
+E read_choice(Settings& s, const std::string& key, E fallback, const std::array<std::string_view, N>& names) {
+  const std::vector<std::string> allowed(names.begin(), names.end());
+  const std::string v = s.get_choice(key, std::string(names[static_cast<std::size_t>(fallback)]), allowed);
+  const auto it = std::find(allowed.begin(), allowed.end(), v);
+  return it == allowed.end() ? fallback : static_cast<E>(it - allowed.begin());
+}
+constexpr std::array<std::string_view, 2> kStepRules = {"line_search", "fixed"};
+constexpr std::array<std::string_view, 2> kFreezeRules = {"author", "shift"};
+constexpr std::array<std::string_view, 2> kNormalisations = {"separate", "shared"};
+constexpr std::array<std::string_view, 2> kIndexings = {"exact", "author"};
+constexpr std::array<std::string_view, 2> kJacobianAt = {"next_state", "same_state"};
+}  // namespace
+
+std::string_view to_string(StepRule r) { return kStepRules[static_cast<std::size_t>(r)]; }
+std::string_view to_string(FreezeRule r) { return kFreezeRules[static_cast<std::size_t>(r)]; }
+std::string_view to_string(StepNormalisation n) { return kNormalisations[static_cast<std::size_t>(n)]; }
+std::string_view to_string(AdjointIndexing i) { return kIndexings[static_cast<std::size_t>(i)]; }
+std::string_view to_string(ConvectiveJacobianAt c) { return kJacobianAt[static_cast<std::size_t>(c)]; }
+
 AmpcRti::AmpcRti(Settings& s) {
   auto& c = config_;
   c.horizon_steps = s.get_int("horizon_steps", c.horizon_steps);
   c.control_horizon_steps = s.get_int("control_horizon_steps", c.control_horizon_steps);
   c.receding_steps = s.get_int("receding_steps", c.receding_steps);
-  c.step_rule = s.get_choice("step_rule", c.step_rule, {"line_search", "fixed"});
+  c.step_rule = read_choice(s, "step_rule", c.step_rule, kStepRules);
   c.init_step_ct = s.get_double("init_step_ct", c.init_step_ct);
   c.init_step_yaw_deg = s.get_double("init_step_yaw_deg", c.init_step_yaw_deg);
   c.max_trials = s.get_int("max_trials", c.max_trials);
   c.dp_norm = s.get_double("dp_norm", c.dp_norm);
-  c.freeze_rule = s.get_choice("freeze_rule", c.freeze_rule, {"author", "shift"});
-  c.step_normalisation = s.get_choice("step_normalisation", c.step_normalisation, {"separate", "shared"});
+  c.freeze_rule = read_choice(s, "freeze_rule", c.freeze_rule, kFreezeRules);
+  c.step_normalisation = read_choice(s, "step_normalisation", c.step_normalisation, kNormalisations);
   c.ct_rate_limit_per_step = s.get_double("ct_rate_limit_per_step", c.ct_rate_limit_per_step);
   c.prediction_first_step_relaxed = s.get_bool("prediction_first_step_relaxed", c.prediction_first_step_relaxed);
   c.terminal_weight = s.get_double("terminal_weight", c.terminal_weight);
-  c.adjoint_indexing = s.get_choice("adjoint_indexing", c.adjoint_indexing, {"exact", "author"});
-  c.convective_jacobian_at = s.get_choice("convective_jacobian_at", c.convective_jacobian_at, {"next_state", "same_state"});
+  c.adjoint_indexing = read_choice(s, "adjoint_indexing", c.adjoint_indexing, kIndexings);
+  c.convective_jacobian_at = read_choice(s, "convective_jacobian_at", c.convective_jacobian_at, kJacobianAt);
   c.fixed_step_ct = s.get_double("fixed_step_ct", c.fixed_step_ct);
   c.fixed_step_yaw_deg = s.get_double("fixed_step_yaw_deg", c.fixed_step_yaw_deg);
   c.threads = s.get_int("threads", c.threads);
@@ -69,8 +92,8 @@ AmpcRti::AmpcRti(Settings& s) {
   if (c.threads < 1 || c.threads > 2) s.add_issue("threads", str(c.threads), "1 or 2");
   if (!(c.krylov_rel_tol == 0 || (c.krylov_rel_tol >= 1e-16 && c.krylov_rel_tol <= 1e-4)))
     s.add_issue("krylov_rel_tol", str(c.krylov_rel_tol), "0 (the case's solver.krylov_rel_tol) or a relative residual in [1e-16, 1e-4]");
-  adjoint_.author_indexing = c.adjoint_indexing == "author";
-  adjoint_.convective_jacobian_at_next_state = c.convective_jacobian_at == "next_state";
+  adjoint_.author_indexing = c.adjoint_indexing == AdjointIndexing::author;
+  adjoint_.convective_jacobian_at_next_state = c.convective_jacobian_at == ConvectiveJacobianAt::next_state;
 }
 
 AmpcRti::~AmpcRti() = default;
@@ -325,14 +348,14 @@ AmpcRti::Step AmpcRti::line_search(const model::FlowState& x0, double j0) {
   }
   const double gmax_ct = max_abs(gp, 0, nt);
   const double gmax_yaw = max_abs(gp, nt, nt);
-  const bool shared = config_.step_normalisation == "shared";
+  const bool shared = config_.step_normalisation == StepNormalisation::shared;
   // The step sizes α_ν, α_γ for first steps δ_ν, δ_γ (§2.3 step 1; shared: §2.3a item 1).
   const auto alphas = [&](double delta_ct, double delta_yaw_deg) {
     const double a_ct = gmax_ct > 0 ? delta_ct / gmax_ct : 0.0;
     if (shared) return std::pair{a_ct, a_ct * kSharedYawAlphaRatio};
     return std::pair{a_ct, gmax_yaw > 0 ? delta_yaw_deg / gmax_yaw : 0.0};
   };
-  if (config_.step_rule == "fixed") {
+  if (config_.step_rule == StepRule::fixed) {
     // No trial is simulated: the plan is applied as the step makes it, so there is no accepted
     // trial and no predicted power of it to report (NaN = not computed).
     const auto [a_ct, a_yaw] = alphas(config_.fixed_step_ct, config_.fixed_step_yaw_deg);
@@ -470,7 +493,7 @@ void AmpcRti::optimise(const model::FlowState& x0, const model::TurbineCommands&
     alpha_ct_ = alpha_ct0_;
     alpha_yaw_ = alpha_yaw0_;
     stats_.frozen = 1;
-    if (config_.freeze_rule == "author") {
+    if (config_.freeze_rule == FreezeRule::author) {
       hold_next_ = true;
       const std::size_t nr = std::min<std::size_t>(static_cast<std::size_t>(config_.receding_steps), nc);
       for (std::size_t j = 1; j < nr; ++j) seq_[j] = seq_[0];
@@ -533,12 +556,13 @@ nlohmann::json AmpcRti::stats() const {
 nlohmann::json AmpcRti::config_json() const {
   const auto& c = config_;
   return {{"horizon_steps", c.horizon_steps}, {"control_horizon_steps", c.control_horizon_steps},
-          {"receding_steps", c.receding_steps}, {"step_rule", c.step_rule}, {"init_step_ct", c.init_step_ct},
+          {"receding_steps", c.receding_steps}, {"step_rule", std::string(to_string(c.step_rule))}, {"init_step_ct", c.init_step_ct},
           {"init_step_yaw_deg", c.init_step_yaw_deg}, {"max_trials", c.max_trials}, {"dp_norm", c.dp_norm},
-          {"adjoint_indexing", c.adjoint_indexing}, {"convective_jacobian_at", c.convective_jacobian_at},
+          {"adjoint_indexing", std::string(to_string(c.adjoint_indexing))},
+          {"convective_jacobian_at", std::string(to_string(c.convective_jacobian_at))},
           {"fixed_step_ct", c.fixed_step_ct}, {"fixed_step_yaw_deg", c.fixed_step_yaw_deg}, {"threads", c.threads},
-          {"reject_reversed_flow", c.reject_reversed_flow}, {"freeze_rule", c.freeze_rule},
-          {"step_normalisation", c.step_normalisation}, {"ct_rate_limit_per_step", c.ct_rate_limit_per_step},
+          {"reject_reversed_flow", c.reject_reversed_flow}, {"freeze_rule", std::string(to_string(c.freeze_rule))},
+          {"step_normalisation", std::string(to_string(c.step_normalisation))}, {"ct_rate_limit_per_step", c.ct_rate_limit_per_step},
           {"prediction_first_step_relaxed", c.prediction_first_step_relaxed}, {"terminal_weight", c.terminal_weight},
           {"krylov_rel_tol", c.krylov_rel_tol > 0 ? c.krylov_rel_tol : setup_.solver_options.krylov_rel_tol}};
 }

@@ -7,6 +7,7 @@
 /// and apply the first input. One RTI iteration per sampling step.
 #include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "wflab/control/controller.hpp"
@@ -16,11 +17,29 @@
 
 namespace wflab::control {
 
+/// The update rule (controllers.md §2.3): the author's halving line search, or one fixed step.
+enum class StepRule { line_search, fixed };
+/// What the no-change shortcut does when it fires (AmpcRtiConfig::freeze_rule).
+enum class FreezeRule { author, shift };
+/// How the first step sizes are normalised (AmpcRtiConfig::step_normalisation).
+enum class StepNormalisation { separate, shared };
+/// Indexing of the adjoint recursion (controllers.md §2.2): exact, or the author's shifted one.
+enum class AdjointIndexing { exact, author };
+/// Where the convective Jacobian of the adjoint is taken (controllers.md §2.2).
+enum class ConvectiveJacobianAt { next_state, same_state };
+
+/// The config names of the choices (the YAML and --set values, config_json()).
+[[nodiscard]] std::string_view to_string(StepRule r);
+[[nodiscard]] std::string_view to_string(FreezeRule r);
+[[nodiscard]] std::string_view to_string(StepNormalisation n);
+[[nodiscard]] std::string_view to_string(AdjointIndexing i);
+[[nodiscard]] std::string_view to_string(ConvectiveJacobianAt c);
+
 struct AmpcRtiConfig {
   long horizon_steps = 200;          ///< N_p
   long control_horizon_steps = 200;  ///< N_c <= N_p; q_j = q_{Nc-1} beyond
   long receding_steps = 1;           ///< N_r: inputs applied per optimisation
-  std::string step_rule = "line_search";  ///< line_search (the author's) | fixed
+  StepRule step_rule = StepRule::line_search;  ///< line_search (the author's) | fixed
   double init_step_ct = 1.0;         ///< δ_ν: first C'_T step [-]
   double init_step_yaw_deg = 10.0;   ///< δ_γ: first yaw step [deg]
   long max_trials = 20;              ///< m_max
@@ -29,12 +48,12 @@ struct AmpcRtiConfig {
   /// author = [AMPC-code] AMPC.m's freeze: apply q_0 of the current sequence (held for the N_r
   /// steps), do not shift the sequence before the next call, α back to α_0; shift = hold the
   /// sequence for this call only (no line search, α back to α_0), shifted as usual next call.
-  std::string freeze_rule = "author";
+  FreezeRule freeze_rule = FreezeRule::author;
   /// separate = the paper's Eq. (13): α_ν = δ_ν / max|g̃_ν|, α_γ = δ_γ / max|g̃_γ|;
   /// shared = [AMPC-code]'s one α (controllers.md §2.3a item 1): α_ν = δ_ν / max|g̃_ν| and
   /// α_γ = α_ν / 16 (the author steps β = C'_T/4 and the yaw in degrees with the same α; the
   /// author's α = 1/max|g̃_β| is δ_ν = 4), init_step_yaw_deg unused.
-  std::string step_normalisation = "separate";
+  StepNormalisation step_normalisation = StepNormalisation::separate;
   /// |C'_T,j+1 − C'_T,j| per step along every trial sequence, from the last applied input
   /// ([AMPC-code] 469ea29 update_beta.m/betalim.m: |Δβ| <= 0.1, i.e. 0.4 in C'_T; controllers.md
   /// §2.3a item 3): clamp, clip to the bounds, clamp again. 0 = off. Not on the fallback plans.
@@ -46,8 +65,8 @@ struct AmpcRtiConfig {
   /// change of the steady power of holding the last input, from SFO's steady sensitivity S at the
   /// base prediction's terminal state (model/horizon.hpp set_terminal_reward). 0 = none.
   double terminal_weight = 0.0;
-  std::string adjoint_indexing = "exact";            ///< exact | author
-  std::string convective_jacobian_at = "next_state"; ///< next_state | same_state
+  AdjointIndexing adjoint_indexing = AdjointIndexing::exact;                       ///< exact | author
+  ConvectiveJacobianAt convective_jacobian_at = ConvectiveJacobianAt::next_state;  ///< next_state | same_state
   double fixed_step_ct = 0.05;       ///< step_rule fixed: C'_T step [-]
   double fixed_step_yaw_deg = 0.5;   ///< step_rule fixed: yaw step [deg]
   long threads = 2;                  ///< line-search trials evaluated concurrently (1 or 2)
