@@ -34,11 +34,13 @@ test-asan: deps
 # the adjoint's helper thread (model/horizon.cpp), through their quick tests; no Python, MPI or
 # benchmarks (as test-asan). WFLAB_ASSERT stays on.
 TSAN ?= build-tsan
+# Only the library and these test binaries are built (the other tests are single-threaded).
+TSAN_TARGETS ?= unit_control_test_ampc_rti unit_model_test_horizon_warm_start physics_test_horizon_gradient unit_core_test_assert
 TSAN_TESTS ?= AmpcRti|HorizonAdjoint|HorizonWarmStart|HorizonGradient|Assert
 test-tsan: deps
 	@cmake -S . -B $(TSAN) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DWFLAB_SANITIZE=thread -DWFLAB_BUILD_BENCH=OFF -DWFLAB_BUILD_PYTHON=OFF -DWFLAB_WITH_MPI=OFF \
 	  -DWFLAB_WERROR=$(WERROR) >/dev/null
-	@cmake --build $(TSAN) -j $(JOBS)
+	@cmake --build $(TSAN) -j $(JOBS) --target $(TSAN_TARGETS)
 	@cd $(TSAN) && TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1" ctest --output-on-failure -j $(JOBS) -L quick -R '$(TSAN_TESTS)'
 
 # BENCH_ARGS: extra `wflab bench` options, e.g. BENCH_ARGS="--only greedy,sfo,esc".
