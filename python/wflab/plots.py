@@ -80,10 +80,15 @@ def read_csv(path):
 
 
 def read_json(path):
+    """The parsed file; None if it is missing or not valid JSON (a damaged run: noted, not drawn)."""
     if not os.path.isfile(path):
         return None
     with open(path) as f:
-        return json.load(f)
+        try:
+            return json.load(f)
+        except ValueError as e:
+            note(f"{path} is not valid JSON ({e}); ignored")
+            return None
 
 
 class Field:
@@ -754,7 +759,8 @@ def fig_ampc_study(folder, path):
         label = r["label"].replace("ampc_study_", "") + (f" ({g:+.1f} % last 100 s)" if g is not None else "")
         failed = r.get("status") != "ok"
         if failed:
-            label += f", diverged at {r.get('failed_at_s', float('nan')):g} s"
+            at = r.get("failed_at_s")
+            label += f", diverged at {at:g} s" if at is not None else ", failed (its output could not be read)"
             tops.append(float(np.nanmax(pw[: max(1, int(0.95 * len(pw)))])))
         else:
             tops.append(float(np.nanmax(pw)))

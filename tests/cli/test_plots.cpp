@@ -119,3 +119,23 @@ TEST_F(Plots, PaperFiguresOfABenchFolderWithMissingRuns) {
   expect_figures(path("fig"), {"fig1_layout.png", "fig2_power.png", "fig3_sfo_inputs.png", "fig4_realtime_ratio.png",
                                "fig5_u_fields.png", "fig6_ampc_flow.png", "sfo_u_field.mp4"});
 }
+
+TEST_F(Plots, ABenchFolderWithRunsWhoseOutputCannotBeReadIsStillDrawn) {
+  // greedy's summary.json cut in half, the study run's timeseries with an empty cell (wflab bench
+  // --debug-damage, fault injection): the bench records both as failed rows (exit 4), and the
+  // figures of the runs that can be read are drawn, the damaged files noted.
+  std::ofstream(path("case.yaml")) << "name: small\n"
+                                       "domain: {length_x_m: 1500, length_y_m: 800, nx: 30, ny: 16}\n"
+                                       "inflow: {u_ms: 8.0}\n"
+                                       "turbine: {diameter_m: 100}\n"
+                                       "solver: {linear_solver: gmres}\n"
+                                       "farm:\n  turbines:\n    - {x_m: 300, y_m: 420}\n    - {x_m: 800, y_m: 380}\n";
+  const Result b = wflab_cli("bench --case " + path("case.yaml") + " --out " + path("bench") +
+                             " --spinup 30 --only greedy,sfo,ampc_study_sfo --duration greedy=10 --duration sfo=5"
+                             " --duration ampc_study_sfo=5 --debug-damage greedy=summary --debug-damage ampc_study_sfo=timeseries");
+  ASSERT_EQ(b.code, 4) << b.output;
+  const Result r = plots("--bench " + path("bench") + " --out " + path("fig"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("greedy/summary.json is not valid JSON"), std::string::npos) << r.output;
+  expect_figures(path("fig"), {"fig2_power.png", "fig3_sfo_inputs.png"});
+}
