@@ -3,7 +3,6 @@
 // the plan, one after another (never concurrently, so the per-update times are clean), each from
 // that checkpoint; then OUT/results.json and OUT/results.md from the runs' summary.json files.
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -12,7 +11,6 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
-#include <system_error>
 #include <vector>
 
 #include "bench_report.hpp"
@@ -25,6 +23,7 @@
 #include "wflab/core/timer.hpp"
 #include "wflab/harness/metrics.hpp"
 #include "wflab/io/controller_config.hpp"
+#include "wflab/io/csv.hpp"
 #include "wflab/io/output.hpp"
 #include "wflab/core/suggest.hpp"
 
@@ -140,48 +139,7 @@ long whole_steps(const std::string& key, double duration_s, double dt, std::vect
   return static_cast<long>(r);
 }
 
-/// The fields of one CSV line (no quoting: wflab writes none).
-std::vector<std::string> split_csv(const std::string& line) {
-  std::vector<std::string> f;
-  std::size_t a = 0;
-  for (;;) {
-    const auto b = line.find(',', a);
-    f.push_back(line.substr(a, b == std::string::npos ? std::string::npos : b - a));
-    if (b == std::string::npos) return f;
-    a = b + 1;
-  }
-}
-
-/// A named column of a CSV file wflab wrote, with a header row (empty if the file or the column
-/// is missing: a failed run keeps no timeseries, an older run lacks a signal).
-/// @throws IoError (read back) if a row lacks the column or a cell is not a number (empty,
-///         truncated, text): the file was damaged after it was written.
-std::vector<double> read_column(const fs::path& csv, const std::string& name) {
-  std::ifstream in(csv);
-  std::string line;
-  std::vector<double> v;
-  if (!std::getline(in, line)) return v;
-  const auto header = split_csv(line);
-  const auto it = std::find(header.begin(), header.end(), name);
-  if (it == header.end()) return v;
-  const auto col = static_cast<std::size_t>(it - header.begin());
-  for (long row = 1; std::getline(in, line); ++row) {
-    const auto f = split_csv(line);
-    const auto where = [&] { return "row " + std::to_string(row) + ", column " + name + ": "; };
-    if (col >= f.size())
-      throw IoError(csv.string(),
-                    where() + "missing (" + std::to_string(f.size()) + " of " + std::to_string(header.size()) + " cells)",
-                    IoError::Operation::read_back);
-    const std::string& cell = f[col];
-    double x = NAN;
-    const auto [end, ec] = std::from_chars(cell.data(), cell.data() + cell.size(), x);
-    if (cell.empty() || ec != std::errc{} || end != cell.data() + cell.size())
-      throw IoError(csv.string(), where() + (cell.empty() ? "empty cell" : "'" + cell + "' is not a number"),
-                    IoError::Operation::read_back);
-    v.push_back(x);
-  }
-  return v;
-}
+using io::csv::read_column;  // the one CSV reader (io/csv.hpp): IoError (read back) on a damaged cell
 
 /// summary.json of a run folder, parsed.
 /// @throws IoError (read back) if it is missing or not valid JSON.

@@ -1,6 +1,7 @@
 #include "wflab/io/inflow_schedule.hpp"
 
 #include "wflab/io/case_schema.hpp"
+#include "wflab/io/csv.hpp"
 
 #include <charconv>
 #include <cmath>
@@ -13,26 +14,16 @@ namespace wflab::io {
 namespace {
 constexpr double kDegToRad = std::numbers::pi / 180.0;
 
-std::string trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t\r");
-  if (b == std::string::npos) return "";
-  return s.substr(b, s.find_last_not_of(" \t\r") - b + 1);
-}
+using csv::trim;
 
+// The fields of a line, each trimmed (io/csv.hpp).
 std::vector<std::string> split(const std::string& text) {
-  std::vector<std::string> out;
-  std::string cur;
-  std::istringstream is(text);
-  while (std::getline(is, cur, ',')) out.push_back(trim(cur));
-  if (!text.empty() && text.back() == ',') out.emplace_back();
+  std::vector<std::string> out = csv::split(text);
+  for (auto& f : out) f = trim(f);
   return out;
 }
 
-bool parse(const std::string& t, double& out) {
-  if (t.empty()) return false;
-  const auto [p, ec] = std::from_chars(t.data(), t.data() + t.size(), out);
-  return ec == std::errc() && p == t.data() + t.size();
-}
+bool parse(const std::string& t, double& out) { return csv::parse_number(t, out); }
 
 std::string num(double v) { return detail::format_number(v); }
 }  // namespace

@@ -10,6 +10,7 @@
 
 #include "wflab/core/error.hpp"
 #include "wflab/io/case_schema.hpp"
+#include "wflab/io/csv.hpp"
 
 namespace wflab::io {
 
@@ -18,29 +19,11 @@ constexpr double kMaxCt = 10.0;
 constexpr double kMaxYawDeg = 90.0;
 constexpr double kDegToRad = std::numbers::pi / 180.0;
 
-std::vector<std::string> split(const std::string& text, char sep) {
-  std::vector<std::string> out;
-  std::string cur;
-  std::istringstream is(text);
-  while (std::getline(is, cur, sep)) out.push_back(cur);
-  if (!text.empty() && text.back() == sep) out.emplace_back();
-  return out;
-}
+using csv::split;
+using csv::trim;
 
-std::string trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t\r");
-  if (b == std::string::npos) return "";
-  const auto e = s.find_last_not_of(" \t\r");
-  return s.substr(b, e - b + 1);
-}
-
-bool parse_double(const std::string& text, double& out) {
-  const std::string t = trim(text);
-  if (t.empty()) return false;
-  const char* end = t.data() + t.size();
-  auto [ptr, ec] = std::from_chars(t.data(), end, out);
-  return ec == std::errc() && ptr == end && std::isfinite(out);
-}
+// A finite number (the trimmed text; io/csv.hpp).
+bool parse_double(const std::string& text, double& out) { return csv::parse_number(text, out) && std::isfinite(out); }
 
 // Adds an issue if a C'_T or yaw [deg] value is out of the plant's range.
 void check_ranges(const std::string& key, double ct, double yaw_deg, std::vector<ConfigIssue>& issues,
