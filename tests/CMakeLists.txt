@@ -1,6 +1,9 @@
-# One line per test file (STYLE §11). Labels: quick (default) and long (excluded from the
-# sanitizer build).
+# One line per test file (STYLE §11). One label each: quick (the default), long (excluded from the
+# sanitizer builds) or smoke: a quick test that checks a tool runs end to end and writes parseable
+# output (the bench, the figures), not a fact about the results (`ctest -L smoke`; ctest's -LE long
+# and plain runs include it). One label: gtest_discover_tests (CMake 3.25) cannot pass a list.
 wflab_add_test(unit/core test_atomic_file)
+wflab_add_test(unit/core test_assert)
 wflab_add_test(unit/model test_grid)
 wflab_add_test(unit/model test_turbine)
 wflab_add_test(unit/model test_wind_farm_model)
@@ -10,6 +13,7 @@ wflab_add_test(unit/control test_sfo)
 wflab_add_test(unit/io test_case_config)
 wflab_add_test(unit/io test_checkpoint)
 wflab_add_test(unit/io test_output)
+wflab_add_test(unit/io test_csv)
 wflab_add_test(unit/core test_suggest)
 wflab_add_test(unit/io test_case_layout)
 wflab_add_test(unit/io test_yaml_tree)
@@ -25,8 +29,8 @@ wflab_add_test(regression test_sfo_paper_case LABELS long)
 wflab_add_test(physics test_restart_and_solvers LABELS long)
 wflab_add_test(physics test_esc_closed_loop LABELS long)
 wflab_add_test(cli test_cli)
-wflab_add_test(cli test_plots)
-wflab_add_test(cli test_bench)
+wflab_add_test(cli test_plots LABELS smoke)
+wflab_add_test(cli test_bench LABELS smoke)
 wflab_add_test(unit/harness test_closed_loop)
 wflab_add_test(unit/harness test_perturbations)
 wflab_add_test(cli test_sweep)

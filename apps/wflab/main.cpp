@@ -48,6 +48,10 @@ int main(int argc, char** argv) {
                       "Write the u, v field, time and turbine commands every N steps (and at the first and last "
                       "step) to OUT/snapshots/ (0 = none)");
   run_cmd->add_flag("--quiet", run.quiet, "No progress or summary line on stderr");
+  // Fault injection for the tests (docs/testing.md), not shown by --help.
+  run_cmd->add_option("--debug-internal-error-at-step", run.debug_internal_error_at_step,
+                      "Throw an internal error from the run loop after step K")
+      ->group("");
 
   cli::BenchOptions bench;
   auto* bench_cmd = app.add_subcommand("bench", "The paper's benchmark: greedy spin-up, then every controller run "
@@ -66,6 +70,9 @@ int main(int argc, char** argv) {
                         "Run greedy, sfo, esc and ampc_rti through a wind scenario instead: NAME of cases/scenarios/NAME.yaml "
                         "(next to the case's folder) or a file; writes OUT/scenario_results.{json,md}");
   bench_cmd->add_flag("--quiet", bench.quiet, "No progress on stderr");
+  // Fault injection for the tests (docs/testing.md), not shown by --help.
+  bench_cmd->add_option("--debug-damage", bench.debug_damage, "LABEL=summary|timeseries: damage a run's output")
+      ->group("");
 
   cli::PlotOptions plot;
   auto* plot_cmd = app.add_subcommand("plot", "Figures of a run folder or of a bench folder (python/wflab/plots.py, matplotlib)");

@@ -5,9 +5,9 @@
 /// controller's own model from the flow estimate, get the adjoint gradient of the cumulative
 /// power (§2.2), then one projected-gradient step with the author's halving line search (§2.3),
 /// and apply the first input. One RTI iteration per sampling step.
-#include <atomic>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "wflab/control/controller.hpp"
@@ -17,11 +17,29 @@
 
 namespace wflab::control {
 
+/// The update rule (controllers.md §2.3): the author's halving line search, or one fixed step.
+enum class StepRule { line_search, fixed };
+/// What the no-change shortcut does when it fires (AmpcRtiConfig::freeze_rule).
+enum class FreezeRule { author, shift };
+/// How the first step sizes are normalised (AmpcRtiConfig::step_normalisation).
+enum class StepNormalisation { separate, shared };
+/// Indexing of the adjoint recursion (controllers.md §2.2): exact, or the author's shifted one.
+enum class AdjointIndexing { exact, author };
+/// Where the convective Jacobian of the adjoint is taken (controllers.md §2.2).
+enum class ConvectiveJacobianAt { next_state, same_state };
+
+/// The config names of the choices (the YAML and --set values, config_json()).
+[[nodiscard]] std::string_view to_string(StepRule r);
+[[nodiscard]] std::string_view to_string(FreezeRule r);
+[[nodiscard]] std::string_view to_string(StepNormalisation n);
+[[nodiscard]] std::string_view to_string(AdjointIndexing i);
+[[nodiscard]] std::string_view to_string(ConvectiveJacobianAt c);
+
 struct AmpcRtiConfig {
   long horizon_steps = 200;          ///< N_p
   long control_horizon_steps = 200;  ///< N_c <= N_p; q_j = q_{Nc-1} beyond
   long receding_steps = 1;           ///< N_r: inputs applied per optimisation
-  std::string step_rule = "line_search";  ///< line_search (the author's) | fixed
+  StepRule step_rule = StepRule::line_search;  ///< line_search (the author's) | fixed
   double init_step_ct = 1.0;         ///< δ_ν: first C'_T step [-]
   double init_step_yaw_deg = 10.0;   ///< δ_γ: first yaw step [deg]
   long max_trials = 20;              ///< m_max
@@ -30,12 +48,12 @@ struct AmpcRtiConfig {
   /// author = [AMPC-code] AMPC.m's freeze: apply q_0 of the current sequence (held for the N_r
   /// steps), do not shift the sequence before the next call, α back to α_0; shift = hold the
   /// sequence for this call only (no line search, α back to α_0), shifted as usual next call.
-  std::string freeze_rule = "author";
+  FreezeRule freeze_rule = FreezeRule::author;
   /// separate = the paper's Eq. (13): α_ν = δ_ν / max|g̃_ν|, α_γ = δ_γ / max|g̃_γ|;
   /// shared = [AMPC-code]'s one α (controllers.md §2.3a item 1): α_ν = δ_ν / max|g̃_ν| and
   /// α_γ = α_ν / 16 (the author steps β = C'_T/4 and the yaw in degrees with the same α; the
   /// author's α = 1/max|g̃_β| is δ_ν = 4), init_step_yaw_deg unused.
-  std::string step_normalisation = "separate";
+  StepNormalisation step_normalisation = StepNormalisation::separate;
   /// |C'_T,j+1 − C'_T,j| per step along every trial sequence, from the last applied input
   /// ([AMPC-code] 469ea29 update_beta.m/betalim.m: |Δβ| <= 0.1, i.e. 0.4 in C'_T; controllers.md
   /// §2.3a item 3): clamp, clip to the bounds, clamp again. 0 = off. Not on the fallback plans.
@@ -47,8 +65,8 @@ struct AmpcRtiConfig {
   /// change of the steady power of holding the last input, from SFO's steady sensitivity S at the
   /// base prediction's terminal state (model/horizon.hpp set_terminal_reward). 0 = none.
   double terminal_weight = 0.0;
-  std::string adjoint_indexing = "exact";            ///< exact | author
-  std::string convective_jacobian_at = "next_state"; ///< next_state | same_state
+  AdjointIndexing adjoint_indexing = AdjointIndexing::exact;                       ///< exact | author
+  ConvectiveJacobianAt convective_jacobian_at = ConvectiveJacobianAt::next_state;  ///< next_state | same_state
   double fixed_step_ct = 0.05;       ///< step_rule fixed: C'_T step [-]
   double fixed_step_yaw_deg = 0.5;   ///< step_rule fixed: yaw step [deg]
   long threads = 2;                  ///< line-search trials evaluated concurrently (1 or 2)
@@ -69,9 +87,10 @@ struct AmpcRtiStats {
   long forward_simulations = 0;
   long trials = 0;            ///< L
   long linear_solves = 0;
-  long accepted_trial = 0;    ///< m of the accepted sequence, 0 = no change
+  long accepted_trial = 0;    ///< m of the accepted trial; 0 = none (no change, or step_rule fixed: no trial)
   double horizon_power = 0;   ///< 𝒥_0 of the shifted sequence [W·step]
-  double accepted_power = 0;  ///< 𝒥 of the accepted sequence
+  /// 𝒥 of the accepted sequence [W·step]; NaN with step_rule fixed (the plan is applied unsimulated)
+  double accepted_power = 0;
   double forward_s = 0, adjoint_s = 0, line_search_s = 0;
   long krylov_forward = 0, krylov_adjoint = 0;  ///< Krylov iterations of the base prediction / adjoint
   long krylov_trials = 0;     ///< Krylov iterations of all line-search trials
@@ -102,17 +121,54 @@ class AmpcRti final : public Controller {
   [[nodiscard]] const AmpcRtiStats& last_stats() const { return stats_; }
 
  private:
+  /// One thread's share of the work: its own predictor (model, linear solver, scratch) and the
+  /// buffers of the prediction it runs. Worker 0 runs the base prediction and the adjoint (worker 1
+  /// helps it assemble); in the line search worker w runs trial m + w. No worker is touched by two
+  /// threads at once.
+  struct Worker {
+    std::unique_ptr<model::HorizonPredictor> predictor;
+    std::vector<model::TurbineCommands> full;  // the decision sequence expanded to N_p
+    std::vector<Eigen::VectorXd> guess;        // the trial's initial guesses
+    long failed_trials = 0;                    // this call's trials that broke the model down
+    long reversed_trials = 0;                  // this call's trials that reversed a rotor's flow
+  };
+  /// What the line search (or the fixed step) decided.
+  struct Step {
+    std::vector<model::TurbineCommands> plan;  // the new decision sequence (empty: keep the base)
+    double power = 0;                          // its 𝒥 (the base's if none; NaN if not simulated)
+    double lambda = 0;                         // step length of the accepted trial (0: none)
+    bool from_trial = false;                   // warm_ holds the accepted trial's trajectory
+  };
+
   /// `shifted`: the sequence was shifted since the last call (not after an author freeze).
+  /// Runs predict_base(), adjoint_gradient() and line_search() (or the author's freeze).
   void optimise(const model::FlowState& x0, const model::TurbineCommands& applied, bool shifted);
+  /// 𝒥_0 of the shifted sequence on worker 0 (its trajectory kept for the adjoint), or of the
+  /// fallback plan if it breaks the model down or reverses a rotor's flow (stats_.base_failures).
+  /// k0: worker 0's Krylov count before the call.
+  double predict_base(const model::FlowState& x0, const model::TurbineCommands& applied, bool shifted, long k0);
+  /// grad_ = ∂𝒥/∂q_j of the base prediction per decision variable (yaw per degree), with the
+  /// terminal reward if configured; worker 1, if any, assembles ahead of the sweep.
+  void adjoint_gradient(long k0);
+  /// The halving line search of §2.3 (trials two at a time on two workers), or step_rule fixed's
+  /// one unsimulated step.
+  Step line_search(const model::FlowState& x0, double j0);
+  /// Linear solves of every worker so far.
+  [[nodiscard]] long linear_solves() const;
+  /// The counters every update reports (trials rejected, linear solves), whichever way it ends.
+  void finish_stats(long solves0);
+  [[nodiscard]] model::HorizonPredictor& base() { return *workers_.front().predictor; }
   /// The C'_T rate limit along `seq` from the last applied input (ct_rate_limit_per_step).
   void limit_ct_rate(std::vector<model::TurbineCommands>& seq) const;
-  /// The last prediction of `worker` reversed a rotor's flow and reject_reversed_flow is on.
-  [[nodiscard]] bool reversed(std::size_t worker) const;
+  /// Worker 0's last prediction reversed a rotor's flow and reject_reversed_flow is on.
+  [[nodiscard]] bool base_reversed() const;
   /// Base prediction of the fallback plans (hold the applied inputs, then greedy); sets seq_.
   double fall_back(const model::FlowState& x0, const model::TurbineCommands& applied);
   void expand(const std::vector<model::TurbineCommands>& decision, std::vector<model::TurbineCommands>& full) const;
-  double evaluate(std::size_t worker, const model::FlowState& x0, const std::vector<model::TurbineCommands>& decision,
-                  const std::vector<Eigen::VectorXd>& guess, std::vector<Eigen::VectorXd>& solutions);
+  /// 𝒥 of a trial on worker `w` from its guesses w.guess (−∞ if rejected), its trajectory into
+  /// `solutions`. Touches only `w` and `solutions`: safe on one thread per worker.
+  double evaluate(Worker& w, const model::FlowState& x0, const std::vector<model::TurbineCommands>& decision,
+                  std::vector<Eigen::VectorXd>& solutions) const;
   /// Initial guesses (X_1..X_{Np-1}) for the trial at step length `lambda` (model/horizon.hpp,
   /// shifted): the base trajectory moved along the trajectory's tangent in the step length,
   /// estimated from the trials already simulated in this call (quadratic through the base and the
@@ -125,15 +181,13 @@ class AmpcRti final : public Controller {
   AmpcRtiConfig config_;
   model::AdjointOptions adjoint_;
   ControlSetup setup_;
-  std::vector<std::unique_ptr<model::HorizonPredictor>> workers_;  // one per thread
+  std::vector<Worker> workers_;                                    // one per thread
   std::unique_ptr<model::SteadySensitivity> steady_;               // terminal reward's S (terminal_weight > 0)
   std::vector<model::TurbineCommands> seq_;                        // decision sequence q_0..q_{Nc-1}
-  std::vector<std::vector<model::TurbineCommands>> full_;          // per worker: expanded to N_p
   std::vector<Eigen::VectorXd> grad_full_;
   std::vector<Eigen::VectorXd> base_solutions_;  // X_1..X_{Np-1} of the base prediction: the trials' guesses
   std::vector<Eigen::VectorXd> prev_base_solutions_;  // the previous call's base (for the secant guess)
   double prev_step_ = 0;  // step length λ the previous call accepted (0: none, no secant guess)
-  std::vector<std::vector<Eigen::VectorXd>> guess_;  // per worker: the trial's initial guesses
   std::vector<std::vector<Eigen::VectorXd>> trial_solutions_;  // X_1..X_{Np-1} of each trial
   std::vector<Eigen::VectorXd> warm_;  // trajectory of the sequence kept: the next base prediction's guesses
   std::vector<Eigen::VectorXd> grad_;                              // per decision variable (yaw per deg)
@@ -145,8 +199,6 @@ class AmpcRti final : public Controller {
   long since_optimise_ = 0;
   std::size_t apply_index_ = 0;
   AmpcRtiStats stats_;
-  std::atomic<long> failed_trials_{0};
-  std::atomic<long> reversed_trials_{0};
 };
 
 }  // namespace wflab::control
