@@ -4,6 +4,11 @@ find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(Threads REQUIRED)
+# NLopt (Debian libnlopt-dev): the bound-constrained optimiser of optim/ (wflab optimize).
+find_package(NLopt CONFIG QUIET)
+if(NOT NLopt_FOUND)
+  message(FATAL_ERROR "NLopt not found: wflab optimize needs it (Debian: apt-get install libnlopt-dev, or scripts/install_deps.sh)")
+endif()
 
 # SuiteSparse 5.x on Debian ships no CMake config: locate KLU and its companions directly.
 find_path(SUITESPARSE_INCLUDE_DIR klu.h PATH_SUFFIXES suitesparse REQUIRED)

@@ -1,6 +1,7 @@
 #pragma once
 // The CLI's subcommands. Each returns the process exit code; errors are thrown as
 // ConfigError (exit 2) or NumericalError (exit 3) and mapped in main.cpp.
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -72,6 +73,31 @@ int check_config_command(const std::string& case_file);
 
 /// `wflab reference cases` (docs/cases.md as Markdown) or `controllers` (the defaults as JSON).
 int reference_command(const std::string& what);
+
+/// Options of `wflab optimize` (the best steady inputs, docs/optimum.md).
+struct OptimizeOptions {
+  std::string case_file;
+  std::string out_dir;
+  std::string objective = "power";      // power | sfo_cost
+  std::string algorithm = "lbfgs";      // lbfgs | slsqp | mma (NLopt)
+  long starts = 8;                      // greedy, each --start, then seeded random ones
+  std::uint64_t seed = 1;               // of the random starts
+  std::vector<std::string> start_files; // --start: run folders / summary.json / optimum.json
+  std::optional<std::string> sfo_config;  // SFO's settings (the cost weights of sfo_cost)
+  std::vector<std::string> set;         // --set key=value of those settings
+  long max_evaluations = 400;           // per start
+  bool no_figure = false;
+  bool quiet = false;
+};
+
+/// Multi-start optimisation of the case's steady inputs; writes OUT/optimum.json, OUT/fields.csv
+/// and OUT/optimum.png. @throws ConfigError for a bad option (before anything runs),
+/// NumericalError if no start succeeds.
+int optimize_command(const OptimizeOptions& options);
+
+/// Runs python/wflab/plots.py with `args` under WFLAB_PYTHON; returns its exit code.
+/// @throws IoError if the script is missing or cannot be started.
+int run_plots_script(const std::vector<std::string>& args);
 
 /// Options of `wflab plot` (the figures of python/wflab/plots.py).
 struct PlotOptions {

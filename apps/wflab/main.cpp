@@ -73,6 +73,25 @@ int main(int argc, char** argv) {
   plot_cmd->add_option("--bench", plot.bench_dir, "A `wflab bench` output folder (the paper's figures)");
   plot_cmd->add_option("--out", plot.out_dir, "Where the figures go (default: <folder>/figures)");
 
+  cli::OptimizeOptions opt;
+  auto* opt_cmd = app.add_subcommand("optimize", "The best steady inputs of a case (NLopt, exact gradients, several starts): "
+                                                 "OUT/optimum.json, OUT/fields.csv (the steady field), OUT/optimum.png");
+  opt_cmd->add_option("--case", opt.case_file, "Case file (YAML), constant inflow")->required();
+  opt_cmd->add_option("--out", opt.out_dir, "Output folder (created if missing)")->required();
+  opt_cmd->add_option("--objective", opt.objective,
+                      "power (maximise the steady farm power) or sfo_cost (minimise SFO's regularised cost J, controllers.md 1.1)");
+  opt_cmd->add_option("--starts", opt.starts, "Number of starts: greedy, each --start, then seeded random ones in the bounds");
+  opt_cmd->add_option("--seed", opt.seed, "Seed of the random starts");
+  opt_cmd->add_option("--start", opt.start_files,
+                      "Also start from a run's final inputs (a `wflab run` folder, e.g. an SFO run) or an optimum.json "
+                      "(repeatable)");
+  opt_cmd->add_option("--algorithm", opt.algorithm, "NLopt algorithm: lbfgs, slsqp or mma");
+  opt_cmd->add_option("--max-evaluations", opt.max_evaluations, "Steady solves per start at most");
+  opt_cmd->add_option("--sfo-config", opt.sfo_config, "SFO settings (YAML) whose p_ref_w, mu, mu_yaw_per_deg2 define sfo_cost");
+  opt_cmd->add_option("--set", opt.set, "Override one SFO setting: key=value (repeatable)");
+  opt_cmd->add_flag("--no-figure", opt.no_figure, "Do not draw OUT/optimum.png");
+  opt_cmd->add_flag("--quiet", opt.quiet, "No progress or summary line on stderr");
+
   std::string reference_what;
   auto* ref_cmd = app.add_subcommand("reference", "Print a reference docs/ is generated from (make docs)");
   ref_cmd->add_option("what", reference_what, "cases (Markdown) or controllers (the defaults, JSON)")->required();
@@ -107,6 +126,7 @@ int main(int argc, char** argv) {
     if (*run_cmd) return cli::run_command(run);
     if (*bench_cmd) return bench.scenario ? cli::scenario_bench_command(bench) : cli::bench_command(bench);
     if (*sweep_cmd) return cli::sweep_command(sweep);
+    if (*opt_cmd) return cli::optimize_command(opt);
     if (*check_cmd) return cli::check_config_command(check_file);
     if (*plot_cmd) return cli::plot_command(plot);
     if (*ref_cmd) return cli::reference_command(reference_what);

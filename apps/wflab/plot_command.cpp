@@ -28,24 +28,11 @@ fs::path plots_script() {
 }
 }  // namespace
 
-int plot_command(const PlotOptions& o) {
-  if (o.run_dir.empty() == !o.bench_dir)
-    throw ConfigError("wflab plot", o.run_dir.empty() ? "" : o.run_dir, "either a run folder or --bench DIR");
-  const std::string folder = o.bench_dir ? *o.bench_dir : o.run_dir;
-  if (!fs::is_directory(folder)) throw ConfigError(o.bench_dir ? "--bench" : "RUN_DIR", folder, "an existing output folder");
+int run_plots_script(const std::vector<std::string>& script_args) {
   const fs::path script = plots_script();
   if (!fs::exists(script)) throw IoError(script.string(), "plots.py is not installed next to this wflab");
   std::vector<std::string> args{WFLAB_PYTHON, script.string()};
-  if (o.bench_dir) {
-    args.push_back("--bench");
-    args.push_back(*o.bench_dir);
-  } else {
-    args.push_back(o.run_dir);
-  }
-  if (o.out_dir) {
-    args.push_back("--out");
-    args.push_back(*o.out_dir);
-  }
+  args.insert(args.end(), script_args.begin(), script_args.end());
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
@@ -60,6 +47,25 @@ int plot_command(const PlotOptions& o) {
   int status = 0;
   waitpid(pid, &status, 0);
   return WIFEXITED(status) ? WEXITSTATUS(status) : 5;  // plots.py: 0 ok, 2 nothing to plot
+}
+
+int plot_command(const PlotOptions& o) {
+  if (o.run_dir.empty() == !o.bench_dir)
+    throw ConfigError("wflab plot", o.run_dir.empty() ? "" : o.run_dir, "either a run folder or --bench DIR");
+  const std::string folder = o.bench_dir ? *o.bench_dir : o.run_dir;
+  if (!fs::is_directory(folder)) throw ConfigError(o.bench_dir ? "--bench" : "RUN_DIR", folder, "an existing output folder");
+  std::vector<std::string> args;
+  if (o.bench_dir) {
+    args.push_back("--bench");
+    args.push_back(*o.bench_dir);
+  } else {
+    args.push_back(o.run_dir);
+  }
+  if (o.out_dir) {
+    args.push_back("--out");
+    args.push_back(*o.out_dir);
+  }
+  return run_plots_script(args);
 }
 
 }  // namespace wflab::cli

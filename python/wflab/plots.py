@@ -779,18 +779,67 @@ def fig_ampc_study(folder, path):
     return 0
 
 
+def fig_optimum(folder, path):
+    """The steady u field at the optimum of `wflab optimize` (OUT/fields.csv, rotors at the best
+    yaw) above the farm power each start reached."""
+    doc = read_json(os.path.join(folder, "optimum.json"))
+    fields = os.path.join(folder, "fields.csv")
+    if doc is None or not os.path.isfile(fields):
+        note(f"{folder}: no optimum.json and fields.csv: not a `wflab optimize` folder")
+        return 2
+    geom = None
+    case = doc.get("case")
+    if case:
+        try:
+            geom = {"lx": float(case["domain"]["length_x_m"]), "ly": float(case["domain"]["length_y_m"]),
+                    "D": float(case["turbine"]["diameter_m"]),
+                    "turbines": [(float(t["x_m"]), float(t["y_m"])) for t in case["farm"]["turbines"]]}
+        except (KeyError, TypeError, ValueError):
+            geom = None
+    best = doc["best"]
+    field = Field(fields)
+    aspect = geom["ly"] / geom["lx"] if geom else 0.5
+    fig, (ax, bx) = plt.subplots(2, 1, figsize=(7.5, 6.0 * aspect + 3.2), constrained_layout=True,
+                                 gridspec_kw={"height_ratios": [6.0 * aspect, 2.2]})
+    vmin, vmax = field_limits([field])
+    mesh = field_panel(ax, field, geom, best["yaw_deg"], vmin, vmax)
+    fig.colorbar(mesh, ax=ax, aspect=30, pad=0.02).set_label("u [m/s]")
+    ax.set_title(f"Steady optimum ({doc.get('objective')}): P = {best['farm_power_w'] / 1e6:.4f} MW, "
+                 f"{best['gain_over_greedy_pct']:+.2f} % over greedy\n" + yaw_text(best["yaw_deg"]) + "\nC'$_T$: "
+                 + ", ".join(f"{c:.2f}" for c in best["ct"]), fontsize=9)
+    starts = [s for s in doc.get("starts", [])]
+    names = [s["name"] for s in starts]
+    power = [s["farm_power_w"] / 1e6 if s.get("ok") else 0.0 for s in starts]
+    colors = ["tab:green" if s["name"] == best["start"] else ("tab:blue" if s.get("ok") else "tab:red") for s in starts]
+    bx.bar(range(len(starts)), power, color=colors)
+    bx.axhline(doc["greedy"]["farm_power_w"] / 1e6, color="k", lw=1, ls="--", label="greedy")
+    bx.set_xticks(range(len(starts)), names, rotation=30, ha="right", fontsize=8)
+    bx.set_ylabel("steady P [MW]")
+    lo = min([p for p in power if p > 0] + [doc["greedy"]["farm_power_w"] / 1e6])
+    bx.set_ylim(0.95 * lo, 1.01 * max(power + [lo]))
+    bx.legend(fontsize=8, loc="lower right")
+    bx.set_title("farm power at the end of each start (green: best, red: failed)", fontsize=9)
+    save(fig, path)
+    return 0
+
+
 def main(argv=None):
     p = argparse.ArgumentParser(description="Figures from wflab output folders (matplotlib; ffmpeg for MP4).")
     p.add_argument("run_dir", nargs="?", help="a `wflab run` output folder")
     p.add_argument("--bench", metavar="DIR", help="a benchmark folder DIR/<label>/ of run folders")
     p.add_argument("--ampc-study", metavar="DIR", help="an AMPC study folder (wflab bench --only ampc_study): "
                    "fig7_ampc_study.png only")
+    p.add_argument("--optimum", metavar="DIR", help="a `wflab optimize` folder: DIR/optimum.png (or in --out)")
     p.add_argument("--out", metavar="FIGDIR", help="where the figures go (default: <folder>/figures)")
     a = p.parse_args(argv)
-    if sum(bool(x) for x in (a.run_dir, a.bench, a.ampc_study)) != 1:
+    if sum(bool(x) for x in (a.run_dir, a.bench, a.ampc_study, a.optimum)) != 1:
         p.print_usage(sys.stderr)
-        note("give one of RUN_DIR, --bench DIR, --ampc-study DIR")
+        note("give one of RUN_DIR, --bench DIR, --ampc-study DIR, --optimum DIR")
         return 2
+    if a.optimum:
+        out = a.out or a.optimum
+        os.makedirs(out, exist_ok=True)
+        return fig_optimum(a.optimum, os.path.join(out, "optimum.png"))
     if a.ampc_study:
         out = a.out or os.path.join(a.ampc_study, "figures")
         os.makedirs(out, exist_ok=True)

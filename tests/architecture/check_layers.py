@@ -17,12 +17,14 @@ ALLOWED = {
     "io": {"core", "solver", "model", "control"},
     "harness": {"core", "solver", "model", "control", "io"},
     "sweep": {"core", "solver", "model", "control", "io", "harness"},
+    "optim": {"core", "solver", "model", "control"},
 }
 FOREIGN = {  # library headers and the only layers that may include them
     "yaml-cpp/": {"io", "sweep"},  # sweep/: its file reader (sweep_plan.cpp), to move into io/
     "mpi.h": set(),
     "pybind11/": set(),
     "CLI/": set(),
+    "nlopt.h": {"optim"},
 }
 INCLUDE = re.compile(r'^\s*#\s*include\s*[<"]([^>"]+)[>"]')
 

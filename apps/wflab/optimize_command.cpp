@@ -1,0 +1,241 @@
+// `wflab optimize`: the best steady inputs of a case (optim::optimize, docs/optimum.md), with
+// OUT/optimum.json, OUT/fields.csv (the steady field at the optimum) and OUT/optimum.png.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <numbers>
+
+#include "commands.hpp"
+#include "wflab/control/controller.hpp"
+#include "wflab/control/sfo.hpp"
+#include "wflab/core/build_info.hpp"
+#include "wflab/core/error.hpp"
+#include "wflab/core/suggest.hpp"
+#include "wflab/harness/metrics.hpp"
+#include "wflab/io/case_json.hpp"
+#include "wflab/io/controller_config.hpp"
+#include "wflab/io/output.hpp"
+#include "wflab/model/wind_farm_model.hpp"
+#include "wflab/optim/steady_optimizer.hpp"
+
+namespace wflab::cli {
+
+namespace {
+namespace fs = std::filesystem;
+constexpr double kRadToDeg = 180.0 / std::numbers::pi;
+constexpr double kDegToRad = std::numbers::pi / 180.0;
+
+template <class E>
+E parse_choice(const std::string& key, const std::string& value, const std::vector<std::string>& names) {
+  const auto it = std::find(names.begin(), names.end(), value);
+  if (it == names.end()) {
+    const std::string hint = did_you_mean(value, names);
+    throw ConfigError(key, value, "one of " + join_names(names) + (hint.empty() ? "" : "; " + hint));
+  }
+  return static_cast<E>(it - names.begin());
+}
+
+// The final commands of a run folder (summary.json) or the best inputs of an optimum.json.
+optim::Start read_start(const std::string& path, std::size_t n) {
+  fs::path file = path;
+  if (fs::is_directory(file)) file /= "summary.json";
+  std::ifstream in(file);
+  if (!in) throw ConfigError("--start", path, "a `wflab run` folder (its summary.json), a summary.json or an optimum.json");
+  nlohmann::json doc;
+  try {
+    doc = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    throw ConfigError("--start", path, std::string("valid JSON (") + e.what() + ")");
+  }
+  const nlohmann::json* cmd = nullptr;
+  std::string name;
+  if (doc.contains("final") && doc["final"].contains("commands")) {
+    cmd = &doc["final"]["commands"];
+    name = doc.value("controller", nlohmann::json::object()).value("name", std::string("run"));
+    name += "_end_point";
+  } else if (doc.contains("best")) {
+    cmd = &doc["best"];
+    name = "optimum_" + doc.value("objective", std::string("unknown"));
+  }
+  optim::Start s;
+  s.name = name;
+  try {
+    if (cmd != nullptr) {
+      s.q.ct_prime = cmd->contains("ct_prime") ? (*cmd)["ct_prime"].get<std::vector<double>>()
+                                               : (*cmd)["ct"].get<std::vector<double>>();
+      for (double y : (*cmd)["yaw_deg"].get<std::vector<double>>()) s.q.yaw.push_back(y * kDegToRad);
+    }
+  } catch (const nlohmann::json::exception&) {
+    cmd = nullptr;
+  }
+  if (cmd == nullptr)
+    throw ConfigError("--start", path, "a summary.json with final.commands {ct_prime, yaw_deg} or an optimum.json with best {ct, yaw_deg}");
+  if (s.q.ct_prime.size() != n || s.q.yaw.size() != n)
+    throw ConfigError("--start", path, "inputs for the case's " + std::to_string(n) + " turbines (it has " +
+                                           std::to_string(s.q.ct_prime.size()) + ")");
+  return s;
+}
+
+nlohmann::json commands_json(const model::TurbineCommands& q) {
+  nlohmann::json yaw = nlohmann::json::array();
+  for (double g : q.yaw) yaw.push_back(g * kRadToDeg);
+  return {{"ct", q.ct_prime}, {"yaw_deg", yaw}};
+}
+
+// ∇f in the units a reader checks: per unit C'_T and per degree.
+nlohmann::json gradient_json(const Eigen::VectorXd& g, std::size_t n) {
+  std::vector<double> ct(n), yaw(n);
+  for (std::size_t t = 0; t < n; ++t) {
+    ct[t] = g[static_cast<Eigen::Index>(t)];
+    yaw[t] = g[static_cast<Eigen::Index>(n + t)] * kDegToRad;
+  }
+  return {{"ct", ct}, {"yaw_deg", yaw}};
+}
+}  // namespace
+
+int optimize_command(const OptimizeOptions& o) {
+  // Everything the user gave is checked before anything runs or is written.
+  const io::CaseConfig config = load_case(o.case_file);
+  if (config.model.turbines.empty()) throw ConfigError("--case", o.case_file, "a case with at least one turbine");
+  if (!config.model.inflow_schedule.empty())
+    throw ConfigError("--case", o.case_file, "a case with a constant inflow (no inflow.schedule): a steady state needs one");
+  const auto objective = parse_choice<optim::Objective>("--objective", o.objective, {"power", "sfo_cost"});
+  const auto algorithm = parse_choice<optim::Algorithm>("--algorithm", o.algorithm, {"lbfgs", "slsqp", "mma"});
+  const std::size_t n = config.model.turbines.size();
+  if (o.starts < 1 + static_cast<long>(o.start_files.size()) || o.starts > 1000)
+    throw ConfigError("--starts", std::to_string(o.starts),
+                      "a number of starts in [" + std::to_string(1 + o.start_files.size()) +
+                          ", 1000] (greedy, each --start, then random ones)");
+  if (o.max_evaluations < 2 || o.max_evaluations > 100000)
+    throw ConfigError("--max-evaluations", std::to_string(o.max_evaluations), "an integer in [2, 100000]");
+  // SFO's cost weights: the sfo controller's settings (defaults, --sfo-config, --set), read by
+  // the controller's own reader so that they mean exactly what they mean there.
+  control::Settings settings = o.sfo_config ? io::load_controller_settings(*o.sfo_config, "sfo") : control::Settings("sfo");
+  io::apply_overrides(settings, o.set, "sfo");
+  const control::Sfo sfo(settings);
+  settings.finish();
+  optim::CostWeights weights;
+  weights.p_ref_w = sfo.coefficients().p_ref_w;
+  weights.mu = sfo.coefficients().mu;
+  weights.mu_yaw = sfo.coefficients().mu_yaw;
+
+  std::vector<optim::Start> starts;
+  starts.push_back({"greedy", model::TurbineCommands::uniform(n, 2.0, 0.0)});
+  for (const std::string& f : o.start_files) starts.push_back(read_start(f, n));
+  const control::Bounds bounds;  // the paper's (controllers.md §0), the controllers' bounds
+  for (const optim::Start& s : optim::random_starts(static_cast<std::size_t>(o.starts) - starts.size(), o.seed, bounds,
+                                                    starts.front().q))
+    starts.push_back(s);
+  fs::create_directories(o.out_dir);
+
+  optim::SteadyObjective steady(config.model, config.solver, objective, weights);
+  optim::OptimizerOptions opts;
+  opts.algorithm = algorithm;
+  opts.bounds = bounds;
+  opts.max_evaluations = static_cast<int>(o.max_evaluations);
+  if (!o.quiet)
+    std::fprintf(stderr, "wflab optimize: %zu starts, objective %s, NLopt %s ...\n", starts.size(), o.objective.c_str(),
+                 o.algorithm.c_str());
+  const optim::OptimumResult res = optim::optimize(steady, starts, opts);
+
+  // The greedy start's first evaluation is greedy's steady state (starts[0] is greedy).
+  const optim::StartResult& greedy = res.starts.front();
+  const optim::StartResult& best = res.starts[res.best_start];
+  std::vector<double> all_solves;
+  long evaluations = 0;
+  nlohmann::json per_start = nlohmann::json::array();
+  for (const optim::StartResult& r : res.starts) {
+    all_solves.insert(all_solves.end(), r.solve_seconds.begin(), r.solve_seconds.end());
+    evaluations += r.evaluations;
+    nlohmann::json j = {{"name", r.name},
+                        {"initial", commands_json(r.initial)},
+                        {"initial_farm_power_w", r.initial_farm_power_w},
+                        {"initial_cost", r.initial_cost},
+                        {"ok", r.ok},
+                        {"nlopt_status", r.nlopt_status},
+                        {"evaluations", r.evaluations},
+                        {"seconds", r.seconds},
+                        {"steady_solve_ms_median", 1e3 * harness::median(r.solve_seconds)},
+                        {"kkt_residual_initial", r.kkt_initial}};
+    if (r.ok) {
+      j["best"] = commands_json(r.best);
+      j["farm_power_w"] = r.farm_power_w;
+      j["power_w"] = r.power_w;
+      j["cost"] = r.cost;
+      j["objective"] = r.objective;
+      j["kkt_residual"] = r.kkt;
+      j["gradient"] = gradient_json(r.gradient, n);
+    } else {
+      j["failure"] = r.failure;
+    }
+    per_start.push_back(std::move(j));
+  }
+  const double p_greedy = greedy.initial_farm_power_w;
+  const double f_scale = std::abs(best.objective) > 0 ? std::abs(best.objective) : 1.0;
+  nlohmann::json best_json = commands_json(best.best);
+  best_json.update({{"start", best.name},
+                    {"farm_power_w", best.farm_power_w},
+                    {"power_w", best.power_w},
+                    {"cost", best.cost},
+                    {"objective", best.objective},
+                    {"gain_over_greedy_pct", p_greedy > 0 ? 100.0 * (best.farm_power_w - p_greedy) / p_greedy : 0.0},
+                    {"max_abs_yaw_deg", [&] {
+                       double m = 0;
+                       for (double g : best.best.yaw) m = std::max(m, std::abs(g) * kRadToDeg);
+                       return m;
+                     }()},
+                    {"kkt_residual", best.kkt},
+                    {"kkt_residual_relative", best.kkt / f_scale},
+                    {"gradient", gradient_json(best.gradient, n)},
+                    {"steady_residual", res.best.report.residual}});
+  const BuildInfo b = build_info();
+  const nlohmann::json doc = {
+      {"wflab", {{"version", b.version}, {"git_commit", b.git_commit}, {"build_type", b.build_type}, {"compiler", b.compiler}}},
+      {"case_file", o.case_file},
+      {"case", io::case_to_json(config)},
+      {"objective", o.objective},
+      {"objective_definition", objective == optim::Objective::power
+                                   ? "minimise -(farm power) [W] of the steady state"
+                                   : "minimise J = ((P - P_ref)/P_ref)^2 + mu |ct|^2 + mu_yaw |yaw_deg|^2 of the steady state "
+                                     "(controllers.md 1.1)"},
+      {"sfo_cost_weights", {{"p_ref_w", weights.p_ref_w}, {"mu", weights.mu}, {"mu_yaw_per_deg2", sfo.config_json()["mu_yaw_per_deg2"]}}},
+      {"algorithm", o.algorithm},
+      {"bounds", {{"ct_min", bounds.ct_min}, {"ct_max", bounds.ct_max}, {"yaw_min_deg", bounds.yaw_min * kRadToDeg},
+                  {"yaw_max_deg", bounds.yaw_max * kRadToDeg}}},
+      {"seed", o.seed},
+      {"kkt_residual_definition",
+       "max over the inputs of |projected gradient of the objective| x (bound width), in the objective's units (W for power); "
+       "at a bound only the component pointing into the box counts; _relative: divided by |objective|"},
+      {"greedy", {{"farm_power_w", p_greedy}, {"cost", greedy.initial_cost}, {"power_w", nlohmann::json()}}},
+      {"best", best_json},
+      {"starts", per_start},
+      {"timing", {{"total_s", res.seconds},
+                  {"evaluations", evaluations},
+                  {"steady_solves", all_solves.size()},
+                  {"steady_solve_ms_median", 1e3 * harness::median(all_solves)},
+                  {"steady_solve_ms_max", all_solves.empty() ? 0.0 : 1e3 * *std::max_element(all_solves.begin(), all_solves.end())}}},
+  };
+  io::write_fields_csv(fs::path(o.out_dir) / "fields.csv", steady.model().grid(), res.best.state);
+  io::write_json(fs::path(o.out_dir) / "optimum.json", doc);
+  if (!o.quiet) {
+    std::fprintf(stderr,
+                 "wflab optimize: %zu starts, %ld evaluations in %.2f s (median steady solve %.1f ms); best from %s: "
+                 "P = %.6g W (%+.2f %% over greedy), J = %.6g, KKT residual %.3g (relative %.3g) -> %s\n",
+                 res.starts.size(), evaluations, res.seconds, 1e3 * harness::median(all_solves), best.name.c_str(),
+                 best.farm_power_w, best_json["gain_over_greedy_pct"].get<double>(), best.cost, best.kkt, best.kkt / f_scale,
+                 o.out_dir.c_str());
+    for (const optim::StartResult& r : res.starts)
+      if (!r.ok) std::fprintf(stderr, "wflab optimize: start %s failed: %s\n", r.name.c_str(), r.failure.c_str());
+  }
+  if (!o.no_figure) {
+    const int rc = run_plots_script({"--optimum", o.out_dir});
+    if (rc != 0 && !o.quiet)
+      std::fprintf(stderr, "wflab optimize: the figure was not drawn (plots.py exit %d); the results are written\n", rc);
+  }
+  return 0;
+}
+
+}  // namespace wflab::cli

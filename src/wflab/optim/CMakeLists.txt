@@ -1,0 +1,1 @@
+target_sources(wflab PRIVATE steady_optimizer.cpp)

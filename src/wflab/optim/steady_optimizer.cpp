@@ -1,0 +1,325 @@
+#include "wflab/optim/steady_optimizer.hpp"
+
+#include <nlopt.h>
+
+#include <algorithm>
+#include <cmath>
+#include <exception>
+#include <limits>
+#include <random>
+
+#include "wflab/core/error.hpp"
+#include "wflab/core/timer.hpp"
+#include "wflab/model/sensitivity.hpp"
+#include "wflab/model/wind_farm_model.hpp"
+#include "wflab/solver/linear_solver.hpp"
+
+namespace wflab::optim {
+
+namespace {
+
+// Bounds of variable i of q = (C'_T 1..N, yaw 1..N [rad]).
+double lower(const control::Bounds& b, std::size_t i, std::size_t n) { return i < n ? b.ct_min : b.yaw_min; }
+double upper(const control::Bounds& b, std::size_t i, std::size_t n) { return i < n ? b.ct_max : b.yaw_max; }
+
+double& variable(model::TurbineCommands& q, std::size_t i, std::size_t n) {
+  return i < n ? q.ct_prime[i] : q.yaw[i - n];
+}
+double variable(const model::TurbineCommands& q, std::size_t i, std::size_t n) {
+  return i < n ? q.ct_prime[i] : q.yaw[i - n];
+}
+
+bool is_free(const std::vector<bool>& free, std::size_t i) { return free.empty() || free[i]; }
+
+nlopt_algorithm nlopt_code(Algorithm a) {
+  switch (a) {
+    case Algorithm::slsqp: return NLOPT_LD_SLSQP;
+    case Algorithm::mma: return NLOPT_LD_MMA;
+    case Algorithm::lbfgs: break;
+  }
+  return NLOPT_LD_LBFGS;
+}
+
+// What NLopt's callback needs: the objective, the map between NLopt's scaled free variables
+// z ∈ [0, 1] and q, and the record of the start.
+struct StartRun {
+  SteadyObjective* objective = nullptr;
+  const OptimizerOptions* options = nullptr;
+  std::vector<std::size_t> index;  // free variable k of z is variable index[k] of q
+  model::TurbineCommands q;        // the fixed variables' values; the free ones are overwritten
+  double f_scale = 1.0;            // NLopt sees f / f_scale
+  StartResult* result = nullptr;
+  std::exception_ptr error;
+  double best_f = std::numeric_limits<double>::infinity();
+  model::TurbineCommands best_q;
+  nlopt_opt opt = nullptr;
+
+  void set_from(const double* z) {
+    const std::size_t n = q.ct_prime.size();
+    const control::Bounds& b = options->bounds;
+    for (std::size_t k = 0; k < index.size(); ++k) {
+      const std::size_t i = index[k];
+      const double lo = lower(b, i, n), hi = upper(b, i, n);
+      variable(q, i, n) = std::clamp(lo + z[k] * (hi - lo), lo, hi);
+    }
+  }
+};
+
+double nlopt_callback(unsigned nz, const double* z, double* grad, void* data) {
+  auto& run = *static_cast<StartRun*>(data);
+  if (run.error) return HUGE_VAL;
+  try {
+    run.set_from(z);
+    Evaluation e = run.objective->evaluate(run.q, grad != nullptr);
+    ++run.result->evaluations;
+    run.result->solve_seconds.push_back(e.solve_seconds);
+    if (e.objective < run.best_f) {
+      run.best_f = e.objective;
+      run.best_q = run.q;
+    }
+    if (grad != nullptr) {
+      const std::size_t n = run.q.ct_prime.size();
+      for (unsigned k = 0; k < nz; ++k) {
+        const std::size_t i = run.index[k];
+        const double width = upper(run.options->bounds, i, n) - lower(run.options->bounds, i, n);
+        grad[k] = e.gradient[static_cast<Eigen::Index>(i)] * width / run.f_scale;
+      }
+    }
+    return e.objective / run.f_scale;
+  } catch (...) {
+    run.error = std::current_exception();
+    nlopt_force_stop(run.opt);
+    return HUGE_VAL;
+  }
+}
+
+std::string describe(const std::exception_ptr& p) {
+  try {
+    std::rethrow_exception(p);
+  } catch (const std::exception& e) {
+    return e.what();
+  } catch (...) {
+    return "unknown error";
+  }
+}
+
+void project(model::TurbineCommands& q, const control::Bounds& b) {
+  for (double& c : q.ct_prime) c = std::clamp(c, b.ct_min, b.ct_max);
+  for (double& g : q.yaw) g = std::clamp(g, b.yaw_min, b.yaw_max);
+}
+
+}  // namespace
+
+std::string_view to_string(Objective o) { return o == Objective::sfo_cost ? "sfo_cost" : "power"; }
+std::string_view to_string(Algorithm a) {
+  switch (a) {
+    case Algorithm::slsqp: return "slsqp";
+    case Algorithm::mma: return "mma";
+    case Algorithm::lbfgs: break;
+  }
+  return "lbfgs";
+}
+
+SteadyObjective::SteadyObjective(const model::ModelParams& params, const solver::SolverOptions& options,
+                                 Objective objective, const CostWeights& weights, const model::SteadyOptions& steady)
+    : objective_(objective), weights_(weights), steady_options_(steady) {
+  if (params.turbines.empty()) throw ConfigError("farm.turbines", "none", "at least one turbine to optimise");
+  model_ = std::make_unique<model::WindFarmModel>(params, options);
+  solver_ = std::make_unique<model::SteadySolver>(*model_);
+  sensitivity_ = std::make_unique<model::SteadySensitivity>(*model_);
+  warm_ = model_->initial_state();
+}
+
+SteadyObjective::~SteadyObjective() = default;
+
+std::size_t SteadyObjective::num_turbines() const noexcept { return model_->num_turbines(); }
+
+Evaluation SteadyObjective::evaluate(const model::TurbineCommands& q, bool with_gradient) {
+  Evaluation e;
+  e.q = q;
+  e.state = warm_;
+  Stopwatch sw;
+  e.report = solver_->solve(*model_, e.state, q, steady_options_);
+  e.solve_seconds = sw.seconds();
+  if (!e.report.converged)
+    throw NumericalError(e.state.step, e.state.time_s, "steady solve (Newton on F_ss)",
+                         "not converged after " + std::to_string(e.report.time_steps) + " time steps and " +
+                             std::to_string(e.report.newton_iterations) + " Newton iterations (relative residual " +
+                             std::to_string(e.report.residual) + ")");
+  warm_ = e.state;
+  e.power_w = model_->outputs(e.state, q).power;
+  e.farm_power_w = 0.0;
+  for (double p : e.power_w) e.farm_power_w += p;
+  const double err = (e.farm_power_w - weights_.p_ref_w) / weights_.p_ref_w;
+  e.cost = err * err;
+  for (double c : q.ct_prime) e.cost += weights_.mu * c * c;
+  for (double g : q.yaw) e.cost += weights_.mu_yaw * g * g;
+  e.objective = objective_ == Objective::power ? -e.farm_power_w : e.cost;
+  if (!with_gradient) return e;
+
+  sw.restart();
+  const std::size_t n = q.ct_prime.size();
+  try {
+    sensitivity_->linearize(e.state, q);
+    const Eigen::VectorXd ones = Eigen::VectorXd::Ones(static_cast<Eigen::Index>(n));
+    const Eigen::VectorXd& dp = sensitivity_->adjoint(ones);  // ∇(1ᵀh), yaw per rad
+    if (objective_ == Objective::power) {
+      e.gradient = -dp;
+    } else {
+      const double c = 2.0 * (e.farm_power_w - weights_.p_ref_w) / (weights_.p_ref_w * weights_.p_ref_w);
+      e.gradient = c * dp;
+      for (std::size_t t = 0; t < n; ++t) {
+        e.gradient[static_cast<Eigen::Index>(t)] += 2.0 * weights_.mu * q.ct_prime[t];
+        e.gradient[static_cast<Eigen::Index>(n + t)] += 2.0 * weights_.mu_yaw * q.yaw[t];
+      }
+    }
+  } catch (const solver::LinearSolverFailure& err_k) {
+    throw NumericalError(e.state.step, e.state.time_s, "steady sensitivity (KLU factorization of K = dF_ss/dX)",
+                         err_k.what());
+  }
+  e.gradient_seconds = sw.seconds();
+  return e;
+}
+
+double kkt_residual(const model::TurbineCommands& q, const Eigen::VectorXd& gradient, const control::Bounds& b,
+                    const std::vector<bool>& free) {
+  const std::size_t n = q.ct_prime.size();
+  double r = 0.0;
+  for (std::size_t i = 0; i < 2 * n; ++i) {
+    if (!is_free(free, i)) continue;
+    const double lo = lower(b, i, n), hi = upper(b, i, n), width = hi - lo;
+    const double x = variable(q, i, n);
+    double g = gradient[static_cast<Eigen::Index>(i)];
+    // Minimisation: at lo a descent direction into the box has g < 0; at hi, g > 0.
+    if (x <= lo + 1e-9 * width) g = std::min(g, 0.0);
+    if (x >= hi - 1e-9 * width) g = std::max(g, 0.0);
+    r = std::max(r, std::abs(g) * width);
+  }
+  return r;
+}
+
+std::vector<Start> random_starts(std::size_t count, std::uint64_t seed, const control::Bounds& b,
+                                 const model::TurbineCommands& fixed, const std::vector<bool>& free) {
+  std::mt19937_64 rng(seed);
+  const std::size_t n = fixed.ct_prime.size();
+  std::vector<Start> out;
+  for (std::size_t s = 0; s < count; ++s) {
+    Start st{"random_" + std::to_string(s + 1), fixed};
+    for (std::size_t i = 0; i < 2 * n; ++i) {
+      const double u = static_cast<double>(rng() >> 11) * 0x1.0p-53;  // [0, 1), 53 random bits
+      if (is_free(free, i)) variable(st.q, i, n) = lower(b, i, n) + u * (upper(b, i, n) - lower(b, i, n));
+    }
+    out.push_back(std::move(st));
+  }
+  return out;
+}
+
+OptimumResult optimize(SteadyObjective& objective, const std::vector<Start>& starts, const OptimizerOptions& o) {
+  const std::size_t n = objective.num_turbines();
+  if (starts.empty()) throw ConfigError("starts", "0", "at least one start");
+  for (const Start& s : starts)
+    if (s.q.ct_prime.size() != n || s.q.yaw.size() != n)
+      throw ConfigError("start '" + s.name + "'", std::to_string(s.q.ct_prime.size()) + " C'_T, " +
+                                                      std::to_string(s.q.yaw.size()) + " yaw values",
+                        std::to_string(n) + " of each (one per turbine)");
+  if (!o.free.empty() && o.free.size() != 2 * n)
+    throw ConfigError("free", std::to_string(o.free.size()) + " entries", std::to_string(2 * n) + " (C'_T, then yaw)");
+  std::vector<std::size_t> index;
+  for (std::size_t i = 0; i < 2 * n; ++i)
+    if (is_free(o.free, i)) index.push_back(i);
+  if (index.empty()) throw ConfigError("free", "no variable", "at least one free variable");
+
+  OptimumResult out;
+  Stopwatch total;
+  for (const Start& s : starts) {
+    StartResult r;
+    r.name = s.name;
+    r.initial = s.q;
+    project(r.initial, o.bounds);
+    Stopwatch sw;
+    StartRun run;
+    run.objective = &objective;
+    run.options = &o;
+    run.index = index;
+    run.q = r.initial;
+    run.result = &r;
+    try {
+      const Evaluation e0 = objective.evaluate(r.initial);
+      ++r.evaluations;
+      r.solve_seconds.push_back(e0.solve_seconds);
+      r.initial_objective = e0.objective;
+      r.initial_farm_power_w = e0.farm_power_w;
+      r.initial_cost = e0.cost;
+      r.kkt_initial = kkt_residual(r.initial, e0.gradient, o.bounds, o.free);
+      run.best_f = e0.objective;
+      run.best_q = r.initial;
+      run.f_scale = std::abs(e0.objective) > 0 ? std::abs(e0.objective) : 1.0;
+    } catch (const std::exception& e) {
+      r.ok = false;
+      r.failure = std::string("at the start: ") + e.what();
+      r.nlopt_status = "NOT_RUN";
+      r.seconds = sw.seconds();
+      out.starts.push_back(std::move(r));
+      continue;
+    }
+
+    std::vector<double> z(index.size());
+    for (std::size_t k = 0; k < index.size(); ++k) {
+      const std::size_t i = index[k];
+      const double lo = lower(o.bounds, i, n), hi = upper(o.bounds, i, n);
+      z[k] = (variable(r.initial, i, n) - lo) / (hi - lo);
+    }
+    run.opt = nlopt_create(nlopt_code(o.algorithm), static_cast<unsigned>(index.size()));
+    nlopt_set_lower_bounds1(run.opt, 0.0);
+    nlopt_set_upper_bounds1(run.opt, 1.0);
+    nlopt_set_min_objective(run.opt, nlopt_callback, &run);
+    nlopt_set_xtol_rel(run.opt, o.x_tol_rel);
+    nlopt_set_ftol_rel(run.opt, o.f_tol_rel);
+    nlopt_set_maxeval(run.opt, o.max_evaluations);
+    double fmin = 0.0;
+    const nlopt_result status = nlopt_optimize(run.opt, z.data(), &fmin);
+    nlopt_destroy(run.opt);
+    r.nlopt_status = nlopt_result_to_string(status);
+    if (run.error) {
+      r.ok = false;
+      r.failure = describe(run.error);
+    } else {
+      r.ok = status > 0 || status == NLOPT_ROUNDOFF_LIMITED || status == NLOPT_MAXEVAL_REACHED;
+      if (!r.ok) r.failure = std::string("NLopt: ") + r.nlopt_status;
+    }
+    // The best point seen (NLopt's returned x is the same unless it stopped on an error),
+    // re-evaluated for its powers and KKT residual.
+    r.best = run.best_q;
+    try {
+      const Evaluation e = objective.evaluate(r.best);
+      r.objective = e.objective;
+      r.farm_power_w = e.farm_power_w;
+      r.cost = e.cost;
+      r.power_w = e.power_w;
+      r.kkt = kkt_residual(r.best, e.gradient, o.bounds, o.free);
+      r.gradient = e.gradient;
+    } catch (const std::exception& e) {
+      r.ok = false;
+      r.failure = std::string("re-evaluating the best point: ") + e.what();
+    }
+    r.seconds = sw.seconds();
+    out.starts.push_back(std::move(r));
+  }
+
+  bool any = false;
+  for (std::size_t k = 0; k < out.starts.size(); ++k) {
+    const StartResult& r = out.starts[k];
+    if (!r.ok) continue;
+    if (!any || r.objective < out.starts[out.best_start].objective) out.best_start = k;
+    any = true;
+  }
+  if (!any) {
+    std::string why = out.starts.front().failure;
+    throw NumericalError(0, 0.0, "steady optimisation", "no start succeeded (first: " + why + ")");
+  }
+  out.best = objective.evaluate(out.starts[out.best_start].best);
+  out.seconds = total.seconds();
+  return out;
+}
+
+}  // namespace wflab::optim

@@ -1,0 +1,188 @@
+#pragma once
+/// @file The best steady inputs of the model: a bound-constrained optimisation over
+/// q = (C'_T, yaw) of every turbine of a steady objective, with exact gradients.
+///
+/// For inputs q the steady state X(q) is the zero of F_ss(X, q) = (E(X) − A)X − b(X, q)
+/// (controllers.md eq. 0.2), found by model::SteadySolver (Newton with K = ∂F_ss/∂X). The
+/// steady powers h(q) = P(X(q), q) have the exact gradient Sᵀw = Bᵀλ + Dᵀw with Kᵀλ = Cᵀw
+/// (model::SteadySensitivity, the SFO sensitivity of controllers.md eq. 1.2 at a steady state:
+/// the implicit-function derivative). Two objectives, both minimised:
+///
+/// * power:    f(q) = −1ᵀh(q), the negative farm power [W];
+/// * sfo_cost: f(q) = J = ((1ᵀh(q) − P_ref)/P_ref)² + μ‖ν‖² + μ_γ‖γ‖² (controllers.md §1.1, with
+///   μ_γ per rad² here), ∇J = 2(1ᵀh − P_ref)/P_ref² · Sᵀ1 + (2μν, 2μ_γγ) (eq. 1.1).
+///
+/// The optimiser is NLopt's (Debian libnlopt-dev) L-BFGS with simple bounds by default
+/// (Algorithm). Each start runs it from one initial q; the evaluations of a start warm-start
+/// Newton from the steady state of the previous evaluation. The variables NLopt sees are
+/// scaled to [0, 1] over the bounds, so C'_T and yaw steps are balanced.
+///
+/// The steady map is only piecewise smooth (the upwind max(±F, 0) and the |Δu| of the mixing
+/// length, controllers.md §0.3 "Checking S against brute force"), so a local optimum can sit on
+/// a kink where the gradient jumps; the KKT residual reported with every result says how
+/// stationary the returned point is.
+#include <Eigen/Core>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "wflab/control/controller.hpp"
+#include "wflab/model/flow_state.hpp"
+#include "wflab/model/model_params.hpp"
+#include "wflab/model/steady_state.hpp"
+#include "wflab/model/turbine_commands.hpp"
+#include "wflab/solver/solver_options.hpp"
+
+namespace wflab::model {
+class WindFarmModel;
+class SteadySensitivity;
+}  // namespace wflab::model
+
+namespace wflab::optim {
+
+/// What is minimised (file comment).
+enum class Objective {
+  power,     ///< −(farm power) [W]
+  sfo_cost,  ///< SFO's regularised cost J of controllers.md §1.1 [-]
+};
+
+/// NLopt's gradient-based local algorithms that take simple bounds.
+enum class Algorithm {
+  lbfgs,  ///< NLOPT_LD_LBFGS: limited-memory BFGS with bounds (the default: fewest evaluations)
+  slsqp,  ///< NLOPT_LD_SLSQP: sequential quadratic programming (dense BFGS)
+  mma,    ///< NLOPT_LD_MMA: method of moving asymptotes (conservative, globally convergent)
+};
+
+/// Config names: "power"/"sfo_cost", "lbfgs"/"slsqp"/"mma".
+[[nodiscard]] std::string_view to_string(Objective o);
+[[nodiscard]] std::string_view to_string(Algorithm a);
+
+/// The weights of J (controllers.md §1.1), yaw in radians (μ_γ,rad = μ_γ,deg (180/π)², §0.2).
+struct CostWeights {
+  double p_ref_w = 18e6;  ///< P_ref [W]
+  double mu = 2.8e-3;     ///< μ [1/(C'_T)²]
+  double mu_yaw = 0.0;    ///< μ_γ,rad [1/rad²]
+};
+
+/// One evaluation of the objective: the steady state of q and what follows from it.
+struct Evaluation {
+  model::TurbineCommands q;
+  model::FlowState state;        ///< the steady state X(q)
+  model::SteadyReport report;    ///< of the steady solve
+  std::vector<double> power_w;   ///< h(q), per turbine [W]
+  double farm_power_w = 0.0;     ///< 1ᵀh(q) [W]
+  double cost = 0.0;             ///< J(q) (always computed, whatever the objective)
+  double objective = 0.0;        ///< f(q) of the objective in use
+  /// ∇f (2N: C'_T entries, then yaw entries per radian).
+  Eigen::VectorXd gradient;
+  double solve_seconds = 0.0;    ///< wall time of the steady solve
+  double gradient_seconds = 0.0; ///< wall time of the linearisation and the adjoint solve
+};
+
+/// The steady objective of one case: its own model (never a plant), the steady solver and the
+/// sensitivity. Not thread-safe.
+class SteadyObjective {
+ public:
+  /// @throws ConfigError if `params` has no turbine.
+  SteadyObjective(const model::ModelParams& params, const solver::SolverOptions& options, Objective objective,
+                  const CostWeights& weights = {}, const model::SteadyOptions& steady = {});
+  ~SteadyObjective();
+  SteadyObjective(const SteadyObjective&) = delete;
+  SteadyObjective& operator=(const SteadyObjective&) = delete;
+
+  [[nodiscard]] std::size_t num_turbines() const noexcept;
+  [[nodiscard]] Objective objective() const noexcept { return objective_; }
+  [[nodiscard]] const CostWeights& weights() const noexcept { return weights_; }
+  [[nodiscard]] const model::WindFarmModel& model() const noexcept { return *model_; }
+
+  /// The steady state of q, its powers, J, f and (if with_gradient) ∇f. Newton starts from the
+  /// steady state of the previous successful evaluation (uniform flow at first).
+  /// @throws NumericalError if the steady solve does not converge or a time step of its
+  ///   pseudo-transient phase fails, or K is singular at the steady state.
+  Evaluation evaluate(const model::TurbineCommands& q, bool with_gradient = true);
+
+  /// Makes the next evaluation start from `state` (a state of this model's grid).
+  void set_warm_state(const model::FlowState& state) { warm_ = state; }
+
+ private:
+  Objective objective_;
+  CostWeights weights_;
+  model::SteadyOptions steady_options_;
+  std::unique_ptr<model::WindFarmModel> model_;
+  std::unique_ptr<model::SteadySolver> solver_;
+  std::unique_ptr<model::SteadySensitivity> sensitivity_;
+  model::FlowState warm_;
+};
+
+/// A start of the multi-start optimisation.
+struct Start {
+  std::string name;          ///< "greedy", "random_3", "sfo_end_point", ...
+  model::TurbineCommands q;  ///< projected onto the bounds before use
+};
+
+struct OptimizerOptions {
+  Algorithm algorithm = Algorithm::lbfgs;
+  control::Bounds bounds;
+  /// Which of the 2N variables move (C'_T of turbine 1..N, then yaw 1..N); empty: all. A fixed
+  /// variable keeps its start value.
+  std::vector<bool> free;
+  double x_tol_rel = 1e-10;  ///< NLopt xtol_rel on the scaled variables
+  double f_tol_rel = 1e-13;  ///< NLopt ftol_rel
+  int max_evaluations = 400; ///< per start
+};
+
+/// The result of one start.
+struct StartResult {
+  std::string name;
+  model::TurbineCommands initial;
+  model::TurbineCommands best;
+  double initial_objective = 0.0;
+  double initial_farm_power_w = 0.0;
+  double initial_cost = 0.0;
+  double objective = 0.0;
+  double farm_power_w = 0.0;
+  double cost = 0.0;
+  std::vector<double> power_w;
+  int evaluations = 0;
+  std::string nlopt_status;  ///< NLopt's result code name ("XTOL_REACHED", ...)
+  bool ok = false;           ///< false: a steady solve failed (failure says why) or NLopt failed
+  std::string failure;
+  double kkt_initial = 0.0;  ///< kkt_residual() at the start
+  double kkt = 0.0;          ///< kkt_residual() at the returned point
+  Eigen::VectorXd gradient;  ///< ∇f at the returned point (yaw per radian)
+  double seconds = 0.0;
+  std::vector<double> solve_seconds;  ///< of every steady solve of this start
+};
+
+struct OptimumResult {
+  std::vector<StartResult> starts;
+  std::size_t best_start = 0;  ///< index into starts (the ok start with the lowest objective)
+  Evaluation best;             ///< re-evaluated at starts[best_start].best (its state is the field)
+  double seconds = 0.0;
+};
+
+/// The KKT residual of min f over a box at q: the ∞-norm of the projected gradient over the
+/// free variables, each component scaled by its bound width (hi − lo), i.e. the largest
+/// first-order change of f that moving one variable across its whole range could still give.
+/// A component at a bound counts only if it points into the box: at lo only g < 0, at hi only
+/// g > 0 (a variable counts as at a bound within 1e-9 of the width). In f's units.
+/// @pre gradient.size() == 2N (yaw entries per radian), free empty or 2N.
+[[nodiscard]] double kkt_residual(const model::TurbineCommands& q, const Eigen::VectorXd& gradient,
+                                  const control::Bounds& bounds, const std::vector<bool>& free = {});
+
+/// Seeded random starts: `count` points uniform in the box (same seed, same points on any
+/// platform: the generator is std::mt19937_64 and the uniform map is written here). Variables
+/// that are not free keep the value of `fixed`.
+[[nodiscard]] std::vector<Start> random_starts(std::size_t count, std::uint64_t seed, const control::Bounds& bounds,
+                                               const model::TurbineCommands& fixed, const std::vector<bool>& free = {});
+
+/// Runs NLopt from every start and returns every start's result and the best one (re-evaluated,
+/// with its steady state). A start whose steady solve fails ends with ok = false and the best
+/// point it had; it never stops the other starts.
+/// @throws ConfigError if starts is empty, a start has the wrong number of turbines, or
+///   options.free has the wrong size or frees nothing.
+/// @throws NumericalError if no start succeeds.
+OptimumResult optimize(SteadyObjective& objective, const std::vector<Start>& starts, const OptimizerOptions& options);
+
+}  // namespace wflab::optim
