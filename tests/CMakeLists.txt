@@ -34,6 +34,7 @@ wflab_add_test(physics test_horizon_gradient)
 wflab_add_test(unit/control test_ampc_rti)
 wflab_add_test(physics test_inflow_schedule)
 wflab_add_test(physics test_steady_optimum LABELS long)
+wflab_add_test(physics test_wfsim_linear)
 
 # The Python package's tests (pytest from Debian's python3-pytest, for WFLAB_PYTHON), one ctest
 # per file; not in the sanitizer build (WFLAB_BUILD_PYTHON=OFF there).

@@ -12,4 +12,5 @@ sfo:
   relinearize_every: 1          # fresh S every M updates (multi-timescale SFO, §1.4)
   sensitivity_solve: forward    # forward (2N solves, S kept) | adjoint (one transposed solve)
   output_jacobian: exact        # exact | simplified (the author's surrogate power)
+  sensitivity: exact            # K of S: exact | wfsim_linear (WFSim's Linearversion terms, docs/optimum.md)
   adjoint_refactor_every: 1     # extension: with adjoint, factorize K every R calls, refine in between

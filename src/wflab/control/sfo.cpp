@@ -19,6 +19,10 @@ const std::vector<std::string>& solve_names() {
   static const std::vector<std::string> n = {"forward", "adjoint"};
   return n;
 }
+const std::vector<std::string>& sensitivity_names() {
+  static const std::vector<std::string> n = {"exact", "wfsim_linear"};
+  return n;
+}
 const std::vector<std::string>& output_names() {
   static const std::vector<std::string> n = {"exact", "simplified"};
   return n;
@@ -70,6 +74,9 @@ SfoConfig read(Settings& s) {
   c.output_jacobian = s.get_choice("output_jacobian", "exact", output_names()) == "simplified"
                           ? model::OutputJacobian::simplified
                           : model::OutputJacobian::exact;
+  c.sensitivity = s.get_choice("sensitivity", "exact", sensitivity_names()) == "wfsim_linear"
+                      ? SensitivityModel::wfsim_linear
+                      : SensitivityModel::exact;
   c.adjoint_refactor_every = s.get_int("adjoint_refactor_every", c.adjoint_refactor_every);
   check(c, s);
   return c;
@@ -84,6 +91,9 @@ SfoConfig checked(const SfoConfig& c) {
 }  // namespace
 
 std::string_view to_string(SensitivitySolve s) { return s == SensitivitySolve::adjoint ? "adjoint" : "forward"; }
+std::string_view to_string(SensitivityModel s) {
+  return s == SensitivityModel::wfsim_linear ? "wfsim_linear" : "exact";
+}
 std::string_view to_string(model::OutputJacobian o) {
   return o == model::OutputJacobian::simplified ? "simplified" : "exact";
 }
@@ -99,6 +109,7 @@ SfoCoefficients SfoCoefficients::from_config(const SfoConfig& c) {
   k.relinearize_every = c.relinearize_every;
   k.sensitivity_solve = c.sensitivity_solve;
   k.output_jacobian = c.output_jacobian;
+  k.sensitivity = c.sensitivity;
   k.adjoint_refactor_every = c.adjoint_refactor_every;
   return k;
 }
@@ -114,6 +125,7 @@ SfoConfig SfoCoefficients::to_config() const {
   c.relinearize_every = relinearize_every;
   c.sensitivity_solve = sensitivity_solve;
   c.output_jacobian = output_jacobian;
+  c.sensitivity = sensitivity;
   c.adjoint_refactor_every = adjoint_refactor_every;
   return c;
 }
@@ -140,7 +152,10 @@ void Sfo::reset(const ControlSetup& setup) {
   model_ = std::make_unique<model::WindFarmModel>(setup.model_params, setup.solver_options);
   model::AdjointRefinement refinement;
   refinement.refactor_every = static_cast<int>(coef_.adjoint_refactor_every);
-  sensitivity_ = std::make_unique<model::SteadySensitivity>(*model_, coef_.output_jacobian, refinement);
+  sensitivity_ = std::make_unique<model::SteadySensitivity>(
+      *model_, coef_.output_jacobian, refinement,
+      coef_.sensitivity == SensitivityModel::wfsim_linear ? model::DerivativeTerms::wfsim_linear()
+                                                          : model::DerivativeTerms::exact());
   commands_ = setup.initial_commands;
   project_onto_bounds(commands_, setup.bounds);
   calls_ = 0;
@@ -241,6 +256,7 @@ nlohmann::json Sfo::config_json() const {
           {"relinearize_every", config_.relinearize_every},
           {"sensitivity_solve", std::string(to_string(config_.sensitivity_solve))},
           {"output_jacobian", std::string(to_string(config_.output_jacobian))},
+          {"sensitivity", std::string(to_string(config_.sensitivity))},
           {"adjoint_refactor_every", config_.adjoint_refactor_every}};
 }
 

@@ -47,6 +47,12 @@ enum class SensitivitySolve {
   adjoint,  ///< one transposed solve Kᵀ λ = Cᵀ1, Sᵀ1 = Bᵀλ + Dᵀ1
 };
 
+/// Which K = ∂F_ss/∂X enters S (the state part of the sensitivity, controllers.md eq. 1.2).
+enum class SensitivityModel {
+  exact,         ///< the exact Jacobian (model::DerivativeTerms::exact())
+  wfsim_linear,  ///< WFSim's "Linearversion" terms only (model::DerivativeTerms::wfsim_linear(), docs/optimum.md)
+};
+
 /// SFO settings as written in a case file (controllers.md §7; yaw quantities per degree).
 struct SfoConfig {
   double p_ref_w = 18e6;            ///< P_ref [W] (> 0)
@@ -58,6 +64,9 @@ struct SfoConfig {
   long relinearize_every = 1;       ///< M: fresh S every M updates (>= 1; 1 = the benchmark)
   SensitivitySolve sensitivity_solve = SensitivitySolve::forward;
   model::OutputJacobian output_jacobian = model::OutputJacobian::exact;
+  /// Extension: the K of S, exact or WFSim's approximate linearisation (its dropped terms in
+  /// model::DerivativeTerms). SFO converges to the fixed point of the sensitivity it is given.
+  SensitivityModel sensitivity = SensitivityModel::exact;
   /// Extension (not in controllers.md): with sensitivity_solve = adjoint, factorize K only at
   /// every R-th relinearisation and solve Kᵀλ = Cᵀ1 in between by iterative refinement with the
   /// last factorization, warm-started from the previous λ (model::AdjointRefinement, relative
@@ -77,6 +86,7 @@ struct SfoCoefficients {
   long relinearize_every = 1;
   SensitivitySolve sensitivity_solve = SensitivitySolve::forward;
   model::OutputJacobian output_jacobian = model::OutputJacobian::exact;
+  SensitivityModel sensitivity = SensitivityModel::exact;
   long adjoint_refactor_every = 1;
 
   /// μ_γ,rad = μ_γ (180/π)², α_γ,rad = α_γ (π/180)² (controllers.md §0.2); the rest copied.
@@ -88,6 +98,8 @@ struct SfoCoefficients {
 /// Config names of the enums: "forward"/"adjoint", "exact"/"simplified".
 [[nodiscard]] std::string_view to_string(SensitivitySolve s);
 [[nodiscard]] std::string_view to_string(model::OutputJacobian o);
+/// "exact"/"wfsim_linear".
+[[nodiscard]] std::string_view to_string(SensitivityModel s);
 
 class Sfo final : public Controller {
  public:

@@ -109,15 +109,17 @@ class Linearization::ValueSink {
   std::size_t next_ = 0;
 };
 
-Linearization::Linearization(const WindFarmModel& model)
-    : Linearization(model.grid(), model.params(), model.rotors()) {}
+Linearization::Linearization(const WindFarmModel& model, const DerivativeTerms& terms)
+    : Linearization(model.grid(), model.params(), model.rotors(), terms) {}
 
 Linearization::~Linearization() = default;
 
-Linearization::Linearization(const Grid& grid, const ModelParams& params, std::vector<RotorCells> rotors)
+Linearization::Linearization(const Grid& grid, const ModelParams& params, std::vector<RotorCells> rotors,
+                             const DerivativeTerms& terms)
     : grid_(grid),
       params_(params),
       rotors_(std::move(rotors)),
+      terms_(terms),
       disc_(grid_, params_, rotors_),
       u_source_(static_cast<std::size_t>(grid.field_size()), -1),
       v_source_(static_cast<std::size_t>(grid.field_size()), -1),
@@ -271,6 +273,8 @@ void Linearization::emit_convective(Sink& sink, const FlowState& at, const Eigen
     if (const int col = v_source_[static_cast<std::size_t>(grid_.field(i, j))]; col >= 0) sink(row, col, c);
   };
   auto yk = [&](int k) { return k >= 0 ? y[k] : 0.0; };
+  // A dropped term keeps its entries (the tape), with value 0.
+  const double keep_lm = terms_.mixing_length_gradient ? 1.0 : 0.0;
 
   for (int i = 3; i <= nx - 1; ++i) {
     for (int j = 2; j <= ny - 1; ++j) {
@@ -303,7 +307,7 @@ void Linearization::emit_convective(Sink& sink, const FlowState& at, const Eigen
       // Mixing length: T_n = t |u[i][J+1] − u[i][J]|, T_s = t |u[i+1][J−1] − u[i+1][J]| (i+1 shift).
       if (!lm_mask_[static_cast<std::size_t>(grid_.field(i, j))]) continue;
       const double l = lm[static_cast<std::size_t>(grid_.field(i, j))];
-      const double t = l * l * tu;
+      const double t = keep_lm * l * l * tu;
       if (n >= 0) {
         const double c = wn * t * sign_of(U(i, j + 1) - U(i, j));
         du(r, i, j + 1, c);
@@ -346,7 +350,7 @@ void Linearization::emit_convective(Sink& sink, const FlowState& at, const Eigen
       // Mixing length: T_e = t |v[I+1][j] − v[I][j]|, T_w = t |v[I−1][j] − v[I][j]|.
       if (!lm_mask_[static_cast<std::size_t>(grid_.field(i, j))]) continue;
       const double l = lm[static_cast<std::size_t>(grid_.field(i, j))];
-      const double t = l * l * tv;
+      const double t = keep_lm * l * l * tv;
       if (e >= 0) {
         const double c = we * t * sign_of(V(i + 1, j) - V(i, j));
         dv(r, i + 1, j, c);
@@ -385,6 +389,7 @@ void Linearization::emit_rhs(Sink& sink, const FlowState& at, const TurbineComma
     du(r, 3, j, c);
     du(r, 2, j, c);  // an inflow constant: no entry, kept for the form of the derivative
   }
+  const double keep_lm = terms_.mixing_length_gradient ? 1.0 : 0.0;  // a dropped term keeps its entries, 0
   for (int j = 3; j <= ny - 1; ++j) {  // v rows, I = 2: a_W = max(F_w, 0) + T_w
     const int r = grid_.v_unknown(2, j);
     const double fw = hy * (U(2, j) + U(2, j - 1));
@@ -394,7 +399,7 @@ void Linearization::emit_rhs(Sink& sink, const FlowState& at, const TurbineComma
     if (!lm_mask_[static_cast<std::size_t>(grid_.field(2, j))]) continue;
     const double l = lm[static_cast<std::size_t>(grid_.field(2, j))];
     const double t = l * l * tv;
-    const double ct = V(1, j) * t * sign_of(V(1, j) - V(2, j));
+    const double ct = keep_lm * V(1, j) * t * sign_of(V(1, j) - V(2, j));
     dv(r, 1, j, ct);
     dv(r, 2, j, -ct);
   }
@@ -411,9 +416,11 @@ void Linearization::emit_rhs(Sink& sink, const FlowState& at, const TurbineComma
     const double factor = s.lateral ? std::sin(dir) * dy : -std::cos(dir) * dy;
     const double ub = U(c.column, s.j);
     const double vb = 0.5 * (V(c.column, s.j) + V(c.column, s.j + 1));
-    du(s.row, c.column, s.j, factor * 2.0 * g * ub);
-    dv(s.row, c.column, s.j, factor * g * vb);
-    dv(s.row, c.column, s.j + 1, factor * g * vb);
+    const double keep_du = !s.lateral || terms_.forcing_y_streamwise_velocity ? 1.0 : 0.0;
+    const double keep_dv = s.lateral || terms_.forcing_x_lateral_velocity ? 1.0 : 0.0;
+    du(s.row, c.column, s.j, keep_du * factor * 2.0 * g * ub);
+    dv(s.row, c.column, s.j, keep_dv * factor * g * vb);
+    dv(s.row, c.column, s.j + 1, keep_dv * factor * g * vb);
   }
 }
 

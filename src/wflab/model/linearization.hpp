@@ -65,6 +65,34 @@ namespace wflab::model {
 
 class WindFarmModel;
 
+/// Which derivative terms of ∂[E(X)X − b(X, q)]/∂X the Jacobians keep. All true: the exact
+/// Jacobians of the file comment. wfsim_linear(): the terms WFSim's own "Linearversion" system
+/// matrices leave out (TUDelft-DataDrivenControl/WFSim, bin/core/Turbulence.m,
+/// BoundaryConditions.m, Actuator.m; docs/optimum.md "WFSim's linearisation"), for SFO with the
+/// sensitivity the paper most likely used (wfsim-model.md §9 item 6). A dropped term only has its
+/// values zeroed: the patterns stay the same.
+struct DerivativeTerms {
+  /// ∂T/∂X of the mixing-length coefficients T = ρℓ²(…)|Δu| (u rows) and |Δv| (v rows) times
+  /// the velocity differences they multiply (spec §2.3). WFSim keeps T itself in its stencil
+  /// (frozen) and comments its derivative out (Turbulence.m, "if Linearversion"). Includes the
+  /// T_w of the v inflow term a_W(2, j) v[1][j] of b (WFSim zeroes that term's whole derivative,
+  /// BoundaryConditions.m `bby = 0.*...`; its convective part is identically 0 here, u[2][·] being
+  /// the fixed inflow, so only T_w's derivative is left, and only where ℓ reaches the inflow).
+  bool mixing_length_gradient = true;
+  /// ∂S_x/∂v: the axial force's dependence on the lateral velocity through U² = ū² + v̄²
+  /// (spec §4.1). WFSim's actuator state derivative is block diagonal (u rows: u only).
+  bool forcing_x_lateral_velocity = true;
+  /// ∂S_y/∂u: the lateral force's dependence on the streamwise rotor velocity. WFSim's actuator
+  /// state derivative is block diagonal (v rows: v only).
+  bool forcing_y_streamwise_velocity = true;
+
+  [[nodiscard]] static DerivativeTerms exact() { return {}; }
+  [[nodiscard]] static DerivativeTerms wfsim_linear() { return {false, false, false}; }
+  [[nodiscard]] bool is_exact() const noexcept {
+    return mixing_length_gradient && forcing_x_lateral_velocity && forcing_y_streamwise_velocity;
+  }
+};
+
 /// The Jacobians of the file comment for one case (grid, parameters, rotor cells): patterns
 /// built once, values assembled at any state and inputs. Like WindFarmModel it holds no flow
 /// state, only scratch, so a controller keeps one next to its own model instance.
@@ -72,15 +100,17 @@ class Linearization {
  public:
   /// Patterns for this grid, parameters and rotor cells (the same preconditions as
   /// Discretization).
-  Linearization(const Grid& grid, const ModelParams& params, std::vector<RotorCells> rotors);
+  Linearization(const Grid& grid, const ModelParams& params, std::vector<RotorCells> rotors,
+                const DerivativeTerms& terms = {});
   /// For the grid, parameters and rotors of `model`.
-  explicit Linearization(const WindFarmModel& model);
+  explicit Linearization(const WindFarmModel& model, const DerivativeTerms& terms = {});
   ~Linearization();
   Linearization(const Linearization&) = delete;
   Linearization& operator=(const Linearization&) = delete;
 
   [[nodiscard]] int size() const noexcept { return grid_.n(); }
   [[nodiscard]] int num_turbines() const noexcept { return static_cast<int>(rotors_.size()); }
+  [[nodiscard]] const DerivativeTerms& terms() const noexcept { return terms_; }
 
   /// J_E(X; Y) = ∂[E(X) Y]/∂X at the fields of `at`; only the u, v entries of y are read.
   /// Non-zero only in u/v rows and u/v columns. @pre y.size() == size().
@@ -148,6 +178,7 @@ class Linearization {
   Grid grid_;
   ModelParams params_;
   std::vector<RotorCells> rotors_;
+  DerivativeTerms terms_;
   Discretization disc_;  // assembles E(X) − A for K
   std::vector<int> u_source_;  // field index -> u unknown it holds or copies, -1 for inflow values
   std::vector<int> v_source_;  // field index -> v unknown, -1 for inflow values

@@ -21,8 +21,8 @@ solver::KluOptions sensitivity_klu_options() {
 }  // namespace
 
 SteadySensitivity::SteadySensitivity(const WindFarmModel& model, OutputJacobian output,
-                                     const AdjointRefinement& refinement)
-    : lin_(model),
+                                     const AdjointRefinement& refinement, const DerivativeTerms& terms)
+    : lin_(model, terms),
       output_(output),
       rotors_(model.rotors()),
       power_coefficient_(model.discretization().actuator().power_scale * 0.5 *

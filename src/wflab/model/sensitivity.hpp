@@ -66,8 +66,10 @@ class SteadySensitivity {
  public:
   /// For the grid, parameters and rotor cells of `model` (the controller's own instance; only
   /// its geometry is used, it is never stepped).
+  /// `terms`: which derivative terms K keeps (exact by default; DerivativeTerms::wfsim_linear()
+  /// for WFSim's approximate linearisation, then S is that approximation, not ∇h).
   explicit SteadySensitivity(const WindFarmModel& model, OutputJacobian output = OutputJacobian::exact,
-                             const AdjointRefinement& refinement = {});
+                             const AdjointRefinement& refinement = {}, const DerivativeTerms& terms = {});
   ~SteadySensitivity();
   SteadySensitivity(const SteadySensitivity&) = delete;
   SteadySensitivity& operator=(const SteadySensitivity&) = delete;
