@@ -319,8 +319,9 @@ TEST(Sfo, RegistryBuildsItAndConfigJsonHasEveryField) {
   EXPECT_EQ(c->name(), "sfo");
   EXPECT_TRUE(c->needs_flow_estimate());
   const auto j = c->config_json();
-  EXPECT_EQ(j.size(), 10u);
+  EXPECT_EQ(j.size(), 11u);
   EXPECT_EQ(j["adjoint_refactor_every"].get<long>(), 1);
+  EXPECT_EQ(j["sensitivity"].get<std::string>(), "exact");
   EXPECT_EQ(j["p_ref_w"].get<double>(), 18e6);
   EXPECT_EQ(j["mu"].get<double>(), 2.8e-3);
   EXPECT_EQ(j["mu_yaw_per_deg2"].get<double>(), 1.5e-5);
