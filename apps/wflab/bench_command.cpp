@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_optimum.hpp"
 #include "bench_report.hpp"
 #include "commands.hpp"
 #include "wflab/control/esc.hpp"
@@ -45,6 +46,8 @@ struct BenchRun {
 
 /// The group of the AMPC study (controllers.md §2.3a; issue 10): `wflab bench --only ampc_study`.
 constexpr const char* kAmpcStudy = "ampc_study";
+/// --only optimum (and the default bench): the model's steady optimum after the runs (bench_optimum.cpp).
+constexpr const char* kOptimum = "optimum";
 
 /// [AMPC-code]'s rule, every candidate of controllers.md §2.3a: one α (in C'_T units α_ν = 4 /
 /// max|g̃_ν|, α_γ = α_ν / 16), the no-change freeze (dp_norm 0.002, no shift), the C'_T rate limit
@@ -73,6 +76,9 @@ std::vector<BenchRun> bench_plan() {
       {"greedy", "greedy", "baseline: C'_T = 2, yaw = 0", 40000, {}, ""},
       {"sfo", "sfo", "paper settings (controller defaults = cases/controllers/sfo.yaml)", 10000, {}, "SFO"},
       {"sfo_step_yaw_3", "sfo", "step_yaw_deg = 3 (the author's SOWFA value; default 10)", 10000, {"step_yaw_deg=3"}, ""},
+      {"sfo_wfsim_linear", "sfo",
+       "sensitivity = wfsim_linear (K without the terms WFSim's Linearversion drops; docs/optimum.md)", 10000,
+       {"sensitivity=wfsim_linear"}, ""},
       {"esc", "esc", "paper settings (controller defaults = cases/controllers/esc.yaml)", 40000, {}, "ESC"},
       {"esc_gain_yaw_x10", "esc", "gain_yaw x10 = " + esc_x10.str() + " (controllers.md §3.2)", 20000,
        {"gain_yaw=" + esc_x10.str()}, ""},
@@ -280,6 +286,7 @@ int bench_command(const BenchOptions& o) {
   std::vector<std::string> groups;
   for (const auto& r : plan)
     if (!r.group.empty() && std::find(groups.begin(), groups.end(), r.group) == groups.end()) groups.push_back(r.group);
+  groups.push_back(kOptimum);  // not a run: `wflab optimize` on the case after the runs
   for (const auto& l : o.only)
     if (std::find(groups.begin(), groups.end(), l) == groups.end()) check_label("--only", l);
   const auto named = [&](const BenchRun& r) {
@@ -436,6 +443,10 @@ int bench_command(const BenchOptions& o) {
     write_results();
   }
 
+  if (o.only.empty() || std::find(o.only.begin(), o.only.end(), kOptimum) != o.only.end()) {
+    results["optimum"] = run_bench_optimum(o.case_file, out, results["runs"], o.quiet);
+    write_results();
+  }
   results["bench"]["complete"] = true;
   write_results();
   print_line(o.quiet, "wflab bench: %zu runs in %.1f s%s -> %s\n", selected.size(), wall.seconds(),

@@ -1,5 +1,7 @@
 #include "bench_report.hpp"
 
+#include "bench_optimum.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -330,6 +332,8 @@ std::string render_results_markdown(const json& res) {
          << " | " << sig3(number(st, "update_s_median")) << " | " << sig3(number(st, "R_max")) << " |\n";
     }
   }
+
+  md << render_optimum_markdown(res);
 
   bool header = false;
   for (const auto& r : runs) {

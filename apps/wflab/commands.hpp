@@ -85,7 +85,9 @@ struct OptimizeOptions {
   std::vector<std::string> start_files; // --start: run folders / summary.json / optimum.json
   std::optional<std::string> sfo_config;  // SFO's settings (the cost weights of sfo_cost)
   std::vector<std::string> set;         // --set key=value of those settings
-  long max_evaluations = 400;           // per start
+  long max_evaluations = 100;           // per start
+  long max_time_steps = 1000;           // per steady solve's pseudo-transient phases (more: a barrier)
+  long verify_steps = 4000;             // time-stepped reachability check of every start's result
   bool no_figure = false;
   bool quiet = false;
 };

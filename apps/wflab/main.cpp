@@ -55,8 +55,8 @@ int main(int argc, char** argv) {
   bench_cmd->add_option("--case", bench.case_file, "Case file (YAML), e.g. cases/paper_3x3.yaml")->required();
   bench_cmd->add_option("--out", bench.out_dir, "Output folder (created if missing)")->required();
   bench_cmd->add_option("--only", bench.only,
-                        "Comma list of runs: greedy, sfo, sfo_step_yaw_3, esc, esc_gain_yaw_x10, ampc_rti (the default set), "
-                        "ampc_rti_fixed_step (only when named)")
+                        "Comma list of runs: greedy, sfo, sfo_step_yaw_3, sfo_wfsim_linear, esc, esc_gain_yaw_x10, ampc_rti (the default set, "
+                        "then the steady optimum: optimum), ampc_rti_fixed_step (only when named)")
       ->delimiter(',');
   bench_cmd->add_option("--spinup", bench.spinup_s, "Greedy spin-up from uniform flow [s] (default 6000)");
   bench_cmd->add_option("--duration-scale", bench.duration_scale,
@@ -87,6 +87,11 @@ int main(int argc, char** argv) {
                       "(repeatable)");
   opt_cmd->add_option("--algorithm", opt.algorithm, "NLopt algorithm: lbfgs, slsqp or mma");
   opt_cmd->add_option("--max-evaluations", opt.max_evaluations, "Steady solves per start at most");
+  opt_cmd->add_option("--max-time-steps", opt.max_time_steps,
+                      "Time steps a steady solve may take between Newton attempts, in all (beyond: no steady state, a barrier)");
+  opt_cmd->add_option("--verify-steps", opt.verify_steps,
+                      "Time steps of the check that each start's result is reached by the time stepping from greedy's "
+                      "steady state (0: no check)");
   opt_cmd->add_option("--sfo-config", opt.sfo_config, "SFO settings (YAML) whose p_ref_w, mu, mu_yaw_per_deg2 define sfo_cost");
   opt_cmd->add_option("--set", opt.set, "Override one SFO setting: key=value (repeatable)");
   opt_cmd->add_flag("--no-figure", opt.no_figure, "Do not draw OUT/optimum.png");

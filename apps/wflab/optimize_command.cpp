@@ -79,6 +79,8 @@ optim::Start read_start(const std::string& path, std::size_t n) {
   return s;
 }
 
+nlohmann::json json_number(double v) { return v; }
+
 nlohmann::json commands_json(const model::TurbineCommands& q) {
   nlohmann::json yaw = nlohmann::json::array();
   for (double g : q.yaw) yaw.push_back(g * kRadToDeg);
@@ -109,6 +111,8 @@ int optimize_command(const OptimizeOptions& o) {
     throw ConfigError("--starts", std::to_string(o.starts),
                       "a number of starts in [" + std::to_string(1 + o.start_files.size()) +
                           ", 1000] (greedy, each --start, then random ones)");
+  if (o.verify_steps < 0) throw ConfigError("--verify-steps", std::to_string(o.verify_steps), "a number of steps >= 0");
+  if (o.max_time_steps < 0) throw ConfigError("--max-time-steps", std::to_string(o.max_time_steps), "a number of steps >= 0");
   if (o.max_evaluations < 2 || o.max_evaluations > 100000)
     throw ConfigError("--max-evaluations", std::to_string(o.max_evaluations), "an integer in [2, 100000]");
   // SFO's cost weights: the sfo controller's settings (defaults, --sfo-config, --set), read by
@@ -131,11 +135,14 @@ int optimize_command(const OptimizeOptions& o) {
     starts.push_back(s);
   fs::create_directories(o.out_dir);
 
-  optim::SteadyObjective steady(config.model, config.solver, objective, weights);
+  model::SteadyOptions steady_options;  // a trial point whose pseudo-transient phase needs more is a barrier
+  steady_options.max_time_steps = o.max_time_steps;
+  optim::SteadyObjective steady(config.model, config.solver, objective, weights, steady_options);
   optim::OptimizerOptions opts;
   opts.algorithm = algorithm;
   opts.bounds = bounds;
   opts.max_evaluations = static_cast<int>(o.max_evaluations);
+  opts.verify_steps = o.verify_steps;
   if (!o.quiet)
     std::fprintf(stderr, "wflab optimize: %zu starts, objective %s, NLopt %s ...\n", starts.size(), o.objective.c_str(),
                  o.algorithm.c_str());
@@ -157,9 +164,14 @@ int optimize_command(const OptimizeOptions& o) {
                         {"ok", r.ok},
                         {"nlopt_status", r.nlopt_status},
                         {"evaluations", r.evaluations},
+                        {"evaluations_without_steady_state", r.failed_evaluations},
+                        {"first_evaluation_failure", r.first_failure},
                         {"seconds", r.seconds},
                         {"steady_solve_ms_median", 1e3 * harness::median(r.solve_seconds)},
-                        {"kkt_residual_initial", r.kkt_initial}};
+                        {"kkt_residual_initial", r.kkt_initial},
+                        {"reachable", r.reachable},
+                        {"time_stepped_farm_power_w", r.time_stepped_farm_power_w ? json_number(*r.time_stepped_farm_power_w) : nlohmann::json()},
+                        {"reachability_note", r.verify_note}};
     if (r.ok) {
       j["best"] = commands_json(r.best);
       j["farm_power_w"] = r.farm_power_w;
@@ -168,29 +180,59 @@ int optimize_command(const OptimizeOptions& o) {
       j["objective"] = r.objective;
       j["kkt_residual"] = r.kkt;
       j["gradient"] = gradient_json(r.gradient, n);
+      j["reachability_checks"] = r.reachability_checks;
+      if (r.has_reachable_best) {
+        j["reachable_best"] = commands_json(r.reachable_best);
+        j["reachable_best"]["farm_power_w"] = r.reachable_farm_power_w;
+        j["reachable_best"]["cost"] = r.reachable_cost;
+        j["reachable_best"]["objective"] = r.reachable_objective;
+        j["reachable_best"]["kkt_residual"] = r.reachable_kkt;
+      }
     } else {
       j["failure"] = r.failure;
     }
     per_start.push_back(std::move(j));
   }
   const double p_greedy = greedy.initial_farm_power_w;
-  const double f_scale = std::abs(best.objective) > 0 ? std::abs(best.objective) : 1.0;
-  nlohmann::json best_json = commands_json(best.best);
-  best_json.update({{"start", best.name},
-                    {"farm_power_w", best.farm_power_w},
-                    {"power_w", best.power_w},
-                    {"cost", best.cost},
-                    {"objective", best.objective},
-                    {"gain_over_greedy_pct", p_greedy > 0 ? 100.0 * (best.farm_power_w - p_greedy) / p_greedy : 0.0},
-                    {"max_abs_yaw_deg", [&] {
-                       double m = 0;
-                       for (double g : best.best.yaw) m = std::max(m, std::abs(g) * kRadToDeg);
-                       return m;
-                     }()},
-                    {"kkt_residual", best.kkt},
-                    {"kkt_residual_relative", best.kkt / f_scale},
-                    {"gradient", gradient_json(best.gradient, n)},
-                    {"steady_residual", res.best.report.residual}});
+  const auto max_abs_yaw_deg = [](const model::TurbineCommands& q) {
+    double m = 0;
+    for (double g : q.yaw) m = std::max(m, std::abs(g) * kRadToDeg);
+    return m;
+  };
+  const auto gain = [&](double p) { return p_greedy > 0 ? 100.0 * (p - p_greedy) / p_greedy : 0.0; };
+  // "best": the best reachable point (written as fields.csv) or, if none, the best steady state.
+  const optim::Evaluation& e = res.best;
+  const bool have_reachable = res.best_reachable_start.has_value();
+  const optim::StartResult& from = have_reachable ? res.starts[*res.best_reachable_start] : best;
+  const double kkt = optim::kkt_residual(e.q, e.gradient, opts.bounds, opts.free);
+  const double f_scale = std::abs(e.objective) > 0 ? std::abs(e.objective) : 1.0;
+  nlohmann::json best_json = commands_json(e.q);
+  best_json.update({{"start", from.name},
+                    {"reachable", have_reachable},
+                    {"kind", !have_reachable  ? "best steady state; not reached by the time stepping"
+                             : from.reachable ? "the start's local optimum (stationary: see kkt_residual)"
+                                              : "the last reachable point of the start's path (where the reachable "
+                                                "steady states end; not stationary)"},
+                    {"farm_power_w", e.farm_power_w},
+                    {"power_w", e.power_w},
+                    {"cost", e.cost},
+                    {"objective", e.objective},
+                    {"gain_over_greedy_pct", gain(e.farm_power_w)},
+                    {"max_abs_yaw_deg", max_abs_yaw_deg(e.q)},
+                    {"kkt_residual", kkt},
+                    {"kkt_residual_relative", kkt / f_scale},
+                    {"gradient", gradient_json(e.gradient, n)},
+                    {"steady_residual", e.report.residual}});
+  nlohmann::json best_any = commands_json(best.best);
+  best_any.update({{"start", best.name},
+                   {"reachable", best.reachable},
+                   {"reachability_note", best.verify_note},
+                   {"farm_power_w", best.farm_power_w},
+                   {"cost", best.cost},
+                   {"objective", best.objective},
+                   {"gain_over_greedy_pct", gain(best.farm_power_w)},
+                   {"max_abs_yaw_deg", max_abs_yaw_deg(best.best)},
+                   {"kkt_residual", best.kkt}});
   const BuildInfo b = build_info();
   const nlohmann::json doc = {
       {"wflab", {{"version", b.version}, {"git_commit", b.git_commit}, {"build_type", b.build_type}, {"compiler", b.compiler}}},
@@ -206,11 +248,16 @@ int optimize_command(const OptimizeOptions& o) {
       {"bounds", {{"ct_min", bounds.ct_min}, {"ct_max", bounds.ct_max}, {"yaw_min_deg", bounds.yaw_min * kRadToDeg},
                   {"yaw_max_deg", bounds.yaw_max * kRadToDeg}}},
       {"seed", o.seed},
+      {"reachability_definition",
+       "a point is reachable when time-stepping the model verify_steps steps from greedy's steady state with its inputs "
+       "held neither diverges nor ends elsewhere (settled to 1e-6 over the last 100 steps, within 1e-4 of the steady power)"},
+      {"verify_steps", o.verify_steps},
       {"kkt_residual_definition",
        "max over the inputs of |projected gradient of the objective| x (bound width), in the objective's units (W for power); "
        "at a bound only the component pointing into the box counts; _relative: divided by |objective|"},
       {"greedy", {{"farm_power_w", p_greedy}, {"cost", greedy.initial_cost}, {"power_w", nlohmann::json()}}},
       {"best", best_json},
+      {"best_steady_state_any", best_any},
       {"starts", per_start},
       {"timing", {{"total_s", res.seconds},
                   {"evaluations", evaluations},
@@ -218,17 +265,23 @@ int optimize_command(const OptimizeOptions& o) {
                   {"steady_solve_ms_median", 1e3 * harness::median(all_solves)},
                   {"steady_solve_ms_max", all_solves.empty() ? 0.0 : 1e3 * *std::max_element(all_solves.begin(), all_solves.end())}}},
   };
-  io::write_fields_csv(fs::path(o.out_dir) / "fields.csv", steady.model().grid(), res.best.state);
+  io::write_fields_csv(fs::path(o.out_dir) / "fields.csv", steady.model().grid(), e.state);
   io::write_json(fs::path(o.out_dir) / "optimum.json", doc);
   if (!o.quiet) {
     std::fprintf(stderr,
-                 "wflab optimize: %zu starts, %ld evaluations in %.2f s (median steady solve %.1f ms); best from %s: "
+                 "wflab optimize: %zu starts, %ld evaluations in %.2f s (median steady solve %.1f ms); best %s from %s: "
                  "P = %.6g W (%+.2f %% over greedy), J = %.6g, KKT residual %.3g (relative %.3g) -> %s\n",
-                 res.starts.size(), evaluations, res.seconds, 1e3 * harness::median(all_solves), best.name.c_str(),
-                 best.farm_power_w, best_json["gain_over_greedy_pct"].get<double>(), best.cost, best.kkt, best.kkt / f_scale,
-                 o.out_dir.c_str());
-    for (const optim::StartResult& r : res.starts)
+                 res.starts.size(), evaluations, res.seconds, 1e3 * harness::median(all_solves),
+                 have_reachable ? "reachable point" : "(unreachable) steady state", from.name.c_str(), e.farm_power_w,
+                 gain(e.farm_power_w), e.cost, kkt, kkt / f_scale, o.out_dir.c_str());
+    for (const optim::StartResult& r : res.starts) {
       if (!r.ok) std::fprintf(stderr, "wflab optimize: start %s failed: %s\n", r.name.c_str(), r.failure.c_str());
+      else if (r.verified && !r.reachable)
+        std::fprintf(stderr, "wflab optimize: start %s ends at a steady state the time stepping does not reach (%s): P = %.6g W\n",
+                     r.name.c_str(), r.verify_note.c_str(), r.farm_power_w);
+    }
+    if (!have_reachable)
+      std::fprintf(stderr, "wflab optimize: warning: no reachable point found; the best steady state is not reachable\n");
   }
   if (!o.no_figure) {
     const int rc = run_plots_script({"--optimum", o.out_dir});

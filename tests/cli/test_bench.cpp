@@ -261,3 +261,38 @@ TEST_F(Bench, TheDefaultBenchHasNoStudyRuns) {
   ASSERT_FALSE(res["runs"].empty());
   for (const auto& run : res["runs"]) EXPECT_EQ(run["label"].get<std::string>().rfind("ampc_study", 0), std::string::npos) << run["label"];
 }
+
+TEST_F(Bench, OptimumGivesEveryRunItsShareOfTheAchievableGain) {
+  const Result r = run_cli(bench_args() + " --spinup 200 --only greedy,sfo,sfo_wfsim_linear,optimum --duration-scale 0.02");
+  ASSERT_EQ(r.code, 0) << r.output;
+  const json res = json::parse(std::ifstream(out() / "results.json"));
+  ASSERT_TRUE(res.contains("optimum"));
+  for (const char* objective : {"power", "sfo_cost"}) {
+    SCOPED_TRACE(objective);
+    const json& o = res["optimum"][objective];
+    ASSERT_EQ(o["status"], "ok") << o.dump();
+    expect_finite_number(o["farm_power_w"], "farm_power_w");
+    EXPECT_TRUE(fs::exists(out() / ("optimum_" + std::string(objective)) / "optimum.json"));
+    // Started from greedy, both SFO runs' final inputs and two random points.
+    const json doc = json::parse(std::ifstream(out() / ("optimum_" + std::string(objective)) / "optimum.json"));
+    ASSERT_EQ(doc["starts"].size(), 5u);
+    EXPECT_EQ(doc["starts"][1]["name"], "sfo_end_point");
+  }
+  const json& wl = res["runs"][2];
+  EXPECT_EQ(wl["label"], "sfo_wfsim_linear");
+  EXPECT_EQ(wl["overrides"], json::array({"sensitivity=wfsim_linear"}));
+  EXPECT_EQ(json::parse(std::ifstream(out() / "sfo_wfsim_linear/summary.json"))["controller"]["config"]["sensitivity"],
+            "wfsim_linear");
+  for (const auto& run : res["runs"]) {
+    SCOPED_TRACE(run["label"].get<std::string>());
+    const double p_opt = res["optimum"]["power"]["farm_power_w"].get<double>();
+    const double expected = 100.0 * (run["P_final_W"].get<double>() - run["P_greedy_W"].get<double>()) /
+                            (p_opt - run["P_greedy_W"].get<double>());
+    EXPECT_DOUBLE_EQ(run["achievable_gain_pct"]["power"].get<double>(), expected);
+    EXPECT_TRUE(run["final_commands"].contains("yaw_deg"));
+  }
+  std::stringstream md;
+  md << std::ifstream(out() / "results.md").rdbuf();
+  EXPECT_NE(md.str().find("Share of the achievable gain"), std::string::npos);
+  EXPECT_NE(md.str().find("| sfo_wfsim_linear |"), std::string::npos);
+}

@@ -52,6 +52,8 @@ struct StartRun {
   std::exception_ptr error;
   double best_f = std::numeric_limits<double>::infinity();
   model::TurbineCommands best_q;
+  std::vector<double> last_grad;  // NLopt's scaled gradient of the last good evaluation
+  std::vector<model::TurbineCommands> improving;  // every evaluation that improved on the best, in order
   nlopt_opt opt = nullptr;
 
   void set_from(const double* z) {
@@ -70,19 +72,36 @@ double nlopt_callback(unsigned nz, const double* z, double* grad, void* data) {
   if (run.error) return HUGE_VAL;
   try {
     run.set_from(z);
-    Evaluation e = run.objective->evaluate(run.q, grad != nullptr);
+    Evaluation e;
+    try {
+      e = run.objective->evaluate(run.q, grad != nullptr);
+    } catch (const NumericalError& err) {
+      // No steady state reached for these inputs (the time stepping diverges, or Newton and the
+      // pseudo-transient phase do not converge): an infeasible point, as a barrier. It is worse
+      // than every point seen (the objective of zero power, or twice the best J), with the last
+      // good gradient, so the line search steps back; the start goes on from its best point.
+      ++run.result->evaluations;
+      ++run.result->failed_evaluations;
+      if (run.result->first_failure.empty()) run.result->first_failure = err.what();
+      if (grad != nullptr)
+        for (unsigned k = 0; k < nz; ++k) grad[k] = run.last_grad.empty() ? 0.0 : run.last_grad[k];
+      return (run.best_f + std::abs(run.best_f)) / run.f_scale;
+    }
     ++run.result->evaluations;
     run.result->solve_seconds.push_back(e.solve_seconds);
     if (e.objective < run.best_f) {
       run.best_f = e.objective;
       run.best_q = run.q;
+      run.improving.push_back(run.q);
     }
     if (grad != nullptr) {
       const std::size_t n = run.q.ct_prime.size();
+      run.last_grad.resize(nz);
       for (unsigned k = 0; k < nz; ++k) {
         const std::size_t i = run.index[k];
         const double width = upper(run.options->bounds, i, n) - lower(run.options->bounds, i, n);
         grad[k] = e.gradient[static_cast<Eigen::Index>(i)] * width / run.f_scale;
+        run.last_grad[k] = grad[k];
       }
     }
     return e.objective / run.f_scale;
@@ -139,6 +158,14 @@ Evaluation SteadyObjective::evaluate(const model::TurbineCommands& q, bool with_
   e.q = q;
   e.state = warm_;
   Stopwatch sw;
+  if (!warm_is_steady_) {
+    const int nuv = model_->grid().nu() + model_->grid().nv();
+    for (long k = 0; k < kColdStartSteps; ++k) {
+      const Eigen::VectorXd before = e.state.x.head(nuv);
+      model_->step(e.state, q);
+      if ((e.state.x.head(nuv) - before).cwiseAbs().maxCoeff() < kColdStartSettled) break;
+    }
+  }
   e.report = solver_->solve(*model_, e.state, q, steady_options_);
   e.solve_seconds = sw.seconds();
   if (!e.report.converged)
@@ -147,6 +174,7 @@ Evaluation SteadyObjective::evaluate(const model::TurbineCommands& q, bool with_
                              std::to_string(e.report.newton_iterations) + " Newton iterations (relative residual " +
                              std::to_string(e.report.residual) + ")");
   warm_ = e.state;
+  warm_is_steady_ = true;
   e.power_w = model_->outputs(e.state, q).power;
   e.farm_power_w = 0.0;
   for (double p : e.power_w) e.farm_power_w += p;
@@ -179,6 +207,23 @@ Evaluation SteadyObjective::evaluate(const model::TurbineCommands& q, bool with_
   }
   e.gradient_seconds = sw.seconds();
   return e;
+}
+
+std::optional<SteadyObjective::TimeStepped> SteadyObjective::time_step(const model::FlowState& from,
+                                                                       const model::TurbineCommands& q, long steps) {
+  model::FlowState s = from;
+  std::vector<double> p;
+  p.reserve(static_cast<std::size_t>(steps));
+  try {
+    for (long k = 0; k < steps; ++k) p.push_back(model_->step(s, q).total_power());
+  } catch (const NumericalError&) {
+    return std::nullopt;
+  }
+  TimeStepped t;
+  t.farm_power_w = model_->outputs(s, q).total_power();
+  for (std::size_t k = p.size() > 100 ? p.size() - 100 : 0; k < p.size(); ++k)
+    t.last_100_rel_change = std::max(t.last_100_rel_change, std::abs(p[k] - t.farm_power_w) / std::abs(t.farm_power_w));
+  return t;
 }
 
 double kkt_residual(const model::TurbineCommands& q, const Eigen::VectorXd& gradient, const control::Bounds& b,
@@ -231,6 +276,8 @@ OptimumResult optimize(SteadyObjective& objective, const std::vector<Start>& sta
 
   OptimumResult out;
   Stopwatch total;
+  std::optional<model::FlowState> reference;  // the steady state of the first start's initial point
+  std::vector<std::vector<model::TurbineCommands>> paths;  // per start: its initial point, then its improvements
   for (const Start& s : starts) {
     StartResult r;
     r.name = s.name;
@@ -245,6 +292,7 @@ OptimumResult optimize(SteadyObjective& objective, const std::vector<Start>& sta
     run.result = &r;
     try {
       const Evaluation e0 = objective.evaluate(r.initial);
+      if (!reference) reference = e0.state;
       ++r.evaluations;
       r.solve_seconds.push_back(e0.solve_seconds);
       r.initial_objective = e0.objective;
@@ -260,6 +308,7 @@ OptimumResult optimize(SteadyObjective& objective, const std::vector<Start>& sta
       r.nlopt_status = "NOT_RUN";
       r.seconds = sw.seconds();
       out.starts.push_back(std::move(r));
+      paths.emplace_back();
       continue;
     }
 
@@ -290,6 +339,8 @@ OptimumResult optimize(SteadyObjective& objective, const std::vector<Start>& sta
     // The best point seen (NLopt's returned x is the same unless it stopped on an error),
     // re-evaluated for its powers and KKT residual.
     r.best = run.best_q;
+    paths.push_back(run.improving);
+    paths.back().insert(paths.back().begin(), r.initial);
     try {
       const Evaluation e = objective.evaluate(r.best);
       r.objective = e.objective;
@@ -306,18 +357,85 @@ OptimumResult optimize(SteadyObjective& objective, const std::vector<Start>& sta
     out.starts.push_back(std::move(r));
   }
 
+  // Reachability: time-step from the reference steady state with each result held.
+  const auto check = [&](const model::TurbineCommands& q, double steady_power, std::string& note,
+                         std::optional<double>& stepped) {
+    const auto t = objective.time_step(*reference, q, o.verify_steps);
+    if (!t) {
+      note = "the time stepping diverges";
+      return false;
+    }
+    stepped = t->farm_power_w;
+    const double diff = std::abs(t->farm_power_w - steady_power) / std::abs(steady_power);
+    if (t->last_100_rel_change >= 1e-6) note = "the time stepping has not settled";
+    else if (diff >= o.verify_rel_tol) note = "the time stepping settles at another state";
+    return t->last_100_rel_change < 1e-6 && diff < o.verify_rel_tol;
+  };
+  for (std::size_t k = 0; k < out.starts.size(); ++k) {
+    StartResult& r = out.starts[k];
+    if (!r.ok) continue;
+    if (o.verify_steps <= 0 || !reference) {
+      r.reachable = true;
+      continue;
+    }
+    r.verified = true;
+    r.reachable = check(r.best, r.farm_power_w, r.verify_note, r.time_stepped_farm_power_w);
+    ++r.reachability_checks;
+    if (r.reachable) continue;
+    // Bisection over the path for its last reachable point (reachability assumed to hold up to
+    // some point of the path and fail after it).
+    const auto& path = paths[k];
+    std::ptrdiff_t lo = -1, hi = static_cast<std::ptrdiff_t>(path.size()) - 1;  // hi: unreachable (checked)
+    while (hi - lo > 1) {
+      const std::ptrdiff_t mid = (lo + hi) / 2;
+      std::string note;
+      std::optional<double> stepped;
+      bool ok_mid = false;
+      try {
+        const Evaluation e = objective.evaluate(path[static_cast<std::size_t>(mid)], false);
+        ok_mid = check(path[static_cast<std::size_t>(mid)], e.farm_power_w, note, stepped);
+      } catch (const NumericalError&) {
+        ok_mid = false;
+      }
+      ++r.reachability_checks;
+      (ok_mid ? lo : hi) = mid;
+    }
+    if (lo < 0) continue;
+    try {
+      const Evaluation e = objective.evaluate(path[static_cast<std::size_t>(lo)]);
+      r.has_reachable_best = true;
+      r.reachable_best = e.q;
+      r.reachable_objective = e.objective;
+      r.reachable_farm_power_w = e.farm_power_w;
+      r.reachable_cost = e.cost;
+      r.reachable_kkt = kkt_residual(e.q, e.gradient, o.bounds, o.free);
+    } catch (const NumericalError&) {
+    }
+  }
   bool any = false;
   for (std::size_t k = 0; k < out.starts.size(); ++k) {
     const StartResult& r = out.starts[k];
     if (!r.ok) continue;
     if (!any || r.objective < out.starts[out.best_start].objective) out.best_start = k;
     any = true;
+    if (r.reachable || r.has_reachable_best) {
+      const double v = r.reachable ? r.objective : r.reachable_objective;
+      const auto& b = out.best_reachable_start;
+      const StartResult* rb = b ? &out.starts[*b] : nullptr;
+      if (!rb || v < (rb->reachable ? rb->objective : rb->reachable_objective)) out.best_reachable_start = k;
+    }
   }
+  out.best_reachable = any && out.starts[out.best_start].reachable;
   if (!any) {
     std::string why = out.starts.front().failure;
     throw NumericalError(0, 0.0, "steady optimisation", "no start succeeded (first: " + why + ")");
   }
-  out.best = objective.evaluate(out.starts[out.best_start].best);
+  if (out.best_reachable_start) {
+    const StartResult& r = out.starts[*out.best_reachable_start];
+    out.best = objective.evaluate(r.reachable ? r.best : r.reachable_best);
+  } else {
+    out.best = objective.evaluate(out.starts[out.best_start].best);
+  }
   out.seconds = total.seconds();
   return out;
 }

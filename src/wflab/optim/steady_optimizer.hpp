@@ -24,6 +24,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -97,13 +98,33 @@ class SteadyObjective {
   [[nodiscard]] const model::WindFarmModel& model() const noexcept { return *model_; }
 
   /// The steady state of q, its powers, J, f and (if with_gradient) ∇f. Newton starts from the
-  /// steady state of the previous successful evaluation (uniform flow at first).
+  /// steady state of the previous successful evaluation. Before the first one succeeds, the
+  /// model is first time-stepped from uniform flow with q held (at most kColdStartSteps steps,
+  /// until no u, v changes by more than kColdStartSettled m/s in a step): Newton from uniform
+  /// flow can step into a flow the time stepping cannot continue from (the paper case diverges).
   /// @throws NumericalError if the steady solve does not converge or a time step of its
   ///   pseudo-transient phase fails, or K is singular at the steady state.
   Evaluation evaluate(const model::TurbineCommands& q, bool with_gradient = true);
 
-  /// Makes the next evaluation start from `state` (a state of this model's grid).
-  void set_warm_state(const model::FlowState& state) { warm_ = state; }
+  /// The farm power after time-stepping the model `steps` steps from `from` with q held, and the
+  /// largest relative change of the farm power over the last 100 of them; nullopt if a step
+  /// fails (the flow diverges). Whether the plant reaches a steady state of q from `from`.
+  struct TimeStepped {
+    double farm_power_w = 0.0;
+    double last_100_rel_change = 0.0;
+  };
+  [[nodiscard]] std::optional<TimeStepped> time_step(const model::FlowState& from, const model::TurbineCommands& q,
+                                                     long steps);
+
+  /// Makes the next evaluation start from `state` (a state of this model's grid, assumed near a
+  /// steady state: no cold start).
+  void set_warm_state(const model::FlowState& state) {
+    warm_ = state;
+    warm_is_steady_ = true;
+  }
+
+  static constexpr long kColdStartSteps = 20000;
+  static constexpr double kColdStartSettled = 1e-3;
 
  private:
   Objective objective_;
@@ -113,6 +134,7 @@ class SteadyObjective {
   std::unique_ptr<model::SteadySolver> solver_;
   std::unique_ptr<model::SteadySensitivity> sensitivity_;
   model::FlowState warm_;
+  bool warm_is_steady_ = false;
 };
 
 /// A start of the multi-start optimisation.
@@ -130,6 +152,11 @@ struct OptimizerOptions {
   double x_tol_rel = 1e-10;  ///< NLopt xtol_rel on the scaled variables
   double f_tol_rel = 1e-13;  ///< NLopt ftol_rel
   int max_evaluations = 400; ///< per start
+  /// Time steps of the reachability check of every start's result (0: no check, every ok start
+  /// counts as reachable). A Newton steady state need not be one the time stepping reaches (an
+  /// unstable equilibrium): the paper case has such states above the reachable optimum.
+  long verify_steps = 4000;
+  double verify_rel_tol = 1e-4;
 };
 
 /// The result of one start.
@@ -145,6 +172,10 @@ struct StartResult {
   double cost = 0.0;
   std::vector<double> power_w;
   int evaluations = 0;
+  /// Evaluations without a steady state (treated as a barrier: worse than every point seen,
+  /// see optimize()), and the first one's error.
+  int failed_evaluations = 0;
+  std::string first_failure;
   std::string nlopt_status;  ///< NLopt's result code name ("XTOL_REACHED", ...)
   bool ok = false;           ///< false: a steady solve failed (failure says why) or NLopt failed
   std::string failure;
@@ -153,12 +184,36 @@ struct StartResult {
   Eigen::VectorXd gradient;  ///< ∇f at the returned point (yaw per radian)
   double seconds = 0.0;
   std::vector<double> solve_seconds;  ///< of every steady solve of this start
+  /// The time-stepped check of `best` (OptimizerOptions::verify_steps from the first start's
+  /// initial steady state): reachable when no step failed, the power settled (relative change
+  /// over the last 100 steps < 1e-6) and it agrees with the steady power to verify_rel_tol.
+  bool verified = false;
+  bool reachable = false;
+  std::optional<double> time_stepped_farm_power_w;
+  std::string verify_note;
+  /// If `best` is not reachable: the best reachable point on the start's path (the last of its
+  /// improving evaluations that passes the check, found by bisection over them), re-evaluated.
+  /// Not a stationary point: it lies where the reachable steady states end.
+  bool has_reachable_best = false;
+  model::TurbineCommands reachable_best;
+  double reachable_objective = 0.0;
+  double reachable_farm_power_w = 0.0;
+  double reachable_cost = 0.0;
+  double reachable_kkt = 0.0;
+  int reachability_checks = 0;
 };
 
 struct OptimumResult {
   std::vector<StartResult> starts;
-  std::size_t best_start = 0;  ///< index into starts (the ok start with the lowest objective)
-  Evaluation best;             ///< re-evaluated at starts[best_start].best (its state is the field)
+  /// Index into starts: the ok start with the lowest objective (its best may be unreachable).
+  std::size_t best_start = 0;
+  bool best_reachable = false;  ///< starts[best_start].reachable
+  /// The start with the lowest reachable objective (its `best` if reachable, else its
+  /// reachable_best); none if no start has a reachable point.
+  std::optional<std::size_t> best_reachable_start;
+  /// Re-evaluated at the best reachable point if there is one (its state is the field), else at
+  /// starts[best_start].best.
+  Evaluation best;
   double seconds = 0.0;
 };
 
@@ -178,8 +233,10 @@ struct OptimumResult {
                                                const model::TurbineCommands& fixed, const std::vector<bool>& free = {});
 
 /// Runs NLopt from every start and returns every start's result and the best one (re-evaluated,
-/// with its steady state). A start whose steady solve fails ends with ok = false and the best
-/// point it had; it never stops the other starts.
+/// with its steady state). A trial point without a steady state (NumericalError from the solve)
+/// is a barrier: NLopt is told an objective worse than every point seen (zero power, or twice the
+/// best J) and steps back. A start whose initial point has no steady state ends with ok = false;
+/// it never stops the other starts.
 /// @throws ConfigError if starts is empty, a start has the wrong number of turbines, or
 ///   options.free has the wrong size or frees nothing.
 /// @throws NumericalError if no start succeeds.

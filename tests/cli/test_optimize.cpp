@@ -1,0 +1,80 @@
+// `wflab optimize` end to end on a small case: its outputs, and bad input as exit 2 naming the key.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "../support/run_process.hpp"
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using wflab::test_support::run_cli;
+
+namespace {
+class Optimize : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("wflab_optimize_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    std::ofstream(case_file()) << "name: small\n"
+                                  "domain: {length_x_m: 1500, length_y_m: 800, nx: 30, ny: 16}\n"
+                                  "inflow: {u_ms: 8.0}\n"
+                                  "turbine: {diameter_m: 100}\n"
+                                  "solver: {linear_solver: klu}\n"
+                                  "farm:\n  turbines:\n    - {x_m: 300, y_m: 420}\n    - {x_m: 800, y_m: 380}\n";
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string case_file() const { return (dir_ / "case.yaml").string(); }
+  fs::path out() const { return dir_ / "out"; }
+  std::string args() const { return "optimize --case " + case_file() + " --out " + out().string() + " --quiet"; }
+  void expect_bad(const std::string& extra, const std::vector<std::string>& fragments) {
+    const auto r = run_cli(args() + " " + extra);
+    EXPECT_EQ(r.code, 2) << extra << "\n" << r.output;
+    for (const auto& f : fragments) EXPECT_NE(r.output.find(f), std::string::npos) << "missing '" << f << "' in:\n" << r.output;
+    EXPECT_FALSE(fs::exists(out() / "optimum.json")) << extra;
+  }
+  fs::path dir_;
+};
+}  // namespace
+
+TEST_F(Optimize, WritesTheOptimumTheFieldAndEveryStart) {
+  const auto r = run_cli(args() + " --starts 3 --seed 4 --objective sfo_cost --set p_ref_w=4e6 --no-figure --max-evaluations 40");
+  ASSERT_EQ(r.code, 0) << r.output;
+  const json d = json::parse(std::ifstream(out() / "optimum.json"));
+  EXPECT_EQ(d["objective"], "sfo_cost");
+  EXPECT_EQ(d["sfo_cost_weights"]["p_ref_w"], 4e6);
+  ASSERT_EQ(d["starts"].size(), 3u);
+  EXPECT_EQ(d["starts"][0]["name"], "greedy");
+  EXPECT_EQ(d["starts"][1]["name"], "random_1");
+  const json& b = d["best"];
+  ASSERT_EQ(b["ct"].size(), 2u);
+  EXPECT_TRUE(b["reachable"].get<bool>());
+  EXPECT_LE(b["cost"].get<double>(), d["greedy"]["cost"].get<double>());
+  for (const auto& s : d["starts"]) EXPECT_GE(s["cost"].get<double>(), b["cost"].get<double>() - 1e-15);
+  EXPECT_LT(b["kkt_residual_relative"].get<double>(), 1e-4);
+  EXPECT_TRUE(fs::exists(out() / "fields.csv"));
+  // Started again from its own result, it stays there.
+  const auto again = run_cli("optimize --case " + case_file() + " --out " + (dir_ / "again").string() +
+                             " --quiet --no-figure --objective sfo_cost --set p_ref_w=4e6 --starts 2 --max-evaluations 40 --start " +
+                             (out() / "optimum.json").string());
+  ASSERT_EQ(again.code, 0) << again.output;
+  const json d2 = json::parse(std::ifstream(dir_ / "again" / "optimum.json"));
+  EXPECT_EQ(d2["starts"][1]["name"], "optimum_sfo_cost");
+  EXPECT_NEAR(d2["starts"][1]["cost"].get<double>(), b["cost"].get<double>(), 1e-9 * b["cost"].get<double>());
+}
+
+TEST_F(Optimize, BadInputIsExitCode2NamingTheKey) {
+  expect_bad("--objective energy", {"--objective", "energy", "power", "sfo_cost"});
+  expect_bad("--algorithm bfgs", {"--algorithm", "bfgs", "lbfgs"});
+  expect_bad("--starts 0", {"--starts", "0"});
+  expect_bad("--max-evaluations 1", {"--max-evaluations", "1"});
+  expect_bad("--start " + (dir_ / "nothing").string(), {"--start", "nothing"});
+  expect_bad("--set mu=-1", {"mu", "-1"});
+  expect_bad("--set frob=1", {"frob"});
+  const auto r = run_cli("optimize --case " + (dir_ / "missing.yaml").string() + " --out " + out().string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("missing.yaml"), std::string::npos) << r.output;
+}
