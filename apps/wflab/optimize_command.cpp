@@ -54,8 +54,9 @@ optim::Start read_start(const std::string& path, std::size_t n) {
   std::string name;
   if (doc.contains("final") && doc["final"].contains("commands")) {
     cmd = &doc["final"]["commands"];
-    name = doc.value("controller", nlohmann::json::object()).value("name", std::string("run"));
-    name += "_end_point";
+    // Named after the run's folder (two SFO runs of a bench differ only there).
+    const fs::path folder = fs::absolute(file).parent_path().filename();
+    name = (folder.empty() ? std::string("run") : folder.string()) + "_end_point";
   } else if (doc.contains("best")) {
     cmd = &doc["best"];
     name = "optimum_" + doc.value("objective", std::string("unknown"));

@@ -277,6 +277,7 @@ TEST_F(Bench, OptimumGivesEveryRunItsShareOfTheAchievableGain) {
     const json doc = json::parse(std::ifstream(out() / ("optimum_" + std::string(objective)) / "optimum.json"));
     ASSERT_EQ(doc["starts"].size(), 5u);
     EXPECT_EQ(doc["starts"][1]["name"], "sfo_end_point");
+    EXPECT_EQ(doc["starts"][2]["name"], "sfo_wfsim_linear_end_point");
   }
   const json& wl = res["runs"][2];
   EXPECT_EQ(wl["label"], "sfo_wfsim_linear");
