@@ -576,7 +576,8 @@ def load_bench(folder):
     runs = {}
     for name in sorted(os.listdir(folder)):
         sub = os.path.join(folder, name)
-        if os.path.isdir(sub) and not name.startswith(".") and name != "figures":
+        if os.path.isdir(sub) and not name.startswith(".") and name != "figures" \
+                and not os.path.isfile(os.path.join(sub, "optimum.json")):  # the bench's `wflab optimize` folders
             run = Run(sub, name)
             if not run.is_empty():
                 runs[name] = run
