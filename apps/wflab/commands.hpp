@@ -86,8 +86,8 @@ struct OptimizeOptions {
   std::optional<std::string> sfo_config;  // SFO's settings (the cost weights of sfo_cost)
   std::vector<std::string> set;         // --set key=value of those settings
   long max_evaluations = 100;           // per start
-  long max_time_steps = 1000;           // per steady solve's pseudo-transient phases (more: a barrier)
-  long verify_steps = 4000;             // time-stepped reachability check of every start's result
+  long max_time_steps = 500;            // per steady solve's pseudo-transient phases (more: a barrier)
+  long verify_steps = 3000;             // time-stepped reachability check of every start's result
   bool no_figure = false;
   bool quiet = false;
 };

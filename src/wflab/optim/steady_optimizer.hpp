@@ -155,7 +155,7 @@ struct OptimizerOptions {
   /// Time steps of the reachability check of every start's result (0: no check, every ok start
   /// counts as reachable). A Newton steady state need not be one the time stepping reaches (an
   /// unstable equilibrium): the paper case has such states above the reachable optimum.
-  long verify_steps = 4000;
+  long verify_steps = 3000;
   double verify_rel_tol = 1e-4;
 };
 
