@@ -31,6 +31,7 @@ wflab_add_test(physics test_esc_closed_loop LABELS long)
 wflab_add_test(cli test_cli)
 wflab_add_test(cli test_plots LABELS smoke)
 wflab_add_test(cli test_bench LABELS smoke)
+wflab_add_test(cli test_optimize)
 wflab_add_test(unit/harness test_closed_loop)
 wflab_add_test(unit/harness test_perturbations)
 wflab_add_test(cli test_sweep)
@@ -39,6 +40,8 @@ wflab_add_test(unit/solver test_linear_solvers)
 wflab_add_test(physics test_horizon_gradient)
 wflab_add_test(unit/control test_ampc_rti)
 wflab_add_test(physics test_inflow_schedule)
+wflab_add_test(physics test_steady_optimum LABELS long)
+wflab_add_test(physics test_wfsim_linear)
 
 # The Python package's tests (pytest from Debian's python3-pytest, for WFLAB_PYTHON), one ctest
 # per file; not in the sanitizer build (WFLAB_BUILD_PYTHON=OFF there).
