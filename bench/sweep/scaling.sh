@@ -27,7 +27,7 @@ coj=$(grep -o 'coordinator [0-9.]* ms' "$out/last.log" || true)
 # wall time to the single run's. Two cores that slow each other down (shared caches, memory, other
 # tenants) put the sweep's ratio at least this high whatever the scheduler does.
 ck=$(ls "$out"/warm/spinups/*/state.ckp | head -1)
-one() { "$build/bin/wflab" run --case cases/sweeps/small_row.yaml --controller sfo --duration 1500 --load-state "$ck" --out "$out/floor_$1" --quiet; }
+one() { "$build/bin/wflab" run --case cases/sweeps/small_row.yaml --controller sfo --duration 3000 --load-state "$ck" --out "$out/floor_$1" --quiet; }
 ratios=()
 for i in 1 2 3 4 5; do
   a=$(t one a)
@@ -41,7 +41,7 @@ bs=$(busy serial); bj=$(busy jobs2); bm=$(busy mpi3)
 same=$(for m in serial jobs2 mpi3; do cut -d, -f1-12 "$out/$m/results.csv" | md5sum; done | sort -u | wc -l)
 {
   echo "machine: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2), $(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg)"
-  echo "scaling_16 (16 x SFO 1500 s): serial $ts s, --jobs 2 $tj s (ratio to serial/2: $(echo "scale=3; $tj / ($ts / 2)" | bc); $cj per result), mpirun -np 3 $tm s (ratio $(echo "scale=3; $tm / ($ts / 2)" | bc); $cm per result)"
+  echo "scaling_16 (16 x SFO 3000 s): serial $ts s, --jobs 2 $tj s (ratio to serial/2: $(echo "scale=3; $tj / ($ts / 2)" | bc); $cj per result), mpirun -np 3 $tm s (ratio $(echo "scale=3; $tm / ($ts / 2)" | bc); $cm per result)"
   echo "sum of the scenarios' own wall times: serial $bs s, --jobs 2 $bj s (workers busy $(echo "scale=3; $bj / (2 * $tj)" | bc) of the time), mpirun $bm s (busy $(echo "scale=3; $bm / (2 * $tm)" | bc))"
   echo "machine floor: two plain wflab runs side by side take $floor x one alone (median of 5: ${ratios[*]}); sweep ratio over floor: --jobs 2 $(echo "scale=3; $tj / ($ts / 2) / $floor" | bc), mpirun $(echo "scale=3; $tm / ($ts / 2) / $floor" | bc)"
   echo "overhead_64 (64 one-step runs): serial $to s ($(echo "scale=1; 1000 * $to / 64" | bc) ms per scenario, everything included), --jobs 2 $toj s ($coj per result)"
