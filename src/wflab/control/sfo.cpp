@@ -161,6 +161,13 @@ void Sfo::reset(const ControlSetup& setup) {
                                                           : model::DerivativeTerms::exact());
   commands_ = setup.initial_commands;
   project_onto_bounds(commands_, setup.bounds);
+  // K's orderings and pivots from uniform flow, now: the first update then only refactors (on
+  // the 10x10 farm the analysis is most of a second, which would count against the first update).
+  try {
+    sensitivity_->prepare(model_->initial_state(), commands_);
+  } catch (const solver::LinearSolverFailure&) {
+    // A singular K at uniform flow: the first update analyses its own K instead.
+  }
   calls_ = 0;
   updates_ = 0;
   s_sum_ = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(2 * n));

@@ -103,6 +103,17 @@ void SteadySensitivity::linearize(const FlowState& at, const TurbineCommands& co
   linearized_ = true;
 }
 
+void SteadySensitivity::prepare(const FlowState& at, const TurbineCommands& commands) {
+  WFLAB_DEMAND(at.x.size() == lin_.size());
+  lin_.assemble_steady_linearization(at, commands);
+  klu_->analyze(lin_.steady_jacobian(), {});
+  analyzed_ = true;
+  linearized_ = false;
+  current_factorized_ = false;
+  have_lambda_ = false;
+  factor_age_ = refinement_.refactor_every;  // no factorization of a K to refine with: the next linearize() makes one
+}
+
 void SteadySensitivity::factorize_current() {
   if (!analyzed_) {
     klu_->analyze(lin_.steady_jacobian(), {});

@@ -83,6 +83,13 @@ class SteadySensitivity {
   /// @throws solver::LinearSolverFailure if K is singular.
   void linearize(const FlowState& at, const TurbineCommands& commands);
 
+  /// Chooses K's orderings and pivot sequence (KluSolver::analyze: one UMFPACK and one KLU
+  /// factorization) from the K at (at, commands), so that the first linearize() only refactors
+  /// its own K with them (a controller's start, not its first update; SFO calls it from reset()
+  /// with uniform flow). Without it the first linearize() does this with its own K.
+  /// @throws solver::LinearSolverFailure if that K is singular.
+  void prepare(const FlowState& at, const TurbineCommands& commands);
+
   /// S (N × 2N, yaw per radian) at the last linearize() point: one blocked solve with 2N
   /// right-hand sides. @pre linearize() was called. @throws solver::LinearSolverFailure.
   const Eigen::MatrixXd& forward();

@@ -125,6 +125,25 @@ TEST(SteadySensitivity, ForwardColumnSumsEqualTheAdjointToRoundOff) {
   }
 }
 
+TEST(SteadySensitivity, PivotsPreparedAtUniformFlowGiveTheSameSensitivity) {
+  // prepare() fixes K's orderings and pivots from another point (SFO: uniform flow, at reset);
+  // the first linearize() then factorizes its own K with them, and S is the same to round-off.
+  Start s;
+  model::SteadySensitivity plain(s.plant);
+  plain.linearize(s.state, s.applied);
+  const Eigen::MatrixXd expected = plain.forward();
+  for (int r : {1, 10}) {
+    model::AdjointRefinement refinement;
+    refinement.refactor_every = r;
+    model::SteadySensitivity prepared(s.plant, model::OutputJacobian::exact, refinement);
+    prepared.prepare(s.plant.initial_state(), model::TurbineCommands::uniform(3, 2.0, 0.0));
+    prepared.linearize(s.state, s.applied);
+    EXPECT_TRUE(prepared.factorized()) << "the first linearize() factorizes its own K, R = " << r;
+    EXPECT_LT(rel_diff(prepared.adjoint(Eigen::Vector3d::Ones()), expected.colwise().sum().transpose()), 1e-10) << r;
+    EXPECT_LT(rel_diff(prepared.forward().reshaped(), expected.reshaped()), 1e-10) << r;
+  }
+}
+
 TEST(SteadySensitivity, SimplifiedOutputJacobiansDifferentiateTheSurrogatePower) {
   // P̃_t = c_p ½ρA C'_T (ū_t cos γ_t)³ with ū_t the rotor mean of u (controllers.md §0.3).
   Start s;
