@@ -16,6 +16,8 @@
 #include <random>
 #include <vector>
 
+#include "../support/paper_case.hpp"
+#include "../support/small_cases.hpp"
 #include "wflab/model/discretization.hpp"
 #include "wflab/model/linearization.hpp"
 #include "wflab/model/wind_farm_model.hpp"
@@ -29,18 +31,7 @@ constexpr double kTol = 1e-6;   // relative error ‖fd − J d‖ / ‖J d‖
 constexpr double kEps = 1e-6;   // finite-difference step [m/s, Pa, -, rad] along a unit-variance direction
 constexpr int kDirections = 4;  // random directions per check
 
-model::ModelParams small_case() {
-  model::ModelParams p;
-  p.length_x = 1900;  // dx = dy = 100 m
-  p.length_y = 1100;
-  p.nx = 20;
-  p.ny = 12;
-  p.rotor_diameter = 250;
-  p.lm_slope = 0.05;  // mixing length on
-  // Rotor cells: (i_t; rows) = (5; 4..7), (11; 7..9), (11; 3..5).
-  p.turbines = {{400, 455}, {1000, 700}, {1000, 300}};
-  return p;
-}
+model::ModelParams small_case() { return test_support::three_turbine_jacobian_case(); }
 
 // small_case with rotors of their own: T1 a larger D, T2 its own c_f, T3 its own D and c_p.
 // Every derivative below must hold turbine by turbine with each rotor's own values.
@@ -53,11 +44,7 @@ model::ModelParams own_rotors_case() {
   return p;
 }
 
-solver::SolverOptions klu() {
-  solver::SolverOptions o;
-  o.linear_solver = solver::LinearSolverKind::klu;
-  return o;
-}
+solver::SolverOptions klu() { return test_support::solver_options(solver::LinearSolverKind::klu); }
 
 TurbineCommands commands() { return {{2.0, 1.6, 1.2}, {0.26, -0.17, 0.0}}; }
 

@@ -11,6 +11,8 @@
 
 #include "wflab/control/settings.hpp"
 #include "wflab/control/sfo.hpp"
+#include "../support/paper_case.hpp"
+#include "../support/small_cases.hpp"
 #include "wflab/model/discretization.hpp"
 #include "wflab/model/linearization.hpp"
 #include "wflab/model/wind_farm_model.hpp"
@@ -25,23 +27,12 @@ constexpr double kEps = 1e-6;
 constexpr double kTol = 1e-6;
 
 model::ModelParams small_case(double v_inf) {
-  model::ModelParams p;
-  p.length_x = 1900;  // dx = dy = 100 m
-  p.length_y = 1100;
-  p.nx = 20;
-  p.ny = 12;
-  p.rotor_diameter = 250;
-  p.lm_slope = 0.05;
+  model::ModelParams p = test_support::three_turbine_jacobian_case();
   p.v_inf = v_inf;
-  p.turbines = {{400, 455}, {1000, 700}, {1000, 300}};
   return p;
 }
 
-solver::SolverOptions klu() {
-  solver::SolverOptions o;
-  o.linear_solver = solver::LinearSolverKind::klu;
-  return o;
-}
+solver::SolverOptions klu() { return test_support::solver_options(solver::LinearSolverKind::klu); }
 
 const TurbineCommands kQ{{2.0, 1.6, 1.2}, {0.26, -0.17, 0.1}};
 

@@ -16,6 +16,21 @@ inline model::ModelParams small_two_turbine_case() {
   return p;
 }
 
+/// 20 x 12 grid with dx = dy = 100 m, three turbines of D = 250 m (rotor cells (i_t; rows) =
+/// (5; 4..7), (11; 7..9), (11; 3..5)), mixing length on: the case of the Jacobian and
+/// sensitivity checks.
+inline model::ModelParams three_turbine_jacobian_case() {
+  model::ModelParams p;
+  p.length_x = 1900;
+  p.length_y = 1100;
+  p.nx = 20;
+  p.ny = 12;
+  p.rotor_diameter = 250;
+  p.lm_slope = 0.05;
+  p.turbines = {{400, 455}, {1000, 700}, {1000, 300}};
+  return p;
+}
+
 /// 20 x 12 grid, two turbines, the mixing-length ramp moved into the short domain.
 inline model::ModelParams tiny_two_turbine_case() {
   model::ModelParams p;

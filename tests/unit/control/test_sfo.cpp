@@ -10,6 +10,8 @@
 #include <numbers>
 #include <string>
 
+#include "../../support/paper_case.hpp"
+#include "../../support/small_cases.hpp"
 #include "wflab/control/registry.hpp"
 #include "wflab/control/sfo.hpp"
 #include "wflab/core/error.hpp"
@@ -26,22 +28,9 @@ using model::TurbineCommands;
 namespace {
 constexpr double kDeg = std::numbers::pi / 180.0;
 
-model::ModelParams small_case() {
-  model::ModelParams p;
-  p.length_x = 1900;  // dx = dy = 100 m
-  p.length_y = 1100;
-  p.nx = 20;
-  p.ny = 12;
-  p.rotor_diameter = 250;
-  p.turbines = {{400, 455}, {1000, 700}, {1000, 300}};
-  return p;
-}
+model::ModelParams small_case() { return test_support::three_turbine_jacobian_case(); }
 
-solver::SolverOptions klu() {
-  solver::SolverOptions o;
-  o.linear_solver = solver::LinearSolverKind::klu;
-  return o;
-}
+solver::SolverOptions klu() { return test_support::solver_options(solver::LinearSolverKind::klu); }
 
 TurbineCommands spin_up_commands() { return {{2.0, 1.6, 1.2}, {10 * kDeg, -6 * kDeg, 0.0}}; }
 
