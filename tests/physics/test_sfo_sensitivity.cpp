@@ -12,6 +12,7 @@
 #include <numbers>
 
 #include "wflab/model/sensitivity.hpp"
+#include "../support/paper_case.hpp"
 #include "wflab/model/wind_farm_model.hpp"
 
 using namespace wflab;
@@ -34,11 +35,7 @@ model::ModelParams case_params() {
   return p;
 }
 
-solver::SolverOptions klu() {
-  solver::SolverOptions o;
-  o.linear_solver = solver::LinearSolverKind::klu;
-  return o;
-}
+solver::SolverOptions klu() { return test_support::solver_options(solver::LinearSolverKind::klu); }
 
 const TurbineCommands& base_commands() {
   static const TurbineCommands q{{2.0, 1.7, 1.4}, {8 * kDeg, -5 * kDeg, 3 * kDeg}};

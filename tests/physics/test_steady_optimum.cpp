@@ -8,6 +8,7 @@
 #include <numbers>
 
 #include "wflab/io/case_config.hpp"
+#include "../support/paper_case.hpp"
 #include "wflab/model/wind_farm_model.hpp"
 #include "wflab/optim/steady_optimizer.hpp"
 #include "../support/small_cases.hpp"
@@ -18,11 +19,7 @@ using model::TurbineCommands;
 namespace {
 constexpr double kDeg = std::numbers::pi / 180.0;
 
-solver::SolverOptions klu() {
-  solver::SolverOptions o;
-  o.linear_solver = solver::LinearSolverKind::klu;
-  return o;
-}
+solver::SolverOptions klu() { return test_support::solver_options(solver::LinearSolverKind::klu); }
 
 optim::CostWeights paper_weights() {
   optim::CostWeights w;  // controllers.md §1.1; P_ref scaled to the small farm's two turbines

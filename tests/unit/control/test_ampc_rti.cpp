@@ -8,19 +8,14 @@
 #include "wflab/control/registry.hpp"
 #include "wflab/harness/closed_loop.hpp"
 #include "wflab/model/sensitivity.hpp"
+#include "../../support/control_setup.hpp"
 #include "../../support/small_cases.hpp"
 
 using namespace wflab;
 
 namespace {
 
-control::ControlSetup setup_for(const model::ModelParams& p) {
-  control::ControlSetup s;
-  s.n_turbines = p.turbines.size();
-  s.initial_commands = model::TurbineCommands::uniform(s.n_turbines, 2.0, 0.0);
-  s.model_params = p;
-  return s;
-}
+control::ControlSetup setup_for(const model::ModelParams& p) { return test_support::greedy_setup_for(p); }
 
 // The tiny case's greedy steady state.
 model::FlowState tiny_greedy_state(model::WindFarmModel& plant) {

@@ -8,6 +8,7 @@
 #include "wflab/core/error.hpp"
 #include "wflab/harness/closed_loop.hpp"
 #include "wflab/harness/metrics.hpp"
+#include "../../support/control_setup.hpp"
 #include "../../support/small_cases.hpp"
 
 using namespace wflab;
@@ -40,13 +41,8 @@ class Probe final : public control::Controller {
   nlohmann::json config_json() const override { return {}; }
 };
 
-control::ControlSetup setup_for(const model::ModelParams& p) {
-  control::ControlSetup s;
-  s.n_turbines = p.turbines.size();
-  s.initial_commands = model::TurbineCommands::uniform(s.n_turbines, 2.0, 0.0);
-  s.model_params = p;
-  return s;
-}
+control::ControlSetup setup_for(const model::ModelParams& p) { return test_support::greedy_setup_for(p); }
+
 }  // namespace
 
 TEST(ClosedLoop, ControllerSeesLastStepsPowerAndAppliedInputs) {
