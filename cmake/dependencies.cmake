@@ -12,7 +12,7 @@ endif()
 
 # SuiteSparse 5.x on Debian ships no CMake config: locate KLU and its companions directly.
 find_path(SUITESPARSE_INCLUDE_DIR klu.h PATH_SUFFIXES suitesparse REQUIRED)
-foreach(lib klu umfpack amd colamd btf suitesparseconfig)
+foreach(lib klu umfpack cholmod amd colamd btf suitesparseconfig)
   find_library(SUITESPARSE_${lib}_LIBRARY ${lib} REQUIRED)
   list(APPEND SUITESPARSE_LIBRARIES ${SUITESPARSE_${lib}_LIBRARY})
 endforeach()

@@ -210,12 +210,14 @@ const model::FlowState& scaling_state(const model::ModelParams& p) {
 }
 
 void grid_scaling(benchmark::State& st, LinearSolverKind kind,
-                  solver::KrylovPreconditioner pc = solver::KrylovPreconditioner::lsc_ilu0) {
+                  solver::KrylovPreconditioner pc = solver::KrylovPreconditioner::lsc_ilu0,
+                  solver::SchurSolver schur = solver::SchurSolver::cholesky) {
   auto p = test_support::paper_params();
   p.nx = static_cast<int>(st.range(0));
   p.ny = static_cast<int>(st.range(0) / 2);
   auto options = test_support::solver_options(kind);
   options.krylov_preconditioner = pc;
+  options.schur_solver = schur;
   model::WindFarmModel m(p, options);
   const model::FlowState& start = scaling_state(p);
   auto s = start;
@@ -231,6 +233,12 @@ void grid_scaling(benchmark::State& st, LinearSolverKind kind,
 void BM_GridScaling_Gmres(benchmark::State& st) { grid_scaling(st, LinearSolverKind::gmres); }
 void BM_GridScaling_GmresSimple(benchmark::State& st) {
   grid_scaling(st, LinearSolverKind::gmres, solver::KrylovPreconditioner::simple);
+}
+void BM_GridScaling_GmresAmg(benchmark::State& st) {
+  grid_scaling(st, LinearSolverKind::gmres, solver::KrylovPreconditioner::lsc_ilu0, solver::SchurSolver::amg);
+}
+void BM_GridScaling_GmresSimpleAmg(benchmark::State& st) {
+  grid_scaling(st, LinearSolverKind::gmres, solver::KrylovPreconditioner::simple, solver::SchurSolver::amg);
 }
 void BM_GridScaling_Klu(benchmark::State& st) { grid_scaling(st, LinearSolverKind::klu); }
 }  // namespace
@@ -253,6 +261,8 @@ BENCHMARK(BM_GmresSolve_Cold)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_GmresSolve_Warm)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_GridScaling_Gmres)->Arg(50)->Arg(100)->Arg(200)->Arg(400)->Unit(benchmark::kMillisecond)->MinTime(0.2);
 BENCHMARK(BM_GridScaling_GmresSimple)->Arg(50)->Arg(100)->Arg(200)->Arg(400)->Unit(benchmark::kMillisecond)->MinTime(0.2);
+BENCHMARK(BM_GridScaling_GmresAmg)->Arg(50)->Arg(100)->Arg(200)->Arg(400)->Unit(benchmark::kMillisecond)->MinTime(0.2);
+BENCHMARK(BM_GridScaling_GmresSimpleAmg)->Arg(50)->Arg(100)->Arg(200)->Arg(400)->Unit(benchmark::kMillisecond)->MinTime(0.2);
 BENCHMARK(BM_GridScaling_Klu)->Arg(50)->Arg(100)->Arg(200)->Unit(benchmark::kMillisecond)->MinTime(0.2);
 
 BENCHMARK_MAIN();

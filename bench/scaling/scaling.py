@@ -25,7 +25,13 @@ import numpy as np
 
 import wflab
 
-PRECONDITIONERS = ("lsc_ilu0", "simple")  # the default first
+# The GMRES preconditioner's configurations compared in every row, the default first: ILU(0) + LSC
+# with S_ref's Cholesky factor; the same with one AMG V-cycle for S_ref⁻¹; SIMPLE with Cholesky.
+CONFIGS = {
+    "lsc_ilu0": {"krylov_preconditioner": "lsc_ilu0", "schur_solver": "cholesky"},
+    "lsc_ilu0_amg": {"krylov_preconditioner": "lsc_ilu0", "schur_solver": "amg"},
+    "simple": {"krylov_preconditioner": "simple", "schur_solver": "cholesky"},
+}
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 
 
@@ -57,22 +63,22 @@ def unknowns(case):
     return (nx - 3) * (ny - 2) + (nx - 2) * (ny - 3) + (nx - 2) * (ny - 2) - 2
 
 
-def with_preconditioner(case, name):
+def with_config(case, name):
     d = case.to_dict()
-    d.setdefault("solver", {})["krylov_preconditioner"] = name
+    d.setdefault("solver", {}).update(CONFIGS[name])
     return wflab.Case.from_dict(d)
 
 
 def plant_steps(case, steps, repeats=2):
     """Median step time over `repeats` runs of steps 101..100+steps from uniform flow, for each
-    GMRES preconditioner, the runs of the two interleaved (the machine's load drifts)."""
+    GMRES configuration, the runs of all interleaved (the machine's load drifts)."""
     sims = {}
-    for name in PRECONDITIONERS:
-        sims[name] = wflab.Simulator(with_preconditioner(case, name))
+    for name in CONFIGS:
+        sims[name] = wflab.Simulator(with_config(case, name))
         sims[name].advance(100, 2.0, 0.0)  # past the first-step relaxation, into the transient
-    times = {name: [] for name in PRECONDITIONERS}
+    times = {name: [] for name in CONFIGS}
     for _ in range(repeats):
-        for name in PRECONDITIONERS:
+        for name in CONFIGS:
             sim = sims[name].copy()
             t0 = time.perf_counter()
             sim.advance(steps, 2.0, 0.0)
@@ -82,7 +88,7 @@ def plant_steps(case, steps, repeats=2):
 
 def measure(case, steps, sfo_steps):
     plant_by = plant_steps(case, steps)
-    plant = plant_by[PRECONDITIONERS[0]]
+    plant = plant_by["lsc_ilu0"]
     sim = wflab.Simulator(case)
     sim.advance(100, 2.0, 0.0)
     sfo = {}
@@ -129,28 +135,33 @@ def main():
     for study in rows:
         ns = [r["unknowns"] for r in rows[study]]
         fits[study] = {"plant_step": fit(ns, [r["plant_step_s"] for r in rows[study]]),
-                       "plant_step_simple": fit(ns, [r["plant_step_by_preconditioner_s"]["simple"] for r in rows[study]]),
+                       **{f"plant_step_{name}": fit(ns, [r["plant_step_by_preconditioner_s"][name] for r in rows[study]])
+                          for name in CONFIGS if name != "lsc_ilu0"},
                        "sfo_forward": fit(ns, [r["sfo"]["forward"]["median_s"] for r in rows[study]]),
                        "sfo_adjoint": fit(ns, [r["sfo"]["adjoint"]["median_s"] for r in rows[study]])}
     res = {"wflab": {"version": wflab.__version__, "git_commit": wflab.git_commit, "build_type": wflab.build_type},
            "rows": rows, "exponents_vs_unknowns": fits, "quick": a.quick}
     lines = ["# Scaling (`make bench-scaling`)", "",
              "Plant step: steps 101.. from uniform flow (a transient), greedy inputs, one C++ loop, median of two runs "
-             "interleaved with the other GMRES preconditioner (default lsc_ilu0; simple = SIMPLE). SFO update: median of "
+             "interleaved with the other GMRES configurations (the default lsc_ilu0 with S_ref's Cholesky factor; "
+             "lsc_ilu0_amg: schur_solver amg; simple: SIMPLE). SFO update (default solver): median of "
              "`update_s` over its updates after the first; forward = 2N right-hand sides, adjoint = one.", "",
-             "| study | case | grid | unknowns | turbines | plant step [ms] | plant step, simple [ms] | SFO forward [ms] | "
-             "SFO adjoint [ms] |",
-             "|---|---|---|---|---|---|---|---|---|"]
+             "| study | case | grid | unknowns | turbines | plant step [ms] | plant step, amg [ms] | plant step, simple [ms] "
+             "| SFO forward [ms] | SFO adjoint [ms] |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
     for study in rows:
         for r in rows[study]:
             lines.append(f"| {study} | {r['case']} | {r['nx']} x {r['ny']} | {r['unknowns']} | {r['turbines']} | "
-                         f"{r['plant_step_s'] * 1e3:.3f} | {r['plant_step_by_preconditioner_s']['simple'] * 1e3:.3f} | "
+                         f"{r['plant_step_s'] * 1e3:.3f} | {r['plant_step_by_preconditioner_s']['lsc_ilu0_amg'] * 1e3:.3f} | "
+                         f"{r['plant_step_by_preconditioner_s']['simple'] * 1e3:.3f} | "
                          f"{r['sfo']['forward']['median_s'] * 1e3:.2f} | "
                          f"{r['sfo']['adjoint']['median_s'] * 1e3:.2f} |")
     lines += ["", "Fitted exponents p of t ~ n^p (n = unknowns):", "",
-              "| study | plant step | plant step, simple | SFO forward | SFO adjoint |", "|---|---|---|---|---|"]
+              "| study | plant step | plant step, amg | plant step, simple | SFO forward | SFO adjoint |",
+              "|---|---|---|---|---|---|"]
     for study, f in fits.items():
-        lines.append(f"| {study} | {f['plant_step']:.2f} | {f['plant_step_simple']:.2f} | {f['sfo_forward']:.2f} | "
+        lines.append(f"| {study} | {f['plant_step']:.2f} | {f['plant_step_lsc_ilu0_amg']:.2f} | {f['plant_step_simple']:.2f} | "
+                     f"{f['sfo_forward']:.2f} | "
                      f"{f['sfo_adjoint']:.2f} |")
     text = "\n".join(lines) + "\n"
     print(text)
@@ -163,9 +174,13 @@ def main():
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
     for ax, study, title in ((axes[0], "grid", "paper farm, grid refined"), (axes[1], "turbines", "farms of 9..100 turbines")):
         ns = np.array([r["unknowns"] for r in rows[study]])
-        for key, label, style in (("plant", "plant step", "o-"), ("forward", "SFO update, forward", "s-"),
-                                  ("adjoint", "SFO update, adjoint", "^-")):
-            ts = np.array([r["plant_step_s"] if key == "plant" else r["sfo"][key]["median_s"] for r in rows[study]])
+        for key, label, style in (("plant", "plant step", "o-"), ("amg", "plant step, schur_solver amg", "o--"),
+                                  ("forward", "SFO update, forward", "s-"), ("adjoint", "SFO update, adjoint", "^-")):
+            if key in ("plant", "amg"):
+                ts = np.array([r["plant_step_by_preconditioner_s"]["lsc_ilu0" if key == "plant" else "lsc_ilu0_amg"]
+                               for r in rows[study]])
+            else:
+                ts = np.array([r["sfo"][key]["median_s"] for r in rows[study]])
             p = fit(ns, ts)
             ax.loglog(ns, ts, style, label=f"{label} (n^{p:.2f})")
         ax.axhline(1.0, color="k", lw=0.6, ls=":")

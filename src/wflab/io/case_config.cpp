@@ -39,21 +39,6 @@ namespace {
 // 2-D wind-farm case, and it keeps the validation's own Grid small.
 constexpr long long kMaxCells = 10'000'000;
 
-std::optional<LinearSolverKind> linear_solver_from_name(std::string_view name) {
-  for (LinearSolverKind k :
-       {LinearSolverKind::klu, LinearSolverKind::eigen_lu, LinearSolverKind::gmres}) {
-    if (to_string(k) == name) return k;
-  }
-  return std::nullopt;
-}
-
-std::optional<solver::KrylovPreconditioner> krylov_preconditioner_from_name(std::string_view name) {
-  for (auto k : {solver::KrylovPreconditioner::lsc_ilu0, solver::KrylovPreconditioner::simple}) {
-    if (to_string(k) == name) return k;
-  }
-  return std::nullopt;
-}
-
 // Derived quantities (dx, allowed ranges) in messages: 6 significant digits are plenty.
 std::string fmt(double x) {
   std::ostringstream os;
@@ -77,47 +62,61 @@ std::string with_reason(const FieldSpec& f, const std::string& rule) {
 }
 
 // The numeric value of a real or integer row; nullopt for booleans and enums.
+struct NumericValue {
+  const CaseConfig& c;
+  std::optional<double> operator()(double model::ModelParams::*p) const { return c.model.*p; }
+  std::optional<double> operator()(int model::ModelParams::*p) const { return c.model.*p; }
+  std::optional<double> operator()(bool model::ModelParams::*) const { return std::nullopt; }
+  std::optional<double> operator()(double solver::SolverOptions::*p) const { return c.solver.*p; }
+  std::optional<double> operator()(int solver::SolverOptions::*p) const { return c.solver.*p; }
+  template <detail::NamedEnum E>
+  std::optional<double> operator()(E solver::SolverOptions::*) const {
+    return std::nullopt;
+  }
+};
+
 std::optional<double> numeric_value(const CaseConfig& c, const FieldSpec& f) {
-  struct Visitor {
-    const CaseConfig& c;
-    std::optional<double> operator()(double model::ModelParams::*p) const { return c.model.*p; }
-    std::optional<double> operator()(int model::ModelParams::*p) const { return c.model.*p; }
-    std::optional<double> operator()(bool model::ModelParams::*) const { return std::nullopt; }
-    std::optional<double> operator()(double solver::SolverOptions::*p) const { return c.solver.*p; }
-    std::optional<double> operator()(int solver::SolverOptions::*p) const { return c.solver.*p; }
-    std::optional<double> operator()(LinearSolverKind solver::SolverOptions::*) const {
-      return std::nullopt;
-    }
-    std::optional<double> operator()(solver::KrylovPreconditioner solver::SolverOptions::*) const {
-      return std::nullopt;
-    }
-  };
-  return std::visit(Visitor{c}, f.member);
+  return std::visit(NumericValue{c}, f.member);
 }
 
 // The value of any row as the YAML writer spells it.
+struct ValueText {
+  const CaseConfig& c;
+  std::string operator()(double model::ModelParams::*p) const { return format_real(c.model.*p); }
+  std::string operator()(int model::ModelParams::*p) const { return std::to_string(c.model.*p); }
+  std::string operator()(bool model::ModelParams::*p) const {
+    return c.model.*p ? "true" : "false";
+  }
+  std::string operator()(double solver::SolverOptions::*p) const {
+    return format_real(c.solver.*p);
+  }
+  std::string operator()(int solver::SolverOptions::*p) const {
+    return std::to_string(c.solver.*p);
+  }
+  template <detail::NamedEnum E>
+  std::string operator()(E solver::SolverOptions::*p) const {
+    return std::string(to_string(c.solver.*p));
+  }
+};
+
 std::string value_text(const CaseConfig& c, const FieldSpec& f) {
-  struct Visitor {
-    const CaseConfig& c;
-    std::string operator()(double model::ModelParams::*p) const { return format_real(c.model.*p); }
-    std::string operator()(int model::ModelParams::*p) const { return std::to_string(c.model.*p); }
-    std::string operator()(bool model::ModelParams::*p) const {
-      return c.model.*p ? "true" : "false";
-    }
-    std::string operator()(double solver::SolverOptions::*p) const {
-      return format_real(c.solver.*p);
-    }
-    std::string operator()(int solver::SolverOptions::*p) const {
-      return std::to_string(c.solver.*p);
-    }
-    std::string operator()(LinearSolverKind solver::SolverOptions::*p) const {
-      return std::string(to_string(c.solver.*p));
-    }
-    std::string operator()(solver::KrylovPreconditioner solver::SolverOptions::*p) const {
-      return std::string(to_string(c.solver.*p));
-    }
-  };
-  return std::visit(Visitor{c}, f.member);
+  return std::visit(ValueText{c}, f.member);
+}
+
+// The number held by an enum row (to name a value cast from an out-of-range integer).
+struct EnumNumber {
+  const CaseConfig& c;
+  template <typename T, typename S>
+  std::string operator()(T S::*p) const {
+    if constexpr (detail::NamedEnum<T>)
+      return std::to_string(static_cast<int>(c.solver.*p));
+    else
+      return "";
+  }
+};
+
+std::string enum_number(const CaseConfig& c, const FieldSpec& f) {
+  return std::visit(EnumNumber{c}, f.member);
 }
 
 // What the YAML reader learnt besides the values: each scalar's text as written (so messages
@@ -174,14 +173,8 @@ class CaseChecker {
       const auto v = numeric_value(c_, f);
       if (!v) {
         // A typed config can hold an enum value cast from an out-of-range integer.
-        if (f.kind() == FieldKind::linear_solver && to_string(c_.solver.linear_solver).empty()) {
-          add(path, std::to_string(static_cast<int>(c_.solver.linear_solver)),
-              "one of " + join_names(solver::linear_solver_names()));
-          continue;
-        }
-        if (f.kind() == FieldKind::krylov_preconditioner && to_string(c_.solver.krylov_preconditioner).empty()) {
-          add(path, std::to_string(static_cast<int>(c_.solver.krylov_preconditioner)),
-              "one of " + join_names(solver::krylov_preconditioner_names()));
+        if (f.kind() == FieldKind::name && value_text(c_, f).empty()) {
+          add(path, enum_number(c_, f), "one of " + join_names(f.names()));
           continue;
         }
         good_.insert(path);
@@ -602,60 +595,51 @@ class CaseReader {
     return n.Scalar();
   }
 
+  // Reads one row into its member (a class member, not a local class: local classes cannot hold templates).
+  struct FieldReader {
+    CaseReader& r;
+    const YAML::Node& n;
+    const std::string& path;
+    const FieldSpec& f;
+    CaseConfig& c;
+    void operator()(double model::ModelParams::*p) const {
+      if (auto v = r.read_real(n, path, f.what)) c.model.*p = *v;
+    }
+    void operator()(int model::ModelParams::*p) const {
+      if (auto v = r.read_int(n, path, f.what)) c.model.*p = *v;
+    }
+    void operator()(bool model::ModelParams::*p) const {
+      if (auto v = r.read_bool(n, path, f.what)) c.model.*p = *v;
+    }
+    void operator()(double solver::SolverOptions::*p) const {
+      if (auto v = r.read_real(n, path, f.what)) c.solver.*p = *v;
+    }
+    void operator()(int solver::SolverOptions::*p) const {
+      if (auto v = r.read_int(n, path, f.what)) c.solver.*p = *v;
+    }
+    template <detail::NamedEnum E>
+    void operator()(E solver::SolverOptions::*p) const {
+      const auto s = r.read_string(n, path, f.what);
+      if (!s) return;
+      if (const auto k = detail::enum_from_name<E>(*s)) {
+        c.solver.*p = *k;
+        return;
+      }
+      const std::string hint = did_you_mean(*s, f.names());
+      std::string allowed(f.what);
+      allowed += ": one of ";
+      allowed += join_names(f.names());
+      if (!hint.empty()) {
+        allowed += "; ";
+        allowed += hint;
+      }
+      r.add(path, as_written(n), allowed);
+    }
+  };
+
   void read_field(const YAML::Node& n, const FieldSpec& f, CaseConfig& c) {
     const std::string path = f.path();
-    struct Visitor {
-      CaseReader& r;
-      const YAML::Node& n;
-      const std::string& path;
-      const FieldSpec& f;
-      CaseConfig& c;
-      void operator()(double model::ModelParams::*p) const {
-        if (auto v = r.read_real(n, path, f.what)) c.model.*p = *v;
-      }
-      void operator()(int model::ModelParams::*p) const {
-        if (auto v = r.read_int(n, path, f.what)) c.model.*p = *v;
-      }
-      void operator()(bool model::ModelParams::*p) const {
-        if (auto v = r.read_bool(n, path, f.what)) c.model.*p = *v;
-      }
-      void operator()(double solver::SolverOptions::*p) const {
-        if (auto v = r.read_real(n, path, f.what)) c.solver.*p = *v;
-      }
-      void operator()(int solver::SolverOptions::*p) const {
-        if (auto v = r.read_int(n, path, f.what)) c.solver.*p = *v;
-      }
-      void operator()(LinearSolverKind solver::SolverOptions::*p) const {
-        const auto s = r.read_string(n, path, f.what);
-        if (!s) return;
-        if (const auto k = linear_solver_from_name(*s)) {
-          c.solver.*p = *k;
-          return;
-        }
-        const std::string hint = did_you_mean(*s, solver::linear_solver_names());
-        r.add(path, as_written(n),
-              std::string(f.what) + ": one of " + join_names(solver::linear_solver_names()) +
-                  (hint.empty() ? "" : "; " + hint));
-      }
-      void operator()(solver::KrylovPreconditioner solver::SolverOptions::*p) const {
-        const auto s = r.read_string(n, path, f.what);
-        if (!s) return;
-        if (const auto k = krylov_preconditioner_from_name(*s)) {
-          c.solver.*p = *k;
-          return;
-        }
-        const std::string hint = did_you_mean(*s, solver::krylov_preconditioner_names());
-        std::string allowed(f.what);
-        allowed += ": one of ";
-        allowed += join_names(solver::krylov_preconditioner_names());
-        if (!hint.empty()) {
-          allowed += "; ";
-          allowed += hint;
-        }
-        r.add(path, as_written(n), allowed);
-      }
-    };
-    std::visit(Visitor{*this, n, path, f, c}, f.member);
+    std::visit(FieldReader{*this, n, path, f, c}, f.member);
   }
 
   void mark_section_unusable(std::string_view section) {
@@ -1040,7 +1024,7 @@ std::uint64_t physics_fingerprint(const model::ModelParams& params) {
   // defined are left out, so checkpoints written before them stay valid.
   std::string text = case_to_yaml(c);
   for (const auto& f : detail::case_fields()) {
-    if (f.section != "solver" || f.key != "krylov_preconditioner") continue;
+    if (f.section != "solver" || (f.key != "krylov_preconditioner" && f.key != "schur_solver")) continue;
     std::string line = "  ";
     line += f.key;
     line += ": ";

@@ -6,25 +6,26 @@
 
 namespace wflab::io {
 
+namespace {
+struct JsonValue {
+  const CaseConfig& c;
+  nlohmann::json operator()(double model::ModelParams::*p) const { return c.model.*p; }
+  nlohmann::json operator()(int model::ModelParams::*p) const { return c.model.*p; }
+  nlohmann::json operator()(bool model::ModelParams::*p) const { return c.model.*p; }
+  nlohmann::json operator()(double solver::SolverOptions::*p) const { return c.solver.*p; }
+  nlohmann::json operator()(int solver::SolverOptions::*p) const { return c.solver.*p; }
+  template <detail::NamedEnum E>
+  nlohmann::json operator()(E solver::SolverOptions::*p) const {
+    return std::string(to_string(c.solver.*p));
+  }
+};
+}  // namespace
+
 nlohmann::json case_to_json(const CaseConfig& config) {
-  struct Value {
-    const CaseConfig& c;
-    nlohmann::json operator()(double model::ModelParams::*p) const { return c.model.*p; }
-    nlohmann::json operator()(int model::ModelParams::*p) const { return c.model.*p; }
-    nlohmann::json operator()(bool model::ModelParams::*p) const { return c.model.*p; }
-    nlohmann::json operator()(double solver::SolverOptions::*p) const { return c.solver.*p; }
-    nlohmann::json operator()(int solver::SolverOptions::*p) const { return c.solver.*p; }
-    nlohmann::json operator()(solver::LinearSolverKind solver::SolverOptions::*p) const {
-      return std::string(to_string(c.solver.*p));
-    }
-    nlohmann::json operator()(solver::KrylovPreconditioner solver::SolverOptions::*p) const {
-      return std::string(to_string(c.solver.*p));
-    }
-  };
   nlohmann::json j;
   j["name"] = config.name;
   for (const auto& f : detail::case_fields()) {
-    j[std::string(f.section)][std::string(f.key)] = std::visit(Value{config}, f.member);
+    j[std::string(f.section)][std::string(f.key)] = std::visit(JsonValue{config}, f.member);
   }
   if (!config.model.inflow_schedule.empty()) {
     nlohmann::json pts = nlohmann::json::array();

@@ -14,28 +14,26 @@ std::string type_name(detail::FieldKind k) {
     case detail::FieldKind::real: return "number";
     case detail::FieldKind::integer: return "integer";
     case detail::FieldKind::boolean: return "true/false";
-    case detail::FieldKind::linear_solver: return "name";
-    case detail::FieldKind::krylov_preconditioner: return "name";
+    case detail::FieldKind::name: return "name";
   }
   return "";
 }
 
+struct DefaultText {
+  const CaseConfig& c;
+  std::string operator()(double model::ModelParams::*p) const { return detail::format_real(c.model.*p); }
+  std::string operator()(int model::ModelParams::*p) const { return std::to_string(c.model.*p); }
+  std::string operator()(bool model::ModelParams::*p) const { return c.model.*p ? "true" : "false"; }
+  std::string operator()(double solver::SolverOptions::*p) const { return detail::format_real(c.solver.*p); }
+  std::string operator()(int solver::SolverOptions::*p) const { return std::to_string(c.solver.*p); }
+  template <detail::NamedEnum E>
+  std::string operator()(E solver::SolverOptions::*p) const {
+    return std::string(solver::to_string(c.solver.*p));
+  }
+};
+
 std::string default_text(const CaseConfig& c, const detail::FieldSpec& f) {
-  struct Visitor {
-    const CaseConfig& c;
-    std::string operator()(double model::ModelParams::*p) const { return detail::format_real(c.model.*p); }
-    std::string operator()(int model::ModelParams::*p) const { return std::to_string(c.model.*p); }
-    std::string operator()(bool model::ModelParams::*p) const { return c.model.*p ? "true" : "false"; }
-    std::string operator()(double solver::SolverOptions::*p) const { return detail::format_real(c.solver.*p); }
-    std::string operator()(int solver::SolverOptions::*p) const { return std::to_string(c.solver.*p); }
-    std::string operator()(solver::LinearSolverKind solver::SolverOptions::*p) const {
-      return std::string(solver::to_string(c.solver.*p));
-    }
-    std::string operator()(solver::KrylovPreconditioner solver::SolverOptions::*p) const {
-      return std::string(solver::to_string(c.solver.*p));
-    }
-  };
-  return std::visit(Visitor{c}, f.member);
+  return std::visit(DefaultText{c}, f.member);
 }
 }  // namespace
 
@@ -56,8 +54,13 @@ std::string case_reference_markdown() {
     // Built by appending: GCC 12 gives a false -Wrestrict for "literal" + std::string (PR 105329).
     std::string allowed = detail::bound_text(f);
     if (allowed.starts_with("must be ")) allowed.erase(0, 8);
-    if (f.kind() == detail::FieldKind::linear_solver) allowed = "klu, eigen_lu, gmres";
-    if (f.kind() == detail::FieldKind::krylov_preconditioner) allowed = "lsc_ilu0, simple";
+    if (f.kind() == detail::FieldKind::name) {
+      allowed.clear();
+      for (const auto& name : f.names()) {
+        if (!allowed.empty()) allowed += ", ";
+        allowed += name;
+      }
+    }
     if (!f.why.empty()) {
       if (!allowed.empty()) allowed += ' ';
       allowed += '(';

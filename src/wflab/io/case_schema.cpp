@@ -8,21 +8,40 @@ namespace wflab::io::detail {
 using model::ModelParams;
 using solver::SolverOptions;
 
+namespace {
+struct KindOf {
+  FieldKind operator()(double ModelParams::*) const { return FieldKind::real; }
+  FieldKind operator()(int ModelParams::*) const { return FieldKind::integer; }
+  FieldKind operator()(bool ModelParams::*) const { return FieldKind::boolean; }
+  FieldKind operator()(double SolverOptions::*) const { return FieldKind::real; }
+  FieldKind operator()(int SolverOptions::*) const { return FieldKind::integer; }
+  template <NamedEnum E>
+  FieldKind operator()(E SolverOptions::*) const {
+    return FieldKind::name;
+  }
+};
+
+}  // namespace
+
 FieldKind FieldSpec::kind() const {
-  struct Visitor {
-    FieldKind operator()(double ModelParams::*) const { return FieldKind::real; }
-    FieldKind operator()(int ModelParams::*) const { return FieldKind::integer; }
-    FieldKind operator()(bool ModelParams::*) const { return FieldKind::boolean; }
-    FieldKind operator()(double SolverOptions::*) const { return FieldKind::real; }
-    FieldKind operator()(int SolverOptions::*) const { return FieldKind::integer; }
-    FieldKind operator()(solver::LinearSolverKind SolverOptions::*) const {
-      return FieldKind::linear_solver;
-    }
-    FieldKind operator()(solver::KrylovPreconditioner SolverOptions::*) const {
-      return FieldKind::krylov_preconditioner;
-    }
-  };
-  return std::visit(Visitor{}, member);
+  return std::visit(KindOf{}, member);
+}
+
+namespace {
+const std::vector<std::string> kNoNames;
+struct NamesOf {
+  template <typename T, typename S>
+  const std::vector<std::string>& operator()(T S::*) const {
+    if constexpr (NamedEnum<T>)
+      return enum_names(T{});
+    else
+      return kNoNames;
+  }
+};
+}  // namespace
+
+const std::vector<std::string>& FieldSpec::names() const {
+  return std::visit(NamesOf{}, member);
 }
 
 std::string FieldSpec::path() const {
@@ -93,6 +112,9 @@ std::vector<FieldSpec> make_fields() {
     {"solver", "krylov_preconditioner", &SolverOptions::krylov_preconditioner, false,
      "GMRES block preconditioner (lsc_ilu0: ILU(0) of the momentum block and the least-squares-commutator Schur "
      "complement; simple: SIMPLE's diagonal)", kNone, 0, kNone, 0, ""},
+    {"solver", "schur_solver", &SolverOptions::schur_solver, false,
+     "how the GMRES preconditioner applies the pressure Schur complement's inverse (cholesky: its exact sparse "
+     "factor; amg: two V-cycles of smoothed-aggregation multigrid, linear in the grid size but slower than cholesky up to 400 x 200 cells, docs/performance.md)", kNone, 0, kNone, 0, ""},
   };
   // clang-format on
 }

@@ -4,8 +4,10 @@
 /// range and a description. The YAML reader, the YAML and JSON writers and the validation all
 /// walk this one table, so a key cannot be readable but not written, or written but unchecked.
 /// The turbine list (farm.turbines) is not a scalar and is handled by each of them directly.
+#include <optional>
 #include <string>
 #include <string_view>
+#include <type_traits>
 #include <variant>
 #include <vector>
 
@@ -19,9 +21,31 @@ using FieldMember =
     std::variant<double model::ModelParams::*, int model::ModelParams::*,
                  bool model::ModelParams::*, double solver::SolverOptions::*,
                  int solver::SolverOptions::*, solver::LinearSolverKind solver::SolverOptions::*,
-                 solver::KrylovPreconditioner solver::SolverOptions::*>;
+                 solver::KrylovPreconditioner solver::SolverOptions::*,
+                 solver::SchurSolver solver::SolverOptions::*>;
 
-enum class FieldKind { real, integer, boolean, linear_solver, krylov_preconditioner };
+/// `name`: one of an enum's names (solver.linear_solver, solver.krylov_preconditioner, ...).
+enum class FieldKind { real, integer, boolean, name };
+
+/// The enums a case names, each with its names in enum order (solver_options.hpp).
+template <typename E>
+concept NamedEnum = std::is_same_v<E, solver::LinearSolverKind> || std::is_same_v<E, solver::KrylovPreconditioner> ||
+                    std::is_same_v<E, solver::SchurSolver>;
+
+inline const std::vector<std::string>& enum_names(solver::LinearSolverKind) { return solver::linear_solver_names(); }
+inline const std::vector<std::string>& enum_names(solver::KrylovPreconditioner) {
+  return solver::krylov_preconditioner_names();
+}
+inline const std::vector<std::string>& enum_names(solver::SchurSolver) { return solver::schur_solver_names(); }
+
+/// The value named `name`, or nullopt.
+template <NamedEnum E>
+std::optional<E> enum_from_name(std::string_view name) {
+  const auto& names = enum_names(E{});
+  for (std::size_t i = 0; i < names.size(); ++i)
+    if (names[i] == name) return static_cast<E>(i);
+  return std::nullopt;
+}
 
 /// How a bound applies: none, strict (> or <) or inclusive (>= or <=).
 enum class Bound { none, strict, inclusive };
@@ -39,6 +63,8 @@ struct FieldSpec {
   std::string_view why;  ///< why the bound exists, "" if obvious
 
   [[nodiscard]] FieldKind kind() const;
+  /// The allowed names of a `name` row (empty for the others).
+  [[nodiscard]] const std::vector<std::string>& names() const;
   [[nodiscard]] std::string path() const;  ///< "domain.nx"
 };
 

@@ -24,6 +24,7 @@ GmresBlockSolver::GmresBlockSolver(const solver::SolverOptions& options)
       max_iter_(options.krylov_max_iter),
       restart_(options.krylov_restart),
       kind_(options.krylov_preconditioner),
+      schur_kind_(options.schur_solver),
       fallback_(std::make_unique<KluSolver>()) {}
 
 GmresBlockSolver::~GmresBlockSolver() = default;
@@ -88,7 +89,7 @@ void GmresBlockSolver::analyze(const SparseMatrix& reference, const SaddlePointB
   schur_terms_.clear();
   schur_terms_.reserve(raw.size());
   for (const auto& t : raw) schur_terms_.push_back({find_slot(s_, t.p, t.q), t.h_slot, t.g_slot, t.r});
-  schur_.analyzePattern(s_);
+  if (schur_kind_ == SchurSolver::cholesky) chol_.analyze(s_);
   if (kind_ == KrylovPreconditioner::lsc_ilu0) ilu_.analyze(pattern, nvel_);
 
   // KLU's analysis (an UMFPACK ordering and a reference factorization, seconds on large grids)
@@ -164,48 +165,25 @@ void GmresBlockSolver::build_preconditioner() {
   double* sv = s_.valuePtr();
   std::fill(sv, sv + s_.nonZeros(), 0.0);
   for (const auto& t : schur_terms_) sv[t.s_slot] += av[t.h_slot] * dinv_[t.vel_row] * av[t.g_slot];
-  schur_.factorize(s_);
-  preconditioner_ready_ = schur_.info() == Eigen::Success;
-  if (preconditioner_ready_) {
-    const auto& p = schur_.permutationP().indices();
-    chol_perm_.assign(p.data(), p.data() + p.size());
-    chol_work_.resize(npres_);
-    l_rows_ = schur_.matrixL().nestedExpression();  // the factor by rows, for the backward solve
-    const SparseMatrix& l = schur_.matrixL().nestedExpression();
-    chol_inv_diag_.resize(npres_);
-    for (int j = 0; j < npres_; ++j) chol_inv_diag_[j] = 1.0 / l.valuePtr()[l.outerIndexPtr()[j]];
-  }
+  schur_work_.resize(npres_);
+  schur_work2_.resize(npres_);
+  preconditioner_ready_ = schur_kind_ == SchurSolver::amg ? amg_.build(s_) : chol_.factorize(s_);
 }
 
 void GmresBlockSolver::schur_solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) {
-  // S = Pᵀ L Lᵀ P: y = P b, L z = y, Lᵀ w = z, x = Pᵀ w. L is compressed by columns, lower,
-  // with the diagonal first in each column.
-  const SparseMatrix& l = schur_.matrixL().nestedExpression();
-  const int* outer = l.outerIndexPtr();
-  const int* inner = l.innerIndexPtr();
-  const double* val = l.valuePtr();
-  const int n = npres_;
-  double* y = chol_work_.data();
-  for (int i = 0; i < n; ++i) y[chol_perm_[static_cast<std::size_t>(i)]] = b[i];
-  const double* inv_diag = chol_inv_diag_.data();  // 1 / L_jj: a division per column sat on the chain
-  for (int j = 0; j < n; ++j) {
-    const double yj = y[j] * inv_diag[j];
-    y[j] = yj;
-    for (int k = outer[j] + 1; k < outer[j + 1]; ++k) y[inner[k]] -= val[k] * yj;
+  if (schur_kind_ == SchurSolver::cholesky) {
+    chol_.solve(b.data(), x.data());
+    return;
   }
-  // Lᵀ w = z column by column of Lᵀ (= row by row of L): each unknown, once known, is scattered
-  // into the ones before it. (The dot-product form chains every multiply-add of a column on the
-  // previous one's latency and was half of this solve.) Rows are sorted: the diagonal is last.
-  const int* router = l_rows_.outerIndexPtr();
-  const int* rinner = l_rows_.innerIndexPtr();
-  const double* rval = l_rows_.valuePtr();
-  for (int j = n - 1; j >= 0; --j) {
-    const int diag = router[j + 1] - 1;
-    const double wj = y[j] * inv_diag[j];
-    y[j] = wj;
-    for (int k = router[j]; k < diag; ++k) y[rinner[k]] -= rval[k] * wj;
-  }
-  for (int i = 0; i < n; ++i) x[i] = y[chol_perm_[static_cast<std::size_t>(i)]];
+  // Two V-cycles, x1 = M⁻¹ b, x = x1 + M⁻¹ (b − S x1): the error factor squared (0.3 → 0.1 per
+  // solve on S_ref). One cycle needed 12–20 GMRES iterations per step, two 8–12, against 3–8
+  // with the exact factor (docs/performance.md).
+  amg_.vcycle(b.data(), schur_work_.data());
+  schur_work2_.noalias() = s_ * schur_work_;
+  schur_work2_ = b - schur_work2_;
+  x = schur_work_;
+  amg_.vcycle(schur_work2_.data(), schur_work_.data());
+  x += schur_work_;
 }
 
 void GmresBlockSolver::lsc_schur_solve(Eigen::VectorXd& bx, bool transposed) {
@@ -311,7 +289,7 @@ void GmresBlockSolver::multiply_rows(const int* outer, const int* inner, const d
 }
 
 long GmresBlockSolver::schur_factor_nonzeros() const {
-  return static_cast<long>(schur_.matrixL().nestedExpression().nonZeros());
+  return schur_kind_ == SchurSolver::amg ? 0 : chol_.factor_nonzeros();
 }
 
 void GmresBlockSolver::fallback_solve(const Eigen::VectorXd& b, Eigen::VectorXd& x, bool transposed) {

@@ -7,7 +7,8 @@
 ///   z* = F̃⁻¹ r_u,   z_p = S̃⁻¹ (H z* − r_p),   z_u = z* − F̃⁻¹ G z_p,
 ///
 /// and share S_ref = H D_ref⁻¹ G, the Schur complement of the reference matrix given to analyze()
-/// with D = diag(F) (symmetric positive definite; Cholesky with AMD, factored once):
+/// with D = diag(F) (symmetric positive definite; factored once with CHOLMOD, cholmod_factor.hpp, or
+/// with `schur_solver: amg` approximated by two multigrid V-cycles, amg.hpp):
 ///
 /// - `simple` (SIMPLE): F̃ = D = diag(F) of the current matrix, S̃ = S_ref. Cheap, but its
 ///   approximation degrades as the time term ρΔxΔy/τ that makes D dominant shrinks against the
@@ -28,10 +29,11 @@
 /// converge in max_iter iterations, or the preconditioner cannot be built (a zero ILU pivot, an
 /// indefinite S), the system is solved with KLU instead (recorded in last_stats().fell_back), so
 /// every result is a converged one.
-#include <Eigen/SparseCholesky>
 #include <memory>
 #include <vector>
 
+#include "wflab/solver/amg.hpp"
+#include "wflab/solver/cholmod_factor.hpp"
 #include "wflab/solver/ilu0.hpp"
 #include "wflab/solver/linear_solver.hpp"
 #include "wflab/solver/solver_options.hpp"
@@ -67,11 +69,15 @@ class GmresBlockSolver final : public LinearSolver {
   void apply_transposed_preconditioner(Eigen::Ref<const Eigen::VectorXd> r, Eigen::Ref<Eigen::VectorXd> z);
   /// Whether the preconditioner of the current matrix could be built (false: KLU is used).
   [[nodiscard]] bool preconditioner_ready() const { return preconditioner_ready_; }
-  /// Number of nonzeros of the Cholesky factor of the Schur complement.
+  /// Number of nonzeros of the Cholesky factor of the Schur complement (0 with amg).
   [[nodiscard]] long schur_factor_nonzeros() const;
-  /// x = S_ref⁻¹ b with the Cholesky factor (permuted triangular solves in plain loops over the
-  /// factor's arrays; Eigen's generic solve was 80 % of a preconditioner application).
+  /// x = S_ref⁻¹ b with the Cholesky factor, or x ≈ S_ref⁻¹ b by two AMG V-cycles
+  /// (schur_solver: amg). x may alias b.
   void schur_solve(const Eigen::VectorXd& b, Eigen::VectorXd& x);
+  /// The multigrid hierarchy of S_ref (schur_solver: amg; for tests and benchmarks).
+  [[nodiscard]] const AmgHierarchy& schur_multigrid() const { return amg_; }
+  /// The Cholesky factor of S_ref (schur_solver: cholesky; for tests and benchmarks).
+  [[nodiscard]] const CholmodFactor& schur_factor() const { return chol_; }
   /// S_ref, the reference Schur complement (for tests).
   [[nodiscard]] const SparseMatrix& schur_matrix() const { return s_; }
 
@@ -90,6 +96,7 @@ class GmresBlockSolver final : public LinearSolver {
   int max_iter_;
   int restart_;
   KrylovPreconditioner kind_;
+  SchurSolver schur_kind_;
   int nvel_ = 0;
   int npres_ = 0;
   const SparseMatrix* a_ = nullptr;  // the matrix of the last factorize() (owned by the caller)
@@ -99,7 +106,8 @@ class GmresBlockSolver final : public LinearSolver {
   Eigen::VectorXd dinv_;             // 1 / diag(F)
   Eigen::VectorXd dref_inv_;         // 1 / diag(F) of the reference matrix (LSC's scaling)
   Ilu0 ilu_;                         // ILU(0) of F (lsc_ilu0)
-  Eigen::SimplicialLLT<SparseMatrix, Eigen::Lower, Eigen::AMDOrdering<int>> schur_;
+  CholmodFactor chol_;  // cholesky
+  AmgHierarchy amg_;    // amg
   std::unique_ptr<KluSolver> fallback_;
   SparseMatrix reference_;        // the matrix given to analyze(), for the fallback's analysis
   SaddlePointBlocks blocks_;
@@ -123,9 +131,7 @@ class GmresBlockSolver final : public LinearSolver {
   Eigen::MatrixXd basis_;
   Eigen::MatrixXd zbasis_;  // P⁻¹ times each basis vector (flexible GMRES storage)
   Eigen::MatrixXd hess_;
-  Eigen::VectorXd cs_, sn_, g_rhs_, y_, w_, r_, tmp_u_, tmp_u2_, tmp_u3_, tmp_p_, chol_work_, chol_inv_diag_;
-  Eigen::SparseMatrix<double, Eigen::RowMajor, int> l_rows_;  // the Cholesky factor L stored by rows
-  std::vector<int> chol_perm_;  // the factor's fill-reducing permutation: (P b)[perm[i]] = b[i]
+  Eigen::VectorXd cs_, sn_, g_rhs_, y_, w_, r_, tmp_u_, tmp_u2_, tmp_u3_, tmp_p_, schur_work_, schur_work2_;
   Eigen::SparseMatrix<double, Eigen::RowMajor, int> rows_;  // the recorded matrix by rows (forward products)
   std::vector<int> rows_from_;  // value of rows_ entry k = value rows_from_[k] of the matrix
   bool rows_ready_ = false;     // rows_ holds the values of the recorded matrix

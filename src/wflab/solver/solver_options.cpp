@@ -34,4 +34,19 @@ const std::vector<std::string>& krylov_preconditioner_names() {
   return names;
 }
 
+std::string_view to_string(SchurSolver kind) {
+  switch (kind) {
+    case SchurSolver::cholesky:
+      return "cholesky";
+    case SchurSolver::amg:
+      return "amg";
+  }
+  return "";
+}
+
+const std::vector<std::string>& schur_solver_names() {
+  static const std::vector<std::string> names{"cholesky", "amg"};
+  return names;
+}
+
 }  // namespace wflab::solver

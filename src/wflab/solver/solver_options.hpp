@@ -21,6 +21,12 @@ enum class KrylovPreconditioner {
   simple,    ///< SIMPLE: D = diag(F) for F and S_ref = H D_ref⁻¹ G (one Cholesky solve)
 };
 
+/// How the gmres preconditioners apply S_ref⁻¹, the reference pressure Schur complement's inverse.
+enum class SchurSolver {
+  cholesky,  ///< exact: its sparse Cholesky factor (AMD), factored once
+  amg,       ///< approximate: one V-cycle of smoothed-aggregation multigrid (amg.hpp), O(n)
+};
+
 /// Config name of a backend: "klu", "eigen_lu", "gmres".
 [[nodiscard]] std::string_view to_string(LinearSolverKind kind);
 /// Every backend name, in enum order.
@@ -30,6 +36,11 @@ enum class KrylovPreconditioner {
 [[nodiscard]] std::string_view to_string(KrylovPreconditioner kind);
 /// Every preconditioner name, in enum order.
 [[nodiscard]] const std::vector<std::string>& krylov_preconditioner_names();
+
+/// Config name of a Schur solver: "cholesky", "amg".
+[[nodiscard]] std::string_view to_string(SchurSolver kind);
+/// Every Schur solver name, in enum order.
+[[nodiscard]] const std::vector<std::string>& schur_solver_names();
 
 /// How one time step is solved (spec §5.2, WFSim solverSet_default).
 struct SolverOptions {
@@ -42,6 +53,7 @@ struct SolverOptions {
   int krylov_max_iter = 300;      ///< gmres: iteration cap; exceeding it falls back to KLU
   int krylov_restart = 60;        ///< gmres: Krylov basis size before a restart
   KrylovPreconditioner krylov_preconditioner = KrylovPreconditioner::lsc_ilu0;  ///< gmres: its preconditioner
+  SchurSolver schur_solver = SchurSolver::cholesky;  ///< gmres: how its preconditioner applies S_ref⁻¹
 
   /// Exact, member-wise.
   friend bool operator==(const SolverOptions&, const SolverOptions&) = default;

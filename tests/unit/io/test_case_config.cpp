@@ -267,6 +267,7 @@ TEST(CaseConfig, YamlRoundTripKeepsEveryFieldAndAnAwkwardName) {
   s.krylov_max_iter = 77;
   s.krylov_restart = 20;
   s.krylov_preconditioner = wflab::solver::KrylovPreconditioner::simple;
+  s.schur_solver = wflab::solver::SchurSolver::amg;
   ASSERT_TRUE(wflab::io::check_case(c).empty());
   const std::string yaml = wflab::io::case_to_yaml(c);
   EXPECT_EQ(parse_case_yaml(yaml, "roundtrip.yaml"), c) << yaml;
@@ -339,6 +340,24 @@ TEST(CaseConfigErrors, UnknownPreconditionerSuggestsTheClosest) {
   const CaseConfig c = parse_case_yaml(edit(kSmall, "  krylov_restart: 60", "  krylov_restart: 60\n  krylov_preconditioner: simple"),
                                        "simple.yaml");
   EXPECT_EQ(c.solver.krylov_preconditioner, wflab::solver::KrylovPreconditioner::simple);
+}
+
+TEST(CaseConfigErrors, UnknownSchurSolverSuggestsTheClosest) {
+  expect_single_issue(edit(kSmall, "  krylov_restart: 60", "  krylov_restart: 60\n  schur_solver: amgg"),
+                      "solver.schur_solver", "amgg", {"one of cholesky, amg", "did you mean 'amg'?"});
+  const CaseConfig c =
+      parse_case_yaml(edit(kSmall, "  krylov_restart: 60", "  krylov_restart: 60\n  schur_solver: amg"), "amg.yaml");
+  EXPECT_EQ(c.solver.schur_solver, wflab::solver::SchurSolver::amg);
+  EXPECT_EQ(wflab::io::case_to_json(c).at("solver").at("schur_solver"), "amg");
+}
+
+TEST(CaseConfigErrors, OutOfRangeEnumValueIsNamed) {
+  CaseConfig c = wflab::io::load_case_file(kCases + "single_turbine_small.yaml");
+  c.solver.schur_solver = static_cast<wflab::solver::SchurSolver>(7);
+  const auto issues = wflab::io::check_case(c);
+  ASSERT_EQ(issues.size(), 1u);
+  EXPECT_EQ(issues[0].key, "solver.schur_solver");
+  EXPECT_EQ(issues[0].value, "7");
 }
 
 // A checkpoint names the physics it was made for by a fingerprint; solver settings are not

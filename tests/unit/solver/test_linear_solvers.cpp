@@ -1,6 +1,7 @@
 // Every backend solves E x = b and Eᵀ x = b for a developed-flow matrix of the paper case.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 
 #include "../../support/paper_case.hpp"
@@ -38,7 +39,13 @@ TEST(LinearSolvers, AllBackendsSolveTheSystemAndItsTranspose) {
   auto simple_options = test_support::solver_options(solver::LinearSolverKind::gmres);
   simple_options.krylov_preconditioner = solver::KrylovPreconditioner::simple;
   solver::GmresBlockSolver gmres_simple(simple_options);
-  for (solver::LinearSolver* s : std::initializer_list<solver::LinearSolver*>{&klu, &lu, &gmres, &gmres_simple}) {
+  auto amg_options = test_support::solver_options(solver::LinearSolverKind::gmres);
+  amg_options.schur_solver = solver::SchurSolver::amg;
+  solver::GmresBlockSolver gmres_amg(amg_options);
+  simple_options.schur_solver = solver::SchurSolver::amg;
+  solver::GmresBlockSolver gmres_simple_amg(simple_options);
+  for (solver::LinearSolver* s :
+       std::initializer_list<solver::LinearSolver*>{&klu, &lu, &gmres, &gmres_simple, &gmres_amg, &gmres_simple_amg}) {
     s->analyze(a, sys.disc.blocks());
     s->factorize(a);
     Eigen::VectorXd x = Eigen::VectorXd::Zero(a.rows());
@@ -51,12 +58,15 @@ TEST(LinearSolvers, AllBackendsSolveTheSystemAndItsTranspose) {
   }
   EXPECT_GT(gmres.last_stats().iterations, 0);
   EXPECT_GT(gmres_simple.last_stats().iterations, 0);
+  EXPECT_GT(gmres_amg.last_stats().iterations, 0);
 }
 
 namespace {
-solver::SolverOptions gmres_with(solver::KrylovPreconditioner kind) {
+solver::SolverOptions gmres_with(solver::KrylovPreconditioner kind,
+                                 solver::SchurSolver schur = solver::SchurSolver::cholesky) {
   auto o = test_support::solver_options(solver::LinearSolverKind::gmres);
   o.krylov_preconditioner = kind;
+  o.schur_solver = schur;
   return o;
 }
 }  // namespace
@@ -67,8 +77,9 @@ solver::SolverOptions gmres_with(solver::KrylovPreconditioner kind) {
 TEST(LinearSolvers, GmresTransposedPreconditionerIsTheAdjointOfThePreconditioner) {
   System sys;
   const auto& a = sys.disc.matrix();
+  for (const auto schur : {solver::SchurSolver::cholesky, solver::SchurSolver::amg})
   for (const auto kind : {solver::KrylovPreconditioner::lsc_ilu0, solver::KrylovPreconditioner::simple}) {
-    solver::GmresBlockSolver gmres(gmres_with(kind));
+    solver::GmresBlockSolver gmres(gmres_with(kind, schur));
     gmres.analyze(a, sys.disc.blocks());
     gmres.factorize(a);
     gmres.build_preconditioner();
@@ -78,8 +89,34 @@ TEST(LinearSolvers, GmresTransposedPreconditionerIsTheAdjointOfThePreconditioner
     Eigen::VectorXd pr(a.rows()), pts(a.rows());
     gmres.apply_preconditioner(r, pr);
     gmres.apply_transposed_preconditioner(s, pts);
-    EXPECT_NEAR(pr.dot(s), r.dot(pts), 1e-12 * pr.norm() * s.norm()) << to_string(kind);
+    EXPECT_NEAR(pr.dot(s), r.dot(pts), 1e-12 * pr.norm() * s.norm()) << to_string(kind) << ' ' << to_string(schur);
   }
+}
+
+// schur_solver: amg replaces S_ref's exact solve by two V-cycles. As a stationary iteration on the
+// paper case's S_ref that solve must reduce the error by a large factor each time (measured 0.13;
+// one cycle 0.36); Gauss–Seidel alone would need hundreds of sweeps for as much.
+TEST(LinearSolvers, GmresAmgCycleConvergesOnTheReferenceSchurComplement) {
+  System sys;
+  solver::GmresBlockSolver gmres(gmres_with(solver::KrylovPreconditioner::lsc_ilu0, solver::SchurSolver::amg));
+  gmres.analyze(sys.disc.matrix(), sys.disc.blocks());
+  EXPECT_EQ(gmres.schur_factor_nonzeros(), 0);
+  EXPECT_GE(gmres.schur_multigrid().levels(), 2);
+  const auto& s = gmres.schur_matrix();
+  const Eigen::VectorXd truth = Eigen::VectorXd::LinSpaced(s.rows(), 0.0, 7.0).array().cos() + 0.2;
+  const Eigen::VectorXd b = s * truth;
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(s.rows()), z(s.rows());
+  double after_two = 0.0;
+  for (int k = 1; k <= 10; ++k) {
+    const Eigen::VectorXd r = b - s * x;
+    gmres.schur_solve(r, z);
+    x += z;
+    if (k == 2) after_two = (x - truth).norm();
+  }
+  const double factor = std::pow((x - truth).norm() / after_two, 1.0 / 8.0);
+  std::printf("AMG on S_ref: %d levels, operator complexity %.2f, error factor %.3f per cycle\n",
+              gmres.schur_multigrid().levels(), gmres.schur_multigrid().operator_complexity(), factor);
+  EXPECT_LT(factor, 0.25);
 }
 
 // The point of lsc_ilu0: on a matrix with forming wakes, from a zero guess, it needs far fewer
