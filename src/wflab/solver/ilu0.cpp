@@ -53,6 +53,24 @@ void Ilu0::analyze(const SparseMatrix& a, int n) {
   a_.assign(inner_.size(), 0.0);
   lu_.assign(inner_.size(), 0.0);
   inv_diag_.assign(static_cast<std::size_t>(n), 0.0);
+  // A split into two uncoupled diagonal blocks (F = blkdiag(A_u, A_v)): the split s closest to
+  // n / 2 with no entry of rows < s in columns >= s and none of rows >= s in columns < s.
+  std::vector<int> max_before(static_cast<std::size_t>(n) + 1, -1);  // max column of rows < r
+  for (int r = 0; r < n; ++r)
+    max_before[static_cast<std::size_t>(r) + 1] =
+        std::max(max_before[static_cast<std::size_t>(r)],
+                 outer_[static_cast<std::size_t>(r) + 1] > outer_[static_cast<std::size_t>(r)]
+                     ? inner_[static_cast<std::size_t>(outer_[static_cast<std::size_t>(r) + 1]) - 1]
+                     : -1);
+  std::vector<int> min_after(static_cast<std::size_t>(n) + 1, n);  // min column of rows >= r
+  for (int r = n - 1; r >= 0; --r)
+    min_after[static_cast<std::size_t>(r)] =
+        std::min(min_after[static_cast<std::size_t>(r) + 1], inner_[static_cast<std::size_t>(outer_[static_cast<std::size_t>(r)])]);
+  split_ = 0;
+  for (int r = 1; r < n; ++r)
+    if (max_before[static_cast<std::size_t>(r)] < r && min_after[static_cast<std::size_t>(r)] >= r &&
+        std::abs(2 * r - n) < std::abs(2 * split_ - n))
+      split_ = r;
 }
 
 bool Ilu0::factor(const SparseMatrix& a) {
@@ -79,37 +97,71 @@ bool Ilu0::factor(const SparseMatrix& a) {
   return true;
 }
 
+// The sweeps are chains of dependent multiply-adds (each row waits for the rows before it). With
+// two uncoupled blocks, one row of each is processed per loop step: two independent chains, which
+// the core overlaps (latency, not bandwidth, bounds these loops).
 void Ilu0::solve(const double* b, double* x) const {
   const int* o = outer_.data();
   const int* in = inner_.data();
+  const int* dg = diag_.data();
   const double* v = lu_.data();
-  for (int r = 0; r < n_; ++r) {  // L y = b (unit diagonal)
+  const double* inv = inv_diag_.data();
+  const auto lower = [&](int r) {  // L y = b (unit diagonal), row r
     double acc = b[r];
-    for (int k = o[r]; k < diag_[static_cast<std::size_t>(r)]; ++k) acc -= v[k] * x[in[k]];
+    for (int k = o[r]; k < dg[r]; ++k) acc -= v[k] * x[in[k]];
     x[r] = acc;
-  }
-  for (int r = n_ - 1; r >= 0; --r) {  // U x = y
+  };
+  const auto upper = [&](int r) {  // U x = y, row r
     double acc = x[r];
-    for (int k = diag_[static_cast<std::size_t>(r)] + 1; k < o[r + 1]; ++k) acc -= v[k] * x[in[k]];
-    x[r] = acc * inv_diag_[static_cast<std::size_t>(r)];
+    for (int k = dg[r] + 1; k < o[r + 1]; ++k) acc -= v[k] * x[in[k]];
+    x[r] = acc * inv[r];
+  };
+  const int s = split_, m = std::min(s, n_ - s);  // rows [0, s) and [s, n) pair up for m steps
+  for (int i = 0; i < m; ++i) {
+    lower(i);
+    lower(s + i);
+  }
+  for (int r = m; r < s; ++r) lower(r);
+  for (int r = s + m; r < n_; ++r) lower(r);
+  for (int r = n_ - 1; r >= s + m; --r) upper(r);
+  for (int r = s - 1; r >= m; --r) upper(r);
+  for (int i = m - 1; i >= 0; --i) {
+    upper(s + i);
+    upper(i);
   }
 }
 
 void Ilu0::solve_transposed(const double* b, double* x) const {
   // (L U)ᵀ = Uᵀ Lᵀ: Uᵀ y = b, then Lᵀ x = y. A row of U (of L) is a column of Uᵀ (of Lᵀ), so each
-  // unknown, once known, is scattered into the ones after it (before it).
+  // unknown, once known, is scattered into the ones after it (before it). The two uncoupled
+  // blocks are interleaved as in solve().
   const int* o = outer_.data();
   const int* in = inner_.data();
+  const int* dg = diag_.data();
   const double* v = lu_.data();
+  const double* inv = inv_diag_.data();
   if (x != b) std::copy(b, b + n_, x);
-  for (int r = 0; r < n_; ++r) {
-    const double yr = x[r] * inv_diag_[static_cast<std::size_t>(r)];
+  const auto upper_t = [&](int r) {
+    const double yr = x[r] * inv[r];
     x[r] = yr;
-    for (int k = diag_[static_cast<std::size_t>(r)] + 1; k < o[r + 1]; ++k) x[in[k]] -= v[k] * yr;
-  }
-  for (int r = n_ - 1; r >= 0; --r) {
+    for (int k = dg[r] + 1; k < o[r + 1]; ++k) x[in[k]] -= v[k] * yr;
+  };
+  const auto lower_t = [&](int r) {
     const double xr = x[r];
-    for (int k = o[r]; k < diag_[static_cast<std::size_t>(r)]; ++k) x[in[k]] -= v[k] * xr;
+    for (int k = o[r]; k < dg[r]; ++k) x[in[k]] -= v[k] * xr;
+  };
+  const int s = split_, m = std::min(s, n_ - s);
+  for (int i = 0; i < m; ++i) {
+    upper_t(i);
+    upper_t(s + i);
+  }
+  for (int r = m; r < s; ++r) upper_t(r);
+  for (int r = s + m; r < n_; ++r) upper_t(r);
+  for (int r = n_ - 1; r >= s + m; --r) lower_t(r);
+  for (int r = s - 1; r >= m; --r) lower_t(r);
+  for (int i = m - 1; i >= 0; --i) {
+    lower_t(s + i);
+    lower_t(i);
   }
 }
 

@@ -30,10 +30,14 @@ class Ilu0 {
   [[nodiscard]] int size() const { return n_; }
   /// Nonzeros of the block (= of L + U).
   [[nodiscard]] long nonzeros() const { return static_cast<long>(inner_.size()); }
+  /// Where the block splits into two uncoupled diagonal blocks (0 if it does not); the solves
+  /// then interleave the two.
+  [[nodiscard]] int split() const { return split_; }
 
  private:
   using Rows = std::vector<int>;
   int n_ = 0;
+  int split_ = 0;
   Rows outer_;            // row starts (CSR) of the block's pattern
   Rows inner_;            // column of each entry, sorted within a row
   Rows diag_;             // entry of the diagonal of each row

@@ -135,3 +135,42 @@ TEST(Ilu0, ARowWithoutADiagonalIsRefused) {
   solver::Ilu0 ilu;
   EXPECT_THROW(ilu.analyze(m, 2), solver::LinearSolverFailure);
 }
+
+// F = blkdiag(A_u, A_v): the solves interleave the two uncoupled blocks (two dependency chains at
+// once). Each block's answer must be the same, bit for bit, as that of an ILU(0) of the block
+// alone, whichever block is larger; and the transposed solve stays the adjoint.
+TEST(Ilu0, UncoupledBlocksAreSolvedAsIfAlone) {
+  for (const bool larger_first : {true, false}) {
+    const int n1 = larger_first ? 35 : 24, n2 = larger_first ? 24 : 35, n = n1 + n2;
+    auto t = larger_first ? convection_diffusion(7, 5) : convection_diffusion(6, 4);
+    for (const auto& e : larger_first ? convection_diffusion(6, 4) : convection_diffusion(7, 5))
+      t.emplace_back(e.row() + n1, e.col() + n1, 0.7 * e.value());
+    const SparseMatrix m = bordered(t, n, 4);
+    solver::Ilu0 ilu;
+    ilu.analyze(m, n);
+    EXPECT_EQ(ilu.split(), n1);
+    ASSERT_TRUE(ilu.factor(m));
+    const Eigen::VectorXd b = test_vector(n, 0.9);
+    Eigen::VectorXd x(n), xt(n);
+    ilu.solve(b.data(), x.data());
+    ilu.solve_transposed(b.data(), xt.data());
+    for (int block = 0; block < 2; ++block) {
+      const int off = block == 0 ? 0 : n1, size = block == 0 ? n1 : n2;
+      const SparseMatrix alone = bordered({}, size, 0) + SparseMatrix(m.block(off, off, size, size));
+      solver::Ilu0 single;
+      single.analyze(alone, size);
+      EXPECT_EQ(single.split(), 0);
+      ASSERT_TRUE(single.factor(alone));
+      Eigen::VectorXd y(size), yt(size);
+      const Eigen::VectorXd bb = b.segment(off, size);
+      single.solve(bb.data(), y.data());
+      single.solve_transposed(bb.data(), yt.data());
+      EXPECT_EQ((x.segment(off, size) - y).cwiseAbs().maxCoeff(), 0.0) << block << larger_first;
+      EXPECT_EQ((xt.segment(off, size) - yt).cwiseAbs().maxCoeff(), 0.0) << block << larger_first;
+    }
+    const Eigen::VectorXd s = test_vector(n, 2.0);
+    Eigen::VectorXd mts(n);
+    ilu.solve_transposed(s.data(), mts.data());
+    EXPECT_NEAR(x.dot(s), b.dot(mts), 1e-13 * std::abs(x.dot(s)));
+  }
+}
