@@ -113,8 +113,9 @@ std::vector<FieldSpec> make_fields() {
      "GMRES block preconditioner (lsc_ilu0: ILU(0) of the momentum block and the least-squares-commutator Schur "
      "complement; simple: SIMPLE's diagonal)", kNone, 0, kNone, 0, ""},
     {"solver", "schur_solver", &SolverOptions::schur_solver, false,
-     "how the GMRES preconditioner applies the pressure Schur complement's inverse (cholesky: its exact sparse "
-     "factor; amg: two V-cycles of smoothed-aggregation multigrid, linear in the grid size but slower than cholesky up to 400 x 200 cells, docs/performance.md)", kNone, 0, kNone, 0, ""},
+     "how the GMRES preconditioner applies the pressure Schur complement's inverse (cholesky: its sparse "
+     "Cholesky factor, in single precision; amg: two V-cycles of smoothed-aggregation multigrid, linear in the grid "
+     "size but slower than cholesky up to 400 x 200 cells, docs/performance.md)", kNone, 0, kNone, 0, ""},
   };
   // clang-format on
 }

@@ -2,20 +2,20 @@
 
 #include <cholmod.h>
 
-#include <algorithm>
-#include <cstring>
+#include <vector>
 
 namespace wflab::solver {
 
 struct CholmodFactor::Impl {
   cholmod_common common{};
   cholmod_factor* factor = nullptr;
-  cholmod_dense* b = nullptr;
-  cholmod_dense* x = nullptr;  // solve2's reusable result and workspaces
-  cholmod_dense* y = nullptr;
-  cholmod_dense* e = nullptr;
   SparseMatrix lower;  // the lower triangle CHOLMOD reads (values refreshed by factorize())
   cholmod_sparse view{};
+  // The factor copied out for the solves: L by columns (diagonal first), its values in single
+  // precision, and the fill-reducing permutation.
+  std::vector<int> col, row, perm;
+  std::vector<float> val;
+  std::vector<double> inv_diag, work;
 
   Impl() {
     cholmod_start(&common);
@@ -36,8 +36,6 @@ struct CholmodFactor::Impl {
   Impl& operator=(const Impl&) = delete;
   void release() {
     if (factor) cholmod_free_factor(&factor, &common);
-    for (cholmod_dense** d : {&b, &x, &y, &e})
-      if (*d) cholmod_free_dense(d, &common);
   }
   void refresh_view() {
     view.nrow = static_cast<std::size_t>(lower.rows());
@@ -70,7 +68,6 @@ void CholmodFactor::analyze(const SparseMatrix& a) {
   m.factor = cholmod_analyze(&m.view, &m.common);
   if (!m.factor || m.common.status < CHOLMOD_OK)
     throw LinearSolverFailure("cholmod: the analysis of the Schur complement failed");
-  m.b = cholmod_zeros(static_cast<std::size_t>(a.rows()), 1, CHOLMOD_REAL, &m.common);
 }
 
 bool CholmodFactor::factorize(const SparseMatrix& a) {
@@ -79,15 +76,56 @@ bool CholmodFactor::factorize(const SparseMatrix& a) {
   m.lower.makeCompressed();
   m.refresh_view();
   const int ok = cholmod_factorize(&m.view, m.factor, &m.common);
-  return ok != 0 && m.common.status == CHOLMOD_OK && m.factor->minor == m.factor->n;
+  if (!(ok != 0 && m.common.status == CHOLMOD_OK && m.factor->minor == m.factor->n)) return false;
+  // Packed and monotonic (columns in order, no slack), then copied.
+  cholmod_change_factor(CHOLMOD_REAL, 1, 0, 1, 1, m.factor, &m.common);
+  if (m.common.status != CHOLMOD_OK) return false;
+  const cholmod_factor* f = m.factor;
+  const std::size_t n = f->n;
+  const int* p = static_cast<const int*>(f->p);
+  const int* i = static_cast<const int*>(f->i);
+  const double* x = static_cast<const double*>(f->x);
+  const int* fp = static_cast<const int*>(f->Perm);
+  m.col.assign(p, p + n + 1);
+  m.row.assign(i, i + p[n]);
+  m.val.resize(static_cast<std::size_t>(p[n]));
+  for (int k = 0; k < p[n]; ++k) m.val[static_cast<std::size_t>(k)] = static_cast<float>(x[k]);
+  m.perm.assign(fp, fp + n);
+  m.inv_diag.resize(n);
+  for (std::size_t j = 0; j < n; ++j) m.inv_diag[j] = 1.0 / x[p[j]];
+  m.work.resize(n);
+  return true;
 }
 
 void CholmodFactor::solve(const double* b, double* x) {
+  // A = Pᵀ L Lᵀ P: y = P b, L z = y (columns scattered), Lᵀ w = z (columns gathered, two partial
+  // sums), x = Pᵀ w. The factor's values are floats (the solve is bound by reading them), the
+  // vectors and sums doubles.
   Impl& m = *impl_;
-  const std::size_t n = m.factor->n;
-  std::memcpy(m.b->x, b, n * sizeof(double));
-  cholmod_solve2(CHOLMOD_A, m.factor, m.b, nullptr, &m.x, nullptr, &m.y, &m.e, &m.common);
-  std::memcpy(x, m.x->x, n * sizeof(double));
+  const int n = static_cast<int>(m.perm.size());
+  const int* cp = m.col.data();
+  const int* ri = m.row.data();
+  const float* lv = m.val.data();
+  const double* inv = m.inv_diag.data();
+  double* y = m.work.data();
+  for (int k = 0; k < n; ++k) y[k] = b[m.perm[static_cast<std::size_t>(k)]];
+  for (int j = 0; j < n; ++j) {
+    const double yj = y[j] * inv[j];
+    y[j] = yj;
+    for (int k = cp[j] + 1; k < cp[j + 1]; ++k) y[ri[k]] -= static_cast<double>(lv[k]) * yj;
+  }
+  for (int j = n - 1; j >= 0; --j) {
+    double s0 = y[j], s1 = 0.0;
+    int k = cp[j] + 1;
+    const int end = cp[j + 1];
+    for (; k + 1 < end; k += 2) {
+      s0 -= static_cast<double>(lv[k]) * y[ri[k]];
+      s1 -= static_cast<double>(lv[k + 1]) * y[ri[k + 1]];
+    }
+    if (k < end) s0 -= static_cast<double>(lv[k]) * y[ri[k]];
+    y[j] = (s0 + s1) * inv[j];
+  }
+  for (int k = 0; k < n; ++k) x[m.perm[static_cast<std::size_t>(k)]] = y[k];
 }
 
 long CholmodFactor::factor_nonzeros() const {

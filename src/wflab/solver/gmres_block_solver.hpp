@@ -7,8 +7,9 @@
 ///   z* = F̃⁻¹ r_u,   z_p = S̃⁻¹ (H z* − r_p),   z_u = z* − F̃⁻¹ G z_p,
 ///
 /// and share S_ref = H D_ref⁻¹ G, the Schur complement of the reference matrix given to analyze()
-/// with D = diag(F) (symmetric positive definite; factored once with CHOLMOD, cholmod_factor.hpp, or
-/// with `schur_solver: amg` approximated by two multigrid V-cycles, amg.hpp):
+/// with D = diag(F) (symmetric positive definite; factored once with CHOLMOD and solved with the
+/// factor in single precision, cholmod_factor.hpp, or with `schur_solver: amg` approximated by
+/// two multigrid V-cycles, amg.hpp):
 ///
 /// - `simple` (SIMPLE): F̃ = D = diag(F) of the current matrix, S̃ = S_ref. Cheap, but its
 ///   approximation degrades as the time term ρΔxΔy/τ that makes D dominant shrinks against the
@@ -71,8 +72,8 @@ class GmresBlockSolver final : public LinearSolver {
   [[nodiscard]] bool preconditioner_ready() const { return preconditioner_ready_; }
   /// Number of nonzeros of the Cholesky factor of the Schur complement (0 with amg).
   [[nodiscard]] long schur_factor_nonzeros() const;
-  /// x = S_ref⁻¹ b with the Cholesky factor, or x ≈ S_ref⁻¹ b by two AMG V-cycles
-  /// (schur_solver: amg). x may alias b.
+  /// x ≈ S_ref⁻¹ b with the single-precision Cholesky factor (relative error ~1e-6 on the paper
+  /// grid), or by two AMG V-cycles (schur_solver: amg). x may alias b.
   void schur_solve(const Eigen::VectorXd& b, Eigen::VectorXd& x);
   /// The multigrid hierarchy of S_ref (schur_solver: amg; for tests and benchmarks).
   [[nodiscard]] const AmgHierarchy& schur_multigrid() const { return amg_; }

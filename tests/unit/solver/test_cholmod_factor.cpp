@@ -1,7 +1,8 @@
 // CHOLMOD's Cholesky factor (solver/cholmod_factor.hpp) against facts that do not come from it:
-// it solves a symmetric positive definite system to rounding (checked by the residual), keeps
-// solving after a refactorization with new values, and reports a matrix that is not positive
-// definite instead of returning a factor.
+// it solves a symmetric positive definite system up to the single-precision rounding of the
+// factor's values (residual ~1e-7 relative; two steps of iterative refinement with the true
+// residual then reach 1e-13, which only a factor of A itself does), keeps solving after a
+// refactorization with new values, and reports a matrix that is not positive definite.
 #include <gtest/gtest.h>
 
 #include <vector>
@@ -38,14 +39,25 @@ TEST(CholmodFactor, SolvesAndRefactorsAndAliasesItsArguments) {
     ASSERT_TRUE(chol.factorize(a));
     EXPECT_GE(chol.factor_nonzeros(), a.nonZeros() / 2);
     const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(n * n, -1.0, 3.0).array().sin();
+    const auto refined = [&](const SparseMatrix& m, Eigen::VectorXd x) {
+      for (int k = 0; k < 3; ++k) {
+        const Eigen::VectorXd r = b - m * x;
+        Eigen::VectorXd d(r.size());
+        chol.solve(r.data(), d.data());
+        x += d;
+      }
+      return x;
+    };
     Eigen::VectorXd x(n * n);
     chol.solve(b.data(), x.data());
-    EXPECT_LT((a * x - b).norm(), 1e-13 * b.norm()) << n;
+    EXPECT_LT((a * x - b).norm(), 1e-5 * b.norm()) << n;
+    EXPECT_LT((a * refined(a, x) - b).norm(), 1e-13 * b.norm()) << n;
     const SparseMatrix a2 = laplacian(n, 0.7);  // same pattern, new values
     ASSERT_TRUE(chol.factorize(a2));
     Eigen::VectorXd y = b;
     chol.solve(y.data(), y.data());
-    EXPECT_LT((a2 * y - b).norm(), 1e-13 * b.norm()) << n;
+    EXPECT_LT((a2 * y - b).norm(), 1e-5 * b.norm()) << n;
+    EXPECT_LT((a2 * refined(a2, y) - b).norm(), 1e-13 * b.norm()) << n;
   }
 }
 

@@ -171,7 +171,16 @@ TEST(LinearSolvers, GmresSchurSolveInvertsTheReferenceSchurComplement) {
   const Eigen::VectorXd b = s * truth;
   Eigen::VectorXd x(s.rows());
   gmres.schur_solve(b, x);
-  EXPECT_LT((x - truth).norm(), 1e-10 * truth.norm());
+  // The factor's values are single precision: a relative error of order 1e-6 (S_ref's condition
+  // number times float rounding), gone after two refinement steps if it is S_ref's factor.
+  EXPECT_LT((x - truth).norm(), 1e-4 * truth.norm());
+  Eigen::VectorXd refined = x, d(s.rows());
+  for (int k = 0; k < 2; ++k) {
+    const Eigen::VectorXd r = b - s * refined;
+    gmres.schur_solve(r, d);
+    refined += d;
+  }
+  EXPECT_LT((refined - truth).norm(), 1e-10 * truth.norm());
   Eigen::VectorXd in_place = b;  // aliasing input and output is allowed
   gmres.schur_solve(in_place, in_place);
   EXPECT_EQ((in_place - x).cwiseAbs().maxCoeff(), 0.0);
