@@ -479,12 +479,15 @@ void AmpcRti::optimise(const model::FlowState& x0, const model::TurbineCommands&
   }
   base_solutions_ = base().solutions();
   stats_.horizon_power = j0;
-  // Its adjoint gradient.
-  adjoint_gradient(k0);
-  // The line search (or the fixed step), unless the no-change shortcut fires.
-  Stopwatch sw;
+  // The no-change shortcut depends on the base's power alone; when it fires nothing uses the
+  // gradient (no line search, no step), so the adjoint is not computed then (issue 17: it was half
+  // of a frozen update). Its warm starts stay those of the last adjoint computed.
   const bool shortcut = config_.dp_norm > 0 && !first_ && std::abs(j0 - prev_base_) <= config_.dp_norm * std::abs(prev_base_);
   prev_base_ = j0;
+  // Its adjoint gradient, unless the shortcut fires.
+  if (!shortcut) adjoint_gradient(k0);
+  // The line search (or the fixed step), unless the no-change shortcut fires.
+  Stopwatch sw;
   Step step;
   step.power = j0;
   if (shortcut) {

@@ -294,6 +294,35 @@ TEST(AmpcRti, AuthorFreezeHoldsTheFirstInputAndDoesNotShift) {
   EXPECT_NE(q3[1].ct_prime, q2[1].ct_prime);
 }
 
+TEST(AmpcRti, AFrozenCallSolvesOnlyTheBasePredictionAndNoAdjoint) {
+  // The no-change shortcut uses no gradient (issue 17): a frozen call is the base prediction's
+  // N_p - 1 solves, no transposed solve; a call with a line search has its adjoint's N_p - 1
+  // transposed solves besides the base's and the trials'.
+  const auto p = test_support::tiny_two_turbine_case();
+  model::WindFarmModel plant(p, {});
+  const auto state = tiny_greedy_state(plant);
+  const auto setup = setup_for(p);
+  constexpr int np = 20;
+  for (const char* rule : {"author", "shift"}) {
+    auto c = ampc({{"horizon_steps", std::to_string(np)}, {"control_horizon_steps", std::to_string(np)},
+                   {"threads", "1"}, {"dp_norm", "1"}, {"freeze_rule", rule}});
+    auto& a = dynamic_cast<control::AmpcRti&>(*c);
+    c->reset(setup);
+    const auto q1 = update_once(*c, plant, state, setup.initial_commands);
+    ASSERT_EQ(a.last_stats().frozen, 0);
+    EXPECT_GT(a.last_stats().krylov_adjoint, 0) << rule;
+    EXPECT_GE(a.last_stats().linear_solves, 2 * (np - 1)) << rule;  // base and adjoint, then the trials
+    const auto q2 = update_once(*c, plant, state, q1);
+    ASSERT_EQ(a.last_stats().frozen, 1) << rule;
+    EXPECT_EQ(a.last_stats().linear_solves, np - 1) << rule;
+    EXPECT_EQ(a.last_stats().krylov_adjoint, 0) << rule;
+    EXPECT_EQ(a.last_stats().adjoint_s, 0.0) << rule;
+    (void)update_once(*c, plant, state, q2);
+    EXPECT_EQ(a.last_stats().frozen, 1) << rule;
+    EXPECT_EQ(a.last_stats().linear_solves, np - 1) << rule;
+  }
+}
+
 TEST(AmpcRti, CtRateLimitHoldsAlongTheHorizonFromTheAppliedInput) {
   const auto p = test_support::tiny_two_turbine_case();
   model::WindFarmModel plant(p, {});
