@@ -106,6 +106,9 @@ std::optional<std::string> first_non_finite(const model::FlowState& s) {
   for (Eigen::Index k = 0; k < s.x.size(); ++k) {
     if (!std::isfinite(s.x[k])) return "x[" + std::to_string(k) + "] = " + number(s.x[k]);
   }
+  for (Eigen::Index k = 0; k < s.x_prev.size(); ++k) {
+    if (!std::isfinite(s.x_prev[k])) return "x_prev[" + std::to_string(k) + "] = " + number(s.x_prev[k]);
+  }
   return std::nullopt;
 }
 
@@ -159,8 +162,11 @@ void save_checkpoint(const std::filesystem::path& path, const model::FlowState& 
                              path.string() + "'");
   }
 
+  // x_prev is stored when the state has one of the length of x (otherwise as absent, length 0).
+  const bool with_prev = state.x_prev.size() == state.x.size() && state.x.size() > 0;
+  const auto n_prev = static_cast<std::size_t>(with_prev ? state.x_prev.size() : 0);
   std::string out;
-  out.reserve(kHeaderBytes + 8 * (3 * cells + static_cast<std::size_t>(state.x.size())) +
+  out.reserve(kHeaderBytes + 8 * (3 * cells + static_cast<std::size_t>(state.x.size())) + 8 + 8 * n_prev +
               kChecksumBytes);
   out.append(kMagic.data(), kMagic.size());
   put_u32(out, kCheckpointFormatVersion);
@@ -175,6 +181,8 @@ void save_checkpoint(const std::filesystem::path& path, const model::FlowState& 
   put_f64s(out, state.v);
   put_f64s(out, state.p);
   put_f64s(out, std::span<const double>(state.x.data(), static_cast<std::size_t>(state.x.size())));
+  put_u64(out, n_prev);
+  if (with_prev) put_f64s(out, std::span<const double>(state.x_prev.data(), n_prev));
   put_u64(out, fnv1a(out));
   write_file_atomically(path, out);
 }
@@ -209,9 +217,9 @@ model::FlowState load_checkpoint(const std::filesystem::path& path, int expected
                  std::to_string(kHeaderBytes + kChecksumBytes));
   }
   const std::uint32_t version = get_u32(in, kVersionOffset);
-  if (version != kCheckpointFormatVersion) {
+  if (version != kCheckpointFormatVersion && version != 1) {
     throw refuse("checkpoint format version " + std::to_string(version) +
-                 " is not supported (this wflab reads version " +
+                 " is not supported (this wflab reads versions 1 and " +
                  std::to_string(kCheckpointFormatVersion) + ")");
   }
   if (in.size() < kHeaderBytes + kChecksumBytes) {
@@ -230,7 +238,24 @@ model::FlowState load_checkpoint(const std::filesystem::path& path, int expected
     throw refuse("corrupt checkpoint: impossible grid " + std::to_string(nx) + "x" +
                  std::to_string(ny) + " with n = " + std::to_string(n) + " in the header");
   }
-  const std::uint64_t expected_size = kHeaderBytes + 8 * (3 * cells + n) + kChecksumBytes;
+  // Version 2: after x the length of x_prev (0 or n), then x_prev.
+  std::uint64_t n_prev = 0;
+  const std::uint64_t x_end = kHeaderBytes + 8 * (3 * cells + n);
+  if (version >= 2) {
+    if (in.size() < x_end + 8 + kChecksumBytes) {
+      throw refuse("truncated checkpoint: a version-2 checkpoint of a " + std::to_string(nx) + "x" +
+                   std::to_string(ny) + " grid with n = " + std::to_string(n) + " has at least " +
+                   std::to_string(x_end + 8 + kChecksumBytes) + " bytes, the file has " +
+                   std::to_string(in.size()) + " bytes");
+    }
+    n_prev = get_u64(in, static_cast<std::size_t>(x_end));
+    if (n_prev != 0 && n_prev != n) {
+      throw refuse("corrupt checkpoint: the previous solution has " + std::to_string(n_prev) +
+                   " values, expected 0 or n = " + std::to_string(n));
+    }
+  }
+  const std::uint64_t expected_size =
+      x_end + (version >= 2 ? 8 + 8 * n_prev : 0) + kChecksumBytes;
   if (in.size() != expected_size) {
     const std::string sizes = "a checkpoint of a " + std::to_string(nx) + "x" +
                               std::to_string(ny) + " grid with n = " + std::to_string(n) +
@@ -281,6 +306,11 @@ model::FlowState load_checkpoint(const std::filesystem::path& path, int expected
   read_doubles(cells_z, s.v.data());
   read_doubles(cells_z, s.p.data());
   read_doubles(n, s.x.data());
+  if (version >= 2) {
+    at += 8;  // the length of x_prev, read above
+    s.x_prev.resize(static_cast<Eigen::Index>(n_prev));
+    read_doubles(static_cast<std::size_t>(n_prev), s.x_prev.data());
+  }
   WFLAB_DEMAND(at == body);
 
   if (auto where = first_non_finite(s)) {

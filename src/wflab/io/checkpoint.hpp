@@ -5,12 +5,18 @@
 /// p *and* the solution vector X* of the last solve (the ghost update overwrites p unknowns, so X
 /// cannot be rebuilt from the fields), plus time and step count.
 ///
-/// Format (version 1), all integers and doubles little-endian, doubles as their IEEE-754 bits:
+/// Since version 2 it also holds x_prev, the solution of the step before (the next step's initial
+/// guess extrapolates from both, model::WindFarmModel::step), so a resumed run stays bit-identical
+/// to an uninterrupted one. Version 1 files still load (x_prev empty: the first step after them
+/// starts from x alone, a converged solve that can differ from the uninterrupted run's in the last
+/// bits).
+///
+/// Format (version 2), all integers and doubles little-endian, doubles as their IEEE-754 bits:
 ///
 /// | offset | size | content |
 /// |---|---|---|
 /// | 0 | 8 | magic "WFLABCKP" |
-/// | 8 | 4 | format version, uint32 (= 1) |
+/// | 8 | 4 | format version, uint32 (= 2; 1 is read too) |
 /// | 12 | 4 | nx, uint32 |
 /// | 16 | 4 | ny, uint32 |
 /// | 20 | 4 | n = length of x, uint32 |
@@ -19,6 +25,8 @@
 /// | 40 | 8 | case fingerprint, uint64 |
 /// | 48 | 8·nx·ny each | u, v, p (field order of model::Grid::field) |
 /// | … | 8·n | x |
+/// | … | 8 | m = length of x_prev, uint64 (0 or n; absent in version 1) |
+/// | … | 8·m | x_prev (absent in version 1) |
 /// | end−8 | 8 | FNV-1a 64 checksum of every byte before it, uint64 |
 #include <cstdint>
 #include <filesystem>
@@ -28,8 +36,8 @@
 
 namespace wflab::io {
 
-/// Version written by save_checkpoint() and the only one load_checkpoint() reads.
-inline constexpr std::uint32_t kCheckpointFormatVersion = 1;
+/// Version written by save_checkpoint(); load_checkpoint() reads it and version 1.
+inline constexpr std::uint32_t kCheckpointFormatVersion = 2;
 
 /// FNV-1a 64-bit hash of `bytes`, the hash that also checksums checkpoint files. Callers use it
 /// to fingerprint a canonical text of the case (physics parameters, grid, turbine layout), so a

@@ -247,6 +247,10 @@ TurbineOutputs WindFarmModel::step(FlowState& state, const TurbineCommands& comm
     u_time_ = state.u;
     v_time_ = state.v;
   }
+  // Initial guess of the first solve when none is given: the linear extrapolation in time
+  // 2 X_k − X_{k−1} from the last two solutions (issue 17: fewer Krylov iterations in a transient;
+  // at a steady state it is X_k itself). The result is a converged solve either way.
+  const bool extrapolate = !initial_guess && !first && state.x_prev.size() == state.x.size();
   const std::vector<double>& ut = max_it > 1 ? u_time_ : state.u;
   const std::vector<double>& vt = max_it > 1 ? v_time_ : state.v;
 
@@ -259,7 +263,12 @@ TurbineOutputs WindFarmModel::step(FlowState& state, const TurbineCommands& comm
     check_system(k, t_next);
     try {
       solver_->factorize(disc_.matrix());
-      solution_ = (initial_guess && it == 1) ? *initial_guess : work.x;  // for iterative backends
+      if (it == 1 && initial_guess)  // for iterative backends
+        solution_ = *initial_guess;
+      else if (it == 1 && extrapolate)
+        solution_ = 2.0 * work.x - state.x_prev;
+      else
+        solution_ = work.x;
       solver_->solve(disc_.rhs(), solution_);
     } catch (const solver::LinearSolverFailure& e) {
       throw NumericalError(k, t_next, "linear solve (" + std::string(solver_->name()) + ")", e.what());
@@ -284,6 +293,7 @@ TurbineOutputs WindFarmModel::step(FlowState& state, const TurbineCommands& comm
 
   work.time_s = t_next;
   work.step = k;
+  work.x_prev = state.x;
   std::swap(state, work);
   return out;
 }

@@ -58,8 +58,10 @@ class WindFarmModel {
   /// @throws ConfigError if commands do not have one entry per turbine.
   /// @throws NumericalError (step, time, where) on a non-finite input/output or a failed solve;
   /// state is then left unchanged.
-  /// @param initial_guess if given, the iterative backend starts from it instead of state.x
-  /// (a prediction warm-started from a nearby trajectory); direct backends ignore it.
+  /// @param initial_guess if given, the iterative backend starts from it (a prediction
+  /// warm-started from a nearby trajectory); otherwise from 2 state.x − state.x_prev when the state
+  /// knows its previous solution (not on the first step), else from state.x. Direct backends
+  /// ignore it. Afterwards state.x_prev is the x the step started from.
   TurbineOutputs step(FlowState& state, const TurbineCommands& commands,
                       const Eigen::VectorXd* initial_guess = nullptr);
 

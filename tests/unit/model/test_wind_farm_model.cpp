@@ -1,6 +1,7 @@
 // WindFarmModel::state_from_vector: the fields of a solution vector, as step() builds them.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstring>
 #include <vector>
 
@@ -74,4 +75,37 @@ TEST(WindFarmModel, ARunawayFlowIsReportedAsADivergenceWithStepAndCell) {
     EXPECT_NE(std::string(e.what()).find("the flow has diverged"), std::string::npos) << e.what();
     EXPECT_NE(e.where().find("u["), std::string::npos) << e.where();
   }
+}
+
+TEST(WindFarmModel, ATransientStepStartsFromTheExtrapolationOfTheLastTwoSolutions) {
+  // Issue 17: without an initial guess the iterative solve starts from 2 X_k − X_{k−1}: fewer
+  // Krylov iterations in a transient than from X_k, and the same converged solution. The
+  // transient: 100 greedy steps from uniform flow, then the front row yawed and derated.
+  const auto p = test_support::paper_params();
+  const auto o = test_support::solver_options(solver::LinearSolverKind::gmres);
+  model::WindFarmModel a(p, o), b(p, o);
+  auto s = a.initial_state();
+  EXPECT_EQ(s.x_prev.size(), 0);
+  const auto greedy = model::TurbineCommands::uniform(9, 2.0, 0.0);
+  for (int k = 0; k < 100; ++k) a.step(s, greedy);
+  auto cmd = greedy;
+  for (int t = 0; t < 3; ++t) {
+    cmd.ct_prime[static_cast<std::size_t>(t)] = 1.2;
+    cmd.yaw[static_cast<std::size_t>(t)] = 0.4;
+  }
+  long with = 0, without = 0;
+  double worst = 0;
+  for (int k = 1; k <= 60; ++k) {
+    auto t = s;
+    t.x_prev.resize(0);  // as a state that does not know its previous solution
+    const Eigen::VectorXd before = s.x;
+    a.step(s, cmd);
+    with += a.last_solve_stats().iterations;
+    b.step(t, cmd);
+    without += b.last_solve_stats().iterations;
+    ASSERT_TRUE(same_bits(s.x_prev, before)) << "step " << k;
+    worst = std::max(worst, (s.x - t.x).lpNorm<Eigen::Infinity>() / t.x.lpNorm<Eigen::Infinity>());
+  }
+  EXPECT_LT(with, without);
+  EXPECT_LT(worst, 1e-10);
 }
