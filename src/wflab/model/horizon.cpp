@@ -62,7 +62,11 @@ double HorizonPredictor::simulate(const FlowState& x0, std::span<const TurbineCo
       total += account(model_.outputs(work_, q[j]));
     } else {
       const Eigen::VectorXd* guess = nullptr;
-      if (guesses && shifted) {
+      if (guesses && shifted && extrapolate_offset_ && j >= 2) {
+        // The offset d_j = X_j − G_j extrapolated one step: G_{j+1} + 2 d_j − d_{j−1}.
+        guess_ = (*guesses)[j] + 2.0 * (work_.x - (*guesses)[j - 1]) - (solutions_[j - 2] - (*guesses)[j - 2]);
+        guess = &guess_;
+      } else if (guesses && shifted) {
         guess_ = (*guesses)[j] + work_.x - (j == 0 ? x0.x : (*guesses)[j - 1]);
         guess = &guess_;
       } else if (guesses) {

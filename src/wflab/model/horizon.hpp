@@ -69,7 +69,10 @@ class HorizonPredictor {
   /// neighbouring prediction) for the initial guesses of the solves; only the iterative backend
   /// uses them, and the result is a converged solve either way. With `shifted` the guess of
   /// X_{j+1} is G_{j+1} + (X_j − G_j) (G_0 = x0): the reference moved by this trajectory's
-  /// current offset from it, which for a nearby input sequence is far closer than G_{j+1}.
+  /// current offset from it, which for a nearby input sequence is far closer than G_{j+1}; from
+  /// j = 2 on the offset d_j = X_j − G_j is extrapolated one step, G_{j+1} + 2 d_j − d_{j−1}
+  /// (issue 17: the offset changes smoothly along the horizon; unless
+  /// set_offset_extrapolation(false)).
   /// solutions() afterwards holds X_1..X_{Np-1} of this simulation.
   /// With stop_at_reversal, the simulation ends at the first state whose rotor flow is reversed
   /// (min_rotor_velocity() <= 0 then; the returned sum and solutions() are partial, for a plan the
@@ -78,6 +81,9 @@ class HorizonPredictor {
   double simulate(const FlowState& x0, std::span<const TurbineCommands> q, bool store,
                   const std::vector<Eigen::VectorXd>* guesses = nullptr, bool shifted = false,
                   bool stop_at_reversal = false);
+  /// Shifted guesses with (true, the default) or without the extrapolation of the offset (for
+  /// comparisons). Only the Krylov work depends on it, not the (converged) result.
+  void set_offset_extrapolation(bool on) noexcept { extrapolate_offset_ = on; }
   /// The smallest rotor-averaged streamwise velocity of any turbine over the states X_0..X_{Np-1}
   /// of the last simulate() [m/s]; <= 0 means the prediction reverses the flow through a rotor.
   [[nodiscard]] double min_rotor_velocity() const noexcept { return min_rotor_u_; }
@@ -128,6 +134,7 @@ class HorizonPredictor {
   Eigen::VectorXd terminal_slope_;   // s (2N)
   TurbineCommands terminal_ref_;     // q_ref
   double relax_first_ = 1.0;         // α of the first step of every prediction
+  bool extrapolate_offset_ = true;   // shifted guesses: G_{j+1} + 2 d_j − d_{j−1} (else + d_j)
   double relax_first_stored_ = 1.0;  // α of the stored trajectory (gradient())
 };
 

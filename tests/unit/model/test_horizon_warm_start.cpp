@@ -71,6 +71,32 @@ TEST(HorizonWarmStart, ShiftedGuessOfANearbySequenceSavesIterationsAndKeepsTheRe
   EXPECT_LT(k3 - k2, k2 - k1);
 }
 
+TEST(HorizonWarmStart, ExtrapolatedOffsetSavesIterationsWhenTheReferenceStartedAStepEarlier) {
+  // AMPC-RTI's frozen call (issue 17): the same inputs, predicted from the plant state one step
+  // later than the reference; the offset between the two trajectories changes smoothly.
+  Fixture f;
+  model::HorizonPredictor h(f.p, gmres());
+  model::WindFarmModel m(f.p, gmres());
+  auto xa = f.x0;  // in a transient: 5 steps after the front turbine was derated and yawed
+  for (int s = 0; s < 5; ++s) m.step(xa, {{1.0, 2.0}, {0.3, 0.0}});
+  h.simulate(xa, f.q, false);
+  const auto ref = h.solutions();
+  auto x1 = xa;
+  m.step(x1, f.q.front());
+  long k[2];
+  double j[2];
+  for (int on = 0; on < 2; ++on) {
+    h.set_offset_extrapolation(on == 1);
+    const long k0 = h.krylov_iterations();
+    j[on] = h.simulate(x1, f.q, false, &ref, true);
+    k[on] = h.krylov_iterations() - k0;
+  }
+  std::printf("Krylov iterations for %zu steps: shifted reference %ld, with the offset extrapolated %ld\n",
+              f.q.size(), k[0], k[1]);
+  EXPECT_LT(k[1], k[0]);
+  EXPECT_NEAR(j[1], j[0], 1e-11 * std::abs(j[0]));
+}
+
 TEST(HorizonAdjoint, HelperThreadGivesTheSameGradientBitForBit) {
   // The ψ-independent terms assembled a few steps ahead on a second predictor's thread must give
   // exactly the sweep of one thread (the horizon is longer than the ring of slots).
