@@ -109,6 +109,9 @@ std::optional<std::string> first_non_finite(const model::FlowState& s) {
   for (Eigen::Index k = 0; k < s.x_prev.size(); ++k) {
     if (!std::isfinite(s.x_prev[k])) return "x_prev[" + std::to_string(k) + "] = " + number(s.x_prev[k]);
   }
+  for (Eigen::Index k = 0; k < s.x_prev2.size(); ++k) {
+    if (!std::isfinite(s.x_prev2[k])) return "x_prev2[" + std::to_string(k) + "] = " + number(s.x_prev2[k]);
+  }
   return std::nullopt;
 }
 
@@ -162,12 +165,12 @@ void save_checkpoint(const std::filesystem::path& path, const model::FlowState& 
                              path.string() + "'");
   }
 
-  // x_prev is stored when the state has one of the length of x (otherwise as absent, length 0).
-  const bool with_prev = state.x_prev.size() == state.x.size() && state.x.size() > 0;
-  const auto n_prev = static_cast<std::size_t>(with_prev ? state.x_prev.size() : 0);
+  // The earlier solutions the state knows, of the length of x: none, x_prev, or x_prev and x_prev2.
+  const Eigen::Index len = state.x.size();
+  const std::size_t earlier = len == 0 || state.x_prev.size() != len ? 0 : state.x_prev2.size() == len ? 2 : 1;
+  const auto n = static_cast<std::size_t>(len);
   std::string out;
-  out.reserve(kHeaderBytes + 8 * (3 * cells + static_cast<std::size_t>(state.x.size())) + 8 + 8 * n_prev +
-              kChecksumBytes);
+  out.reserve(kHeaderBytes + 8 * (3 * cells + n) + 8 + 8 * earlier * n + kChecksumBytes);
   out.append(kMagic.data(), kMagic.size());
   put_u32(out, kCheckpointFormatVersion);
   put_u32(out, static_cast<std::uint32_t>(state.nx));
@@ -181,8 +184,9 @@ void save_checkpoint(const std::filesystem::path& path, const model::FlowState& 
   put_f64s(out, state.v);
   put_f64s(out, state.p);
   put_f64s(out, std::span<const double>(state.x.data(), static_cast<std::size_t>(state.x.size())));
-  put_u64(out, n_prev);
-  if (with_prev) put_f64s(out, std::span<const double>(state.x_prev.data(), n_prev));
+  put_u64(out, earlier);
+  if (earlier >= 1) put_f64s(out, std::span<const double>(state.x_prev.data(), n));
+  if (earlier >= 2) put_f64s(out, std::span<const double>(state.x_prev2.data(), n));
   put_u64(out, fnv1a(out));
   write_file_atomically(path, out);
 }
@@ -238,8 +242,8 @@ model::FlowState load_checkpoint(const std::filesystem::path& path, int expected
     throw refuse("corrupt checkpoint: impossible grid " + std::to_string(nx) + "x" +
                  std::to_string(ny) + " with n = " + std::to_string(n) + " in the header");
   }
-  // Version 2: after x the length of x_prev (0 or n), then x_prev.
-  std::uint64_t n_prev = 0;
+  // Version 2: after x the number of earlier solutions (0, 1 or 2), then x_prev and x_prev2.
+  std::uint64_t earlier = 0;
   const std::uint64_t x_end = kHeaderBytes + 8 * (3 * cells + n);
   if (version >= 2) {
     if (in.size() < x_end + 8 + kChecksumBytes) {
@@ -248,14 +252,14 @@ model::FlowState load_checkpoint(const std::filesystem::path& path, int expected
                    std::to_string(x_end + 8 + kChecksumBytes) + " bytes, the file has " +
                    std::to_string(in.size()) + " bytes");
     }
-    n_prev = get_u64(in, static_cast<std::size_t>(x_end));
-    if (n_prev != 0 && n_prev != n) {
-      throw refuse("corrupt checkpoint: the previous solution has " + std::to_string(n_prev) +
-                   " values, expected 0 or n = " + std::to_string(n));
+    earlier = get_u64(in, static_cast<std::size_t>(x_end));
+    if (earlier > 2) {
+      throw refuse("corrupt checkpoint: it announces " + std::to_string(earlier) +
+                   " earlier solutions, at most 2 are stored");
     }
   }
   const std::uint64_t expected_size =
-      x_end + (version >= 2 ? 8 + 8 * n_prev : 0) + kChecksumBytes;
+      x_end + (version >= 2 ? 8 + 8 * earlier * n : 0) + kChecksumBytes;
   if (in.size() != expected_size) {
     const std::string sizes = "a checkpoint of a " + std::to_string(nx) + "x" +
                               std::to_string(ny) + " grid with n = " + std::to_string(n) +
@@ -307,9 +311,15 @@ model::FlowState load_checkpoint(const std::filesystem::path& path, int expected
   read_doubles(cells_z, s.p.data());
   read_doubles(n, s.x.data());
   if (version >= 2) {
-    at += 8;  // the length of x_prev, read above
-    s.x_prev.resize(static_cast<Eigen::Index>(n_prev));
-    read_doubles(static_cast<std::size_t>(n_prev), s.x_prev.data());
+    at += 8;  // the number of earlier solutions, read above
+    if (earlier >= 1) {
+      s.x_prev.resize(static_cast<Eigen::Index>(n));
+      read_doubles(n, s.x_prev.data());
+    }
+    if (earlier >= 2) {
+      s.x_prev2.resize(static_cast<Eigen::Index>(n));
+      read_doubles(n, s.x_prev2.data());
+    }
   }
   WFLAB_DEMAND(at == body);
 

@@ -5,10 +5,11 @@
 /// p *and* the solution vector X* of the last solve (the ghost update overwrites p unknowns, so X
 /// cannot be rebuilt from the fields), plus time and step count.
 ///
-/// Since version 2 it also holds x_prev, the solution of the step before (the next step's initial
-/// guess extrapolates from both, model::WindFarmModel::step), so a resumed run stays bit-identical
-/// to an uninterrupted one. Version 1 files still load (x_prev empty: the first step after them
-/// starts from x alone, a converged solve that can differ from the uninterrupted run's in the last
+/// Since version 2 it also holds the solutions of the two steps before, x_prev and x_prev2, as far
+/// as the state knows them (the next step's initial guess extrapolates from them,
+/// model::WindFarmModel::step), so a resumed run stays bit-identical to an uninterrupted one.
+/// Version 1 files still load (no earlier solutions: the first steps after them start from a
+/// lower-order guess, converged solves that can differ from the uninterrupted run's in the last
 /// bits).
 ///
 /// Format (version 2), all integers and doubles little-endian, doubles as their IEEE-754 bits:
@@ -25,8 +26,8 @@
 /// | 40 | 8 | case fingerprint, uint64 |
 /// | 48 | 8·nx·ny each | u, v, p (field order of model::Grid::field) |
 /// | … | 8·n | x |
-/// | … | 8 | m = length of x_prev, uint64 (0 or n; absent in version 1) |
-/// | … | 8·m | x_prev (absent in version 1) |
+/// | … | 8 | m = number of earlier solutions, uint64 (0, 1 or 2; absent in version 1) |
+/// | … | 8·n·m | x_prev if m >= 1, then x_prev2 if m = 2 (absent in version 1) |
 /// | end−8 | 8 | FNV-1a 64 checksum of every byte before it, uint64 |
 #include <cstdint>
 #include <filesystem>

@@ -17,10 +17,11 @@ struct FlowState {
   std::vector<double> v;  ///< [m/s]
   std::vector<double> p;  ///< [Pa]
   Eigen::VectorXd x;      ///< (u*, v*, p*) of the last solve (initial: the fields' interior values)
-  /// x of the state one step earlier (set by WindFarmModel::step; empty when unknown: the initial
-  /// state, a state built from a vector, a version-1 checkpoint). Only an initial guess: the next
-  /// step's iterative solve starts from the extrapolation 2x − x_prev (issue 17).
+  /// x of the state one and two steps earlier (set by WindFarmModel::step; empty when unknown: the
+  /// initial state, a state built from a vector, a version-1 checkpoint). Only initial guesses:
+  /// the next step's iterative solve starts from their extrapolation in time (issue 17).
   Eigen::VectorXd x_prev;
+  Eigen::VectorXd x_prev2;
   double time_s = 0.0;    ///< simulated time of the fields [s]
   long step = 0;          ///< number of steps done since the uniform start (spec §5.1 numbering)
 };

@@ -247,10 +247,12 @@ TurbineOutputs WindFarmModel::step(FlowState& state, const TurbineCommands& comm
     u_time_ = state.u;
     v_time_ = state.v;
   }
-  // Initial guess of the first solve when none is given: the linear extrapolation in time
-  // 2 X_k − X_{k−1} from the last two solutions (issue 17: fewer Krylov iterations in a transient;
+  // Initial guess of the first solve when none is given: the extrapolation in time from the last
+  // solutions, quadratic 3 X_k − 3 X_{k−1} + X_{k−2} when the state knows both earlier ones,
+  // linear 2 X_k − X_{k−1} when it knows one (issue 17: fewer Krylov iterations in a transient;
   // at a steady state it is X_k itself). The result is a converged solve either way.
-  const bool extrapolate = !initial_guess && !first && state.x_prev.size() == state.x.size();
+  const Eigen::Index n = state.x.size();
+  const int known = first || initial_guess || state.x_prev.size() != n ? 0 : state.x_prev2.size() == n ? 2 : 1;
   const std::vector<double>& ut = max_it > 1 ? u_time_ : state.u;
   const std::vector<double>& vt = max_it > 1 ? v_time_ : state.v;
 
@@ -265,7 +267,9 @@ TurbineOutputs WindFarmModel::step(FlowState& state, const TurbineCommands& comm
       solver_->factorize(disc_.matrix());
       if (it == 1 && initial_guess)  // for iterative backends
         solution_ = *initial_guess;
-      else if (it == 1 && extrapolate)
+      else if (it == 1 && known == 2)
+        solution_ = 3.0 * (work.x - state.x_prev) + state.x_prev2;
+      else if (it == 1 && known == 1)
         solution_ = 2.0 * work.x - state.x_prev;
       else
         solution_ = work.x;
@@ -293,6 +297,7 @@ TurbineOutputs WindFarmModel::step(FlowState& state, const TurbineCommands& comm
 
   work.time_s = t_next;
   work.step = k;
+  work.x_prev2 = state.x_prev;
   work.x_prev = state.x;
   std::swap(state, work);
   return out;

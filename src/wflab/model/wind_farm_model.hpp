@@ -59,9 +59,10 @@ class WindFarmModel {
   /// @throws NumericalError (step, time, where) on a non-finite input/output or a failed solve;
   /// state is then left unchanged.
   /// @param initial_guess if given, the iterative backend starts from it (a prediction
-  /// warm-started from a nearby trajectory); otherwise from 2 state.x − state.x_prev when the state
-  /// knows its previous solution (not on the first step), else from state.x. Direct backends
-  /// ignore it. Afterwards state.x_prev is the x the step started from.
+  /// warm-started from a nearby trajectory); otherwise, not on the first step, from
+  /// 3 (state.x − state.x_prev) + state.x_prev2 when the state knows both earlier solutions, from
+  /// 2 state.x − state.x_prev when it knows one, else from state.x. Direct backends ignore it.
+  /// Afterwards state.x_prev is the x the step started from, state.x_prev2 its x_prev.
   TurbineOutputs step(FlowState& state, const TurbineCommands& commands,
                       const Eigen::VectorXd* initial_guess = nullptr);
 

@@ -138,25 +138,37 @@ TEST_F(Checkpoint, RoundTripIsBitIdentical) {
   EXPECT_TRUE(std::signbit(r.v[3]));
 }
 
-TEST_F(Checkpoint, RoundTripKeepsThePreviousSolutionBitIdentically) {
+TEST_F(Checkpoint, RoundTripKeepsTheEarlierSolutionsBitIdentically) {
   FlowState s = make_state();
   s.x_prev = s.x * -0.3;
   s.x_prev[1] = -0.0;
+  s.x_prev2 = s.x * 0.7;
   save_checkpoint(file_, s, kFingerprint);
-  const FlowState r = load_checkpoint(file_, kNx, kNy, case_n(), kFingerprint);
-  ASSERT_EQ(r.x_prev.size(), s.x_prev.size());
-  EXPECT_EQ(std::memcmp(r.x_prev.data(), s.x_prev.data(), static_cast<std::size_t>(s.x_prev.size()) * 8), 0);
+  FlowState r = load_checkpoint(file_, kNx, kNy, case_n(), kFingerprint);
+  const auto bytes = static_cast<std::size_t>(s.x.size()) * 8;
+  ASSERT_EQ(r.x_prev.size(), s.x.size());
+  ASSERT_EQ(r.x_prev2.size(), s.x.size());
+  EXPECT_EQ(std::memcmp(r.x_prev.data(), s.x_prev.data(), bytes), 0);
+  EXPECT_EQ(std::memcmp(r.x_prev2.data(), s.x_prev2.data(), bytes), 0);
   EXPECT_TRUE(std::signbit(r.x_prev[1]));
-  EXPECT_EQ(std::memcmp(r.x.data(), s.x.data(), static_cast<std::size_t>(s.x.size()) * 8), 0);
-  // Without one it loads without one.
+  EXPECT_EQ(std::memcmp(r.x.data(), s.x.data(), bytes), 0);
+  // With one earlier solution it loads with one, without any without any.
+  s.x_prev2.resize(0);
+  save_checkpoint(file_, s, kFingerprint);
+  r = load_checkpoint(file_, kNx, kNy, case_n(), kFingerprint);
+  EXPECT_EQ(std::memcmp(r.x_prev.data(), s.x_prev.data(), bytes), 0);
+  EXPECT_EQ(r.x_prev2.size(), 0);
   save_checkpoint(file_, make_state(), kFingerprint);
-  EXPECT_EQ(load_checkpoint(file_, kNx, kNy, case_n(), kFingerprint).x_prev.size(), 0);
+  r = load_checkpoint(file_, kNx, kNy, case_n(), kFingerprint);
+  EXPECT_EQ(r.x_prev.size(), 0);
+  EXPECT_EQ(r.x_prev2.size(), 0);
 }
 
 TEST_F(Checkpoint, Version1FileStillLoadsWithoutAPreviousSolution) {
   // A version-1 file as 409da61 wrote it: version 1, no length of x_prev, no x_prev.
   FlowState s = make_state();
   s.x_prev = s.x;
+  s.x_prev2 = s.x;
   save_checkpoint(file_, s, kFingerprint);
   std::string bytes = read_bytes(file_);
   const std::size_t x_end = kHeaderBytes + 8 * (3 * kNx * kNy + static_cast<std::size_t>(case_n()));
@@ -167,38 +179,40 @@ TEST_F(Checkpoint, Version1FileStillLoadsWithoutAPreviousSolution) {
   write_bytes(file_, bytes + sum);
   const FlowState r = load_checkpoint(file_, kNx, kNy, case_n(), kFingerprint);
   EXPECT_EQ(r.x_prev.size(), 0);
+  EXPECT_EQ(r.x_prev2.size(), 0);
   EXPECT_TRUE(same_bits(r.u, s.u));
   EXPECT_TRUE(same_bits(r.p, s.p));
   EXPECT_EQ(std::memcmp(r.x.data(), s.x.data(), static_cast<std::size_t>(s.x.size()) * 8), 0);
   EXPECT_EQ(r.step, s.step);
 }
 
-TEST_F(Checkpoint, PreviousSolutionOfAnotherLengthIsRefusedAsCorrupt) {
+TEST_F(Checkpoint, MoreThanTwoEarlierSolutionsAreRefusedAsCorrupt) {
   FlowState s = make_state();
   s.x_prev = s.x;
   save_checkpoint(file_, s, kFingerprint);
   std::string bytes = read_bytes(file_);
   const std::size_t x_end = kHeaderBytes + 8 * (3 * kNx * kNy + static_cast<std::size_t>(case_n()));
-  put_u64_le(bytes, x_end, static_cast<std::uint64_t>(case_n() - 1));
+  put_u64_le(bytes, x_end, 3);
   const std::size_t body = bytes.size() - 8;
   put_u64_le(bytes, body, fingerprint_bytes(std::string_view(bytes).substr(0, body)));
   write_bytes(file_, bytes);
-  expect_refused({"corrupt", "previous solution has " + std::to_string(case_n() - 1) + " values"});
+  expect_refused({"corrupt", "announces 3 earlier solutions"});
 }
 
 TEST_F(Checkpoint, FileHasTheDocumentedLayoutAndNoTemporaryFile) {
   FlowState s = make_state();
   s.x_prev = s.x;
+  s.x_prev2 = s.x;
   save_checkpoint(file_, s, kFingerprint);
   const std::string bytes = read_bytes(file_);
   const std::size_t cells = kNx * kNy;
   const auto n = static_cast<std::size_t>(case_n());
-  EXPECT_EQ(bytes.size(), kHeaderBytes + 8 * (3 * cells + n) + 8 + 8 * n + 8);
+  EXPECT_EQ(bytes.size(), kHeaderBytes + 8 * (3 * cells + n) + 8 + 2 * 8 * n + 8);
   EXPECT_EQ(bytes.substr(0, 8), "WFLABCKP");
   EXPECT_EQ(bytes.substr(8, 4), std::string("\x02\x00\x00\x00", 4));  // version 2, little-endian
   std::string len(8, '\0');
-  put_u64_le(len, 0, n);
-  EXPECT_EQ(bytes.substr(kHeaderBytes + 8 * (3 * cells + n), 8), len);  // the length of x_prev
+  put_u64_le(len, 0, 2);
+  EXPECT_EQ(bytes.substr(kHeaderBytes + 8 * (3 * cells + n), 8), len);  // two earlier solutions
   EXPECT_EQ(bytes.substr(12, 4), std::string("\x08\x00\x00\x00", 4));
   EXPECT_EQ(bytes.substr(40, 8), std::string("\xef\xcd\xab\x89\x67\x45\x23\x01", 8));
   std::size_t entries = 0;

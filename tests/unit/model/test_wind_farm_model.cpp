@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <cstring>
 #include <vector>
 
@@ -77,35 +78,47 @@ TEST(WindFarmModel, ARunawayFlowIsReportedAsADivergenceWithStepAndCell) {
   }
 }
 
-TEST(WindFarmModel, ATransientStepStartsFromTheExtrapolationOfTheLastTwoSolutions) {
-  // Issue 17: without an initial guess the iterative solve starts from 2 X_k − X_{k−1}: fewer
-  // Krylov iterations in a transient than from X_k, and the same converged solution. The
-  // transient: 100 greedy steps from uniform flow, then the front row yawed and derated.
+TEST(WindFarmModel, ATransientStepStartsFromTheExtrapolationOfTheLastSolutions) {
+  // Issue 17: without an initial guess the iterative solve starts from 3 X_k − 3 X_{k−1} + X_{k−2}
+  // (2 X_k − X_{k−1} while only one earlier solution is known): fewer Krylov iterations in a
+  // transient than the linear extrapolation, and that fewer than from X_k; the same converged
+  // solution. The transients: the first 100 steps from uniform flow, then 60 steps after the
+  // front row was yawed and derated.
   const auto p = test_support::paper_params();
   const auto o = test_support::solver_options(solver::LinearSolverKind::gmres);
-  model::WindFarmModel a(p, o), b(p, o);
+  model::WindFarmModel a(p, o), b(p, o), c(p, o);
   auto s = a.initial_state();
   EXPECT_EQ(s.x_prev.size(), 0);
+  EXPECT_EQ(s.x_prev2.size(), 0);
   const auto greedy = model::TurbineCommands::uniform(9, 2.0, 0.0);
-  for (int k = 0; k < 100; ++k) a.step(s, greedy);
-  auto cmd = greedy;
+  auto yawed = greedy;
   for (int t = 0; t < 3; ++t) {
-    cmd.ct_prime[static_cast<std::size_t>(t)] = 1.2;
-    cmd.yaw[static_cast<std::size_t>(t)] = 0.4;
+    yawed.ct_prime[static_cast<std::size_t>(t)] = 1.2;
+    yawed.yaw[static_cast<std::size_t>(t)] = 0.4;
   }
-  long with = 0, without = 0;
+  a.step(s, greedy);
+  long quadratic = 0, linear = 0, none = 0;
   double worst = 0;
-  for (int k = 1; k <= 60; ++k) {
-    auto t = s;
-    t.x_prev.resize(0);  // as a state that does not know its previous solution
-    const Eigen::VectorXd before = s.x;
+  for (int k = 1; k <= 160; ++k) {
+    const auto& cmd = k <= 100 ? greedy : yawed;
+    auto l = s;
+    l.x_prev2.resize(0);  // as a state that knows one earlier solution
+    auto z = l;
+    z.x_prev.resize(0);  // and none
+    const Eigen::VectorXd before = s.x, before_prev = s.x_prev;
     a.step(s, cmd);
-    with += a.last_solve_stats().iterations;
-    b.step(t, cmd);
-    without += b.last_solve_stats().iterations;
+    quadratic += a.last_solve_stats().iterations;
+    b.step(l, cmd);
+    linear += b.last_solve_stats().iterations;
+    c.step(z, cmd);
+    none += c.last_solve_stats().iterations;
     ASSERT_TRUE(same_bits(s.x_prev, before)) << "step " << k;
-    worst = std::max(worst, (s.x - t.x).lpNorm<Eigen::Infinity>() / t.x.lpNorm<Eigen::Infinity>());
+    ASSERT_TRUE(same_bits(s.x_prev2, before_prev)) << "step " << k;
+    for (const auto* t : {&l, &z})
+      worst = std::max(worst, (s.x - t->x).lpNorm<Eigen::Infinity>() / t->x.lpNorm<Eigen::Infinity>());
   }
-  EXPECT_LT(with, without);
+  std::printf("Krylov iterations over 160 steps: quadratic %ld, linear %ld, from X_k %ld\n", quadratic, linear, none);
+  EXPECT_LT(quadratic, linear);
+  EXPECT_LT(linear, none);
   EXPECT_LT(worst, 1e-10);
 }
