@@ -106,6 +106,12 @@ std::optional<std::string> first_non_finite(const model::FlowState& s) {
   for (Eigen::Index k = 0; k < s.x.size(); ++k) {
     if (!std::isfinite(s.x[k])) return "x[" + std::to_string(k) + "] = " + number(s.x[k]);
   }
+  for (Eigen::Index k = 0; k < s.x_prev.size(); ++k) {
+    if (!std::isfinite(s.x_prev[k])) return "x_prev[" + std::to_string(k) + "] = " + number(s.x_prev[k]);
+  }
+  for (Eigen::Index k = 0; k < s.x_prev2.size(); ++k) {
+    if (!std::isfinite(s.x_prev2[k])) return "x_prev2[" + std::to_string(k) + "] = " + number(s.x_prev2[k]);
+  }
   return std::nullopt;
 }
 
@@ -159,9 +165,12 @@ void save_checkpoint(const std::filesystem::path& path, const model::FlowState& 
                              path.string() + "'");
   }
 
+  // The earlier solutions the state knows, of the length of x: none, x_prev, or x_prev and x_prev2.
+  const Eigen::Index len = state.x.size();
+  const std::size_t earlier = len == 0 || state.x_prev.size() != len ? 0 : state.x_prev2.size() == len ? 2 : 1;
+  const auto n = static_cast<std::size_t>(len);
   std::string out;
-  out.reserve(kHeaderBytes + 8 * (3 * cells + static_cast<std::size_t>(state.x.size())) +
-              kChecksumBytes);
+  out.reserve(kHeaderBytes + 8 * (3 * cells + n) + 8 + 8 * earlier * n + kChecksumBytes);
   out.append(kMagic.data(), kMagic.size());
   put_u32(out, kCheckpointFormatVersion);
   put_u32(out, static_cast<std::uint32_t>(state.nx));
@@ -175,6 +184,9 @@ void save_checkpoint(const std::filesystem::path& path, const model::FlowState& 
   put_f64s(out, state.v);
   put_f64s(out, state.p);
   put_f64s(out, std::span<const double>(state.x.data(), static_cast<std::size_t>(state.x.size())));
+  put_u64(out, earlier);
+  if (earlier >= 1) put_f64s(out, std::span<const double>(state.x_prev.data(), n));
+  if (earlier >= 2) put_f64s(out, std::span<const double>(state.x_prev2.data(), n));
   put_u64(out, fnv1a(out));
   write_file_atomically(path, out);
 }
@@ -209,9 +221,9 @@ model::FlowState load_checkpoint(const std::filesystem::path& path, int expected
                  std::to_string(kHeaderBytes + kChecksumBytes));
   }
   const std::uint32_t version = get_u32(in, kVersionOffset);
-  if (version != kCheckpointFormatVersion) {
+  if (version != kCheckpointFormatVersion && version != 1) {
     throw refuse("checkpoint format version " + std::to_string(version) +
-                 " is not supported (this wflab reads version " +
+                 " is not supported (this wflab reads versions 1 and " +
                  std::to_string(kCheckpointFormatVersion) + ")");
   }
   if (in.size() < kHeaderBytes + kChecksumBytes) {
@@ -230,7 +242,24 @@ model::FlowState load_checkpoint(const std::filesystem::path& path, int expected
     throw refuse("corrupt checkpoint: impossible grid " + std::to_string(nx) + "x" +
                  std::to_string(ny) + " with n = " + std::to_string(n) + " in the header");
   }
-  const std::uint64_t expected_size = kHeaderBytes + 8 * (3 * cells + n) + kChecksumBytes;
+  // Version 2: after x the number of earlier solutions (0, 1 or 2), then x_prev and x_prev2.
+  std::uint64_t earlier = 0;
+  const std::uint64_t x_end = kHeaderBytes + 8 * (3 * cells + n);
+  if (version >= 2) {
+    if (in.size() < x_end + 8 + kChecksumBytes) {
+      throw refuse("truncated checkpoint: a version-2 checkpoint of a " + std::to_string(nx) + "x" +
+                   std::to_string(ny) + " grid with n = " + std::to_string(n) + " has at least " +
+                   std::to_string(x_end + 8 + kChecksumBytes) + " bytes, the file has " +
+                   std::to_string(in.size()) + " bytes");
+    }
+    earlier = get_u64(in, static_cast<std::size_t>(x_end));
+    if (earlier > 2) {
+      throw refuse("corrupt checkpoint: it announces " + std::to_string(earlier) +
+                   " earlier solutions, at most 2 are stored");
+    }
+  }
+  const std::uint64_t expected_size =
+      x_end + (version >= 2 ? 8 + 8 * earlier * n : 0) + kChecksumBytes;
   if (in.size() != expected_size) {
     const std::string sizes = "a checkpoint of a " + std::to_string(nx) + "x" +
                               std::to_string(ny) + " grid with n = " + std::to_string(n) +
@@ -281,6 +310,17 @@ model::FlowState load_checkpoint(const std::filesystem::path& path, int expected
   read_doubles(cells_z, s.v.data());
   read_doubles(cells_z, s.p.data());
   read_doubles(n, s.x.data());
+  if (version >= 2) {
+    at += 8;  // the number of earlier solutions, read above
+    if (earlier >= 1) {
+      s.x_prev.resize(static_cast<Eigen::Index>(n));
+      read_doubles(n, s.x_prev.data());
+    }
+    if (earlier >= 2) {
+      s.x_prev2.resize(static_cast<Eigen::Index>(n));
+      read_doubles(n, s.x_prev2.data());
+    }
+  }
   WFLAB_DEMAND(at == body);
 
   if (auto where = first_non_finite(s)) {
