@@ -97,72 +97,70 @@ bool Ilu0::factor(const SparseMatrix& a) {
   return true;
 }
 
+namespace {
 // The sweeps are chains of dependent multiply-adds (each row waits for the rows before it). With
-// two uncoupled blocks, one row of each is processed per loop step: two independent chains, which
-// the core overlaps (latency, not bandwidth, bounds these loops).
+// two uncoupled blocks, rows [0, s) and [s, n), one row of each is processed per loop step: two
+// independent chains, which the core overlaps (latency, not bandwidth, bounds these loops). Each
+// block still sees its rows in order, so its result is that of the block alone, bit for bit.
+template <typename Row>
+void rows_ascending(int s, int n, Row&& row) {
+  const int m = std::min(s, n - s);
+  for (int i = 0; i < m; ++i) {
+    row(i);
+    row(s + i);
+  }
+  for (int r = m; r < s; ++r) row(r);
+  for (int r = s + m; r < n; ++r) row(r);
+}
+
+template <typename Row>
+void rows_descending(int s, int n, Row&& row) {
+  const int m = std::min(s, n - s);
+  for (int r = n - 1; r >= s + m; --r) row(r);
+  for (int r = s - 1; r >= m; --r) row(r);
+  for (int i = m - 1; i >= 0; --i) {
+    row(s + i);
+    row(i);
+  }
+}
+}  // namespace
+
 void Ilu0::solve(const double* b, double* x) const {
   const int* o = outer_.data();
   const int* in = inner_.data();
   const int* dg = diag_.data();
   const double* v = lu_.data();
   const double* inv = inv_diag_.data();
-  const auto lower = [&](int r) {  // L y = b (unit diagonal), row r
+  rows_ascending(split_, n_, [&](int r) {  // L y = b (unit diagonal)
     double acc = b[r];
     for (int k = o[r]; k < dg[r]; ++k) acc -= v[k] * x[in[k]];
     x[r] = acc;
-  };
-  const auto upper = [&](int r) {  // U x = y, row r
+  });
+  rows_descending(split_, n_, [&](int r) {  // U x = y
     double acc = x[r];
     for (int k = dg[r] + 1; k < o[r + 1]; ++k) acc -= v[k] * x[in[k]];
     x[r] = acc * inv[r];
-  };
-  const int s = split_, m = std::min(s, n_ - s);  // rows [0, s) and [s, n) pair up for m steps
-  for (int i = 0; i < m; ++i) {
-    lower(i);
-    lower(s + i);
-  }
-  for (int r = m; r < s; ++r) lower(r);
-  for (int r = s + m; r < n_; ++r) lower(r);
-  for (int r = n_ - 1; r >= s + m; --r) upper(r);
-  for (int r = s - 1; r >= m; --r) upper(r);
-  for (int i = m - 1; i >= 0; --i) {
-    upper(s + i);
-    upper(i);
-  }
+  });
 }
 
 void Ilu0::solve_transposed(const double* b, double* x) const {
   // (L U)ᵀ = Uᵀ Lᵀ: Uᵀ y = b, then Lᵀ x = y. A row of U (of L) is a column of Uᵀ (of Lᵀ), so each
-  // unknown, once known, is scattered into the ones after it (before it). The two uncoupled
-  // blocks are interleaved as in solve().
+  // unknown, once known, is scattered into the ones after it (before it).
   const int* o = outer_.data();
   const int* in = inner_.data();
   const int* dg = diag_.data();
   const double* v = lu_.data();
   const double* inv = inv_diag_.data();
   if (x != b) std::copy(b, b + n_, x);
-  const auto upper_t = [&](int r) {
+  rows_ascending(split_, n_, [&](int r) {
     const double yr = x[r] * inv[r];
     x[r] = yr;
     for (int k = dg[r] + 1; k < o[r + 1]; ++k) x[in[k]] -= v[k] * yr;
-  };
-  const auto lower_t = [&](int r) {
+  });
+  rows_descending(split_, n_, [&](int r) {
     const double xr = x[r];
     for (int k = o[r]; k < dg[r]; ++k) x[in[k]] -= v[k] * xr;
-  };
-  const int s = split_, m = std::min(s, n_ - s);
-  for (int i = 0; i < m; ++i) {
-    upper_t(i);
-    upper_t(s + i);
-  }
-  for (int r = m; r < s; ++r) upper_t(r);
-  for (int r = s + m; r < n_; ++r) upper_t(r);
-  for (int r = n_ - 1; r >= s + m; --r) lower_t(r);
-  for (int r = s - 1; r >= m; --r) lower_t(r);
-  for (int i = m - 1; i >= 0; --i) {
-    lower_t(s + i);
-    lower_t(i);
-  }
+  });
 }
 
 void Ilu0::multiply(const double* x, double* y) const {
