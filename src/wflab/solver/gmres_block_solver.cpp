@@ -175,7 +175,7 @@ void GmresBlockSolver::schur_solve(const Eigen::VectorXd& b, Eigen::VectorXd& x)
     chol_.solve(b.data(), x.data());
     return;
   }
-  // Two V-cycles, x1 = M⁻¹ b, x = x1 + M⁻¹ (b − S x1): the error factor squared (0.3 → 0.1 per
+  // Two V-cycles, x1 = M⁻¹ b, x = x1 + M⁻¹ (b − S x1): the error factor squared (0.36 → 0.13 per
   // solve on S_ref). One cycle needed 12–20 GMRES iterations per step, two 8–12, against 3–8
   // with the exact factor (docs/performance.md).
   amg_.vcycle(b.data(), schur_work_.data());
