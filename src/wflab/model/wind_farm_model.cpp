@@ -297,8 +297,10 @@ TurbineOutputs WindFarmModel::step(FlowState& state, const TurbineCommands& comm
 
   work.time_s = t_next;
   work.step = k;
-  work.x_prev2 = state.x_prev;
-  work.x_prev = state.x;
+  // The new state's earlier solutions are the old state's x_prev and x; `state` becomes the
+  // scratch copy below, so its buffers are taken over (swapped), not copied.
+  work.x_prev2.swap(state.x_prev);
+  work.x_prev.swap(state.x);
   std::swap(state, work);
   return out;
 }
