@@ -5,6 +5,7 @@
 #include <exception>
 
 #include "commands.hpp"
+#include "number_flags.hpp"
 #include "wflab/core/build_info.hpp"
 #include "wflab/core/error.hpp"
 
@@ -27,7 +28,7 @@ int main(int argc, char** argv) {
   cli::RunOptions run;
   auto* run_cmd = app.add_subcommand("run", "Simulate a case with constant or scheduled turbine inputs");
   run_cmd->add_option("--case", run.case_file, "Case file (YAML)")->required();
-  run_cmd->add_option("--duration", run.duration_s, "Simulated time [s]")->required();
+  run_cmd->add_option("--duration", run.duration_s, "Simulated time [s]")->required()->check(cli::finite_number());
   run_cmd->add_option("--out", run.out_dir, "Output folder (created if missing)")->required();
   run_cmd->add_option("--ct", run.ct, "C'_T of every turbine, or a comma list (one per turbine); default 2");
   run_cmd->add_option("--yaw", run.yaw_deg, "Yaw [deg] of every turbine, or a comma list; default 0");
@@ -49,12 +50,12 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--estimator", run.estimator, "Flow estimator for model-based controllers (perfect)");
   run_cmd->add_option("--snapshot-every", run.snapshot_every,
                       "Write the u, v field, time and turbine commands every N steps (and at the first and last "
-                      "step) to OUT/snapshots/ (0 = none)");
+                      "step) to OUT/snapshots/ (0 = none)")->check(cli::whole_number());
   run_cmd->add_flag("--quiet", run.quiet, "No progress or summary line on stderr");
   // Fault injection for the tests (docs/testing.md), not shown by --help.
   run_cmd->add_option("--debug-internal-error-at-step", run.debug_internal_error_at_step,
                       "Throw an internal error from the run loop after step K")
-      ->group("");
+      ->group("")->check(cli::whole_number());
 
   cli::BenchOptions bench;
   auto* bench_cmd = app.add_subcommand("bench", "The paper's benchmark: greedy spin-up, then every controller run "
@@ -65,9 +66,9 @@ int main(int argc, char** argv) {
                         "Comma list of runs: greedy, sfo, sfo_step_yaw_3, sfo_wfsim_linear, esc, esc_gain_yaw_x10, ampc_rti (the default set, "
                         "then the steady optimum: optimum), ampc_rti_fixed_step (only when named)")
       ->delimiter(',');
-  bench_cmd->add_option("--spinup", bench.spinup_s, "Greedy spin-up from uniform flow [s] (default 6000)");
+  bench_cmd->add_option("--spinup", bench.spinup_s, "Greedy spin-up from uniform flow [s] (default 6000)")->check(cli::finite_number());
   bench_cmd->add_option("--duration-scale", bench.duration_scale,
-                        "Multiply every run length (greedy and ESC 40000, SFO 10000, ESC gain_yaw x10 20000, AMPC 1000 s)");
+                        "Multiply every run length (greedy and ESC 40000, SFO 10000, ESC gain_yaw x10 20000, AMPC 1000 s)")->check(cli::finite_number());
   bench_cmd->add_option("--duration", bench.durations, "Run length of one run: LABEL=SECONDS (repeatable)");
   bench_cmd->add_option("--scenario", bench.scenario,
                         "Run greedy, sfo, esc and ampc_rti through a wind scenario instead: NAME of cases/scenarios/NAME.yaml "
@@ -90,21 +91,21 @@ int main(int argc, char** argv) {
   opt_cmd->add_option("--out", opt.out_dir, "Output folder (created if missing)")->required();
   opt_cmd->add_option("--objective", opt.objective,
                       "power (maximise the steady farm power) or sfo_cost (minimise SFO's regularised cost J, controllers.md 1.1)");
-  opt_cmd->add_option("--starts", opt.starts, "Number of starts: greedy, each --start, then seeded random ones in the bounds");
-  opt_cmd->add_option("--seed", opt.seed, "Seed of the random starts");
+  opt_cmd->add_option("--starts", opt.starts, "Number of starts: greedy, each --start, then seeded random ones in the bounds")->check(cli::whole_number());
+  opt_cmd->add_option("--seed", opt.seed, "Seed of the random starts")->check(cli::whole_number(0));
   opt_cmd->add_option("--start", opt.start_files,
                       "Also start from a run's final inputs (a `wflab run` folder, e.g. an SFO run) or an optimum.json "
                       "(repeatable)");
   opt_cmd->add_option("--algorithm", opt.algorithm, "NLopt algorithm: lbfgs, slsqp or mma");
-  opt_cmd->add_option("--max-evaluations", opt.max_evaluations, "Steady solves per start at most");
+  opt_cmd->add_option("--max-evaluations", opt.max_evaluations, "Steady solves per start at most")->check(cli::whole_number());
   opt_cmd->add_option("--max-time-steps", opt.max_time_steps,
-                      "Time steps a steady solve may take between Newton attempts, in all (beyond: no steady state, a barrier)");
+                      "Time steps a steady solve may take between Newton attempts, in all (beyond: no steady state, a barrier)")->check(cli::whole_number());
   opt_cmd->add_option("--verify-steps", opt.verify_steps,
                       "Time steps of the check that each start's result is reached by the time stepping from greedy's "
-                      "steady state (0: no check)");
+                      "steady state (0: no check)")->check(cli::whole_number());
   opt_cmd->add_option("--threads", opt.threads,
                       "Starts run at once, one thread each (default: the number of cores, at most the number of "
-                      "starts); the results do not depend on it");
+                      "starts); the results do not depend on it")->check(cli::whole_number());
   opt_cmd->add_option("--sfo-config", opt.sfo_config, "SFO settings (YAML) whose p_ref_w, mu, mu_yaw_per_deg2 define sfo_cost");
   opt_cmd->add_option("--set", opt.set, "Override one SFO setting: key=value (repeatable)");
   opt_cmd->add_flag("--no-figure", opt.no_figure, "Do not draw OUT/optimum.png");
@@ -119,7 +120,7 @@ int main(int argc, char** argv) {
                                                 "--jobs N local workers, or under mpirun -np N");
   sweep_cmd->add_option("file", sweep.sweep_file, "Sweep file (YAML), e.g. cases/sweeps/speeds_small.yaml")->required();
   sweep_cmd->add_option("--out", sweep.out_dir, "Output folder (created if missing; a rerun resumes it)")->required();
-  sweep_cmd->add_option("--jobs", sweep.jobs, "Worker processes on this machine (default 1; 1 under mpirun)");
+  sweep_cmd->add_option("--jobs", sweep.jobs, "Worker processes on this machine (default 1; 1 under mpirun)")->check(cli::whole_number());
   sweep_cmd->add_flag("--quiet", sweep.quiet, "No progress on stderr");
   sweep_cmd->add_flag("--no-figures", sweep.no_figures, "Do not run the matplotlib figure script");
   sweep_cmd->add_flag("--retry-failed", sweep.retry_failed,

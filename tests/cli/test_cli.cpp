@@ -232,6 +232,15 @@ TEST_F(Cli, BadCommandLinesAreRefused) {
   const auto s = write("in.csv", "t_s,CT_1,CT_2,yaw_1_deg,yaw_2_deg\n0,2,2,0,0\n");
   expect_bad_input("run --case " + c + " --duration 10 --inputs " + s + " --ct 2", {"--inputs", "not both"});
   expect_bad_input("run --case " + c + " --duration 10 --snapshot-every -1", {"--snapshot-every", "-1"});
+  // Numeric flags follow the number rule of the case files (core/number.hpp) before CLI11 converts them.
+  expect_bad_input("run --case " + c + " --duration 10s", {"--duration", "'10s'", "a finite number"});
+  expect_bad_input("run --case " + c + " --duration 1e-400", {"--duration", "'1e-400'", "within a double's range"});
+  expect_bad_input("run --case " + c + " --duration nan", {"--duration", "'nan'", "a finite number"});
+  expect_bad_input("run --case " + c + " --duration 10 --snapshot-every 2.5", {"--snapshot-every", "'2.5'", "a whole number"});
+  expect_bad_input("optimize --case " + c + " --starts 1e3", {"--starts", "'1e3'", "a whole number"});
+  expect_bad_input("optimize --case " + c + " --seed -3", {"--seed", "'-3'", "at least 0"});
+  expect_bad_input("bench --spinup 6000x", {"--spinup", "'6000x'", "a finite number"});
+  EXPECT_EQ(run_cli("sweep " + c + " --jobs two --out " + path("o3")).code, 2);
   EXPECT_EQ(run_cli("run --duration 10 --out " + path("o2")).code, 2);  // --case missing
   EXPECT_EQ(run_cli("frobnicate").code, 2);
   EXPECT_EQ(run_cli("--help").code, 0);
