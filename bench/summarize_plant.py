@@ -3,7 +3,11 @@
 including the exponent of step time against the number of unknowns (least squares, log-log)."""
 import json
 import math
+import os
 import sys
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "python", "wflab"))
+import records  # noqa: E402  (summary.json checked against docs/schemas/run-summary.schema.json)
 
 
 def main(bench_path, spinup_path):
@@ -11,8 +15,7 @@ def main(bench_path, spinup_path):
         bench = json.load(f)
     med = {b["run_name"]: b for b in bench["benchmarks"] if b.get("aggregate_name") == "median"}
     ctx = bench["context"]
-    with open(spinup_path) as f:
-        s = json.load(f)
+    s = records.read(spinup_path, "run-summary")
     print(f"machine: {s['machine']['cpu']}, {s['machine']['logical_cores']} logical cores; wflab "
           f"{s['wflab']['git_commit']}, {s['wflab']['build_type']} build, {s['wflab']['compiler']} "
           f"(Google Benchmark's own library: {ctx.get('library_build_type', '?')} build)")

@@ -10,10 +10,13 @@ C'_T estimate's drift (initial rate over the first 2000 s, net rate, mean |step|
 on the projection clip) and the yaw estimate (final, max |.|). Needs numpy.
 """
 import csv
-import json
+import os
 import sys
 
 import numpy as np
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "python", "wflab"))
+import records  # noqa: E402  (summary.json checked against docs/schemas/run-summary.schema.json)
 
 
 def summarize(run_dir):
@@ -22,7 +25,7 @@ def summarize(run_dir):
         header = next(rows)
         a = np.array([[float(x) for x in row] for row in rows])
     col = {name: i for i, name in enumerate(header)}
-    meta = json.load(open(f"{run_dir}/summary.json"))
+    meta = records.read(f"{run_dir}/summary.json", "run-summary")
     m = meta["metrics"]
     cfg = meta["controller"]["config"]
     n = sum(1 for name in header if name.startswith("esc_CT_hat_"))
