@@ -39,6 +39,8 @@ def run(binary, args, out_dir):
     r = subprocess.run(cmd, capture_output=True, text=True)
     if r.returncode != 0:
         sys.exit(f"compare.py: {' '.join(cmd)} failed ({r.returncode}):\n{r.stderr}")
+    # Raw JSON, not records.read(): the baseline may be any earlier wflab, whose summary.json has
+    # another schema_version or none; only timing and final powers are read from it.
     with open(os.path.join(out_dir, "summary.json")) as f:
         return json.load(f)
 
