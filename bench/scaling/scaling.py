@@ -2,6 +2,8 @@
 """Scaling study (issue 12): plant step time and SFO update time against grid size and turbine count.
 
 * grid: the paper's farm and domain (cases/paper_3x3.yaml) on 50x25, 100x50, 200x100, 400x200 grids;
+  also with the time step shrunk with the cells (dt = 1 s x 50 / nx: the paper grid's Courant
+  number on every grid), which separates the solver's cost from the harder systems a fixed dt gives;
 * turbines: 3x3, 5x5, 7x7, 10x10 farms on the paper's spacing (5 D x 3 D) and about its resolution
   (cells 0.4 D x 0.5 D), 3 D margins upstream and laterally, 8 D downstream.
 
@@ -86,7 +88,30 @@ def plant_steps(case, steps, repeats=2):
     return {name: float(statistics.median(t)) for name, t in times.items()}
 
 
-def measure(case, steps, sfo_steps):
+def fixed_courant_case(case):
+    """The case with dt = 1 s x 50 / nx: the paper grid's Courant number u dt / dx on every grid."""
+    d = case.to_dict()
+    d["time"]["dt_s"] = case.dt_s * 50.0 / case.nx
+    d["name"] = case.name + "_fixed_courant"
+    return wflab.Case.from_dict(d)
+
+
+def plant_steps_fixed_courant(case, steps, repeats=2):
+    """Median step time of the fixed-Courant case over `steps` steps from t = 100 s (the same
+    simulated time as plant_steps' start), default configuration."""
+    c = fixed_courant_case(case)
+    sim = wflab.Simulator(c)
+    sim.advance(int(round(100.0 / c.dt_s)), 2.0, 0.0)
+    times = []
+    for _ in range(repeats):
+        s = sim.copy()
+        t0 = time.perf_counter()
+        s.advance(steps, 2.0, 0.0)
+        times.append((time.perf_counter() - t0) / steps)
+    return float(statistics.median(times)), c.dt_s
+
+
+def measure(case, steps, sfo_steps, fixed_courant=False):
     plant_by = plant_steps(case, steps)
     plant = plant_by["lsc_ilu0"]
     sim = wflab.Simulator(case)
@@ -98,7 +123,10 @@ def measure(case, steps, sfo_steps):
         upd = r.timeseries["update_s"]
         sfo[mode] = {"first_s": float(upd[0]), "median_s": float(statistics.median(upd[1:])),
                      "plant_median_s": float(r.summary["timing"]["median_step_s"])}
-    return {"plant_step_s": plant, "plant_step_by_preconditioner_s": plant_by, "sfo": sfo}
+    out = {"plant_step_s": plant, "plant_step_by_preconditioner_s": plant_by, "sfo": sfo}
+    if fixed_courant:
+        out["plant_step_fixed_courant_s"], out["dt_fixed_courant_s"] = plant_steps_fixed_courant(case, steps)
+    return out
 
 
 def fit(ns, ts):
@@ -125,7 +153,7 @@ def main():
             n = unknowns(case)
             steps = 40 if n > 100000 else 100
             sfo_steps = 4 if n > 100000 else 11
-            m = measure(case, steps, sfo_steps)
+            m = measure(case, steps, sfo_steps, fixed_courant=study == "grid")
             row = {"case": name, "nx": case.nx, "ny": case.ny, "unknowns": n, "turbines": case.n_turbines, **m}
             rows[study].append(row)
             print(f"{study:8s} {name:14s} {case.nx:4d} x {case.ny:4d} n = {n:7d} N = {case.n_turbines:3d}: "
@@ -139,29 +167,36 @@ def main():
                           for name in CONFIGS if name != "lsc_ilu0"},
                        "sfo_forward": fit(ns, [r["sfo"]["forward"]["median_s"] for r in rows[study]]),
                        "sfo_adjoint": fit(ns, [r["sfo"]["adjoint"]["median_s"] for r in rows[study]])}
+        if all("plant_step_fixed_courant_s" in r for r in rows[study]):
+            fits[study]["plant_step_fixed_courant"] = fit(ns, [r["plant_step_fixed_courant_s"] for r in rows[study]])
     res = {"wflab": {"version": wflab.__version__, "git_commit": wflab.git_commit, "build_type": wflab.build_type},
            "rows": rows, "exponents_vs_unknowns": fits, "quick": a.quick}
     lines = ["# Scaling (`make bench-scaling`)", "",
              "Plant step: steps 101.. from uniform flow (a transient), greedy inputs, one C++ loop, median of two runs "
              "interleaved with the other GMRES configurations (the default lsc_ilu0 with S_ref's Cholesky factor; "
              "lsc_ilu0_amg: schur_solver amg; simple: SIMPLE). SFO update (default solver): median of "
-             "`update_s` over its updates after the first; forward = 2N right-hand sides, adjoint = one.", "",
+             "`update_s` over its updates after the first; forward = 2N right-hand sides, adjoint = one. "
+             "Fixed Courant (grid study): the default configuration with dt = 1 s x 50 / nx, steps from t = 100 s.", "",
              "| study | case | grid | unknowns | turbines | plant step [ms] | plant step, amg [ms] | plant step, simple [ms] "
-             "| SFO forward [ms] | SFO adjoint [ms] |",
-             "|---|---|---|---|---|---|---|---|---|---|"]
+             "| plant step, fixed Courant [ms] (dt [s]) | SFO forward [ms] | SFO adjoint [ms] |",
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
     for study in rows:
         for r in rows[study]:
             lines.append(f"| {study} | {r['case']} | {r['nx']} x {r['ny']} | {r['unknowns']} | {r['turbines']} | "
                          f"{r['plant_step_s'] * 1e3:.3f} | {r['plant_step_by_preconditioner_s']['lsc_ilu0_amg'] * 1e3:.3f} | "
                          f"{r['plant_step_by_preconditioner_s']['simple'] * 1e3:.3f} | "
-                         f"{r['sfo']['forward']['median_s'] * 1e3:.2f} | "
+                         + (f"{r['plant_step_fixed_courant_s'] * 1e3:.3f} ({r['dt_fixed_courant_s']:g}) | "
+                            if "plant_step_fixed_courant_s" in r else "– | ")
+                         + f"{r['sfo']['forward']['median_s'] * 1e3:.2f} | "
                          f"{r['sfo']['adjoint']['median_s'] * 1e3:.2f} |")
     lines += ["", "Fitted exponents p of t ~ n^p (n = unknowns):", "",
-              "| study | plant step | plant step, amg | plant step, simple | SFO forward | SFO adjoint |",
-              "|---|---|---|---|---|---|"]
+              "| study | plant step | plant step, amg | plant step, simple | plant step, fixed Courant | SFO forward "
+              "| SFO adjoint |",
+              "|---|---|---|---|---|---|---|"]
     for study, f in fits.items():
+        fc = f"{f['plant_step_fixed_courant']:.2f}" if "plant_step_fixed_courant" in f else "–"
         lines.append(f"| {study} | {f['plant_step']:.2f} | {f['plant_step_lsc_ilu0_amg']:.2f} | {f['plant_step_simple']:.2f} | "
-                     f"{f['sfo_forward']:.2f} | "
+                     f"{fc} | {f['sfo_forward']:.2f} | "
                      f"{f['sfo_adjoint']:.2f} |")
     text = "\n".join(lines) + "\n"
     print(text)
@@ -174,9 +209,14 @@ def main():
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
     for ax, study, title in ((axes[0], "grid", "paper farm, grid refined"), (axes[1], "turbines", "farms of 9..100 turbines")):
         ns = np.array([r["unknowns"] for r in rows[study]])
-        for key, label, style in (("plant", "plant step", "o-"), ("amg", "plant step, schur_solver amg", "o--"),
-                                  ("forward", "SFO update, forward", "s-"), ("adjoint", "SFO update, adjoint", "^-")):
-            if key in ("plant", "amg"):
+        curves = [("plant", "plant step", "o-"), ("amg", "plant step, schur_solver amg", "o--"),
+                  ("forward", "SFO update, forward", "s-"), ("adjoint", "SFO update, adjoint", "^-")]
+        if study == "grid":
+            curves.insert(2, ("courant", "plant step, fixed Courant (dt ~ dx)", "o:"))
+        for key, label, style in curves:
+            if key == "courant":
+                ts = np.array([r["plant_step_fixed_courant_s"] for r in rows[study]])
+            elif key in ("plant", "amg"):
                 ts = np.array([r["plant_step_by_preconditioner_s"]["lsc_ilu0" if key == "plant" else "lsc_ilu0_amg"]
                                for r in rows[study]])
             else:
