@@ -151,8 +151,7 @@ int sweep_command(const SweepOptions& o) {
         }
       } else {
         if (r.contains("fatal")) {  // not written to the folder: a rerun redoes it
-          r = {{"id", s.id}, {"index", s.index}, {"values", s.values}, {"controller", s.controller_label},
-               {"status", "failed"}, {"error", r["fatal"]}};
+          r = sweep::failed_row(s, r["fatal"].get<std::string>());
         }
         rows[s.index] = r;
         failed += r["status"] != "ok";
@@ -187,8 +186,7 @@ int sweep_command(const SweepOptions& o) {
       const auto& s = plan.scenarios[static_cast<std::size_t>(t.index)];
       const auto e = spin_errors.find(s.spinup_key);
       if (s.spinup_steps > 0 && e != spin_errors.end()) {
-        rows[s.index] = {{"id", s.id}, {"index", s.index}, {"values", s.values}, {"controller", s.controller_label},
-                         {"status", "failed"}, {"error", "the spin-up failed: " + e->second}};
+        rows[s.index] = sweep::failed_row(s, "the spin-up failed: " + e->second);
         ++failed;
       } else {
         runnable.push_back(t);

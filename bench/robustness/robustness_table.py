@@ -8,7 +8,6 @@ SWEEP_DIR/robustness.md (gain over greedy per controller and perturbation) and
 SWEEP_DIR/robustness.png (grouped bars). Needs only matplotlib.
 """
 
-import json
 import os
 import sys
 
@@ -16,6 +15,9 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "python", "wflab"))
+import records  # noqa: E402  (results.json checked against docs/schemas/sweep-results.schema.json)
 
 VARIANTS = [
     ("none", "unperturbed"),
@@ -39,8 +41,7 @@ def main(argv):
         print(__doc__, file=sys.stderr)
         return 2
     folder = argv[1]
-    with open(os.path.join(folder, "results.json")) as f:
-        doc = json.load(f)
+    doc = records.read(os.path.join(folder, "results.json"), "sweep-results")
     table = {}
     lengths = {}
     for r in doc["rows"]:

@@ -1,5 +1,6 @@
 """wflab's run records checked against their JSON Schemas (docs/schemas/): summary.json of a run
-folder (run-summary.schema.json) and results.json of a bench folder (bench-results.schema.json).
+folder (run-summary.schema.json), results.json of a bench folder (bench-results.schema.json) and
+results.json of a sweep folder (sweep-results.schema.json).
 
 Validation uses the `jsonschema` package (Debian: python3-jsonschema, installed by
 scripts/install_deps.sh). Without it (a plotting machine with only numpy and matplotlib) only the
@@ -11,7 +12,8 @@ import json
 import os
 import sys
 
-SCHEMA_FILES = {"run-summary": "run-summary.schema.json", "bench-results": "bench-results.schema.json"}
+SCHEMA_FILES = {"run-summary": "run-summary.schema.json", "bench-results": "bench-results.schema.json",
+                "sweep-results": "sweep-results.schema.json"}
 _HERE = os.path.dirname(os.path.abspath(__file__))
 # The package's copy (build/python/wflab/schemas, made by python/CMakeLists.txt), else the source tree's.
 SCHEMA_DIRS = [os.path.join(_HERE, "schemas"), os.path.normpath(os.path.join(_HERE, "..", "..", "docs", "schemas"))]
@@ -25,7 +27,7 @@ class RecordError(ValueError):
 
 
 def schema(name):
-    """The parsed schema `name` ("run-summary" or "bench-results")."""
+    """The parsed schema `name` ("run-summary", "bench-results" or "sweep-results")."""
     if name not in _cache:
         for d in SCHEMA_DIRS:
             path = os.path.join(d, SCHEMA_FILES[name])
@@ -88,10 +90,10 @@ def read(path, name):
 
 
 def main(argv=None):
-    """python3 records.py run-summary|bench-results FILE...: exit 0 if every file is a record."""
+    """python3 records.py run-summary|bench-results|sweep-results FILE...: exit 0 if every file is a record."""
     argv = sys.argv[1:] if argv is None else argv
     if len(argv) < 2 or argv[0] not in SCHEMA_FILES:
-        print("usage: records.py run-summary|bench-results FILE...", file=sys.stderr)
+        print("usage: records.py run-summary|bench-results|sweep-results FILE...", file=sys.stderr)
         return 2
     bad = 0
     for f in argv[1:]:

@@ -18,7 +18,6 @@ to read.
 """
 
 import argparse
-import json
 import os
 import sys
 
@@ -26,6 +25,9 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))  # records.py beside this file (run as a script)
+import records  # noqa: E402
 
 
 def _save(fig, path):
@@ -112,9 +114,8 @@ def main(argv=None):
     p.add_argument("--out")
     args = p.parse_args(argv)
     try:
-        with open(os.path.join(args.sweep_dir, "results.json")) as f:
-            doc = json.load(f)
-    except (OSError, ValueError) as e:
+        doc = records.read(os.path.join(args.sweep_dir, "results.json"), "sweep-results")
+    except (OSError, records.RecordError) as e:
         print(f"sweep_plots: cannot read results.json: {e}", file=sys.stderr)
         return 2
     rows, dims = doc["rows"], doc["sweep"]["dimensions"]

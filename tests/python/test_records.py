@@ -127,3 +127,52 @@ def test_records_cli_exit_codes(runs, tmp_path):
     assert records.main(["run-summary", str(good)]) == 0
     assert records.main(["run-summary", str(good), str(bad)]) == 1
     assert records.main(["nope", str(good)]) == 2
+
+
+@pytest.fixture(scope="module")
+def sweep_dir(tmp_path_factory):
+    """A sweep of three scenarios on the small case, one of which fails at reset (three C'_T for
+    three turbines plus one: refused when the farm is known)."""
+    d = tmp_path_factory.mktemp("sweep_records")
+    (d / "case.yaml").write_text(json.dumps(small_case_dict()))
+    (d / "sweep.yaml").write_text("base_case: case.yaml\nduration_s: 4\n"
+                                  "dimensions:\n  controller: [greedy, {name: fixed, label: bad, settings: {ct: '1,1,1,1'}}]\n"
+                                  "  inflow.u_ms: [8]\n")
+    code, text = run_cli("sweep", d / "sweep.yaml", "--out", d / "out", "--no-figures", "--quiet")
+    assert code == 3, text  # a failed scenario
+    return d / "out"
+
+
+def test_a_sweeps_results_and_every_row_validate(sweep_dir):
+    doc = records.read(str(sweep_dir / "results.json"), "sweep-results")
+    version = records.schema("sweep-results")["properties"]["schema_version"]["const"]
+    assert doc["schema_version"] == version and doc["scenarios"] == 2 and doc["failed"] == 1
+    assert [r["status"] for r in doc["rows"]] == ["ok", "failed"]
+    for r in doc["rows"]:  # each row is its folder's row.json (the failed one ran and wrote it too)
+        row = json.loads((sweep_dir / r["id"] / "row.json").read_text())
+        assert row == r
+        records.check({**doc, "rows": [row]}, "sweep-results", r["id"])
+
+
+@pytest.mark.parametrize("edit, where", [
+    (lambda d: d["rows"][0].pop("gain_pct"), "rows[0]"),              # an ok row without its metrics
+    (lambda d: d["rows"][1].pop("error"), "rows[1]"),                 # a failed row without its error
+    (lambda d: d["rows"][0].__setitem__("status", "done"), "rows[0]"),  # not ok: then a failed row without error
+    (lambda d: d["rows"][0].__setitem__("violations_ct", 1.5), "rows[0].violations_ct"),
+    (lambda d: d["sweep"].__setitem__("dimensions", "controller"), "sweep.dimensions"),
+    (lambda d: d.__setitem__("extra", 1), "(the document)"),
+])
+def test_a_sweep_result_with_a_wrong_key_is_refused_naming_it(sweep_dir, edit, where):
+    doc = json.loads((sweep_dir / "results.json").read_text())
+    edit(doc)
+    with pytest.raises(records.RecordError, match="^r.json: " + where.replace("[", r"\[").replace("]", r"\]")
+                       .replace("(", r"\(").replace(")", r"\)")):
+        records.check(doc, "sweep-results", "r.json")
+
+
+def test_sweep_plots_refuses_a_results_file_of_another_version(sweep_dir, tmp_path):
+    import sweep_plots  # noqa: E402  (python/wflab, on sys.path above)
+    doc = json.loads((sweep_dir / "results.json").read_text())
+    doc["schema_version"] = 0
+    (tmp_path / "results.json").write_text(json.dumps(doc))
+    assert sweep_plots.main([str(tmp_path)]) == 2

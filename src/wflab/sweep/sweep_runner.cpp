@@ -131,7 +131,9 @@ void run_spinup(const ScenarioSpec& s, const fs::path& out) {
 std::optional<json> completed_row(const ScenarioSpec& s, const fs::path& out) {
   const fs::path dir = out / s.id;
   const json row = read_json(dir / "row.json");
-  if (!row.is_object() || row.value("fingerprint", "") != s.fingerprint || !row.contains("status")) return std::nullopt;
+  if (!row.is_object() || row.value("fingerprint", "") != s.fingerprint || !row.contains("status") ||
+      !row.contains("schema_version") || row["schema_version"] != kSweepResultsVersion)
+    return std::nullopt;
   if (row["status"] != "ok") return row;
   if (!fs::is_regular_file(dir / "timeseries.csv")) return std::nullopt;
   try {
@@ -142,12 +144,27 @@ std::optional<json> completed_row(const ScenarioSpec& s, const fs::path& out) {
   return row;
 }
 
+namespace {
+// The keys every row has (docs/schemas/sweep-results.schema.json), status "ok" until it fails.
+json row_of(const ScenarioSpec& s) {
+  return {{"schema_version", kSweepResultsVersion}, {"id", s.id}, {"index", s.index}, {"fingerprint", s.fingerprint},
+          {"values", s.values}, {"controller", s.controller_label}, {"status", "ok"}};
+}
+}  // namespace
+
+json failed_row(const ScenarioSpec& s, const std::string& error) {
+  json row = row_of(s);
+  row["status"] = "failed";
+  row["error"] = error;
+  row["wall_s"] = 0.0;
+  return row;
+}
+
 json run_scenario(const SweepPlan& plan, const ScenarioSpec& s, const fs::path& out) {
   const fs::path dir = out / s.id;
   std::error_code ec;
   fs::remove_all(dir, ec);  // a broken leftover: the folder holds this run only
-  json row = {{"id", s.id}, {"index", s.index}, {"fingerprint", s.fingerprint}, {"values", s.values},
-              {"controller", s.controller_label}, {"status", "ok"}};
+  json row = row_of(s);
   const Stopwatch wall;
   try {
     harness::RunRequest req;
@@ -218,7 +235,8 @@ void write_results(const SweepPlan& plan, const std::vector<json>& rows, const f
   write_file_atomically(out / "results.csv", csv.str());
 
   const BuildInfo b = build_info();
-  io::write_json(out / "results.json", {{"sweep", {{"name", plan.name}, {"description", plan.description}, {"file", plan.file},
+  io::write_json(out / "results.json", {{"schema_version", kSweepResultsVersion},
+                                        {"sweep", {{"name", plan.name}, {"description", plan.description}, {"file", plan.file},
                                                    {"fingerprint", plan.fingerprint}, {"dimensions", plan.dimension_keys},
                                                    {"spinup_s", plan.spinup_s}, {"duration_s", plan.duration_s}}},
                                         {"wflab", {{"version", b.version}, {"git_commit", b.git_commit}, {"build_type", b.build_type}}},

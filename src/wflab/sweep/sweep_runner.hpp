@@ -19,6 +19,11 @@
 
 namespace wflab::sweep {
 
+/// The schema version of results.json and of every row.json ("schema_version"); raise it with the
+/// "const"s in docs/schemas/sweep-results.schema.json when a key is renamed, removed or changes
+/// meaning. A rerun runs a scenario again whose row.json has another version.
+inline constexpr int kSweepResultsVersion = 1;
+
 /// Creates OUT and writes OUT/sweep.json, or checks that an existing one is this sweep's.
 /// @throws ConfigError (key "--out") if OUT holds another sweep (different fingerprint).
 /// @throws IoError if OUT cannot be created or written.
@@ -34,8 +39,9 @@ void prepare_output(const SweepPlan& plan, const std::filesystem::path& out);
 /// @throws NumericalError if it fails (the scenarios that need it then become failed rows).
 void run_spinup(const ScenarioSpec& s, const std::filesystem::path& out);
 
-/// The row of a complete scenario folder (row.json of this very scenario), or none if the folder
-/// is missing, incomplete or of another scenario (then it is to be run again).
+/// The row of a complete scenario folder (row.json of this very scenario and of this schema
+/// version), or none if the folder is missing, incomplete, of another scenario or of another
+/// version (then it is to be run again).
 [[nodiscard]] std::optional<nlohmann::json> completed_row(const ScenarioSpec& s, const std::filesystem::path& out);
 
 /// Runs scenario `s` into OUT/<id>/ (a leftover folder is removed first) from its spin-up's
@@ -43,6 +49,10 @@ void run_spinup(const ScenarioSpec& s, const std::filesystem::path& out);
 /// value the controller refuses at reset is a row with status "failed" and the error.
 /// @throws IoError if the results cannot be written.
 [[nodiscard]] nlohmann::json run_scenario(const SweepPlan& plan, const ScenarioSpec& s, const std::filesystem::path& out);
+
+/// The failed row of scenario `s` that could not run (its spin-up failed, or its worker was lost):
+/// not written to its folder, so a rerun runs it again; wall_s is 0.
+[[nodiscard]] nlohmann::json failed_row(const ScenarioSpec& s, const std::string& error);
 
 /// Columns of results.csv whose values are wall-clock timings (they differ between runs).
 [[nodiscard]] const std::vector<std::string>& timing_columns();
