@@ -12,7 +12,7 @@ namespace wflab::solver {
 enum class LinearSolverKind {
   klu,       ///< SuiteSparse KLU, direct, symbolic analysis once + numeric refactor per step
   eigen_lu,  ///< Eigen SparseLU, direct, the cross-check backend
-  gmres,     ///< right-preconditioned GMRES with the block (SIMPLE-type) preconditioner: the fast path
+  gmres,     ///< right-preconditioned GMRES with a block preconditioner (KrylovPreconditioner): the fast path
 };
 
 /// Preconditioner of the gmres backend for the saddle-point system E = [[F, G], [H, 0]].
@@ -23,21 +23,24 @@ enum class KrylovPreconditioner {
 
 /// How the gmres preconditioners apply S_ref⁻¹, the reference pressure Schur complement's inverse.
 enum class SchurSolver {
-  cholesky,  ///< exact: its sparse Cholesky factor (AMD), factored once
-  amg,       ///< approximate: one V-cycle of smoothed-aggregation multigrid (amg.hpp), O(n)
+  cholesky,  ///< its sparse Cholesky factor (CHOLMOD, AMD or METIS), factored once, solved in float precision
+  amg,       ///< approximate: two V-cycles of smoothed-aggregation multigrid (amg.hpp), O(n)
 };
 
-/// Config name of a backend: "klu", "eigen_lu", "gmres".
+/// Config name of a backend: "klu", "eigen_lu", "gmres"
+/// (its entry of linear_solver_names(); "" for a value outside the enum).
 [[nodiscard]] std::string_view to_string(LinearSolverKind kind);
 /// Every backend name, in enum order.
 [[nodiscard]] const std::vector<std::string>& linear_solver_names();
 
-/// Config name of a preconditioner: "lsc_ilu0", "simple".
+/// Config name of a preconditioner: "lsc_ilu0", "simple"
+/// (its entry of krylov_preconditioner_names(); "" for a value outside the enum).
 [[nodiscard]] std::string_view to_string(KrylovPreconditioner kind);
 /// Every preconditioner name, in enum order.
 [[nodiscard]] const std::vector<std::string>& krylov_preconditioner_names();
 
-/// Config name of a Schur solver: "cholesky", "amg".
+/// Config name of a Schur solver: "cholesky", "amg"
+/// (its entry of schur_solver_names(); "" for a value outside the enum).
 [[nodiscard]] std::string_view to_string(SchurSolver kind);
 /// Every Schur solver name, in enum order.
 [[nodiscard]] const std::vector<std::string>& schur_solver_names();
