@@ -14,10 +14,11 @@ ALLOWED = {
     "solver": {"core"},
     "model": {"core", "solver"},
     "control": {"core", "solver", "model"},
-    "io": {"core", "solver", "model", "control"},
-    "harness": {"core", "solver", "model", "control", "io"},
-    "sweep": {"core", "solver", "model", "control", "io", "harness"},
+    "io": {"core", "solver", "model", "control", "estimation"},
+    "harness": {"core", "solver", "model", "control", "io", "estimation"},
+    "sweep": {"core", "solver", "model", "control", "io", "harness", "estimation"},
     "optim": {"core", "solver", "model", "control"},
+    "estimation": {"core", "solver", "model"},
 }
 FOREIGN = {  # library headers and the only layers that may include them
     "yaml-cpp/": {"io"},

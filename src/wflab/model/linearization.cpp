@@ -140,7 +140,7 @@ Linearization::Linearization(const Grid& grid, const ModelParams& params, std::v
     lm_mask_.assign(lm0.size(), 0);
     for (std::size_t f = 0; f < lm0.size(); ++f) lm_mask_[f] = lm0[f] != 0.0;
     const double angle0 = mixing_length_angle(params_.u_inf, params_.v_inf);
-    bool turning = false;
+    bool turning = params_.any_inflow_direction;
     for (const auto& p : params_.inflow_schedule.points) turning = turning || mixing_length_angle(p.u, p.v) != angle0;
     if (turning) {
       const double reach = std::hypot(params_.d_upper, params_.max_diameter() / 2) + std::hypot(grid_.dx(), grid_.dy());

@@ -43,6 +43,11 @@ struct ModelParams {
   /// Time-varying inflow (spec §10); empty = the constant (u_inf, v_inf). With a schedule, step k
   /// uses its value at the start of the step, and a run from uniform flow starts at its t = 0 value.
   InflowSchedule inflow_schedule;
+  /// The inflow a state carries may come from any direction (a model stepped on an estimate
+  /// whose inflow is estimated, wind_preview: persistence): the linearisation's patterns then
+  /// cover the mixing length of every direction, as for a schedule that turns. Not physics: not
+  /// in the case file or the fingerprint.
+  bool any_inflow_direction = false;
 
   double rotor_diameter = 126.4;  ///< D [m] of every turbine that does not set its own
   double force_scale = 1.9;       ///< c_f, thrust scaling (spec §4.2)

@@ -87,14 +87,17 @@ class WindFarmModel {
   /// under a time-varying inflow.
   [[nodiscard]] FlowState state_from_vector(const Eigen::VectorXd& x, const FlowState& like) const;
 
+  /// Sets the inflow columns of `s` to (u, v) (spec §10 items 1–2): without a schedule a step
+  /// keeps them, so they are the inflow of a state (an estimator's members carry their own).
+  void set_inflow(FlowState& s, double u, double v) const;
+  /// Fields from state.x: scatter, then ghost update (the inflow entries are left as they are);
+  /// after a change of x from outside a solve (an estimator's analysis).
+  void fields_from_solution(FlowState& state) const;
+
  private:
   void scatter(const Eigen::VectorXd& x, FlowState& state) const;
   void update_ghosts(FlowState& state) const;
   void check_system(long k, double t_next) const;
-  /// Sets the inflow columns of `s` to (u, v) (spec §10 items 1–2).
-  void set_inflow(FlowState& s, double u, double v) const;
-  /// Fields from state.x: scatter, then ghost update (the inflow entries are left as they are).
-  void fields_from_solution(FlowState& state) const;
   void check_solution(const Eigen::VectorXd& x, const FlowState& state) const;
   [[nodiscard]] std::string unknown_name(int r) const;
 
