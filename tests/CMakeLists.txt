@@ -52,6 +52,10 @@ wflab_add_test(physics test_inflow_schedule)
 wflab_add_test(physics test_steady_optimum LABELS long)
 wflab_add_test(physics test_wfsim_linear)
 wflab_add_test(unit/optim test_steady_optimizer)
+wflab_add_test(unit/estimation test_analysis)
+wflab_add_test(unit/estimation test_enkf)
+wflab_add_test(cli test_estimation)
+wflab_add_test(physics test_enkf_twin LABELS long)
 
 # The Python package's tests (pytest from Debian's python3-pytest, for WFLAB_PYTHON), one ctest
 # per file; not in the sanitizer build (WFLAB_BUILD_PYTHON=OFF there).

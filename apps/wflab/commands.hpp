@@ -26,6 +26,8 @@ struct RunOptions {
   std::optional<std::string> controller_config;
   std::vector<std::string> set;             // --set key=value
   std::string estimator = "perfect";
+  std::optional<std::string> estimator_config;  // --estimator-config YAML: the estimator's settings, measurements
+  std::optional<std::string> wind_preview;      // --wind-preview perfect|persistence
   long snapshot_every = 0;                  // --snapshot-every N: u, v every N steps (0 = none)
   bool quiet = false;
   long debug_internal_error_at_step = 0;    // hidden, for tests: an internal error after step K (0 = none)

@@ -47,7 +47,14 @@ int main(int argc, char** argv) {
                       "Close the loop with a registered controller (greedy, fixed, sfo, esc, ampc_rti, ...)");
   run_cmd->add_option("--controller-config", run.controller_config, "Controller settings (YAML)");
   run_cmd->add_option("--set", run.set, "Override one controller setting: key=value (repeatable)");
-  run_cmd->add_option("--estimator", run.estimator, "Flow estimator for model-based controllers (perfect)");
+  run_cmd->add_option("--estimator", run.estimator,
+                      "Flow estimator for model-based controllers: perfect (the plant's state), open_loop, enkf "
+                      "(docs/estimation.md)");
+  run_cmd->add_option("--estimator-config", run.estimator_config,
+                      "The estimator's settings, its measurements and wind_preview (YAML, docs/estimation.md)");
+  run_cmd->add_option("--wind-preview", run.wind_preview,
+                      "What a model-based controller's model knows of the wind: perfect (the inflow schedule) or "
+                      "persistence (its estimate's inflow held); default perfect with --estimator perfect, else persistence");
   run_cmd->add_option("--snapshot-every", run.snapshot_every,
                       "Write the u, v field, time and turbine commands every N steps (and at the first and last "
                       "step) to OUT/snapshots/ (0 = none)")->check(cli::whole_number());

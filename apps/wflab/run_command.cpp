@@ -22,6 +22,7 @@
 #include "wflab/io/case_json.hpp"
 #include "wflab/io/checkpoint.hpp"
 #include "wflab/io/controller_config.hpp"
+#include "wflab/io/estimator_config.hpp"
 #include "wflab/io/input_schedule.hpp"
 #include "wflab/io/inflow_schedule.hpp"
 #include "wflab/io/output.hpp"
@@ -80,7 +81,19 @@ int run_command(const RunOptions& o) {
     io::apply_overrides(settings, o.set, controller_name);
     controller = control::make_controller(controller_name, settings, "--controller");
   }
-  harness::Estimator check_estimator(o.estimator);  // an unknown name fails before anything runs
+  // The estimator's settings (an unknown name or key fails before anything runs).
+  estimation::EstimatorSettings estimator = o.estimator_config ? io::load_estimator_settings(*o.estimator_config, o.estimator)
+                                                               : io::estimator_settings_from_json({}, o.estimator, "--estimator");
+  if (o.wind_preview) {
+    const auto& wp = estimation::wind_preview_names();
+    const auto it = std::find(wp.begin(), wp.end(), *o.wind_preview);
+    if (it == wp.end()) {
+      const std::string hint = did_you_mean(*o.wind_preview, wp);
+      throw ConfigError("--wind-preview", *o.wind_preview, "one of " + join_names(wp) + (hint.empty() ? "" : "; " + hint));
+    }
+    estimator.wind_preview = static_cast<estimation::WindPreview>(it - wp.begin());
+  }
+  if (auto issues = io::check_estimator_settings(estimator, config.model); !issues.empty()) throw ConfigError(std::move(issues));
 
   std::optional<NamedCommands> initial;
   if (o.initial_commands) initial = read_commands_file("--initial-commands", *o.initial_commands, n);
@@ -91,11 +104,12 @@ int run_command(const RunOptions& o) {
   req.case_file = o.case_file;
   req.controller_name = controller_name;
   req.open_loop = open_loop;
-  req.estimator = o.estimator;
+  req.estimator = std::move(estimator);
   req.steps = steps;
   req.start_state = std::move(start_state);
   req.controller_meta = {{"overrides", o.set},
-                         {"config_file", o.controller_config ? nlohmann::json(*o.controller_config) : nlohmann::json()}};
+                         {"config_file", o.controller_config ? nlohmann::json(*o.controller_config) : nlohmann::json()},
+                         {"estimator_config", o.estimator_config ? nlohmann::json(*o.estimator_config) : nlohmann::json()}};
   req.run_meta = {{"duration_s", o.duration_s},
                   {"load_state", o.load_state ? nlohmann::json(*o.load_state) : nlohmann::json()},
                   {"initial_commands", o.initial_commands ? nlohmann::json(*o.initial_commands) : nlohmann::json()},

@@ -15,6 +15,7 @@
 #include "simulator.hpp"
 #include "wflab/control/registry.hpp"
 #include "wflab/harness/run.hpp"
+#include "wflab/io/estimator_config.hpp"
 #include "wflab/io/checkpoint.hpp"
 
 namespace wflab::py {
@@ -154,10 +155,14 @@ class PyController final : public control::Controller {
 };
 
 py::tuple run(const io::CaseConfig& config, py::handle controller, py::handle settings, double duration_s,
-              py::handle state, py::handle out, const std::string& estimator, long snapshot_every, bool compare_greedy) {
+              py::handle state, py::handle out, const std::string& estimator, py::handle estimator_config,
+              long snapshot_every, bool compare_greedy) {
   harness::RunRequest req;
   req.config = config;
-  req.estimator = estimator;
+  // The estimator's settings: the shape of an --estimator-config file, as a dict (None: defaults).
+  req.estimator = io::estimator_settings_from_json(
+      estimator_config.is_none() ? nlohmann::ordered_json() : nlohmann::ordered_json(to_json(estimator_config, "estimator_config")),
+      estimator, "estimator_config");
   req.compare_with_greedy = compare_greedy;
   req.steps = harness::steps_for(duration_s, config.model.dt, "duration_s");
   if (snapshot_every < 0)
@@ -179,7 +184,6 @@ py::tuple run(const io::CaseConfig& config, py::handle controller, py::handle se
     c = std::make_unique<PyController>(py::reinterpret_borrow<py::object>(controller));
     req.controller_name = std::string(c->name());
   }
-  harness::Estimator check_estimator(estimator);  // an unknown name fails before anything runs
   if (py::isinstance<Simulator>(state)) {
     const auto& s = state.cast<const Simulator&>();
     if (io::physics_fingerprint(s.config.model) != io::physics_fingerprint(config.model))
@@ -218,7 +222,7 @@ py::tuple run(const io::CaseConfig& config, py::handle controller, py::handle se
 
 void bind_closed_loop(py::module_& m) {
   m.def("_run_closed_loop", &run, py::arg("case"), py::arg("controller"), py::arg("settings"), py::arg("duration_s"),
-        py::arg("state"), py::arg("out"), py::arg("estimator"), py::arg("snapshot_every"), py::arg("compare_greedy"),
+        py::arg("state"), py::arg("out"), py::arg("estimator"), py::arg("estimator_config"), py::arg("snapshot_every"), py::arg("compare_greedy"),
         "(columns, summary, final Simulator) of one closed-loop run; see wflab.run_closed_loop.");
 }
 

@@ -24,7 +24,7 @@ class RunResult:
 
 
 def run_closed_loop(case, controller, duration_s, settings=None, state=None, out=None,
-                    estimator="perfect", snapshot_every=0, compare_greedy=True):
+                    estimator="perfect", snapshot_every=0, compare_greedy=True, estimator_config=None):
     """Runs `controller` on the plant of `case` for `duration_s` seconds and returns a RunResult.
 
     controller: a registered name ("greedy", "sfo", "esc", "ampc_rti", "fixed"; see
@@ -42,11 +42,14 @@ def run_closed_loop(case, controller, duration_s, settings=None, state=None, out
     out: a folder to write the CLI's result files into (timeseries.csv, fields.csv,
         summary.json), written only after a complete run.
     compare_greedy: also run greedy from the same state for the metrics (doubles the plant time).
+    estimator: "perfect" (the plant's state, as in the paper), "open_loop" or "enkf"
+        (docs/estimation.md); estimator_config: a dict of the shape of an --estimator-config
+        file, e.g. {"enkf": {"members": 50}, "measurements": {"rotor_u": True}}.
 
     An exception raised by a Python controller stops the run and propagates with its traceback;
     nothing is written. A numerical failure raises wflab.NumericalError.
     """
     cols, summary, final = _wflab._run_closed_loop(case, controller, settings, float(duration_s), state,
                                                    None if out is None else str(out), estimator,
-                                                   int(snapshot_every), bool(compare_greedy))
+                                                   estimator_config, int(snapshot_every), bool(compare_greedy))
     return RunResult(cols, summary, final)

@@ -29,6 +29,13 @@ std::vector<std::string> extra_columns(const control::Controller& controller, st
   return cols;
 }
 
+std::vector<std::string> extra_columns(const control::Controller& controller, std::size_t n_turbines,
+                                       const Perturbations& perturb, const Estimator& estimator) {
+  auto cols = extra_columns(controller, n_turbines, perturb);
+  for (auto& c : estimator.columns()) cols.push_back(std::move(c));
+  return cols;
+}
+
 namespace {
 // Moves each applied command at most the rate limit away from the previous applied one.
 void limit_rates(model::TurbineCommands& q, const model::TurbineCommands& prev, const Perturbations& p, double dt) {
@@ -65,8 +72,11 @@ ClosedLoopRecord run_closed_loop(model::WindFarmModel& plant, model::FlowState& 
   rec.at_bound_ct.assign(n, 0);
   rec.at_bound_yaw.assign(n, 0);
   for (auto* v : {&rec.t_s, &rec.p_total_w, &rec.update_s, &rec.plant_step_s}) v->reserve(static_cast<std::size_t>(steps));
-  const auto names = extra_columns(controller, n, perturb);
+  const auto names = extra_columns(controller, n, perturb, estimator);
   std::vector<double> extra(names.size(), 0.0);
+  const std::size_t n_est = estimator.columns().size();
+  if (estimator.active())
+    for (auto* v : {&rec.estimator_s, &rec.est_rmse_u_ms, &rec.est_rmse_v_ms}) v->reserve(static_cast<std::size_t>(steps));
   const std::size_t n_signals = extra_columns(controller).size() - 3;
   std::mt19937_64 noise_rng(perturb.noise_seed);
   std::normal_distribution<double> normal(0.0, 1.0);
@@ -119,10 +129,12 @@ ClosedLoopRecord run_closed_loop(model::WindFarmModel& plant, model::FlowState& 
     for (double y : q.yaw) rec.max_abs_yaw_rad = std::max(rec.max_abs_yaw_rad, std::abs(y));  // applied
 
     const auto [inflow_u, inflow_v] = plant.inflow_at(state.time_s);  // what step k uses (spec §10)
+    if (estimator.active()) estimator.measure(plant, state, q);  // y_k: the flow at the step's start, q_k applied
     const Stopwatch ps;
     out = plant.step(state, q);
     if (perturb.noisy()) measure(out);
     rec.plant_step_s.push_back(ps.seconds());
+    const double estimator_s = estimator.active() ? estimator.assimilate(q) : 0.0;  // afterwards X̂_{k+1}
     rec.t_s.push_back(state.time_s);
     rec.p_total_w.push_back(out.total_power());
     rec.update_s.push_back(update_s);
@@ -139,6 +151,16 @@ ClosedLoopRecord run_closed_loop(model::WindFarmModel& plant, model::FlowState& 
       double s = 0;
       for (double p : measured) s += p;
       extra[c++] = s;
+    }
+    if (estimator.active()) {
+      const auto est = std::span<double>(extra).subspan(c, n_est);
+      estimator.record(state, q, estimator_s, est);
+      // The column order of Estimator::columns(): ..., rmse_u, rmse_v, est_U_1..N, inflow_u, inflow_v, estimator_s.
+      rec.estimator_s.push_back(estimator_s);
+      rec.est_rmse_u_ms.push_back(est[n_est - 5 - n]);
+      rec.est_rmse_v_ms.push_back(est[n_est - 4 - n]);
+      rec.est_inflow_u_ms = est[n_est - 3];
+      rec.est_inflow_v_ms = est[n_est - 2];
     }
     recorder.record(state.time_s, out, q, extra);
     if (observer) observer(k + 1, state, q);

@@ -52,6 +52,11 @@ struct ClosedLoopRecord {
   std::vector<long> at_bound_ct;       ///< per turbine: steps with C'_T on a bound
   std::vector<long> at_bound_yaw;      ///< per turbine: steps with yaw on a bound
   double max_abs_yaw_rad = 0.0;
+  /// With an active estimator (not `perfect`): per step, its wall time and the RMSE of its
+  /// estimate of u and v against the plant [m/s]; the estimated inflow after the last step.
+  std::vector<double> estimator_s;
+  std::vector<double> est_rmse_u_ms, est_rmse_v_ms;
+  double est_inflow_u_ms = 0.0, est_inflow_v_ms = 0.0;
   model::TurbineOutputs last;          ///< outputs of the last step
   model::TurbineCommands last_commands;
 };
@@ -64,7 +69,10 @@ struct ClosedLoopRecord {
 /// each step, before `progress`. `perturb` adds measurement noise and actuator rate limits; the
 /// recorder then needs extra_columns(controller, n, perturb) (the requested commands when a rate
 /// limit is active, the measured total power when there is noise), and the controller is told
-/// the *applied* commands (Measurements::applied) and the *noisy* powers.
+/// the *applied* commands (Measurements::applied) and the *noisy* powers. An active estimator
+/// (prepared by the caller) measures the plant at the start of every step, assimilates after it,
+/// and its estimate is what the controller gets; the recorder then needs
+/// extra_columns(controller, n, perturb, estimator).
 /// @throws NumericalError from the plant, or if the controller returns a non-finite command.
 /// @throws ConfigError if the controller returns the wrong number of commands.
 /// @throws whatever `observer` throws (e.g. ConfigError when a snapshot cannot be written).
@@ -82,5 +90,9 @@ ClosedLoopRecord run_closed_loop(model::WindFarmModel& plant, model::FlowState& 
 /// noise "P_measured_total_W" (row k: the noisy P_k the controller is given at the next call).
 [[nodiscard]] std::vector<std::string> extra_columns(const control::Controller& controller, std::size_t n_turbines,
                                                      const Perturbations& perturb);
+/// extra_columns(controller, n, perturb), then the estimator's columns (Estimator::columns(),
+/// after Estimator::prepare()): what a recorder of run_closed_loop needs.
+[[nodiscard]] std::vector<std::string> extra_columns(const control::Controller& controller, std::size_t n_turbines,
+                                                     const Perturbations& perturb, const Estimator& estimator);
 
 }  // namespace wflab::harness

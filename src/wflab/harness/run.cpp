@@ -13,6 +13,7 @@
 #include "wflab/harness/estimator.hpp"
 #include "wflab/harness/metrics.hpp"
 #include "wflab/io/case_json.hpp"
+#include "wflab/io/case_config.hpp"
 #include "wflab/io/checkpoint.hpp"
 #include "wflab/io/snapshots.hpp"
 #include "wflab/model/wind_farm_model.hpp"
@@ -115,6 +116,22 @@ RunResult run_case(const RunRequest& r, control::Controller& controller, const P
     robustness.controller_model = RunSummary::ControllerModel{cm.force_scale, cm.power_scale, cm.lm_slope, cm.u_inf,
                                                               cm.v_inf, cm.nx, cm.ny, estimator.resamples(), cm == pm};
   }
+  // The estimator on the controller's model (issue 23): its initial estimate, the plant's sensors.
+  const model::ModelParams controller_params = setup.model_params;
+  const estimation::WindPreview preview = r.estimator.preview();
+  if (preview == estimation::WindPreview::persistence) {  // no schedule: the model holds its estimate's inflow
+    setup.model_params.inflow_schedule = {};
+    setup.model_params.any_inflow_direction = true;
+  }
+  {
+    std::optional<model::FlowState> initial;
+    if (r.estimator.initial_state == estimation::InitialEstimate::checkpoint) {
+      const model::Grid cg(controller_params.length_x, controller_params.length_y, controller_params.nx, controller_params.ny);
+      initial = io::load_checkpoint(r.estimator.initial_checkpoint, cg.nx(), cg.ny(), cg.n(),
+                                    io::physics_fingerprint(controller_params), r.estimator.name + ".initial_state");
+    }
+    estimator.prepare(plant, state, controller_params, r.config.solver, initial);
+  }
   controller.reset(setup);
 
   std::error_code ec;
@@ -123,7 +140,7 @@ RunResult run_case(const RunRequest& r, control::Controller& controller, const P
     if (ec || !std::filesystem::is_directory(*r.out_dir))
       throw IoError(r.out_dir->string(), "the output folder cannot be created (" + (ec ? ec.message() : "not a folder") + ")");
   }
-  res.timeseries = io::TimeseriesRecorder(n, extra_columns(controller, n, r.perturb));
+  res.timeseries = io::TimeseriesRecorder(n, extra_columns(controller, n, r.perturb, estimator));
   // Snapshots go to a temporary folder during the run; commit() below, with the other results.
   std::optional<io::SnapshotWriter> snapshots;
   StepObserver on_state;
@@ -176,7 +193,28 @@ RunResult run_case(const RunRequest& r, control::Controller& controller, const P
                     static_cast<long>(controller.threads()),
                     {setup.bounds.ct_min, setup.bounds.ct_max, setup.bounds.yaw_min * kRadToDeg, setup.bounds.yaw_max * kRadToDeg},
                     r.controller_meta};
+  sum.controller.provenance["wind_preview"] = estimation::to_string(preview);
   sum.robustness = robustness;
+  if (estimator.active()) {
+    const auto quarter_mean = [](const std::vector<double>& v, bool last_quarter) {
+      const std::size_t from = last_quarter ? v.size() - std::max<std::size_t>(1, v.size() / 4) : 0;
+      double s = 0;
+      for (std::size_t i = from; i < v.size(); ++i) s += v[i];
+      return s / static_cast<double>(v.size() - from);
+    };
+    const auto d = estimator.describe();
+    sum.estimation = RunSummary::Estimation{estimator.name(),
+                                            estimation::to_string(preview),
+                                            d.at("settings"),
+                                            d.at("sensors"),
+                                            quarter_mean(rec.est_rmse_u_ms, false),
+                                            quarter_mean(rec.est_rmse_v_ms, false),
+                                            quarter_mean(rec.est_rmse_u_ms, true),
+                                            quarter_mean(rec.est_rmse_v_ms, true),
+                                            rec.est_inflow_u_ms,
+                                            rec.est_inflow_v_ms,
+                                            median(rec.estimator_s)};
+  }
   sum.solver_backend = std::string(plant.solver_name());
   sum.timing = {wall_s, median(rec.plant_step_s), mean_step, max_step, median(rec.update_s)};
   sum.bounds = {rec.violations_ct, rec.violations_yaw, {rec.at_bound_ct.begin(), rec.at_bound_ct.end()},

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "wflab/control/controller.hpp"
+#include "wflab/estimation/settings.hpp"
 #include "wflab/harness/closed_loop.hpp"
 #include "wflab/harness/run_summary.hpp"
 #include "wflab/io/case_config.hpp"
@@ -25,7 +26,9 @@ struct RunRequest {
   /// the plant's input ranges, C'_T in [0, 10], |yaw| <= 90 deg) and no greedy comparison is made.
   bool open_loop = false;
   bool compare_with_greedy = true;  ///< closed loop: run greedy from the same state for the metrics
-  std::string estimator = "perfect";
+  /// The estimator, its settings, the measurements and the wind preview (default: `perfect`,
+  /// the plant's state and its inflow schedule, as in the paper).
+  estimation::EstimatorSettings estimator;
   long steps = 0;                   ///< control periods (plant steps) to run, >= 1
   std::optional<model::FlowState> start_state;  ///< default: uniform flow (spec §5.1)
   /// q_{-1}, the inputs applied before t = 0, where a controller starts (ControlSetup::
@@ -69,6 +72,9 @@ struct FailedRun {
 /// OUT/failed_run_snapshots_before_failure/), `failed` says so, and the error is rethrown; on any
 /// other exception (e.g. from a Python controller) nothing is written and it is rethrown as is.
 /// The greedy baseline of the metrics runs unperturbed (the farm as it is operated today).
+/// With an estimator other than `perfect` the controller gets its estimate, and with
+/// wind_preview persistence (their default) the controller's model has no inflow schedule: it
+/// holds the inflow its estimate carries. summary.estimation records the estimator.
 /// summary.robustness records request.perturb and the controller model's differences.
 /// @throws ConfigError if the case has no turbine, the controller cannot serve the setup, the
 ///   controller model has other domain lengths or another number of turbines than the plant, or

@@ -133,6 +133,20 @@ nlohmann::json to_json(const RunSummary& s) {
                  {"commands", {{"ct_prime", reals(s.final_step.ct_prime)}, {"yaw_deg", reals(s.final_step.yaw_deg)}}}}},
   };
   if (s.metrics) doc["metrics"] = metrics_json(*s.metrics);
+  if (const auto& e = s.estimation) {
+    doc["estimation"] = {{"name", e->name},
+                         {"wind_preview", e->wind_preview},
+                         {"settings", e->settings},
+                         {"sensors", e->sensors},
+                         {"rmse_u_ms_mean", real(e->rmse_u_ms_mean)},
+                         {"rmse_v_ms_mean", real(e->rmse_v_ms_mean)},
+                         {"rmse_u_ms_last_quarter", real(e->rmse_u_ms_last_quarter)},
+                         {"rmse_v_ms_last_quarter", real(e->rmse_v_ms_last_quarter)},
+                         {"inflow_u_ms_final", real(e->inflow_u_ms_final)},
+                         {"inflow_v_ms_final", real(e->inflow_v_ms_final)},
+                         {"estimator_s_median", real(e->estimator_s_median)}};
+    doc["timing"]["estimator_s_median"] = real(e->estimator_s_median);
+  }
   return doc;
 }
 
@@ -197,6 +211,20 @@ RunSummary run_summary_from_json(const nlohmann::json& doc, const std::string& s
   s.final_step = {f.number("t_s"), f.number("P_total_W"), f.numbers("P_W"), f.numbers("U_ms"), fc.numbers("ct_prime"),
                   fc.numbers("yaw_deg")};
   if (top.has("metrics")) s.metrics = metrics_from(top.object("metrics"));
+  if (top.has("estimation")) {
+    const Reader e = top.object("estimation");
+    s.estimation = RunSummary::Estimation{e.string("name"),
+                                          e.string("wind_preview"),
+                                          e.object("settings").others({}),
+                                          e.at("sensors"),
+                                          e.number("rmse_u_ms_mean"),
+                                          e.number("rmse_v_ms_mean"),
+                                          e.number("rmse_u_ms_last_quarter"),
+                                          e.number("rmse_v_ms_last_quarter"),
+                                          e.number("inflow_u_ms_final"),
+                                          e.number("inflow_v_ms_final"),
+                                          e.number("estimator_s_median")};
+  }
   return s;
 }
 

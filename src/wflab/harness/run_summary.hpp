@@ -81,6 +81,18 @@ struct RunSummary {
     long final_window_steps = 0, settle_average_steps = 0;
   };
   std::optional<Metrics> metrics;  ///< none for an open-loop run or without the greedy comparison
+  struct Estimation {  ///< "estimation": a run whose controller saw an estimate (not `perfect`)
+    std::string name;                 ///< open_loop | enkf
+    std::string wind_preview;         ///< what the controller's model knew of the wind (also controller.wind_preview)
+    nlohmann::json settings = nlohmann::json::object();  ///< the estimator's resolved settings
+    nlohmann::json sensors = nlohmann::json::array();    ///< the sensors: name, sigma, every_steps
+    /// RMSE of û, v̂ over the controller's grid against the plant [m/s]: means over the run and
+    /// over its last quarter.
+    double rmse_u_ms_mean = 0, rmse_v_ms_mean = 0, rmse_u_ms_last_quarter = 0, rmse_v_ms_last_quarter = 0;
+    double inflow_u_ms_final = 0, inflow_v_ms_final = 0;  ///< the estimated inflow after the last step
+    double estimator_s_median = 0;    ///< wall time of a step's assimilation (also timing.estimator_s_median)
+  };
+  std::optional<Estimation> estimation;  ///< none with the `perfect` estimator
 };
 
 /// The keys of RunMetrics in summary.json's "metrics" and a bench record (non-finite values: null).

@@ -171,7 +171,7 @@ json run_scenario(const SweepPlan& plan, const ScenarioSpec& s, const fs::path& 
     req.config = s.plant;
     req.case_file = s.case_file;
     req.controller_name = s.controller;
-    req.estimator = s.estimator;
+    req.estimator.name = s.estimator;
     req.steps = s.steps;
     if (s.spinup_steps > 0) req.start_state = load_spinup(s, out);
     const double t0 = req.start_state ? req.start_state->time_s : 0.0;

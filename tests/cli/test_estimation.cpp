@@ -1,0 +1,90 @@
+// `wflab run --estimator NAME --estimator-config FILE` (issue 23): bad settings are exit 2 naming
+// the key, the value and what is allowed; a good run writes the estimator's columns and summary.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "../support/run_process.hpp"
+
+namespace fs = std::filesystem;
+using wflab::test_support::run_cli;
+
+namespace {
+class EstimationCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("wflab_est_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    std::ofstream(path("case.yaml")) << "name: small\n"
+                                         "domain: {length_x_m: 1500, length_y_m: 800, nx: 30, ny: 16}\n"
+                                         "inflow: {u_ms: 8.0}\n"
+                                         "turbine: {diameter_m: 100}\n"
+                                         "farm:\n  turbines:\n    - {x_m: 300, y_m: 420}\n    - {x_m: 800, y_m: 380}\n";
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string path(const std::string& n) const { return (dir_ / n).string(); }
+  std::string config(const std::string& text) const {
+    std::ofstream(path("est.yaml")) << text;
+    return path("est.yaml");
+  }
+  std::string run(const std::string& estimator, const std::string& extra) const {
+    return "run --case " + path("case.yaml") + " --duration 20 --controller sfo --estimator " + estimator + " " + extra +
+           " --out " + path("out") + " --quiet";
+  }
+  void expect_refused(const std::string& args, std::initializer_list<std::string> fragments) const {
+    const auto r = run_cli(args);
+    EXPECT_EQ(r.code, 2) << r.output;
+    for (const auto& f : fragments) EXPECT_NE(r.output.find(f), std::string::npos) << "missing '" << f << "' in\n" << r.output;
+    EXPECT_FALSE(fs::exists(path("out") + "/summary.json"));
+  }
+  fs::path dir_;
+};
+}  // namespace
+
+TEST_F(EstimationCli, BadSettingsAreRefusedNamingKeyValueAndWhatIsAllowed) {
+  expect_refused(run("enfk", ""), {"estimator", "enfk", "enkf"});
+  expect_refused(run("enkf", "--estimator-config " + config("enkf: {members: 1}\n")), {"enkf.members", "1", "N >= 2"});
+  expect_refused(run("enkf", "--estimator-config " + config("enkf: {process_noise_u: -0.01}\n")),
+                 {"enkf.process_noise_u", "-0.01", ">= 0"});
+  expect_refused(run("enkf", "--estimator-config " + config("measurements: {power: {sigma_w: -5}}\n")),
+                 {"measurements.power.sigma_w", "-5"});
+  expect_refused(run("enkf", "--estimator-config " + config("measurements:\n  probes: [{x_m: 2000, y_m: 100}]\n")),
+                 {"measurements.probes[0]", "2000", "inside the domain", "1500"});
+  expect_refused(run("enkf", "--estimator-config " + config("enkf: {membres: 10}\n")), {"membres", "did you mean", "members"});
+  expect_refused(run("enkf", "--estimator-config " + config("enkf: {inflation: 0.9}\n")), {"enkf.inflation", "0.9"});
+  expect_refused(run("open_loop", "--estimator-config " + config("enkf: {members: 10}\n")), {"enkf", "open_loop"});
+  expect_refused(run("enkf", "--wind-preview perfekt"), {"--wind-preview", "perfekt", "perfect"});
+  expect_refused(run("enkf", "--estimator-config " + path("missing.yaml")), {"--estimator-config", "missing.yaml"});
+}
+
+TEST_F(EstimationCli, AnEnkfRunRecordsTheEstimateAndTheMeasurementsAndSaysWhatItDid) {
+  const auto r = run_cli(run("enkf", "--estimator-config " +
+                                         config("enkf: {members: 4, initial_inflow_u_ms: 7.0}\n"
+                                                "measurements:\n  rotor_u: {sigma_ms: 0.1}\n  probes: [{x_m: 600, y_m: 400, component: v}]\n")));
+  ASSERT_EQ(r.code, 0) << r.output;
+  std::ifstream ts(path("out") + "/timeseries.csv");
+  std::string header;
+  std::getline(ts, header);
+  for (const char* c : {"meas_P_1_W", "meas_U_2_ms", "meas_probe_1_v_ms", "probe_1_v_ms", "est_rmse_u_ms", "est_rmse_v_ms",
+                        "est_U_1_ms", "est_U_2_ms", "est_inflow_u_ms", "est_inflow_v_ms", "estimator_s"})
+    EXPECT_NE(header.find(c), std::string::npos) << c;
+  const auto s = nlohmann::json::parse(std::ifstream(path("out") + "/summary.json"));
+  EXPECT_EQ(s["estimation"]["name"], "enkf");
+  EXPECT_EQ(s["estimation"]["wind_preview"], "persistence");
+  EXPECT_EQ(s["controller"]["wind_preview"], "persistence");
+  EXPECT_EQ(s["estimation"]["settings"]["members"], 4);
+  EXPECT_EQ(s["estimation"]["sensors"].size(), 5u);  // 2 powers, 2 anemometers, 1 probe
+  EXPECT_GT(s["timing"]["estimator_s_median"].get<double>(), 0.0);
+  EXPECT_GT(s["estimation"]["rmse_u_ms_mean"].get<double>(), 0.0);
+  // The perfect estimator writes none of it.
+  const auto p = run_cli("run --case " + path("case.yaml") + " --duration 5 --controller sfo --out " + path("perfect") + " --quiet");
+  ASSERT_EQ(p.code, 0) << p.output;
+  const auto sp = nlohmann::json::parse(std::ifstream(path("perfect") + "/summary.json"));
+  EXPECT_FALSE(sp.contains("estimation"));
+  EXPECT_EQ(sp["controller"]["wind_preview"], "perfect");
+}
