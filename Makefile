@@ -83,12 +83,14 @@ bench-python: build
 bench-scaling: build
 	@PYTHONPATH=$(BUILD)/python /usr/bin/python3 bench/scaling/scaling.py --out bench/out/scaling
 
-# Speed of this build against another wflab binary (issue 17): the plant from uniform flow and in
-# AMPC-RTI's transient, SFO and AMPC-RTI updates, medians of interleaved runs and their ratios, into
+# Speed of this build against another wflab binary (issues 17, 28), every regime: the plant at the
+# greedy steady state, after a yaw step, from uniform flow and replaying AMPC-RTI's transient, SFO
+# and AMPC-RTI updates; median step and whole-run time of interleaved runs and their ratios, into
 # bench/out/speed/speed.md. BASELINE=path/to/bin/wflab (e.g. a build of main in another worktree).
+# ONLY=plant_steady,... for some of them. About 3 minutes with REPS=5 (plus a few the first time).
 bench-speed: build
 	@if [ -z "$(BASELINE)" ]; then echo "make bench-speed BASELINE=path/to/bin/wflab [REPS=5]"; exit 2; fi
-	@/usr/bin/python3 bench/speed/compare.py --baseline "$(BASELINE)" --candidate $(BUILD)/bin/wflab --reps $(or $(REPS),5) --out bench/out/speed
+	@/usr/bin/python3 bench/speed/compare.py --baseline "$(BASELINE)" --candidate $(BUILD)/bin/wflab --reps $(or $(REPS),5) --out bench/out/speed $(if $(ONLY),--only $(ONLY))
 
 # docs/cases.md and docs/controllers.md from the code (a test fails when they are stale).
 docs: build

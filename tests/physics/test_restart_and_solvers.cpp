@@ -68,3 +68,35 @@ TEST(FastPath, GmresGivesTheDirectPowersOverTheSpinUp) {
   EXPECT_LT(worst, 1e-9);
   std::printf("max relative power difference gmres vs klu over 6000 steps: %.3g\n", worst);
 }
+
+TEST(Restart, AYawStepFromASavedSteadyStateContinuesBitIdentically) {
+  // Issue 28: the initial guess switches between X_k (a stationary or noisy state) and the
+  // extrapolation (a smooth transient) on what the state holds alone, so a run resumed from a
+  // checkpoint at the steady state, through a yaw step, is the uninterrupted run bit for bit.
+  const auto p = test_support::paper_params();
+  const auto opts = test_support::solver_options(LinearSolverKind::gmres);
+  const auto& spin = test_support::greedy_spin_up();
+  auto yawed = spin.greedy;
+  for (std::size_t t = 0; t < 3; ++t) yawed.yaw[t] = -0.35;
+  const auto path = std::filesystem::temp_directory_path() / "wflab_restart_steady_yaw_step.ckp";
+
+  model::WindFarmModel a(p, opts);
+  auto s = spin.state;
+  for (int k = 0; k < 20; ++k) a.step(s, spin.greedy);
+  io::save_checkpoint(path, s, io::physics_fingerprint(p));
+  std::vector<std::vector<double>> uninterrupted;
+  long iterations = 0;
+  for (int k = 0; k < 150; ++k) {
+    uninterrupted.push_back(a.step(s, k < 100 ? yawed : spin.greedy).power);
+    iterations += a.last_solve_stats().iterations;
+  }
+  EXPECT_GT(iterations, 150);  // a transient
+
+  model::WindFarmModel b(p, opts);
+  auto r = io::load_checkpoint(path, b.grid().nx(), b.grid().ny(), b.grid().n(), io::physics_fingerprint(p));
+  for (int k = 0; k < 150; ++k)
+    ASSERT_TRUE(same_bits(b.step(r, k < 100 ? yawed : spin.greedy).power, uninterrupted[static_cast<std::size_t>(k)]))
+        << "step " << k;
+  EXPECT_EQ(std::memcmp(r.x.data(), s.x.data(), sizeof(double) * static_cast<std::size_t>(s.x.size())), 0);
+  std::filesystem::remove(path);
+}

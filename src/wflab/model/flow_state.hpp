@@ -19,7 +19,8 @@ struct FlowState {
   Eigen::VectorXd x;      ///< (u*, v*, p*) of the last solve (initial: the fields' interior values)
   /// x of the state one and two steps earlier (set by WindFarmModel::step; empty when unknown: the
   /// initial state, a state built from a vector, a version-1 checkpoint). Only initial guesses:
-  /// the next step's iterative solve starts from their extrapolation in time (issue 17).
+  /// the next step's iterative solve starts from their extrapolation in time (issue 17) where
+  /// they move smoothly, else from x (issue 28).
   Eigen::VectorXd x_prev;
   Eigen::VectorXd x_prev2;
   double time_s = 0.0;    ///< simulated time of the fields [s]

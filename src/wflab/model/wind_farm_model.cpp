@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <sstream>
 #include <string>
 
@@ -9,6 +10,31 @@
 #include "wflab/core/error.hpp"
 
 namespace wflab::model {
+
+namespace {
+// FlowState's members, for the check that copy_for_step() copies every one.
+struct FlowStateMembers {
+  int nx, ny;
+  std::vector<double> u, v, p;
+  Eigen::VectorXd x, x_prev, x_prev2;
+  double time_s;
+  long step;
+};
+static_assert(sizeof(FlowState) == sizeof(FlowStateMembers), "FlowState has a new member: copy it in copy_for_step()");
+
+// to = from, but for x_prev and x_prev2, which the end of a step takes over from the old state:
+// two vector copies fewer (2 x 26 kB on the paper grid, 3 % of a step at a steady state).
+void copy_for_step(const FlowState& from, FlowState& to) {
+  to.nx = from.nx;
+  to.ny = from.ny;
+  to.u = from.u;
+  to.v = from.v;
+  to.p = from.p;
+  to.x = from.x;
+  to.time_s = from.time_s;
+  to.step = from.step;
+}
+}  // namespace
 
 WindFarmModel::WindFarmModel(const ModelParams& params, const solver::SolverOptions& options)
     : params_(params),
@@ -238,7 +264,7 @@ TurbineOutputs WindFarmModel::step(FlowState& state, const TurbineCommands& comm
   // Work on a scratch copy (its buffers are reused from step to step), so a failed step leaves
   // `state` unchanged.
   FlowState& work = work_;
-  work = state;
+  copy_for_step(state, work);
   if (!params_.inflow_schedule.empty()) {  // the inflow at the start of the step (spec §10)
     const auto [ub, vb] = params_.inflow_schedule.at(state.time_s);
     set_inflow(work, ub, vb);
@@ -249,10 +275,22 @@ TurbineOutputs WindFarmModel::step(FlowState& state, const TurbineCommands& comm
   }
   // Initial guess of the first solve when none is given: the extrapolation in time from the last
   // solutions, quadratic 3 X_k − 3 X_{k−1} + X_{k−2} when the state knows both earlier ones,
-  // linear 2 X_k − X_{k−1} when it knows one (issue 17: fewer Krylov iterations in a transient;
-  // at a steady state it is X_k itself). The result is a converged solve either way.
+  // linear 2 X_k − X_{k−1} when it knows one (issue 17: fewer Krylov iterations in a transient).
+  // The quadratic one only where the solutions move smoothly, ‖Δ_k − Δ_{k−1}‖ <= ½ ‖Δ_k‖ with
+  // Δ_k = X_k − X_{k−1}; else X_k (issue 28). Near a steady state the Δ are the solver's own
+  // residual noise, uncorrelated from step to step (‖Δ_k − Δ_{k−1}‖ ≈ √2 ‖Δ_k‖), and the
+  // extrapolation X_k + 2 Δ_k − Δ_{k−1} amplified that noise past the tolerance that X_k already
+  // met: half the steady steps did one Krylov iteration (and built the preconditioner) for none.
+  // X_k = X_{k−1} bit for bit (a step whose guess met the tolerance; from then on every step does)
+  // gives X_k without the norms, as the test would unless X_{k−2} = X_k too (then the
+  // extrapolation is X_k). The test is scale-free and uses only what the state holds, so a resumed
+  // run is bit-identical to an uninterrupted one. The result is a converged solve either way.
   const Eigen::Index n = state.x.size();
-  const int known = first || initial_guess || state.x_prev.size() != n ? 0 : state.x_prev2.size() == n ? 2 : 1;
+  int known = first || initial_guess || state.x_prev.size() != n ? 0 : state.x_prev2.size() == n ? 2 : 1;
+  if (known == 2 && (std::memcmp(state.x.data(), state.x_prev.data(), sizeof(double) * static_cast<std::size_t>(n)) == 0 ||
+                     !((state.x - 2.0 * state.x_prev + state.x_prev2).squaredNorm() <=
+                       0.25 * (state.x - state.x_prev).squaredNorm())))
+    known = 0;
   const std::vector<double>& ut = max_it > 1 ? u_time_ : state.u;
   const std::vector<double>& vt = max_it > 1 ? v_time_ : state.v;
 

@@ -60,7 +60,8 @@ class WindFarmModel {
   /// state is then left unchanged.
   /// @param initial_guess if given, the iterative backend starts from it (a prediction
   /// warm-started from a nearby trajectory); otherwise, not on the first step, from
-  /// 3 (state.x − state.x_prev) + state.x_prev2 when the state knows both earlier solutions, from
+  /// 3 (state.x − state.x_prev) + state.x_prev2 when the state knows both earlier solutions and
+  /// they move smoothly (‖Δ_k − Δ_{k−1}‖ <= ½ ‖Δ_k‖, Δ_k = state.x − state.x_prev), from
   /// 2 state.x − state.x_prev when it knows one, else from state.x. Direct backends ignore it.
   /// Afterwards state.x_prev is the x the step started from, state.x_prev2 its x_prev.
   TurbineOutputs step(FlowState& state, const TurbineCommands& commands,

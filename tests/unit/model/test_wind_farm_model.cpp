@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <vector>
@@ -121,4 +122,37 @@ TEST(WindFarmModel, ATransientStepStartsFromTheExtrapolationOfTheLastSolutions) 
   EXPECT_LT(quadratic, linear);
   EXPECT_LT(linear, none);
   EXPECT_LT(worst, 1e-10);
+}
+
+TEST(WindFarmModel, NoiseInTheLastSolutionsIsNotExtrapolated) {
+  // Issue 28: near a steady state the differences of the last solutions are the solver's residual
+  // noise, and their extrapolation 3 X_k − 3 X_{k−1} + X_{k−2} adds that noise (amplified) to a
+  // guess X_k that already meets the tolerance. The step starts from X_k there.
+  const auto& spin = test_support::greedy_spin_up();
+  model::WindFarmModel m(test_support::paper_params(), test_support::solver_options(solver::LinearSolverKind::gmres));
+  auto s = spin.state;
+  // The spin-up ends bit-for-bit stationary: each step meets the tolerance from X_k.
+  for (int k = 0; k < 50; ++k) {
+    m.step(s, spin.greedy);
+    ASSERT_EQ(m.last_solve_stats().iterations, 0) << "step " << k;
+  }
+  EXPECT_TRUE(same_bits(s.x, s.x_prev));
+  EXPECT_TRUE(same_bits(s.x, s.x_prev2));
+
+  // Earlier solutions that differ from X_k by uncorrelated noise of 1e-11 relative.
+  auto noisy = s;
+  const double scale = 1e-11 * s.x.lpNorm<Eigen::Infinity>();
+  for (Eigen::Index r = 0; r < s.x.size(); ++r) {
+    noisy.x_prev[r] += scale * std::sin(0.7 * static_cast<double>(r));
+    noisy.x_prev2[r] += scale * std::cos(1.3 * static_cast<double>(r));
+  }
+  // Their extrapolation does not meet the tolerance ...
+  auto extrapolated = noisy;
+  const Eigen::VectorXd guess = 3.0 * (noisy.x - noisy.x_prev) + noisy.x_prev2;
+  m.step(extrapolated, spin.greedy, &guess);
+  EXPECT_GT(m.last_solve_stats().iterations, 0);
+  // ... X_k does, and is the solution.
+  m.step(noisy, spin.greedy);
+  EXPECT_EQ(m.last_solve_stats().iterations, 0);
+  EXPECT_TRUE(same_bits(noisy.x, s.x));
 }
