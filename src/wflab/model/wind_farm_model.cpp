@@ -287,10 +287,13 @@ TurbineOutputs WindFarmModel::step(FlowState& state, const TurbineCommands& comm
   // run is bit-identical to an uninterrupted one. The result is a converged solve either way.
   const Eigen::Index n = state.x.size();
   int known = first || initial_guess || state.x_prev.size() != n ? 0 : state.x_prev2.size() == n ? 2 : 1;
-  if (known == 2 && (std::memcmp(state.x.data(), state.x_prev.data(), sizeof(double) * static_cast<std::size_t>(n)) == 0 ||
-                     !((state.x - 2.0 * state.x_prev + state.x_prev2).squaredNorm() <=
-                       0.25 * (state.x - state.x_prev).squaredNorm())))
-    known = 0;
+  if (known == 2) {
+    const auto bytes = sizeof(double) * static_cast<std::size_t>(n);
+    const bool stationary = std::memcmp(state.x.data(), state.x_prev.data(), bytes) == 0;
+    if (stationary || !((state.x - 2.0 * state.x_prev + state.x_prev2).squaredNorm() <=
+                        0.25 * (state.x - state.x_prev).squaredNorm()))
+      known = 0;
+  }
   const std::vector<double>& ut = max_it > 1 ? u_time_ : state.u;
   const std::vector<double>& vt = max_it > 1 ? v_time_ : state.v;
 
