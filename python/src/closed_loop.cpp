@@ -66,7 +66,6 @@ class PyController final : public control::Controller {
     obj_ = py::object();
     update_ = py::object();
     measurements_ = py::object();
-    power_view_ = ct_view_ = yaw_view_ = py::object();
   }
 
   [[nodiscard]] std::string_view name() const override { return name_; }
@@ -75,16 +74,9 @@ class PyController final : public control::Controller {
   void reset(const control::ControlSetup& setup) override {
     py::gil_scoped_acquire gil;
     n_ = setup.n_turbines;
-    power_.assign(n_, 0.0);
-    ct_.assign(n_, 0.0);
-    yaw_deg_.assign(n_, 0.0);
     py::object ns = py::module_::import("types").attr("SimpleNamespace");
     py::object none = py::none();
-    // Read-only numpy views of this adapter's buffers, refilled before every update().
-    power_view_ = view_1d(power_);
-    ct_view_ = view_1d(ct_);
-    yaw_view_ = view_1d(yaw_deg_);
-    measurements_ = ns("k"_a = 0, "t_s"_a = 0.0, "power_w"_a = power_view_, "ct"_a = ct_view_, "yaw_deg"_a = yaw_view_,
+    measurements_ = ns("k"_a = 0, "t_s"_a = 0.0, "power_w"_a = none, "ct"_a = none, "yaw_deg"_a = none,
                        "total_power_w"_a = 0.0, "flow"_a = none);
     std::vector<double> ct0 = setup.initial_commands.ct_prime, yaw0;
     for (double y : setup.initial_commands.yaw) yaw0.push_back(y * kRadToDeg);
@@ -97,13 +89,21 @@ class PyController final : public control::Controller {
 
   model::TurbineCommands update(const control::Measurements& m) override {
     py::gil_scoped_acquire gil;
+    // New read-only arrays every call, owning their memory (STYLE §12): a controller may keep
+    // them (a history of measurements), also after the run, and they never change.
+    py::array_t<double> power(static_cast<py::ssize_t>(n_)), ct(static_cast<py::ssize_t>(n_)),
+        yaw_deg(static_cast<py::ssize_t>(n_));
     double total = 0;
     for (std::size_t t = 0; t < n_; ++t) {
-      power_[t] = m.power_w[t];
+      power.mutable_data()[t] = m.power_w[t];
       total += m.power_w[t];
-      ct_[t] = m.applied->ct_prime[t];
-      yaw_deg_[t] = m.applied->yaw[t] * kRadToDeg;
+      ct.mutable_data()[t] = m.applied->ct_prime[t];
+      yaw_deg.mutable_data()[t] = m.applied->yaw[t] * kRadToDeg;
     }
+    for (auto* a : {&power, &ct, &yaw_deg}) py::detail::array_proxy(a->ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
+    py::setattr(measurements_, "power_w", power);
+    py::setattr(measurements_, "ct", ct);
+    py::setattr(measurements_, "yaw_deg", yaw_deg);
     py::setattr(measurements_, "k", py::int_(m.k));
     py::setattr(measurements_, "t_s", py::float_(m.t_s));
     py::setattr(measurements_, "total_power_w", py::float_(total));
@@ -141,16 +141,10 @@ class PyController final : public control::Controller {
   }
 
  private:
-  py::object view_1d(std::vector<double>& b) {
-    py::array_t<double> a(static_cast<py::ssize_t>(b.size()), b.data(), py::none());
-    py::detail::array_proxy(a.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
-    return a;
-  }
-  py::object obj_, update_, measurements_, power_view_, ct_view_, yaw_view_;
+  py::object obj_, update_, measurements_;
   std::string name_;
   bool needs_flow_ = false;
   std::size_t n_ = 0;
-  std::vector<double> power_, ct_, yaw_deg_;
 };
 
 py::tuple run(const io::CaseConfig& config, py::handle controller, py::handle settings, double duration_s,
@@ -184,6 +178,7 @@ py::tuple run(const io::CaseConfig& config, py::handle controller, py::handle se
     const auto& s = state.cast<const Simulator&>();
     if (io::physics_fingerprint(s.config.model) != io::physics_fingerprint(config.model))
       throw ConfigError("state", "a Simulator of case '" + s.config.name + "'", "a state of this case's physics");
+    const SimLock lock(s);
     req.start_state = s.state;
   } else if (py::isinstance<py::str>(state)) {
     const model::Grid g(config.model.length_x, config.model.length_y, config.model.nx, config.model.ny);
@@ -198,21 +193,21 @@ py::tuple run(const io::CaseConfig& config, py::handle controller, py::handle se
   req.run_meta["duration_s"] = duration_s;
   req.controller_meta["from"] = "python";
 
-  // Ctrl-C reaches Python between steps: the run checks for signals every 64 steps.
-  const harness::ProgressCallback check_signals = [](long k, long, const model::TurbineOutputs&) {
-    if (k % 64 != 0) return;
-    py::gil_scoped_acquire gil;
-    if (PyErr_CheckSignals() != 0) throw py::error_already_set();
-  };
+  // Ctrl-C reaches Python between steps of the run and of its greedy baseline (run_case calls
+  // `progress` in both); a KeyboardInterrupt propagates and nothing is written.
+  InterruptCheck interrupted;
+  const harness::ProgressCallback check_signals = [&](long, long, const model::TurbineOutputs&) { interrupted(); };
   harness::RunResult res;
+  std::unique_ptr<Simulator> final_sim;
   {
     py::gil_scoped_release release;
     res = harness::run_case(req, *c, check_signals);
+    final_sim = std::make_unique<Simulator>(config);
   }
-  Simulator final_sim(config);
-  final_sim.state = std::move(res.final_state);
-  final_sim.commands = res.record.last_commands;
-  return py::make_tuple(timeseries_columns(res.timeseries), from_json(harness::to_json(res.summary)), std::move(final_sim));
+  final_sim->state = std::move(res.final_state);
+  final_sim->commands = res.record.last_commands;
+  return py::make_tuple(timeseries_columns(res.timeseries), from_json(harness::to_json(res.summary)),
+                        py::cast(final_sim.release(), py::return_value_policy::take_ownership));
 }
 }  // namespace
 

@@ -86,13 +86,6 @@ py::array_t<double> copy_array(std::span<const double> v) {
   return a;
 }
 
-py::array_t<double> view_2d(const double* data, py::ssize_t rows, py::ssize_t cols, py::handle owner) {
-  py::array_t<double> a({rows, cols}, {cols * static_cast<py::ssize_t>(sizeof(double)), static_cast<py::ssize_t>(sizeof(double))},
-                        data, owner);
-  py::detail::array_proxy(a.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
-  return a;
-}
-
 py::dict timeseries_columns(const io::TimeseriesRecorder& rec) {
   const auto names = rec.column_names();
   const std::size_t rows = rec.n_rows();

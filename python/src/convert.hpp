@@ -27,8 +27,6 @@ void per_turbine(py::handle h, std::size_t n, const std::string& key, double sca
 
 /// A new 1-D numpy array holding a copy of `v`.
 py::array_t<double> copy_array(std::span<const double> v);
-/// A read-only numpy view of `data` (rows x cols, C order) that keeps `owner` alive.
-py::array_t<double> view_2d(const double* data, py::ssize_t rows, py::ssize_t cols, py::handle owner);
 
 /// The columns of a run's timeseries (the timeseries.csv header) as a dict of new numpy arrays.
 py::dict timeseries_columns(const io::TimeseriesRecorder& rec);

@@ -26,7 +26,14 @@ struct SteadyFarm {
   model::SteadySolver solver;
   model::SteadySensitivity sensitivity;
   std::optional<model::SteadyReport> report;  // of the last run(), for the current inputs
-  bool linearized = false;
+  bool linearized = false;  // sensitivity is linearized at the current state and inputs
+
+  void linearize() {
+    if (linearized) return;
+    py::gil_scoped_release release;
+    sensitivity.linearize(sim.state, sim.commands);
+    linearized = true;
+  }
 
   void require_solved() const {
     if (!report) throw std::logic_error("SteadyFarm: call run() after set() before asking for results");
@@ -44,10 +51,15 @@ void bind_steady(py::module_& m) {
 
 Each run() starts from the previous steady state (uniform flow at first) and time-steps with the
 inputs held where Newton does not yet reduce the residual.)")
-      .def(py::init<const io::CaseConfig&>(), py::arg("case"))
+      .def(py::init([](const io::CaseConfig& c) {
+             py::gil_scoped_release release;  // the model's and the solvers' analyses
+             return std::make_unique<SteadyFarm>(c);
+           }),
+           py::arg("case"))
       .def(
           "set",
           [](SteadyFarm& f, py::handle ct, py::handle yaw_deg) {
+            const SimLock lock(f.sim);
             const std::size_t n = f.sim.model->num_turbines();
             model::TurbineCommands q = f.sim.commands;
             if (!ct.is_none()) per_turbine(ct, n, "ct", 1.0, q.ct_prime);
@@ -65,6 +77,12 @@ inputs held where Newton does not yet reduce the residual.)")
       .def(
           "run",
           [](SteadyFarm& f, double rel_tol, long max_time_steps) {
+            if (!(rel_tol > 0.0 && rel_tol < 1.0))
+              throw ConfigError("rel_tol", std::to_string(rel_tol),
+                                "a relative residual in (0, 1) (0 is never reached in floating point)");
+            if (max_time_steps < 0)
+              throw ConfigError("max_time_steps", std::to_string(max_time_steps), "a number of time steps >= 0");
+            const SimLock lock(f.sim);
             model::SteadyOptions o;
             o.rel_tol = rel_tol;
             o.max_time_steps = max_time_steps;
@@ -72,6 +90,8 @@ inputs held where Newton does not yet reduce the residual.)")
             model::SteadyReport rep;
             {
               py::gil_scoped_release release;
+              InterruptCheck interrupted;
+              o.interrupt = [&] { interrupted(); };
               rep = f.solver.solve(*f.sim.model, work, f.sim.commands, o);
             }
             if (!rep.converged)
@@ -87,10 +107,12 @@ inputs held where Newton does not yet reduce the residual.)")
           },
           py::arg("rel_tol") = 1e-12, py::arg("max_time_steps") = 40000,
           "Solves for the steady state of the set inputs. Returns {converged, residual (‖F_ss‖/‖rhs‖), "
-          "newton_iterations, time_steps}. Raises wflab.NumericalError if it does not converge.")
+          "newton_iterations, time_steps}. Raises wflab.NumericalError if it does not converge (the state is then the "
+          "one from before the call), KeyboardInterrupt on Ctrl-C.")
       .def(
           "get_turbine_powers",
           [](const SteadyFarm& f) {
+            const SimLock lock(f.sim);
             f.require_solved();
             return copy_array(f.sim.model->outputs(f.sim.state, f.sim.commands).power);
           },
@@ -98,6 +120,7 @@ inputs held where Newton does not yet reduce the residual.)")
       .def(
           "get_farm_power",
           [](const SteadyFarm& f) {
+            const SimLock lock(f.sim);
             f.require_solved();
             return f.sim.model->outputs(f.sim.state, f.sim.commands).total_power();
           },
@@ -105,8 +128,9 @@ inputs held where Newton does not yet reduce the residual.)")
       .def(
           "get_jacobian",
           [](SteadyFarm& f) {
+            const SimLock lock(f.sim);
             f.require_solved();
-            f.sensitivity.linearize(f.sim.state, f.sim.commands);
+            f.linearize();
             const Eigen::MatrixXd& s = f.sensitivity.forward();  // N x 2N, yaw per radian
             const auto n = static_cast<py::ssize_t>(s.rows());
             py::array_t<double> j({n, 2 * n});
@@ -119,8 +143,9 @@ inputs held where Newton does not yet reduce the residual.)")
       .def(
           "get_gradient",
           [](SteadyFarm& f) {
+            const SimLock lock(f.sim);
             f.require_solved();
-            f.sensitivity.linearize(f.sim.state, f.sim.commands);
+            f.linearize();
             const Eigen::VectorXd w = Eigen::VectorXd::Ones(f.sensitivity.num_turbines());
             const Eigen::VectorXd& g = f.sensitivity.adjoint(w);  // Sᵀ1: 2N, yaw per radian
             const auto n = static_cast<std::size_t>(f.sensitivity.num_turbines());
@@ -135,17 +160,37 @@ inputs held where Newton does not yet reduce the residual.)")
           "entry per turbine (one adjoint solve, Sᵀ1).")
       .def_property_readonly(
           "simulator", [](const SteadyFarm& f) {
-            Simulator c(f.sim.config);
-            c.state = f.sim.state;
-            c.commands = f.sim.commands;
+            model::FlowState state;
+            model::TurbineCommands commands;
+            {
+              const SimLock lock(f.sim);
+              state = f.sim.state;
+              commands = f.sim.commands;
+            }
+            py::gil_scoped_release release;
+            auto c = std::make_unique<Simulator>(f.sim.config);
+            c->state = std::move(state);
+            c->commands = std::move(commands);
             return c;
           },
           "A Simulator at the current (steady) state, e.g. for its u, v fields or to step on from it.")
-      .def_property_readonly("ct", [](const SteadyFarm& f) { return copy_array(f.sim.commands.ct_prime); })
-      .def_property_readonly("yaw_deg", [](const SteadyFarm& f) {
-        std::vector<double> y(f.sim.commands.yaw);
-        for (double& v : y) v /= kDegToRad;
-        return copy_array(y);
+      .def_property_readonly("ct",
+                             [](const SteadyFarm& f) {
+                               const SimLock lock(f.sim);
+                               return copy_array(f.sim.commands.ct_prime);
+                             })
+      .def_property_readonly("yaw_deg",
+                             [](const SteadyFarm& f) {
+                               const SimLock lock(f.sim);
+                               std::vector<double> y(f.sim.commands.yaw);
+                               for (double& v : y) v /= kDegToRad;
+                               return copy_array(y);
+                             })
+      .def("__repr__", [](const SteadyFarm& f) {
+        const SimLock lock(f.sim);
+        std::string r = simulator_repr(f.sim);
+        r.replace(0, std::string("<wflab.Simulator").size(), "<wflab.SteadyFarm");
+        return r.substr(0, r.size() - 1) + (f.report ? ", solved>" : ", not solved>");
       });
 }
 

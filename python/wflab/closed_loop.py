@@ -34,8 +34,8 @@ def run_closed_loop(case, controller, duration_s, settings=None, state=None, out
                                     yaw_min_deg, yaw_max_deg, initial_ct, initial_yaw_deg
           update(measurements)      -> (ct, yaw_deg): a number or one per turbine
         measurements: k, t_s, power_w (the turbine powers of the step just completed [W]),
-        total_power_w, ct and yaw_deg (the inputs applied during it); read-only numpy views of
-        buffers that are refilled at every call (copy to keep). If the object has
+        total_power_w, ct and yaw_deg (the inputs applied during it): new read-only numpy arrays
+        at every call, which a controller may keep. If the object has
         `needs_flow_estimate = True`, measurements.flow has u, v (copies) and time_s.
         The harness clips the commands to the bounds and counts violations, as for C++ ones.
     state: None (uniform flow), a Simulator, or a checkpoint path (e.g. a greedy spin-up).
@@ -44,7 +44,8 @@ def run_closed_loop(case, controller, duration_s, settings=None, state=None, out
     compare_greedy: also run greedy from the same state for the metrics (doubles the plant time).
 
     An exception raised by a Python controller stops the run and propagates with its traceback;
-    nothing is written. A numerical failure raises wflab.NumericalError.
+    nothing is written. A numerical failure raises wflab.NumericalError. Ctrl-C stops the run (or
+    its greedy baseline) within moments with KeyboardInterrupt, and nothing is written.
     """
     cols, summary, final = _wflab._run_closed_loop(case, controller, settings, float(duration_s), state,
                                                    None if out is None else str(out), estimator,

@@ -157,3 +157,31 @@ def test_bad_closed_loop_arguments_are_config_errors(small_case, kwargs, key):
     with pytest.raises(wflab.ConfigError) as e:
         wflab.run_closed_loop(small_case, **args)
     assert key in [i["key"] for i in e.value.issues] or e.value.key.startswith(key), e.value.issues
+
+
+def test_measurements_a_controller_keeps_stay_valid_after_the_run(small_case):
+    # Issue 26.1: measurements.power_w, ct, yaw_deg were views, with no owner, of buffers of an
+    # adapter destroyed when the run returned, refilled at every call: a controller keeping
+    # them saw every entry change and, after the run, read freed memory.
+    class Keeper:
+        def reset(self, setup):
+            self.kept = []
+
+        def update(self, m):
+            self.kept.append((m.power_w, m.ct, m.yaw_deg))
+            return 1.0 + 0.1 * (m.k % 3), 5.0 * (m.k % 2)
+
+    ctrl = Keeper()
+    res = wflab.run_closed_loop(small_case, ctrl, 12, compare_greedy=False)
+    del res.final
+    import gc
+    gc.collect()
+    p_cols = np.stack([res.timeseries[f"P_{t}_W"] for t in range(1, 4)], axis=1)
+    ct_cols = np.stack([res.timeseries[f"CT_{t}"] for t in range(1, 4)], axis=1)
+    yaw_cols = np.stack([res.timeseries[f"yaw_{t}_deg"] for t in range(1, 4)], axis=1)
+    for k, (power, ct, yaw) in enumerate(ctrl.kept[1:], start=1):
+        assert not power.flags.writeable
+        assert np.array_equal(power, p_cols[k - 1]), k  # call k: the powers of step k-1
+        assert np.array_equal(ct, ct_cols[k - 1]) and np.array_equal(yaw, yaw_cols[k - 1]), k
+    for a in ctrl.kept[0]:
+        assert a.base is None and a.flags.owndata

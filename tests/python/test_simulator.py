@@ -1,5 +1,6 @@
 """The plant from Python against the CLI (bit for bit), and against physical facts."""
 import os
+import threading
 
 import numpy as np
 import pytest
@@ -64,7 +65,9 @@ def test_a_saved_state_loads_in_the_cli_and_the_other_way_round(paper_case, tmp_
                    "--yaw", 15, "--out", tmp_path / "cont", "--save-state", tmp_path / "cli.ckp", "--quiet")[0] == 0
     cli = read_csv(tmp_path / "cont" / "timeseries.csv")
     p, _ = step_columns(a, 20, 2.0, 15.0)
-    assert np.array_equal(p.sum(axis=1), cli["P_total_W"]) or np.allclose(p.sum(axis=1), cli["P_total_W"], rtol=1e-15)
+    # TurbineOutputs::total_power's sum, left to right from 0 (numpy's pairwise sum rounds otherwise):
+    # the same operations in the same order, so bit for bit.
+    assert np.array_equal([sum(row.tolist()) for row in p], cli["P_total_W"])
     for t in range(9):
         assert np.array_equal(p[:, t], cli[f"P_{t + 1}_W"])
     assert np.array_equal(cli["t_s"], np.arange(31.0, 51.0))
@@ -105,7 +108,7 @@ def test_free_stream_is_preserved_with_no_turbines():
     assert np.abs(sim.v).max() < 1e-10
 
 
-def test_fields_are_read_only_views_with_the_documented_shape(paper_case):
+def test_fields_are_read_only_arrays_with_the_documented_shape(paper_case):
     sim = wflab.Simulator(paper_case)
     sim.step(2.0, 0.0)
     u = sim.u
@@ -188,3 +191,88 @@ def test_an_output_that_cannot_be_written_is_an_io_error(small_case):
     assert e.value.path == "/proc/wflab_cannot_write.ckp" and isinstance(e.value, OSError)
     with pytest.raises(wflab.IoError):
         wflab.run_closed_loop(small_case, "greedy", 2, out="/proc/wflab_cannot_write")
+
+
+def test_a_field_taken_earlier_keeps_its_values_when_the_simulator_steps_on_and_is_deleted(small_case):
+    # Issue 26.1: u/v/p were views of the state buffer, which step() swaps with the model's
+    # scratch and advance()/run() replace: a field kept in a list showed another step's values
+    # or freed memory. Each is now an array of its own.
+    sim = wflab.Simulator(small_case)
+    frames, expected = [], []
+    for k in range(6):
+        sim.step(1.5, [10.0, 0.0, 0.0])
+        f = sim.u
+        frames.append(f)
+        expected.append(np.array(f, copy=True))
+    sim.advance(5)
+    sim.run(3.0)
+    last = (sim.u, sim.v, sim.p)
+    del sim
+    for k, (f, e) in enumerate(zip(frames, expected)):
+        assert np.array_equal(f, e), f"frame {k} changed after the simulator stepped on"
+    assert not np.array_equal(frames[0], frames[-1])
+    for a in last:
+        assert a.base is None and a.flags.owndata  # owns its memory: nothing to outlive
+
+
+def test_a_refused_step_changes_nothing(small_case):
+    # Issue 26.2: step() wrote the inputs before checking them.
+    sim = wflab.Simulator(small_case)
+    sim.step(1.5, [10.0, 0.0, 0.0])
+    for bad in ({"ct": [1.0, 20.0, 1.0]}, {"ct": 1.0, "yaw_deg": [0.0, 95.0, 0.0]}, {"ct": "x"}):
+        with pytest.raises(wflab.ConfigError):
+            sim.step(**bad)
+        assert list(sim.ct) == [1.5, 1.5, 1.5] and list(sim.yaw_deg) == pytest.approx([10.0, 0.0, 0.0])
+        assert sim.step_count == 1
+    ref = wflab.Simulator(small_case)
+    ref.step(1.5, [10.0, 0.0, 0.0])
+    assert np.array_equal(sim.run(3.0)["P_total_W"], ref.run(3.0, inputs=(1.5, [10.0, 0.0, 0.0]))["P_total_W"])
+
+
+def test_step_advance_and_outputs_hold_the_last_inputs_as_run_does(small_case):
+    # Issue 26.5: step() defaulted to C'_T 2, yaw 0 while run(None) held the last inputs.
+    a = wflab.Simulator(small_case)
+    a.step(1.2, [20.0, 0.0, -10.0])
+    assert np.array_equal(a.outputs()[0], a.outputs(1.2, [20.0, 0.0, -10.0])[0])
+    pa = [a.step()[0] for _ in range(3)]
+    a.advance(2)
+    assert list(a.ct) == [1.2] * 3 and list(a.yaw_deg) == pytest.approx([20.0, 0.0, -10.0])
+    c = wflab.Simulator(small_case)
+    c.step(1.2, [20.0, 0.0, -10.0])
+    pc = [c.step(1.2, [20.0, 0.0, -10.0])[0] for _ in range(3)]
+    assert all(np.array_equal(x, y) for x, y in zip(pa, pc))
+    assert a.step(yaw_deg=0.0)[0].shape == (3,) and list(a.ct) == [1.2] * 3
+
+
+def test_one_simulator_used_from_two_threads_is_serialised(small_case):
+    # Issue 26.3: step() releases the GIL, so two threads stepping one Simulator raced on its
+    # state and the model's scratch. They now take turns: every step happens, one at a time,
+    # so the result is that of 2 x 40 steps in a row (the inputs are the same in every step).
+    sim = wflab.Simulator(small_case)
+    errors = []
+
+    def work():
+        try:
+            for _ in range(40):
+                sim.step(1.5, [10.0, 0.0, -5.0])
+                _ = sim.u, sim.time_s  # readers too
+        except Exception as e:  # pragma: no cover - reported below
+            errors.append(e)
+
+    threads = [threading.Thread(target=work) for _ in range(2)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert not errors
+    ref = wflab.Simulator(small_case)
+    ref.advance(80, 1.5, [10.0, 0.0, -5.0])
+    assert sim.step_count == 80 and sim.time_s == ref.time_s
+    assert np.array_equal(sim.u, ref.u) and np.array_equal(sim.v, ref.v) and np.array_equal(sim.p, ref.p)
+
+
+def test_simulator_and_steady_farm_have_a_repr(small_case):
+    sim = wflab.Simulator(small_case)
+    sim.step()
+    assert repr(sim) == "<wflab.Simulator 'small_three': 30 x 16 grid, 3 turbines, t = 1 s, step 1>"
+    assert repr(wflab.SteadyFarm(small_case)).startswith("<wflab.SteadyFarm 'small_three': 30 x 16 grid, 3 turbines")

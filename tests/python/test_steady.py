@@ -88,3 +88,36 @@ def test_bad_inputs_are_config_errors(case):
     with pytest.raises(wflab.ConfigError) as e:
         f.set(yaw_deg=[0.0, 95.0, 0.0])
     assert e.value.key == "yaw_deg[1]" and e.value.value == "95"
+
+
+def test_a_tolerance_that_cannot_be_reached_is_refused(case):
+    # Issue 26.5: rel_tol=0 ran 40 000 time steps (uninterruptible) before failing.
+    f = wflab.SteadyFarm(case)
+    for bad in (0.0, -1e-9, float("nan"), 1.0):
+        with pytest.raises(wflab.ConfigError) as e:
+            f.run(rel_tol=bad)
+        assert e.value.key == "rel_tol"
+    with pytest.raises(wflab.ConfigError) as e:
+        f.run(max_time_steps=-1)
+    assert e.value.key == "max_time_steps"
+    assert f.simulator.step_count == 0
+
+
+def test_one_linearization_serves_until_the_inputs_or_the_state_change(case):
+    # get_gradient()/get_jacobian() linearize once per solution (issue 26.5: on every call), and
+    # a new set() + run() linearizes again: the results are a fresh farm's, never stale.
+    f = wflab.SteadyFarm(case)
+    f.set(ct=CT, yaw_deg=YAW)
+    f.run()
+    g1, j1 = f.get_gradient(), f.get_jacobian()
+    g2, j2 = f.get_gradient(), f.get_jacobian()
+    assert np.array_equal(g1["ct"], g2["ct"]) and np.array_equal(g1["yaw_deg"], g2["yaw_deg"])
+    assert np.array_equal(j1, j2)
+    f.set(yaw_deg=[4.0, -2.0, 1.0])
+    f.run()
+    fresh = wflab.SteadyFarm(case)
+    fresh.set(ct=CT, yaw_deg=[4.0, -2.0, 1.0])
+    fresh.run()
+    assert not np.allclose(f.get_gradient()["yaw_deg"], g1["yaw_deg"])
+    assert np.allclose(f.get_gradient()["yaw_deg"], fresh.get_gradient()["yaw_deg"], rtol=1e-6, atol=1e-3)
+    assert np.allclose(f.get_jacobian(), fresh.get_jacobian(), rtol=1e-6, atol=1e-3)

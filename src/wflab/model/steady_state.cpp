@@ -62,6 +62,7 @@ SteadyReport SteadySolver::solve(WindFarmModel& model, FlowState& state, const T
         break;  // singular K: continue in time
       }
       ++rep.newton_iterations;
+      if (o.interrupt) o.interrupt();
       // Backtracking on the step length: the first of 1, 1/2, 1/4, ... that reduces ‖F_ss‖.
       bool accepted = false;
       double lambda = 1.0;
@@ -89,7 +90,10 @@ SteadyReport SteadySolver::solve(WindFarmModel& model, FlowState& state, const T
       rep.residual = relative_residual(state, q);
       return rep;
     }
-    for (long k = 0; k < o.steps_between; ++k) model.step(state, q);
+    for (long k = 0; k < o.steps_between; ++k) {
+      model.step(state, q);
+      if (o.interrupt) o.interrupt();
+    }
     rep.time_steps += o.steps_between;
   }
 }

@@ -11,6 +11,7 @@
 /// held (a pseudo-transient continuation) and tries Newton again from there. Each Newton step is
 /// shortened (1, 1/2, 1/4, ...) until it reduces ‖F_ss‖.
 #include <Eigen/Core>
+#include <functional>
 #include <memory>
 
 #include "wflab/model/discretization.hpp"
@@ -36,6 +37,9 @@ struct SteadyOptions {
   int max_backtracks = 6;       ///< step halvings per Newton iteration before the attempt stops
   long steps_between = 200;     ///< time steps of the dynamic model between Newton attempts
   long max_time_steps = 40000;  ///< give up after this many time steps in all
+  /// If set, called after every Newton iteration and every time step (e.g. to check for Ctrl-C);
+  /// whatever it throws propagates out of solve() and the state is the last iterate.
+  std::function<void()> interrupt;
 };
 
 struct SteadyReport {
