@@ -11,6 +11,7 @@
 
 #include "commands.hpp"
 #include "wflab/core/error.hpp"
+#include "wflab/io/run_folder.hpp"
 
 namespace wflab::cli {
 
@@ -54,6 +55,10 @@ int plot_command(const PlotOptions& o) {
     throw ConfigError("wflab plot", o.run_dir.empty() ? "" : o.run_dir, "either a run folder or --bench DIR");
   const std::string folder = o.bench_dir ? *o.bench_dir : o.run_dir;
   if (!fs::is_directory(folder)) throw ConfigError(o.bench_dir ? "--bench" : "RUN_DIR", folder, "an existing output folder");
+  // A run's results without its completion mark: a run that was stopped or is still going, or an
+  // earlier run's files (a failed run's failed_run_* files are drawn: they say what they are).
+  if (!o.bench_dir && (fs::exists(fs::path(folder) / "timeseries.csv") || fs::exists(fs::path(folder) / "fields.csv")))
+    io::require_complete_run_folder(folder, "RUN_DIR");
   std::vector<std::string> args;
   if (o.bench_dir) {
     args.push_back("--bench");

@@ -109,15 +109,19 @@ int run_command(const RunOptions& o) {
   if (o.debug_internal_error_at_step < 0)
     throw ConfigError("--debug-internal-error-at-step", std::to_string(o.debug_internal_error_at_step),
                       "a step K >= 1 (0 = none)");
+  long last_k = 0;
+  bool baseline = false;
   const harness::ProgressCallback on_step = [&](long k, long total, const model::TurbineOutputs& out) {
     // Fault injection (docs/testing.md): an exception that is none of wflab's error kinds, thrown
     // from inside the library's run loop, as a broken invariant would be.
     if (k == o.debug_internal_error_at_step)
       throw std::logic_error("fault injected after step " + std::to_string(k) + " (--debug-internal-error-at-step)");
+    if (k < last_k) baseline = true;  // run_case goes on with the greedy baseline, k from 1 again
+    last_k = k;
     if (k % 16 != 0 && k != total) return;
     char buf[64];
     std::snprintf(buf, sizeof buf, "P = %.4f MW", out.total_power() / 1e6);
-    progress.update(label, k, total, buf);
+    progress.update(baseline ? "wflab run: greedy baseline" : label, k, total, buf);
   };
   harness::FailedRun failed;
   harness::RunResult res;

@@ -89,6 +89,23 @@ def read(path, name):
     return doc
 
 
+RUN_COMPLETE_MARK = "summary.json"  # io::kRunCompleteMark: removed first when a run starts, written last
+
+
+def read_run_folder(folder):
+    """The checked summary.json of the complete run folder `folder` (a `wflab run`, a run of
+    wflab.run_closed_loop(out=...), a sweep's scenario). Raises RecordError if the folder is
+    not complete: no summary.json (its run was stopped, failed or is still going) or no
+    timeseries.csv."""
+    summary = os.path.join(folder, RUN_COMPLETE_MARK)
+    if not os.path.isfile(summary):
+        raise RecordError(f"{folder}: not a complete run folder (no {RUN_COMPLETE_MARK}: its run was stopped, failed "
+                          f"or is still going; summary.json is written last)")
+    if not os.path.isfile(os.path.join(folder, "timeseries.csv")):
+        raise RecordError(f"{folder}: not a complete run folder (timeseries.csv is missing)")
+    return read(summary, "run-summary")
+
+
 def main(argv=None):
     """python3 records.py run-summary|bench-results|sweep-results FILE...: exit 0 if every file is a record."""
     argv = sys.argv[1:] if argv is None else argv

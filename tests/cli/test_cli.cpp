@@ -507,3 +507,41 @@ TEST_F(Cli, VersionNamesTheBuildAndPlotDrawsARunsFigures) {
   EXPECT_NE(help.output.find("--estimator TEXT=perfect"), std::string::npos) << help.output;  // defaults are shown
 }
 }  // namespace
+
+namespace {
+TEST_F(Cli, ARunThatStopsInAReusedFolderLeavesNoCompleteLookingFolder) {
+  // Issue 26.7: run_case wrote its files one by one into a folder it never cleared, so a run that
+  // stopped in a reused --out left the earlier run's summary.json beside its own partial files.
+  // summary.json is now the completion mark: removed first when a run starts, written last.
+  ASSERT_EQ(run_cli("run --case " + small_case() + " --duration 10 --snapshot-every 5 --quiet --out " + path("out")).code, 0);
+  ASSERT_TRUE(fs::exists(path("out/summary.json")));
+  std::ofstream(path("out/notes.txt")) << "the user's own file\n";
+  const Result r = run_cli("run --case " + small_case() + " --duration 20 --quiet --out " + path("out") +
+                           " --debug-internal-error-at-step 7");
+  ASSERT_EQ(r.code, 5) << r.output;
+  EXPECT_FALSE(fs::exists(path("out/summary.json"))) << "the earlier run's mark beside this run's leftovers";
+  EXPECT_FALSE(fs::exists(path("out/timeseries.csv")));
+  EXPECT_FALSE(fs::exists(path("out/fields.csv")));
+  EXPECT_FALSE(fs::exists(path("out/snapshots")));
+  EXPECT_TRUE(fs::exists(path("out/notes.txt"))) << "files that are not a run's are kept";
+  // A reader refuses a folder with a run's results but no mark (here: put back by hand).
+  ASSERT_EQ(run_cli("run --case " + small_case() + " --duration 5 --quiet --out " + path("out")).code, 0);
+  fs::remove(path("out/summary.json"));
+  const Result p = run_cli("plot " + path("out") + " --out " + path("figs"));
+  EXPECT_EQ(p.code, 2) << p.output;
+  EXPECT_NE(p.output.find("RUN_DIR"), std::string::npos) << p.output;
+  EXPECT_NE(p.output.find("a complete run folder"), std::string::npos) << p.output;
+  EXPECT_FALSE(fs::exists(path("figs/power.png")));
+}
+
+TEST_F(Cli, ADurationOfMoreStepsThanARunMayHaveIsRefused) {
+  // Issue 26.9: steps_for cast the rounded step count to long unchecked (undefined beyond its range).
+  for (const std::string d : {"1e300", "1e10"}) {
+    const Result r = run_cli("run --case " + small_case() + " --duration " + d + " --out " + path("out"));
+    EXPECT_EQ(r.code, 2) << d << ": " << r.output;
+    EXPECT_NE(r.output.find("--duration"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("at most 1000000000 steps"), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(path("out")));
+  }
+}
+}  // namespace

@@ -14,6 +14,7 @@
 #include "wflab/harness/metrics.hpp"
 #include "wflab/io/case_json.hpp"
 #include "wflab/io/checkpoint.hpp"
+#include "wflab/io/run_folder.hpp"
 #include "wflab/io/snapshots.hpp"
 #include "wflab/model/wind_farm_model.hpp"
 
@@ -26,7 +27,7 @@ constexpr double kDegToRad = std::numbers::pi / 180.0;
 // The greedy baseline of the same length from the same state, and the metrics against it.
 RunSummary::Metrics metrics_against_greedy(const RunRequest& r, const model::FlowState& start,
                                            const control::ControlSetup& setup, const ClosedLoopRecord& rec,
-                                           const control::Controller& controller) {
+                                           const control::Controller& controller, const ProgressCallback& progress) {
   control::Settings gs("greedy");  // greedy needs no model; setup.model_params may be the controller's
   auto greedy = control::make_controller("greedy", gs);
   greedy->reset(setup);
@@ -34,7 +35,7 @@ RunSummary::Metrics metrics_against_greedy(const RunRequest& r, const model::Flo
   model::FlowState gstate = start;
   io::TimeseriesRecorder grec(setup.n_turbines, extra_columns(*greedy));
   Estimator gest("perfect");
-  const auto g = run_closed_loop(baseline_plant, gstate, *greedy, gest, setup, r.steps, grec);
+  const auto g = run_closed_loop(baseline_plant, gstate, *greedy, gest, setup, r.steps, grec, progress);
   const auto hint = controller.metrics_hint();
   MetricsOptions mo;
   mo.dt_s = r.config.model.dt;
@@ -56,9 +57,12 @@ RunSummary::Metrics metrics_against_greedy(const RunRequest& r, const model::Flo
 long steps_for(double duration_s, double dt, const std::string& key) {
   const double n = duration_s / dt;
   const double r = std::round(n);
-  if (!(duration_s > 0) || !std::isfinite(duration_s) || r < 1 || std::abs(n - r) > 1e-9 * std::max(1.0, n)) {
+  // r <= kMaxRunSteps also keeps the cast below defined (a double beyond long's range is UB).
+  if (!(duration_s > 0) || !std::isfinite(duration_s) || r < 1 || !(r <= static_cast<double>(kMaxRunSteps)) ||
+      std::abs(n - r) > 1e-9 * std::max(1.0, n)) {
     std::ostringstream os;
-    os << "a positive duration in seconds that is a whole number of the case's time steps (dt_s = " << dt << " s)";
+    os << "a positive duration in seconds that is a whole number of the case's time steps (dt_s = " << dt
+       << " s), at most " << kMaxRunSteps << " steps";
     std::ostringstream v;
     v << duration_s;
     throw ConfigError(key, v.str(), os.str());
@@ -117,12 +121,7 @@ RunResult run_case(const RunRequest& r, control::Controller& controller, const P
   }
   controller.reset(setup);
 
-  std::error_code ec;
-  if (r.out_dir) {
-    std::filesystem::create_directories(*r.out_dir, ec);
-    if (ec || !std::filesystem::is_directory(*r.out_dir))
-      throw IoError(r.out_dir->string(), "the output folder cannot be created (" + (ec ? ec.message() : "not a folder") + ")");
-  }
+  if (r.out_dir) io::begin_run_folder(*r.out_dir);  // an earlier run's summary.json goes first
   res.timeseries = io::TimeseriesRecorder(n, extra_columns(controller, n, r.perturb));
   // Snapshots go to a temporary folder during the run; commit() below, with the other results.
   std::optional<io::SnapshotWriter> snapshots;
@@ -160,7 +159,8 @@ RunResult run_case(const RunRequest& r, control::Controller& controller, const P
   const ClosedLoopRecord& rec = res.record;
 
   RunSummary& sum = res.summary;
-  if (!r.open_loop && r.compare_with_greedy) sum.metrics = metrics_against_greedy(r, start_state, setup, rec, controller);
+  if (!r.open_loop && r.compare_with_greedy)
+    sum.metrics = metrics_against_greedy(r, start_state, setup, rec, controller, progress);
   const BuildInfo b = build_info();
   double mean_step = 0, max_step = 0;
   for (double t : rec.plant_step_s) mean_step += t, max_step = std::max(max_step, t);
@@ -188,14 +188,10 @@ RunResult run_case(const RunRequest& r, control::Controller& controller, const P
   if (r.out_dir) {
     res.timeseries.write_csv(*r.out_dir / "timeseries.csv");
     io::write_fields_csv(*r.out_dir / "fields.csv", plant.grid(), state);
-    if (snapshots) {
-      snapshots->commit();
-    } else if (std::filesystem::exists(*r.out_dir / "snapshots" / "index.csv")) {
-      std::filesystem::remove_all(*r.out_dir / "snapshots", ec);  // an earlier run's: the folder holds this run only
-    }
+    if (snapshots) snapshots->commit();
   }
   if (r.save_state) io::save_checkpoint(*r.save_state, state, io::physics_fingerprint(r.config.model));
-  if (r.out_dir) write_run_summary(*r.out_dir / "summary.json", res.summary);
+  if (r.out_dir) write_run_summary(*r.out_dir / io::kRunCompleteMark, res.summary);  // last: the folder is complete
   return res;
 }
 

@@ -69,6 +69,9 @@ struct FailedRun {
 /// OUT/failed_run_snapshots_before_failure/), `failed` says so, and the error is rethrown; on any
 /// other exception (e.g. from a Python controller) nothing is written and it is rethrown as is.
 /// The greedy baseline of the metrics runs unperturbed (the farm as it is operated today).
+/// `progress` is called after every step of the run, then after every step of the greedy
+/// baseline (k counting from 1 again), so a caller that checks for an interrupt there (the
+/// Python package: Ctrl-C) can stop either; whatever it throws propagates, nothing is written.
 /// summary.robustness records request.perturb and the controller model's differences.
 /// @throws ConfigError if the case has no turbine, the controller cannot serve the setup, the
 ///   controller model has other domain lengths or another number of turbines than the plant, or
@@ -76,8 +79,13 @@ struct FailedRun {
 RunResult run_case(const RunRequest& request, control::Controller& controller,
                    const ProgressCallback& progress = {}, FailedRun* failed = nullptr);
 
+/// The most steps one run may have: 10⁹ (31 years at dt = 1 s; its records alone would need
+/// tens of GB), far inside `long`.
+inline constexpr long kMaxRunSteps = 1'000'000'000;
+
 /// The number of steps of `duration_s` [s] with time step dt [s].
-/// @throws ConfigError naming `key` unless duration_s is positive, finite and a whole number of steps.
+/// @throws ConfigError naming `key` unless duration_s is positive, finite and a whole number of
+///   steps, at most kMaxRunSteps.
 [[nodiscard]] long steps_for(double duration_s, double dt, const std::string& key);
 
 /// The ControlSetup of a run of `config` starting at `start_time_s` (initial commands: the greedy

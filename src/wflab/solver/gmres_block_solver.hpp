@@ -27,9 +27,12 @@
 ///
 /// The Krylov iteration starts from the caller's x (the previous step's solution) and stops at
 /// ||b − E x|| <= tol·||b|| (the true residual, checked after each restart cycle). If it does not
-/// converge in max_iter iterations, or the preconditioner cannot be built (a zero ILU pivot, an
-/// indefinite S), the system is solved with KLU instead (recorded in last_stats().fell_back), so
-/// every result is a converged one.
+/// converge in max_iter iterations, or the preconditioner of the current matrix cannot be built (a
+/// zero ILU(0) pivot), the system is solved with KLU instead (recorded in last_stats().fell_back),
+/// so every result is a converged one. The Schur complement S_ref is factorized once, in
+/// analyze(), from the reference matrix; if that fails (S_ref not positive definite, or a zero
+/// ILU(0) pivot of the reference) analyze() throws LinearSolverFailure: there is no KLU
+/// fallback for it, choose linear_solver klu for such a case.
 #include <memory>
 #include <vector>
 
