@@ -69,6 +69,7 @@ struct SweepOptions {
   bool quiet = false;
   bool no_figures = false;  // skip the matplotlib figures
   bool retry_failed = false;  // a rerun also redoes the scenarios whose rows say failed
+  std::vector<std::string> debug_kill_at;  // hidden, for tests: SIGKILL the process about to run these scenario ids
 };
 
 /// Runs a sweep file's scenarios (apps/wflab/sweep_command.cpp): serial, on --jobs N forked

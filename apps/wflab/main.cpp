@@ -126,6 +126,10 @@ int main(int argc, char** argv) {
   sweep_cmd->add_flag("--retry-failed", sweep.retry_failed,
                       "On a rerun, run the scenarios whose rows say failed again (they are kept otherwise: a failure "
                       "is deterministic for the same wflab)");
+  // Fault injection for the tests (docs/testing.md), not shown by --help.
+  sweep_cmd->add_option("--debug-kill-at", sweep.debug_kill_at,
+                        "SIGKILL the process about to run scenario ID or sN (a worker with --jobs, else the sweep)")
+      ->group("");
 
   std::string check_file;
   auto* check_cmd = app.add_subcommand("check-config", "Validate a case file and print its grid and turbine cells");

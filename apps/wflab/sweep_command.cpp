@@ -1,6 +1,7 @@
 // `wflab sweep SWEEP.yaml --out DIR [--jobs N]` and `mpirun -np N wflab sweep ...`: a list of
 // ordinary runs (src/wflab/sweep/), scheduled here: the spin-ups first (one per distinct plant),
 // then the scenarios, each handed to a free worker one at a time; rows merged in scenario order.
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -12,6 +13,7 @@
 
 #include "commands.hpp"
 #include "sweep_workers.hpp"
+#include "wflab/core/build_info.hpp"
 #include "wflab/core/error.hpp"
 #include "wflab/core/timer.hpp"
 #include "wflab/sweep/sweep_plan.hpp"
@@ -55,8 +57,15 @@ int sweep_command(const SweepOptions& o) {
     throw ConfigError("--jobs", std::to_string(o.jobs), "1 under mpirun (the ranks are the workers)");
   const fs::path out(o.out_dir);
   const sweep::SweepPlan& p = plan;
-  const SweepWork work = [&p, &out](const SweepTask& t) -> std::string {
+  // --debug-kill-at ID (an id or its "sN" prefix): the process about to run it dies as the OOM killer's victim would.
+  const auto kill_at = [&o](const std::string& id) {
+    for (const auto& k : o.debug_kill_at)
+      if (id == k || id.rfind(k + "_", 0) == 0) return true;
+    return false;
+  };
+  const SweepWork work = [&p, &out, &kill_at](const SweepTask& t) -> std::string {
     const auto& s = p.scenarios[static_cast<std::size_t>(t.index)];
+    if (t.kind == 1 && kill_at(s.id)) ::raise(SIGKILL);
     if (t.kind == 0) {
       try {
         sweep::run_spinup(s, out);
@@ -83,9 +92,14 @@ int sweep_command(const SweepOptions& o) {
   try {
     sweep::prepare_output(plan, out);
     std::size_t done_before = 0, failed_kept = 0, failed_retried = 0;
+    std::map<std::string, std::size_t> other_builds;  // commit -> rows of it, run again
     for (const auto& s : plan.scenarios) {
       auto r = sweep::completed_row(s, out);
-      if (!r) continue;
+      if (!r) {
+        const auto build = sweep::row_build(s, out);
+        if (build && *build != build_info().git_commit) ++other_builds[*build];
+        continue;
+      }
       if ((*r)["status"] != "ok" && o.retry_failed) {
         ++failed_retried;
         continue;
@@ -110,6 +124,11 @@ int sweep_command(const SweepOptions& o) {
     if (!o.quiet && failed_kept > 0)
       std::fprintf(stderr, "wflab sweep %s: %zu of the done scenarios failed before and are kept as failed rows "
                    "(--retry-failed runs them again)\n", plan.name.c_str(), failed_kept);
+    if (!o.quiet)
+      for (const auto& [commit, count] : other_builds)
+        std::fprintf(stderr, "wflab sweep %s: %zu scenarios made by another build (%s; this is %s) run again: "
+                     "a sweep's rows come from one build\n", plan.name.c_str(), count, commit.c_str(),
+                     build_info().git_commit.c_str());
     if (!o.quiet && failed_retried > 0)
       std::fprintf(stderr, "wflab sweep %s: %zu failed scenarios run again (--retry-failed)\n", plan.name.c_str(), failed_retried);
 
@@ -161,8 +180,10 @@ int sweep_command(const SweepOptions& o) {
           c.second += static_cast<double>(s.steps);
         }
         char buf[96];
-        if (r["status"] == "ok")
+        if (r["status"] == "ok" && r.value("gain_pct", json()).is_number())
           std::snprintf(buf, sizeof buf, "ok, gain %.3f %% (%.1f s)", r["gain_pct"].get<double>(), r["wall_s"].get<double>());
+        else if (r["status"] == "ok")  // a non-finite metric is written as null
+          std::snprintf(buf, sizeof buf, "ok, gain not finite (%.1f s)", r["wall_s"].get<double>());
         else
           std::snprintf(buf, sizeof buf, "FAILED");
         what = s.id + " " + buf + (r["status"] == "ok" ? "" : ": " + r["error"].get<std::string>());

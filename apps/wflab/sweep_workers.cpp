@@ -70,7 +70,7 @@ struct Worker {
 void run_tasks_serial(const std::vector<SweepTask>& tasks, const SweepWork& work, const SweepDone& on_done,
                       SweepDispatchStats& stats) {
   for (const auto& t : tasks) {
-    const std::string r = work(t);
+    const std::string r = run_guarded(work, t);  // as a forked worker does: the same rows for any --jobs
     const Stopwatch sw;
     on_done(t, r);
     stats.coordinator_s += sw.seconds();
@@ -83,38 +83,78 @@ void run_tasks_forked(const std::vector<SweepTask>& tasks, int jobs, const Sweep
   if (tasks.empty()) return;
   const int n = std::min<int>(jobs, static_cast<int>(tasks.size()));
   std::vector<Worker> workers(static_cast<std::size_t>(n));
-  std::fflush(nullptr);  // nothing buffered is written twice
   ::signal(SIGPIPE, SIG_IGN);
-  for (auto& w : workers) {
+  // Starts a worker process in slot w (also to replace one that died).
+  const auto spawn = [&](Worker& w) {
     int a[2], b[2];
-    if (::pipe(a) != 0 || ::pipe(b) != 0) throw IoError("pipe", std::string("cannot create a pipe: ") + std::strerror(errno));
+    if (::pipe(a) != 0) throw IoError("pipe", std::string("cannot create a pipe: ") + std::strerror(errno));
+    if (::pipe(b) != 0) {
+      ::close(a[0]), ::close(a[1]);
+      throw IoError("pipe", std::string("cannot create a pipe: ") + std::strerror(errno));
+    }
+    std::fflush(nullptr);  // nothing buffered is written twice
     const pid_t pid = ::fork();
     if (pid < 0) throw IoError("fork", std::string("cannot start a worker process: ") + std::strerror(errno));
     if (pid == 0) {
       ::close(a[1]);
       ::close(b[0]);
       for (auto& o : workers)
-        if (o.pid > 0) ::close(o.to), ::close(o.from);
+        if (o.pid > 0 && &o != &w) {
+          if (o.to >= 0) ::close(o.to);
+          if (o.from >= 0) ::close(o.from);
+        }
       worker_main(a[0], b[1], work);
     }
     ::close(a[0]);
     ::close(b[1]);
+    w = Worker{};
     w.pid = pid, w.to = a[1], w.from = b[0];
-  }
+  };
+  const auto reap = [](Worker& w) {
+    if (w.to >= 0) ::close(w.to);
+    if (w.from >= 0) ::close(w.from);
+    int status = 0;
+    if (w.pid > 0) ::waitpid(w.pid, &status, 0);
+    w = Worker{};
+  };
+  for (auto& w : workers) spawn(w);
   std::size_t next = 0;
-  auto hand_out = [&](Worker& w) {
+  // Gives worker w the next task, or tells it to stop. A task a worker cannot be sent goes to
+  // the next free worker (a replacement if need be): every task is run exactly once.
+  const auto hand_out = [&](Worker& w) {
     if (next < tasks.size()) {
-      w.task = tasks[next++];
+      w.task = tasks[next];
       const std::int64_t msg[2] = {w.task.kind, w.task.index};
       w.busy = write_all(w.to, msg, sizeof msg);
-      if (!w.busy) on_done(w.task, nlohmann::json({{"fatal", "the worker process cannot be reached"}}).dump());
+      if (w.busy) ++next;
     } else {
       const std::int64_t stop[2] = {-1, 0};
       (void)write_all(w.to, stop, sizeof stop);
       w.busy = false;
     }
+    return w.busy || next >= tasks.size();
   };
-  for (auto& w : workers) hand_out(w);
+  // A worker that is gone (killed, out of memory): reaped, and replaced while tasks are left. If
+  // no new worker can be started, the tasks not handed out yet are failed (a rerun runs them).
+  const auto replace = [&](Worker& w) {
+    reap(w);
+    if (next >= tasks.size()) return;
+    std::string why;
+    try {
+      spawn(w);
+      if (hand_out(w)) return;
+      why = "a new worker process cannot be reached";
+    } catch (const IoError& e) {
+      why = e.what();
+    }
+    reap(w);
+    for (; next < tasks.size(); ++next) {
+      on_done(tasks[next], nlohmann::json({{"fatal", "not run: " + why}}).dump());
+      ++stats.results;
+    }
+  };
+  for (auto& w : workers)
+    if (!hand_out(w)) replace(w);
   for (;;) {
     std::vector<pollfd> fds;
     std::vector<std::size_t> who;
@@ -136,24 +176,22 @@ void run_tasks_forked(const std::vector<SweepTask>& tasks, int jobs, const Sweep
         ok = read_all(w.from, r.data(), len);
       }
       const Stopwatch sw;
-      if (!ok) {  // the worker died (killed, out of memory): its task is failed, the others go on
+      if (!ok) {  // the worker died while running its task: that task is failed, a new worker goes on
+        const SweepTask lost = w.task;
         w.busy = false;
-        on_done(w.task, nlohmann::json({{"fatal", "the worker process died while running it"}}).dump());
-        ::close(w.to), w.to = -1;
+        replace(w);
+        on_done(lost, nlohmann::json({{"fatal", "the worker process died while running it"}}).dump());
+        ++stats.results;
+        stats.coordinator_s += sw.seconds();
         continue;
       }
       on_done(w.task, r);
       ++stats.results;
-      hand_out(w);
+      if (!hand_out(w)) replace(w);
       stats.coordinator_s += sw.seconds();
     }
   }
-  for (auto& w : workers) {
-    if (w.to >= 0) ::close(w.to);
-    ::close(w.from);
-    int status = 0;
-    ::waitpid(w.pid, &status, 0);
-  }
+  for (auto& w : workers) reap(w);
 }
 
 #ifndef WFLAB_HAVE_MPI

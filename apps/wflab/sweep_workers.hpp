@@ -23,12 +23,15 @@ struct SweepDispatchStats {
   double coordinator_s = 0.0;  // wall time in the coordinator's own code (on_done, dispatch), not waiting
 };
 
-/// The tasks one after another in this process.
+/// The tasks one after another in this process; an exception from `work` gives the result
+/// {"fatal": "..."}, as in a forked worker.
 void run_tasks_serial(const std::vector<SweepTask>& tasks, const SweepWork& work, const SweepDone& on_done,
                       SweepDispatchStats& stats);
 
 /// The tasks on `jobs` forked worker processes. A worker that dies mid-task gives the result
-/// {"fatal": "..."} for it. @throws IoError if the processes cannot be created.
+/// {"fatal": "..."} for it and is replaced by a new one, so every task gets a result: run, or
+/// {"fatal": "not run: ..."} if no new worker can be started. @throws IoError if the first
+/// processes cannot be created.
 void run_tasks_forked(const std::vector<SweepTask>& tasks, int jobs, const SweepWork& work, const SweepDone& on_done,
                       SweepDispatchStats& stats);
 

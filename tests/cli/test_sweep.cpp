@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -151,27 +152,16 @@ TEST_F(Sweep, AScenarioIsTheSameAsAPlainRunFromTheSpinUp) {
 }
 
 TEST_F(Sweep, AKilledSweepResumesWithoutRedoingFinishedScenarios) {
-  const std::string f = six_scenarios("sweep.yaml", 200);
-  const std::string pidfile = path("pid");
-  ASSERT_EQ(std::system((std::string(WFLAB_CLI) + " sweep " + f + " --out " + path("out") + " --quiet --no-figures >/dev/null 2>&1 & echo $! > " +
-                         pidfile).c_str()),
-            0);
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));
-  const pid_t pid = std::stoi(read(pidfile));
+  // Killed (SIGKILL, hidden --debug-kill-at) as it is about to run the third scenario: two rows done.
+  const std::string f = six_scenarios("sweep.yaml", 20);
+  const auto killed = run_cli("sweep " + f + " --out " + path("out") + " --quiet --no-figures --debug-kill-at s2");
+  ASSERT_NE(killed.code, 0) << killed.output;  // 137 from the shell: killed by signal 9
   auto rows_done = [&] {
     int n = 0;
-    if (fs::exists(path("out")))
-      for (const auto& e : fs::directory_iterator(path("out"))) n += fs::exists(e.path() / "row.json");
+    for (const auto& e : fs::directory_iterator(path("out"))) n += fs::exists(e.path() / "row.json");
     return n;
   };
-  const auto t0 = std::chrono::steady_clock::now();
-  while (rows_done() < 2 && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(60))
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  ASSERT_EQ(::kill(pid, SIGKILL), 0);
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));
-  const int done = rows_done();
-  ASSERT_GE(done, 2);
-  ASSERT_LT(done, 6) << "the sweep finished before it could be killed; the test needs longer scenarios";
+  ASSERT_EQ(rows_done(), 2);
   EXPECT_FALSE(fs::exists(path("out") + "/results.csv"));
   std::map<std::string, std::string> before;
   for (const auto& e : fs::directory_iterator(path("out")))
@@ -179,11 +169,86 @@ TEST_F(Sweep, AKilledSweepResumesWithoutRedoingFinishedScenarios) {
 
   const auto r = run_cli("sweep " + f + " --out " + path("out") + " --no-figures");
   ASSERT_EQ(r.code, 0) << r.output;
-  EXPECT_NE(r.output.find(std::to_string(done) + " already done, " + std::to_string(6 - done) + " to run"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("2 already done, 4 to run"), std::string::npos) << r.output;
   for (const auto& [id, row] : before) EXPECT_EQ(read(path("out") + "/" + id + "/row.json"), row) << id << " was run again";
   const json res = json::parse(read(path("out") + "/results.json"));
   ASSERT_EQ(res["rows"].size(), 6u);
   for (const auto& row : res["rows"]) EXPECT_EQ(row["status"], "ok") << row.dump();
+}
+
+TEST_F(Sweep, WorkersThatDieAreReplacedAndEveryScenarioGetsARow) {
+  // Issue 26.6: with both workers killed (hidden --debug-kill-at, as by the OOM killer) on their
+  // first scenarios, the loop stopped with the other scenarios never handed out and no results.
+  const std::string f = six_scenarios("sweep.yaml", 10);
+  const auto r = run_cli("sweep " + f + " --out " + path("out") + " --no-figures --jobs 2 --debug-kill-at s0 --debug-kill-at s1");
+  EXPECT_EQ(r.code, 3) << r.output;
+  const json res = json::parse(read(path("out") + "/results.json"));
+  ASSERT_EQ(res["rows"].size(), 6u);
+  EXPECT_EQ(res["failed"], 2);
+  for (int i = 0; i < 6; ++i) {
+    const json& row = res["rows"][i];
+    if (i < 2) {
+      EXPECT_EQ(row["status"], "failed") << row.dump();
+      EXPECT_NE(row["error"].get<std::string>().find("worker process died"), std::string::npos) << row.dump();
+    } else {
+      EXPECT_EQ(row["status"], "ok") << row.dump();
+    }
+  }
+  // The killed scenarios are not marked done: a rerun runs them (and only them).
+  const auto again = run_cli("sweep " + f + " --out " + path("out") + " --no-figures --jobs 2");
+  EXPECT_EQ(again.code, 0) << again.output;
+  EXPECT_NE(again.output.find("4 already done, 2 to run"), std::string::npos) << again.output;
+}
+
+TEST_F(Sweep, AnIoErrorIsTheSameFailedRowSerialAndWithJobs) {
+  // Issue 26.6: serial mode ran a task unguarded and the spin-up caught only NumericalError, so an
+  // I/O error aborted a serial sweep but was a failed row with --jobs.
+  const std::string f = write("io.yaml", "base_case: case.yaml\nspinup_s: 20\nduration_s: 10\n"
+                                         "dimensions:\n  inflow.u_ms: [8, 9]\n  controller: [greedy]\n");
+  ASSERT_EQ(run_cli("sweep " + f + " --out " + path("ref") + " --quiet --no-figures").code, 0);
+  const json plan = json::parse(read(path("ref") + "/sweep.json"));
+  std::map<std::string, json> rows;
+  for (const char* jobs : {"1", "2"}) {
+    const std::string out = path(std::string("out") + jobs);
+    fs::create_directories(out + "/spinups");
+    fs::copy_file(path("ref") + "/sweep.json", out + "/sweep.json");
+    // The first plant's spin-up folder cannot be made: a file is where it goes.
+    std::ofstream(out + "/spinups/" + plan["scenarios"][0]["spinup"].get<std::string>()) << "in the way\n";
+    const auto r = run_cli("sweep " + f + " --out " + out + " --no-figures --jobs " + jobs);
+    EXPECT_EQ(r.code, 3) << jobs << ": " << r.output;
+    const json res = json::parse(read(out + "/results.json"));
+    ASSERT_EQ(res["rows"].size(), 2u) << jobs;
+    EXPECT_EQ(res["rows"][0]["status"], "failed") << res["rows"][0].dump();
+    EXPECT_NE(res["rows"][0]["error"].get<std::string>().find("the spin-up failed"), std::string::npos) << res["rows"][0].dump();
+    EXPECT_EQ(res["rows"][1]["status"], "ok") << res["rows"][1].dump();
+    json row = res["rows"][0];
+    std::string e = row["error"];
+    for (auto at = e.find(out); at != std::string::npos; at = e.find(out)) e.replace(at, out.size(), "OUT");
+    row["error"] = e;
+    rows[jobs] = row;
+  }
+  EXPECT_EQ(rows["1"], rows["2"]);
+}
+
+TEST_F(Sweep, RowsOfAnotherBuildAreRunAgain) {
+  // Issue 26.8: completed_row ignored which build made a row while results.json stamps this one.
+  const std::string f = write("b.yaml", "base_case: case.yaml\nspinup_s: 20\nduration_s: 10\n"
+                                        "dimensions:\n  inflow.u_ms: [8, 9]\n  controller: [greedy]\n");
+  ASSERT_EQ(run_cli("sweep " + f + " --out " + path("out") + " --quiet --no-figures").code, 0);
+  const json plan = json::parse(read(path("out") + "/sweep.json"));
+  const std::string id = plan["scenarios"][1]["id"];
+  json row = json::parse(read(path("out") + "/" + id + "/row.json"));
+  ASSERT_TRUE(row.contains("git_commit"));
+  const std::string commit = row["git_commit"];
+  row["git_commit"] = "0123abc";  // as if an earlier build had made it
+  std::ofstream(path("out") + "/" + id + "/row.json") << row.dump();
+  const auto r = run_cli("sweep " + f + " --out " + path("out") + " --no-figures");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("1 already done, 1 to run"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("made by another build (0123abc"), std::string::npos) << r.output;
+  EXPECT_EQ(json::parse(read(path("out") + "/" + id + "/row.json"))["git_commit"], commit);
+  const json res = json::parse(read(path("out") + "/results.json"));
+  for (const auto& rr : res["rows"]) EXPECT_EQ(rr["git_commit"], res["wflab"]["git_commit"]) << rr.dump();
 }
 
 TEST_F(Sweep, AnotherSweepIntoTheSameFolderIsRefused) {

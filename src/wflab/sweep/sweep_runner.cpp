@@ -14,6 +14,7 @@
 #include "wflab/harness/run.hpp"
 #include "wflab/io/checkpoint.hpp"
 #include "wflab/io/output.hpp"
+#include "wflab/io/run_folder.hpp"
 #include "wflab/io/scenario.hpp"
 #include "wflab/model/grid.hpp"
 
@@ -107,6 +108,9 @@ fs::path spinup_dir(const ScenarioSpec& s, const fs::path& out) { return out / "
 bool spinup_ready(const ScenarioSpec& s, const fs::path& out) {
   if (s.spinup_steps == 0) return true;
   try {
+    // Of this build: another one may reach another state (issue 26.8: builds are never mixed).
+    if (harness::read_run_summary(spinup_dir(s, out) / "summary.json").wflab.git_commit != build_info().git_commit)
+      return false;
     (void)load_spinup(s, out);
     return true;
   } catch (const ConfigError&) {
@@ -128,14 +132,22 @@ void run_spinup(const ScenarioSpec& s, const fs::path& out) {
   (void)harness::run_case(req, *g);
 }
 
+std::optional<std::string> row_build(const ScenarioSpec& s, const fs::path& out) {
+  const json row = read_json(out / s.id / "row.json");
+  if (!row.is_object() || row.value("fingerprint", "") != s.fingerprint) return std::nullopt;
+  const auto it = row.find("git_commit");
+  return it != row.end() && it->is_string() ? it->get<std::string>() : std::string("unknown");
+}
+
 std::optional<json> completed_row(const ScenarioSpec& s, const fs::path& out) {
   const fs::path dir = out / s.id;
   const json row = read_json(dir / "row.json");
   if (!row.is_object() || row.value("fingerprint", "") != s.fingerprint || !row.contains("status") ||
-      !row.contains("schema_version") || row["schema_version"] != kSweepResultsVersion)
+      !row.contains("schema_version") || row["schema_version"] != kSweepResultsVersion ||
+      row.value("git_commit", "") != build_info().git_commit)
     return std::nullopt;
   if (row["status"] != "ok") return row;
-  if (!fs::is_regular_file(dir / "timeseries.csv")) return std::nullopt;
+  if (!io::run_folder_complete(dir)) return std::nullopt;
   try {
     (void)harness::read_run_summary(dir / "summary.json");  // a complete run summary of this version
   } catch (const ConfigError&) {
@@ -148,7 +160,8 @@ namespace {
 // The keys every row has (docs/schemas/sweep-results.schema.json), status "ok" until it fails.
 json row_of(const ScenarioSpec& s) {
   return {{"schema_version", kSweepResultsVersion}, {"id", s.id}, {"index", s.index}, {"fingerprint", s.fingerprint},
-          {"values", s.values}, {"controller", s.controller_label}, {"status", "ok"}};
+          {"git_commit", build_info().git_commit}, {"values", s.values}, {"controller", s.controller_label},
+          {"status", "ok"}};
 }
 }  // namespace
 

@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "wflab/sweep/sweep_plan.hpp"
@@ -32,17 +33,22 @@ void prepare_output(const SweepPlan& plan, const std::filesystem::path& out);
 /// The spin-up folder of scenario `s` (OUT/spinups/<key>).
 [[nodiscard]] std::filesystem::path spinup_dir(const ScenarioSpec& s, const std::filesystem::path& out);
 
-/// True if the spin-up checkpoint of `s` exists and loads for its plant.
+/// True if the spin-up checkpoint of `s` exists, loads for its plant and was made by this build
+/// (its summary.json's wflab.git_commit).
 [[nodiscard]] bool spinup_ready(const ScenarioSpec& s, const std::filesystem::path& out);
 
 /// Runs the greedy spin-up of `s` from uniform flow and saves its checkpoint.
 /// @throws NumericalError if it fails (the scenarios that need it then become failed rows).
 void run_spinup(const ScenarioSpec& s, const std::filesystem::path& out);
 
-/// The row of a complete scenario folder (row.json of this very scenario and of this schema
-/// version), or none if the folder is missing, incomplete, of another scenario or of another
-/// version (then it is to be run again).
+/// The row of a complete scenario folder (row.json of this very scenario, of this schema version
+/// and made by this build: its git_commit), or none if the folder is missing, incomplete, of
+/// another scenario, of another version or of another build (then it is to be run again).
 [[nodiscard]] std::optional<nlohmann::json> completed_row(const ScenarioSpec& s, const std::filesystem::path& out);
+
+/// The git_commit of the build that wrote the row.json of scenario `s` ("unknown" for a row
+/// without one), or none if there is no row of this scenario.
+[[nodiscard]] std::optional<std::string> row_build(const ScenarioSpec& s, const std::filesystem::path& out);
 
 /// Runs scenario `s` into OUT/<id>/ (a leftover folder is removed first) from its spin-up's
 /// checkpoint and returns its row, also written to OUT/<id>/row.json. A numerical failure or a
