@@ -1,6 +1,9 @@
 // wflab.Case: a validated case (io::CaseConfig), from a YAML file or a dict, with the CLI's rules.
 #include <pybind11/stl.h>
 
+#include <functional>
+#include <string>
+
 #include "bindings.hpp"
 #include "convert.hpp"
 #include "wflab/io/case_config.hpp"
@@ -55,6 +58,8 @@ naming the key path, the value and what is allowed, and no Case is made.)")
           },
           "Each turbine's rotor diameter [m] (its own farm.turbines[i].diameter_m, or the case's).")
       .def("__eq__", [](const CaseConfig& a, const CaseConfig& b) { return a == b; })
+      // Equal cases have equal YAML documents (every key, defaults filled in), so equal hashes.
+      .def("__hash__", [](const CaseConfig& c) { return std::hash<std::string>{}(io::case_to_yaml(c)); })
       .def("__repr__", [](const CaseConfig& c) {
         return "<wflab.Case '" + c.name + "': " + std::to_string(c.model.nx) + " x " + std::to_string(c.model.ny) +
                " grid, " + std::to_string(c.model.turbines.size()) + " turbines>";

@@ -13,6 +13,7 @@ naming key, value and what is allowed) and wflab.NumericalError (step, time_s, w
 from .errors import ConfigError, IoError, NumericalError
 from ._wflab import Case, Simulator, SteadyFarm, controller_names, __version__, git_commit, build_type
 from .closed_loop import RunResult, run_closed_loop
+from .env import FarmEnv
 
-__all__ = ["Case", "Simulator", "SteadyFarm", "run_closed_loop", "RunResult", "controller_names",
+__all__ = ["Case", "Simulator", "SteadyFarm", "FarmEnv", "run_closed_loop", "RunResult", "controller_names",
            "ConfigError", "IoError", "NumericalError", "__version__"]

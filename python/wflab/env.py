@@ -15,7 +15,12 @@ Debian 12 package). Observations and actions are float64 vectors in physical uni
 
 Actions are clipped to the bounds (the paper's: C'_T in [0.5, 2.5], yaw in [-30, 30] deg) and
 held for `control_period_steps` plant steps; the reward is the mean farm power over them [MW].
+An action with a NaN or infinite entry is refused (wflab.ConfigError) and changes nothing.
 A numerical failure of the plant ends the episode (terminated, reward 0, info["numerical_error"]).
+
+info, from reset() and step() alike: time_s (the plant's time [s]), farm_power_w (the farm power
+of the last plant step [W]; at reset, of the start state with the initial inputs) and
+numerical_error (None, or the message of the plant's numerical failure that ended the episode).
 """
 import math
 
@@ -61,7 +66,10 @@ class Box:
     __contains__ = contains
 
     def __repr__(self):
-        return f"Box({self.low.min()}, {self.high.max()}, {self.shape}, {self.dtype})"
+        # As gymnasium's Box: one number where every dimension has the same bound, else the array.
+        def bound(b):
+            return str(b.flat[0]) if b.size and np.all(b == b.flat[0]) else np.array2string(b, separator=", ")
+        return f"Box({bound(self.low)}, {bound(self.high)}, {self.shape}, {self.dtype})"
 
 
 def _box(low, high):
@@ -73,6 +81,14 @@ def _box(low, high):
 _Base = _gym.Env if HAVE_GYMNASIUM else object
 
 
+def _same_case(a, b):
+    """Equal cases up to their names (a renamed copy of a case is the same plant)."""
+    da, db = a.to_dict(), b.to_dict()
+    da.pop("name", None)
+    db.pop("name", None)
+    return da == db
+
+
 class FarmEnv(_Base):
     """The plant of `case` as an episodic control task (see the module docstring).
 
@@ -80,8 +96,9 @@ class FarmEnv(_Base):
     control_period_steps: plant steps per action (>= 1). action: "absolute" or "incremental";
     max_delta_ct, max_delta_yaw_deg: the incremental action's bounds per period.
     start_state: where every episode starts: None (uniform flow), a checkpoint path, or a
-        wflab.Simulator (copied). initial_inputs: "greedy" (C'_T 2, yaw 0) or "random" (drawn
-        from the bounds with the episode's seed); the inputs held before the first action.
+        wflab.Simulator of this case (copied). initial_inputs: "greedy" (C'_T 2, yaw 0) or
+        "random" (drawn from the bounds with the episode's seed); the inputs held before the
+        first action. reset(seed) also seeds action_space, from another stream of that seed.
     bounds: (ct_min, ct_max, yaw_min_deg, yaw_max_deg).
     """
 
@@ -135,6 +152,11 @@ class FarmEnv(_Base):
         if isinstance(start_state, str):
             self._start = _wflab.Simulator.load_state(case, start_state)
         elif isinstance(start_state, _wflab.Simulator):
+            if not _same_case(start_state.case, case):
+                raise ConfigError(f"start_state = a Simulator of case '{start_state.case.name}': a Simulator of this "
+                                  f"case ('{case.name}'; the same domain, inflow, turbines and solver)",
+                                  [{"key": "start_state", "value": f"a Simulator of case '{start_state.case.name}'",
+                                    "allowed": f"a Simulator of this case ('{case.name}')"}])
             self._start = start_state.copy()
         elif start_state is None:
             self._start = _wflab.Simulator(case)
@@ -147,6 +169,7 @@ class FarmEnv(_Base):
         self._ct, self._yaw = self._q[:n], self._q[n:]  # views: the commands handed to the plant
         self._da = np.empty(2 * n)
         self._last_obs = np.zeros(4 * n)
+        self._last_power_w = 0.0
         self._k = 0
         self.np_random = np.random.default_rng()
 
@@ -161,7 +184,9 @@ class FarmEnv(_Base):
         elif seed is not None:
             self.np_random = np.random.default_rng(seed)
         if seed is not None:
-            self.action_space.seed(int(seed))
+            # Not the episode's own stream: with initial_inputs="random" the first sample() would
+            # repeat the initial inputs.
+            self.action_space.seed(int(np.random.SeedSequence([int(seed), 1]).generate_state(1)[0]))
         self._sim = self._start.copy()
         n = self.n
         if self.initial_inputs == "random":
@@ -172,7 +197,11 @@ class FarmEnv(_Base):
         self._k = 0
         power_w, rotor_u = self._sim.outputs(self._ct, self._yaw)
         self._last_obs = self._observe(power_w, rotor_u)
-        return self._last_obs.copy(), {"time_s": self._sim.time_s, "farm_power_w": float(power_w.sum())}
+        self._last_power_w = math.fsum(power_w)
+        return self._last_obs.copy(), self._info(None)
+
+    def _info(self, numerical_error):
+        return {"time_s": self._sim.time_s, "farm_power_w": self._last_power_w, "numerical_error": numerical_error}
 
     def step(self, action):
         """Applies `action` (clipped to the bounds) for control_period_steps plant steps; returns
@@ -183,6 +212,10 @@ class FarmEnv(_Base):
         if a.shape != (2 * self.n,):
             raise ConfigError(f"action: shape {a.shape}, expected ({2 * self.n},)",
                               [{"key": "action", "value": f"shape {a.shape}", "allowed": f"shape ({2 * self.n},)"}])
+        if not np.all(np.isfinite(a)):
+            bad = [int(i) for i in np.flatnonzero(~np.isfinite(a))]
+            raise ConfigError(f"action: non-finite entries at {bad}: finite numbers only (the action changes nothing)",
+                              [{"key": f"action[{bad[0]}]", "value": repr(float(a[bad[0]])), "allowed": "a finite number"}])
         q = self._q
         if self.incremental:  # np.minimum/maximum with out=: a fifth of np.clip's time on short vectors
             d = np.minimum(np.maximum(a, self.action_space.low, out=self._da), self.action_space.high, out=self._da)
@@ -196,20 +229,22 @@ class FarmEnv(_Base):
         try:
             if self.control_period_steps == 1:
                 power_w, rotor_u = step(ct, yaw)
-                total = math.fsum(power_w)
+                last = total = math.fsum(power_w)
             else:
                 total = 0.0
                 for _ in range(self.control_period_steps):
                     power_w, rotor_u = step(ct, yaw)
-                    total += math.fsum(power_w)
+                    last = math.fsum(power_w)
+                    total += last
                 total /= self.control_period_steps
         except NumericalError as e:
             self._k += 1
-            return self._last_obs.copy(), 0.0, True, False, {"numerical_error": str(e), "time_s": self._sim.time_s}
+            return self._last_obs.copy(), 0.0, True, False, self._info(str(e))
         self._k += 1
         obs = self._observe(power_w, rotor_u)
         self._last_obs = obs
-        return obs, total * 1e-6, False, self._k >= self.episode_steps, {"time_s": self._sim.time_s}
+        self._last_power_w = last
+        return obs, total * 1e-6, False, self._k >= self.episode_steps, self._info(None)
 
     @property
     def simulator(self):

@@ -77,3 +77,13 @@ def test_from_dict_refuses_what_is_not_a_dict():
     with pytest.raises(wflab.ConfigError) as e:
         wflab.Case.from_dict({"domain": {"nx": object()}})
     assert e.value.key == "domain.nx"
+
+
+def test_equal_cases_have_equal_hashes():
+    # Issue 26.5: Case defined __eq__ without __hash__ (unhashable).
+    a = wflab.Case.from_yaml(repo("cases", "paper_3x3.yaml"))
+    b = wflab.Case.from_dict(a.to_dict())
+    assert a == b and hash(a) == hash(b)
+    assert len({a, b}) == 1
+    c = wflab.Case.from_dict({**a.to_dict(), "name": "other"})
+    assert len({a, c}) == 2

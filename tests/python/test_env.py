@@ -106,3 +106,69 @@ def test_bad_arguments_are_config_errors(small_case, kwargs, key):
     with pytest.raises(wflab.ConfigError) as e:
         env.step([1.0, 2.0])
     assert e.value.key == "action"
+
+
+def test_a_start_state_of_another_case_is_refused(small_case, paper_case):
+    # Issue 26.5: FarmEnv(start_state=sim) took a simulator of another case.
+    with pytest.raises(wflab.ConfigError) as e:
+        FarmEnv(small_case, start_state=wflab.Simulator(paper_case))
+    assert e.value.key == "start_state" and paper_case.name in e.value.value
+    renamed = wflab.Case.from_dict({**small_case.to_dict(), "name": "another_name"})
+    FarmEnv(small_case, start_state=wflab.Simulator(renamed))  # the same plant under another name
+
+
+def test_the_first_sample_does_not_repeat_the_random_initial_inputs(small_case):
+    # Issue 26.5: action_space was seeded with the episode's seed, so with initial_inputs="random"
+    # its first sample() was the initial inputs again.
+    n = small_case.n_turbines
+    for seed in (0, 7, 123):
+        env = FarmEnv(small_case, initial_inputs="random")
+        obs, _ = env.reset(seed=seed)
+        assert not np.allclose(env.action_space.sample(), obs[2 * n:])
+        env2 = FarmEnv(small_case, initial_inputs="random")
+        env2.reset(seed=seed)
+        env.reset(seed=seed)
+        assert np.array_equal(env.action_space.sample(), env2.action_space.sample())  # still seeded
+
+
+@pytest.mark.parametrize("action", ["absolute", "incremental"])
+def test_a_non_finite_action_is_refused_and_changes_nothing(small_case, action):
+    # Issue 26.5: a NaN action in incremental mode poisoned every later step.
+    n = small_case.n_turbines
+    env = FarmEnv(small_case, action=action)
+    obs0, _ = env.reset()
+    bad = np.zeros(2 * n) if action == "incremental" else np.r_[np.full(n, 2.0), np.zeros(n)]
+    bad[1] = np.nan
+    with pytest.raises(wflab.ConfigError) as e:
+        env.step(bad)
+    assert e.value.key == "action[1]"
+    good = np.zeros(2 * n) if action == "incremental" else np.r_[np.full(n, 2.0), np.zeros(n)]
+    obs, reward, terminated, *_ = env.step(good)
+    assert np.all(np.isfinite(obs)) and np.isfinite(reward) and not terminated
+    assert np.array_equal(obs[2 * n:], obs0[2 * n:])
+
+
+def test_info_has_the_same_keys_from_reset_and_step(small_case):
+    # Issue 29.13: reset's info had farm_power_w, step's only time_s.
+    env = FarmEnv(small_case, control_period_steps=2)
+    _, info0 = env.reset()
+    _, _, _, _, info1 = env.step(env.action_space.sample())
+    assert set(info0) == set(info1) == {"time_s", "farm_power_w", "numerical_error"}
+    assert info1["numerical_error"] is None and info1["time_s"] == 2.0
+    assert info1["farm_power_w"] == pytest.approx(env.simulator.copy().outputs()[0].sum(), rel=0.05)
+    assert info0["farm_power_w"] > 0
+
+
+@pytest.mark.skipif(wflab.env.HAVE_GYMNASIUM, reason="gymnasium's own Box prints itself")
+def test_the_box_without_gymnasium_prints_its_bounds_per_dimension(small_case):
+    # Issue 29.13: Box(-30.0, 1000.0, (12,), float64) hid the per-dimension bounds.
+    env = FarmEnv(small_case)
+    r = repr(env.observation_space)
+    assert r.startswith("Box([") and "(12,), float64)" in r, r
+    low = np.array(eval(r[len("Box("):r.index("]") + 1]))
+    assert np.array_equal(low, env.observation_space.low)
+    assert repr(wflab.env.Box(np.zeros(3), np.ones(3))) == "Box(0.0, 1.0, (3,), float64)"
+
+
+def test_farm_env_is_exported():
+    assert wflab.FarmEnv is FarmEnv and "FarmEnv" in wflab.__all__
