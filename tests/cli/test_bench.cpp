@@ -63,6 +63,25 @@ long csv_rows(const fs::path& csv) {
   return rows;
 }
 
+// The column `name` of a CSV file with a header row, as numbers.
+std::vector<double> csv_column(const fs::path& csv, const std::string& name) {
+  std::ifstream in(csv);
+  std::string line, cell;
+  std::getline(in, line);
+  std::istringstream header(line);
+  long col = -1;
+  for (long c = 0; std::getline(header, cell, ','); ++c)
+    if (cell == name) col = c;
+  std::vector<double> v;
+  if (col < 0) return v;
+  while (std::getline(in, line)) {
+    std::istringstream row(line);
+    for (long c = 0; std::getline(row, cell, ','); ++c)
+      if (c == col) v.push_back(std::stod(cell));
+  }
+  return v;
+}
+
 void expect_finite_number(const json& j, const std::string& what) {
   ASSERT_TRUE(j.is_number()) << what << " = " << j.dump();
   EXPECT_TRUE(std::isfinite(j.get<double>())) << what;
@@ -207,7 +226,7 @@ TEST_F(Bench, BadOptionsGiveExitCode2AndWriteNothing) {
 TEST_F(Bench, AmpcStudyGroupRunsEveryStudyRunWithItsSettingsAndTable) {
   // 1000 s x 0.01 = 10 s per run: too short for the gain at 50 s (null, "—").
   const Result r = run_cli(bench_args() + " --spinup 60 --only ampc_study --duration-scale 0.01");
-  ASSERT_TRUE(r.code == 0 || r.code == 3) << r.output;
+  ASSERT_EQ(r.code, 0) << r.output;  // no study run diverges in 10 s (exit 3 would be a failed run)
   const json res = json::parse(std::ifstream(out() / "results.json"));
   const std::vector<std::string> study = {"ampc_study_author",           "ampc_study_author_separate",
                                           "ampc_study_author_no_freeze", "ampc_study_author_no_rate_limit",
@@ -225,7 +244,18 @@ TEST_F(Bench, AmpcStudyGroupRunsEveryStudyRunWithItsSettingsAndTable) {
     expect_finite_number(st["max_abs_yaw_deg"], "max_abs_yaw_deg");
     expect_finite_number(st["update_s_median"], "update_s_median");
     expect_finite_number(st["R_max"], "R_max");
-    for (const char* k : {"hold", "greedy", "greedy_unoptimised"}) EXPECT_GE(st["fallbacks"][k].get<long>(), 0);
+    // The fallbacks are the updates whose base_failures column says 1, 2, 3 (counted here from
+    // the run's own timeseries.csv, not from the bench's count).
+    const auto failures = csv_column(out() / study[i] / "timeseries.csv", "base_failures");
+    ASSERT_EQ(failures.size(), study[i] == "ampc_study_sfo" ? 0u : 10u);  // SFO has no fallback plans
+    long level[4] = {0, 0, 0, 0};
+    for (double f : failures) {
+      ASSERT_TRUE(f == 0 || f == 1 || f == 2 || f == 3) << f;
+      ++level[static_cast<int>(f)];
+    }
+    EXPECT_EQ(st["fallbacks"]["hold"].get<long>(), level[1]);
+    EXPECT_EQ(st["fallbacks"]["greedy"].get<long>(), level[2]);
+    EXPECT_EQ(st["fallbacks"]["greedy_unoptimised"].get<long>(), level[3]);
   }
   // Each flipped run differs from the author's rule in its one setting.
   const auto config = [&](const std::string& label) {

@@ -8,10 +8,11 @@ import os
 import sys
 
 import jsonschema  # noqa: F401  (Debian python3-jsonschema, scripts/install_deps.sh: the full validation)
+import numpy as np
 import pytest
 
 import wflab
-from conftest import repo, run_cli, small_case_dict
+from conftest import read_csv, repo, run_cli, small_case_dict
 
 sys.path.insert(0, repo("python", "wflab"))
 import records  # noqa: E402  (the source tree's, as plots.py uses it)
@@ -114,10 +115,15 @@ def test_the_plots_real_time_ratio_is_the_runs(tmp_path):
     assert code == 0, text
     run = plots.Run(str(tmp_path / "a"))
     t, r, (r_max, r_final) = run.realtime_ratio()
-    assert len(r) == 8 and len(set(run.ts["update_s"])) > 1
-    assert r_max == run.summary["metrics"]["R_max"] and r_final == run.summary["metrics"]["R_final"]
-    assert r[-1] == pytest.approx(r_final, rel=1e-12)
-    assert max(r) == pytest.approx(r_max, rel=1e-12)
+    # R_k computed here, from the files alone (controllers.md §5): neither the summary's R_max
+    # and R_final nor plots.py's curve.
+    update_s = read_csv(tmp_path / "a" / "timeseries.csv")["update_s"]
+    dt = json.loads((tmp_path / "a" / "summary.json").read_text())["case"]["time"]["dt_s"]
+    expected = np.cumsum(update_s) / (np.arange(1, len(update_s) + 1) * dt)
+    assert len(r) == 8 and len(set(update_s)) > 1
+    assert np.allclose(r, expected, rtol=1e-12, atol=0)  # the curve drawn
+    assert r_max == pytest.approx(expected.max(), rel=1e-12)  # the summary's, as plotted
+    assert r_final == pytest.approx(expected[-1], rel=1e-12)
 
 
 def test_records_cli_exit_codes(runs, tmp_path):
