@@ -97,6 +97,15 @@ py::array_t<double> field_copy(const std::vector<double>& f, int nx, int ny) {
   return a;
 }
 
+// `read` (a function of the simulator) called under the simulator's lock: a property.
+template <class Read>
+auto locked(Read read) {
+  return [read](const Simulator& s) {
+    const SimLock lock(s);
+    return read(s);
+  };
+}
+
 // A new Simulator of `config` at `state` with `commands`; the model is built without the GIL.
 Simulator make_simulator(const io::CaseConfig& config, model::FlowState state, model::TurbineCommands commands) {
   py::gil_scoped_release release;
@@ -210,39 +219,24 @@ On a wflab.NumericalError or KeyboardInterrupt the simulator keeps its state fro
       .def_property_readonly("n_turbines", [](const Simulator& s) { return s.model->num_turbines(); })
       .def_property_readonly(
           "time_s",
-          [](const Simulator& s) {
-            const SimLock lock(s);
-            return s.state.time_s;
-          },
+          locked([](const Simulator& s) { return s.state.time_s; }),
           "Simulated time [s].")
       .def_property_readonly(
           "step_count",
-          [](const Simulator& s) {
-            const SimLock lock(s);
-            return s.state.step;
-          },
+          locked([](const Simulator& s) { return s.state.step; }),
           "Steps since the uniform start (the checkpoint's step).")
       .def_property_readonly(
           "u",
-          [](const Simulator& s) {
-            const SimLock lock(s);
-            return field_copy(s.state.u, s.state.nx, s.state.ny);
-          },
+          locked([](const Simulator& s) { return field_copy(s.state.u, s.state.nx, s.state.ny); }),
           "u [m/s], shape (nx, ny): a new read-only array (a copy of the current state; it stays as it is when the "
           "simulator steps on).")
       .def_property_readonly(
           "v",
-          [](const Simulator& s) {
-            const SimLock lock(s);
-            return field_copy(s.state.v, s.state.nx, s.state.ny);
-          },
+          locked([](const Simulator& s) { return field_copy(s.state.v, s.state.nx, s.state.ny); }),
           "v [m/s], shape (nx, ny): a new read-only array (a copy of the current state).")
       .def_property_readonly(
           "p",
-          [](const Simulator& s) {
-            const SimLock lock(s);
-            return field_copy(s.state.p, s.state.nx, s.state.ny);
-          },
+          locked([](const Simulator& s) { return field_copy(s.state.p, s.state.nx, s.state.ny); }),
           "p [Pa], shape (nx, ny) (ghost-updated field, spec §5.4): a new read-only array (a copy of the current state).")
       .def_property_readonly(
           "x_m",
@@ -262,19 +256,14 @@ On a wflab.NumericalError or KeyboardInterrupt the simulator keeps its state fro
           "Primary node y coordinates [m], length ny (a new array).")
       .def_property_readonly(
           "ct",
-          [](const Simulator& s) {
-            const SimLock lock(s);
-            return copy_array(s.commands.ct_prime);
-          },
+          locked([](const Simulator& s) { return copy_array(s.commands.ct_prime); }),
           "C'_T of the last step (2 before the first): the inputs a call holds when given None.")
       .def_property_readonly(
-          "yaw_deg",
-          [](const Simulator& s) {
-            const SimLock lock(s);
+          "yaw_deg", locked([](const Simulator& s) {
             std::vector<double> y(s.commands.yaw);
             for (double& v : y) v /= kDegToRad;
             return copy_array(y);
-          },
+          }),
           "Yaw [deg] of the last step (0 before the first).")
       .def(
           "outputs",
@@ -319,10 +308,7 @@ On a wflab.NumericalError or KeyboardInterrupt the simulator keeps its state fro
           py::arg("case"), py::arg("path"),
           "A simulator at the state of a checkpoint (from save_state or `wflab run --save-state`) of this case. "
           "Raises wflab.ConfigError if the file is not a checkpoint of this case.")
-      .def("__repr__", [](const Simulator& s) {
-        const SimLock lock(s);
-        return simulator_repr(s);
-      });
+      .def("__repr__", locked(simulator_repr));
 }
 
 }  // namespace wflab::py

@@ -57,23 +57,18 @@ def run_child(body, tmp_path):
     return p.stdout + p.stderr
 
 
-def test_ctrl_c_stops_simulator_advance_and_keeps_the_state(tmp_path):
-    out = run_child("""
+@pytest.mark.parametrize("before, call, after", [
+    ("sim.step()", "sim.advance(10**9)", "time_s 1.0"),
+    ("", "sim.run(10.0**8)", "time_s 0.0"),
+])
+def test_ctrl_c_stops_a_simulator_call_and_keeps_the_state(tmp_path, before, call, after):
+    out = run_child(f"""
         sim = wflab.Simulator(case)
-        sim.step()
-        assert guarded("LONG CALL", lambda: sim.advance(10**9))  # LONG CALL
+        {before}
+        assert guarded("LONG CALL", lambda: {call})  # LONG CALL
         print("time_s", sim.time_s)
     """, tmp_path)
-    assert "INTERRUPTED" in out and "time_s 1.0" in out, out
-
-
-def test_ctrl_c_stops_simulator_run_and_keeps_the_state(tmp_path):
-    out = run_child("""
-        sim = wflab.Simulator(case)
-        assert guarded("LONG CALL", lambda: sim.run(10.0**8))  # LONG CALL
-        print("time_s", sim.time_s)
-    """, tmp_path)
-    assert "INTERRUPTED" in out and "time_s 0.0" in out, out
+    assert "INTERRUPTED" in out and after in out, out
 
 
 def test_ctrl_c_stops_a_steady_solve(tmp_path):
