@@ -182,3 +182,25 @@ def test_sweep_plots_refuses_a_results_file_of_another_version(sweep_dir, tmp_pa
     doc["schema_version"] = 0
     (tmp_path / "results.json").write_text(json.dumps(doc))
     assert sweep_plots.main([str(tmp_path)]) == 2
+
+
+def test_read_run_folder_refuses_a_folder_that_is_not_complete(tmp_path):
+    # Issue 26.7: summary.json is a run folder's completion mark (written last, removed first).
+    case = tmp_path / "case.json"
+    case.write_text(json.dumps(small_case_dict()))
+    code, text = run_cli("run", "--case", case, "--duration", 3, "--out", tmp_path / "run", "--quiet")
+    assert code == 0, text
+    summary = records.read_run_folder(str(tmp_path / "run"))
+    assert summary["run"]["steps"] == 3
+    # A run that stops in the folder removes the earlier mark before anything else.
+    code, text = run_cli("run", "--case", case, "--duration", 20, "--out", tmp_path / "run", "--quiet",
+                         "--debug-internal-error-at-step", 4)
+    assert code == 5, text
+    with pytest.raises(records.RecordError) as e:
+        records.read_run_folder(str(tmp_path / "run"))
+    assert "not a complete run folder" in str(e.value) and "no summary.json" in str(e.value)
+    os.makedirs(tmp_path / "half")
+    (tmp_path / "half" / "summary.json").write_text(json.dumps(summary))
+    with pytest.raises(records.RecordError) as e:
+        records.read_run_folder(str(tmp_path / "half"))
+    assert "timeseries.csv is missing" in str(e.value)
