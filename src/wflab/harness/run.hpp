@@ -75,6 +75,9 @@ struct FailedRun {
 /// With an estimator other than `perfect` the controller gets its estimate, and with
 /// wind_preview persistence (their default) the controller's model has no inflow schedule: it
 /// holds the inflow its estimate carries. summary.estimation records the estimator.
+/// `progress` is called after every step of the run, then after every step of the greedy
+/// baseline (k counting from 1 again), so a caller that checks for an interrupt there (the
+/// Python package: Ctrl-C) can stop either; whatever it throws propagates, nothing is written.
 /// summary.robustness records request.perturb and the controller model's differences.
 /// @throws ConfigError if the case has no turbine, the controller cannot serve the setup, the
 ///   controller model has other domain lengths or another number of turbines than the plant, or
@@ -82,8 +85,13 @@ struct FailedRun {
 RunResult run_case(const RunRequest& request, control::Controller& controller,
                    const ProgressCallback& progress = {}, FailedRun* failed = nullptr);
 
+/// The most steps one run may have: 10⁹ (31 years at dt = 1 s; its records alone would need
+/// tens of GB), far inside `long`.
+inline constexpr long kMaxRunSteps = 1'000'000'000;
+
 /// The number of steps of `duration_s` [s] with time step dt [s].
-/// @throws ConfigError naming `key` unless duration_s is positive, finite and a whole number of steps.
+/// @throws ConfigError naming `key` unless duration_s is positive, finite and a whole number of
+///   steps, at most kMaxRunSteps.
 [[nodiscard]] long steps_for(double duration_s, double dt, const std::string& key);
 
 /// The ControlSetup of a run of `config` starting at `start_time_s` (initial commands: the greedy
