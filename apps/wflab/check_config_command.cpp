@@ -1,4 +1,6 @@
 #include <algorithm>
+#include <cmath>
+#include <numbers>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -6,6 +8,7 @@
 #include "commands.hpp"
 #include "wflab/core/error.hpp"
 #include "wflab/io/case_config.hpp"
+#include "wflab/io/inflow_schedule.hpp"
 #include "wflab/model/grid.hpp"
 #include "wflab/model/layout.hpp"
 
@@ -33,9 +36,16 @@ int check_config_command(const std::string& case_file) {
   const double d = c.model.rotor_diameter;
   std::printf("  domain %g m x %g m = %.3g D x %.3g D, cells %.3g D x %.3g D (%.3g cells across a rotor)\n",
               g.length_x(), g.length_y(), g.length_x() / d, g.length_y() / d, g.dx() / d, g.dy() / d, d / g.dy());
-  if (!c.model.inflow_schedule.empty())
-    std::printf("  inflow schedule: %zu points, t = %g .. %g s\n", c.model.inflow_schedule.points.size(),
-                c.model.inflow_schedule.points.front().t_s, c.model.inflow_schedule.points.back().t_s);
+  if (const auto& pts = c.model.inflow_schedule.points; !pts.empty()) {
+    std::printf("  inflow schedule, %zu points (linear in between, held before the first and after the last):\n", pts.size());
+    constexpr std::size_t kShown = 10;  // a long CSV schedule: its first points
+    for (std::size_t r = 0; r < std::min(pts.size(), kShown); ++r)
+      std::printf("    t = %g s: u = %g, v = %g m/s (speed %g m/s, direction %.4g deg)\n", pts[r].t_s, pts[r].u, pts[r].v,
+                  std::hypot(pts[r].u, pts[r].v), std::atan2(pts[r].v, pts[r].u) * 180.0 / std::numbers::pi);
+    if (pts.size() > kShown) std::printf("    ... %zu more, the last at t = %g s\n", pts.size() - kShown, pts.back().t_s);
+  } else {
+    std::printf("  inflow u = %g, v = %g m/s (constant)\n", c.model.u_inf, c.model.v_inf);
+  }
   const auto rotors = model::locate_rotors(g, c.model);
   for (std::size_t t = 0; t < rotors.size(); ++t) {
     const auto& tp = c.model.turbines[t];
@@ -52,6 +62,7 @@ int check_config_command(const std::string& case_file) {
   // Resolution warnings: legal cases that are likely not what the user wants.
   std::vector<std::string> warnings;
   char buf[256];
+  if (const std::string w = io::inflow_overridden_by_schedule(c.model); !w.empty()) warnings.push_back(w);
   double d_min = c.model.turbines.empty() ? d : c.model.diameter_of(0);
   for (std::size_t t = 0; t < c.model.turbines.size(); ++t) d_min = std::min(d_min, c.model.diameter_of(t));
   if (!rotors.empty() && d_min / g.dy() < 2.0 - 1e-9) {

@@ -35,6 +35,9 @@ int run_command(const RunOptions& o) {
   // Everything the user gave is checked before anything is written.
   io::CaseConfig config = load_case(o.case_file);
   if (o.inflow) config.model.inflow_schedule = io::read_inflow_csv(*o.inflow, "--inflow");
+  if (const std::string w = io::inflow_overridden_by_schedule(config.model, o.inflow ? "--inflow " + *o.inflow : "inflow.schedule");
+      !w.empty() && !o.quiet)
+    std::fprintf(stderr, "wflab run: warning: %s\n", w.c_str());
   if (o.linear_solver) {
     const auto& names = solver::linear_solver_names();
     const auto it = std::find(names.begin(), names.end(), *o.linear_solver);
@@ -136,9 +139,12 @@ int run_command(const RunOptions& o) {
   progress.finish();
   const harness::RunSummary& summary = res.summary;
   if (!o.quiet) {
-    std::fprintf(stderr, "wflab run: %ld steps in %.2f s (median plant step %.3f ms), final P = %.6g W", steps,
+    // The names of summary.json: P_last_step_W is one step's power, P_final_W the final window's mean.
+    std::fprintf(stderr, "wflab run: %ld steps in %.2f s (median plant step %.3f ms), P at the last step %.6g W", steps,
                  summary.timing.wall_s, 1e3 * summary.timing.median_step_s, summary.final_step.p_total_w);
-    if (summary.metrics) std::fprintf(stderr, ", gain over greedy %.3f %%", summary.metrics->against_greedy.gain_pct);
+    if (const auto& m = summary.metrics)
+      std::fprintf(stderr, ", P_final (mean of the last %ld steps) %.6g W, gain over greedy in that window %.3f %%",
+                   std::min(m->final_window_steps, steps), m->against_greedy.p_final_w, m->against_greedy.gain_pct);
     std::fprintf(stderr, " -> %s\n", o.out_dir.c_str());
   }
   return 0;

@@ -68,7 +68,9 @@ std::string case_reference_markdown() {
       allowed += ')';
     }
     md << "| `" << f.path() << "` | " << type_name(f.kind()) << " | ";
-    if (f.required)
+    if (f.required && f.section == "domain")
+      md << "**required** (unless a margin domain derives it, below)";
+    else if (f.required)
       md << "**required**";
     else
       md << '`' << default_text(defaults, f) << '`';
@@ -82,8 +84,9 @@ std::string case_reference_markdown() {
         "| `farm.turbines` | list of `{x_m, y_m}` | rotor centres [m] in turbine order; `[]` for none |\n"
         "| `farm.turbines[i].diameter_m`, `.force_scale`, `.power_scale` | number > 0, optional | this turbine's own D, "
         "c_f, c_p (an extension: WFSim has one of each per case); the turbine section's otherwise |\n"
-        "| `farm.grid.rows` | integer in [1, 1000] | rows along x (the first row meets the wind) |\n"
-        "| `farm.grid.columns` | integer in [1, 1000] | turbines per row (along y) |\n"
+        "| `farm.grid.rows` | integer in [1, 1000] | number of rows: a row is a line of turbines across the wind (one x, "
+        "spread in y); rows follow each other downstream along x, the first meets the wind |\n"
+        "| `farm.grid.columns` | integer in [1, 1000] | turbines in each row (spaced along y) |\n"
         "| `farm.grid.spacing_x_D` | number > 0 | row spacing [rotor diameters] |\n"
         "| `farm.grid.spacing_y_D` | number > 0 | spacing within a row [D] |\n"
         "| `farm.grid.stagger_y_D` | number, default 0 | y shift of every second row [D] |\n"
@@ -109,7 +112,11 @@ std::string case_reference_markdown() {
         "Rules: times finite and strictly increasing, u > 0 (speed > 0), |direction| <= "
      << detail::format_real(kMaxInflowDirectionDeg)
      << " deg (the lateral boundaries are open). Step k uses the value at its start; the mixing length follows "
-        "the direction. `wflab run --inflow FILE.csv` replaces the case's schedule.\n";
+        "the direction. `wflab run --inflow FILE.csv` replaces the case's schedule.\n\n"
+        "With a schedule, `inflow.u_ms` and `inflow.v_ms` take no effect: before the first point the inflow is the "
+        "first point's value (held), and a run from uniform flow starts at the schedule's value at t = 0. Give them "
+        "that value; `wflab check-config` and `wflab run` warn when they differ, naming both keys, and a sweep that "
+        "sets `inflow.u_ms` or `inflow.v_ms` on such a case is refused.\n";
   return md.str();
 }
 

@@ -3,6 +3,7 @@
 #include "wflab/io/case_schema.hpp"
 #include "wflab/io/csv.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -31,6 +32,19 @@ std::string num(double v) { return detail::format_number(v); }
 model::InflowPoint inflow_point_from_speed(double t_s, double speed_ms, double direction_deg) {
   const double th = direction_deg * kDegToRad;
   return {t_s, speed_ms * std::cos(th), speed_ms * std::sin(th)};
+}
+
+std::string inflow_overridden_by_schedule(const model::ModelParams& m, const std::string& schedule_key) {
+  const auto& s = m.inflow_schedule;
+  if (s.empty()) return "";
+  const auto [u0, v0] = s.at(0.0);
+  const double tol = 1e-9 * std::max(std::hypot(u0, v0), std::hypot(m.u_inf, m.v_inf));
+  if (std::abs(m.u_inf - u0) <= tol && std::abs(m.v_inf - v0) <= tol) return "";
+  const auto& first = s.points.front();
+  return "inflow.u_ms = " + num(m.u_inf) + " m/s, inflow.v_ms = " + num(m.v_inf) + " m/s take no effect: " + schedule_key +
+         " sets the inflow at every time (before its first point at t = " + num(first.t_s) + " s it holds u = " +
+         num(first.u) + ", v = " + num(first.v) + " m/s; a run from uniform flow starts at u = " + num(u0) + ", v = " +
+         num(v0) + " m/s)";
 }
 
 std::vector<ConfigIssue> check_inflow_schedule(const model::InflowSchedule& s, const std::string& key) {

@@ -12,6 +12,7 @@
 
 #include "wflab/core/error.hpp"
 #include "wflab/model/inflow.hpp"
+#include "wflab/model/model_params.hpp"
 
 namespace wflab::io {
 
@@ -25,6 +26,14 @@ inline constexpr double kMaxInflowDirectionDeg = 20.0;
 /// Every problem of a schedule: times finite and strictly increasing, u > 0, every value finite,
 /// |direction| <= kMaxInflowDirectionDeg. Keys are `key + "[r].t_s"` etc. (r from 0).
 [[nodiscard]] std::vector<ConfigIssue> check_inflow_schedule(const model::InflowSchedule& s, const std::string& key);
+
+/// With a schedule, the case's constant inflow (inflow.u_ms, inflow.v_ms) takes no effect: the
+/// schedule sets the inflow at every time, before its first point its first value (held), and a
+/// run from uniform flow starts at its value at t = 0. A warning that names both keys when
+/// (u_ms, v_ms) differ from that value (relative 1e-9 of the speed), "" when they agree or there is
+/// no schedule. `schedule_key` names where the schedule came from ("inflow.schedule", "--inflow").
+[[nodiscard]] std::string inflow_overridden_by_schedule(const model::ModelParams& m,
+                                                        const std::string& schedule_key = "inflow.schedule");
 
 /// Reads a schedule CSV (see the file comment) and checks it.
 /// @throws ConfigError naming `key`, the file, the line and the column of every problem.

@@ -205,7 +205,8 @@ class Resolver {
       try {
         (void)control::make_controller(s.controller, settings);
       } catch (const ConfigError& err) {
-        for (const auto& i : err.issues()) issue("controller " + i.key, i.value, i.allowed);
+        // An unknown name comes keyed "controller" (the key already), a bad setting by its path.
+        for (const auto& i : err.issues()) issue(i.key == "controller" ? i.key : "controller setting " + i.key, i.value, i.allowed);
       }
     }
 
@@ -222,6 +223,14 @@ class Resolver {
       if (s.plant.model.turbines.empty()) issue("case", case_path, "a case with at least one turbine");
       if (!s.inflow_scenario.empty() && !s.plant.model.inflow_schedule.empty())
         issue("scenario", s.inflow_scenario, "a case with a constant inflow (the scenario brings the schedule)");
+      // A case's inflow schedule sets the inflow at every time: a sweep value of its constant
+      // inflow would run the same flow under another name (docs/cases.md).
+      if (!s.plant.model.inflow_schedule.empty())
+        for (const auto& [k, v] : case_fields)
+          if (k == "inflow.u_ms" || k == "inflow.v_ms")
+            issue(k, as_text(v), "no " + k + " for a case with inflow.schedule (" + case_path +
+                                     "): the schedule sets the inflow at every time, before its first point its first "
+                                     "value, so this value would take no effect; sweep the schedule's case files instead");
       if (const auto& cc = s.mismatch.controller_case) {
         const auto& p = s.plant.model;
         if (cc->model.length_x != p.length_x || cc->model.length_y != p.length_y || cc->model.turbines.size() != p.turbines.size())
@@ -290,7 +299,23 @@ const std::vector<std::string>& scenario_keys() {
   return keys;
 }
 
+namespace {
+SweepPlan read_sweep_file(const std::string& path);
+}  // namespace
+
 SweepPlan load_sweep_file(const std::string& path) {
+  try {
+    return read_sweep_file(path);
+  } catch (const ConfigError& e) {  // every problem names the sweep file, as a case file's do
+    std::vector<ConfigIssue> issues = e.issues();
+    for (auto& i : issues)
+      if (!i.key.starts_with(path)) i.key = path + ": " + i.key;
+    throw ConfigError(std::move(issues));
+  }
+}
+
+namespace {
+SweepPlan read_sweep_file(const std::string& path) {
   if (!fs::is_regular_file(path)) throw ConfigError(path, "", "no such sweep file (or it cannot be read)");
   const ordered_json root = io::load_yaml_as_json(path);
   if (!root.is_object()) throw ConfigError(path, as_text(root), "a sweep is a mapping with the keys " + join_names(kTopKeys));
@@ -424,5 +449,6 @@ SweepPlan load_sweep_file(const std::string& path) {
   plan.fingerprint = hex(io::fingerprint_bytes(all_fp));
   return plan;
 }
+}  // namespace
 
 }  // namespace wflab::sweep
