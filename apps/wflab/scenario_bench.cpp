@@ -162,7 +162,7 @@ int scenario_bench_command(const BenchOptions& o) {
       row["energy_MWh"] = harness::energy_mwh(p, dt);
       row["update_s_median"] = harness::median(upd);
       row["R_max"] = harness::real_time_ratio_summary(upd, dt).r_max;
-      row["final_P_W"] = p.back();
+      row["P_last_step_W"] = p.back();
       row["max_abs_yaw_deg"] = res.summary.bounds.max_abs_yaw_deg;
       if (!greedy_p.empty()) {
         const double eg = sum(greedy_p, 0, greedy_p.size());

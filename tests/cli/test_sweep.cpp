@@ -266,14 +266,14 @@ TEST_F(Sweep, BrokenScenarioFoldersAreRunAgain) {
   std::ofstream(path("out") + "/" + b + "/row.json") << "{\"id\": ";  // a half-written row
   const std::string d = sweep["scenarios"][2]["id"];
   json old_row = json::parse(read(path("out") + "/" + d + "/row.json"));
-  ASSERT_EQ(old_row["schema_version"], 1);
+  ASSERT_EQ(old_row["schema_version"], 2);
   old_row.erase("schema_version");  // a row of a wflab before the sweep's schema
   std::ofstream(path("out") + "/" + d + "/row.json") << old_row.dump();
   const std::string kept = read(path("out") + "/" + c + "/row.json");
   const auto r = run_cli("sweep " + f + " --out " + path("out") + " --no-figures");
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("3 already done, 3 to run"), std::string::npos) << r.output;
-  EXPECT_EQ(json::parse(read(path("out") + "/" + d + "/row.json"))["schema_version"], 1);
+  EXPECT_EQ(json::parse(read(path("out") + "/" + d + "/row.json"))["schema_version"], 2);
   EXPECT_TRUE(fs::exists(path("out") + "/" + a + "/summary.json"));
   EXPECT_EQ(read(path("out") + "/" + c + "/row.json"), kept);
   EXPECT_EQ(without_timings(read(path("out") + "/results.csv")), reference);

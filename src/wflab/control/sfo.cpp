@@ -238,7 +238,7 @@ model::TurbineCommands Sfo::update(const Measurements& m) {
   return commands_;
 }
 
-std::vector<std::string> Sfo::signal_names() const { return {"J", "P_total_w", "max_abs_yaw_deg"}; }
+std::vector<std::string> Sfo::signal_names() const { return {"sfo_J", "sfo_P_measured_W", "sfo_max_abs_yaw_deg"}; }
 
 void Sfo::signals(std::span<double> out) const {
   WFLAB_DEMAND(out.size() == 3);

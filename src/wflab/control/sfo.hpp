@@ -128,8 +128,9 @@ class Sfo final : public Controller {
   /// @pre m.flow_estimate (a state of this model's grid), m.applied and m.power_w (N entries).
   /// @throws NumericalError if K is singular at the linearisation point.
   model::TurbineCommands update(const Measurements& m) override;
-  /// "J" (cost at the last step's inputs and measured power), "P_total_w" (P_{k−1}),
-  /// "max_abs_yaw_deg" (of the returned command).
+  /// "sfo_J" (cost at the last step's inputs and measured power), "sfo_P_measured_W" (the measured
+  /// farm power P_{k−1} the cost used: a step behind the plant's P_total_W column and with the
+  /// power noise, if any), "sfo_max_abs_yaw_deg" (of the returned command).
   [[nodiscard]] std::vector<std::string> signal_names() const override;
   void signals(std::span<double> out) const override;
   /// {"updated", "relinearized", "factorized", "linear_solves"} of the last call.

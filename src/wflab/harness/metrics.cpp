@@ -41,8 +41,10 @@ Settling settle(const std::string& band, const std::vector<double>& p, double p_
   }
   s.settled = last_out != static_cast<long>(p.size()) - 1;
   s.k_s = last_out + 1;  // steps 1..k_s include the last one outside; from k_s + 1 on inside
-  s.settle_s = static_cast<double>(s.k_s) * dt;
-  s.cumulative_update_s = std::accumulate(update_s.begin(), update_s.begin() + s.k_s, 0.0);
+  // Not settled: no settling time (the run's length would read like one).
+  s.settle_s = s.settled ? static_cast<double>(s.k_s) * dt : std::numeric_limits<double>::quiet_NaN();
+  s.cumulative_update_s = s.settled ? std::accumulate(update_s.begin(), update_s.begin() + s.k_s, 0.0)
+                                    : std::numeric_limits<double>::quiet_NaN();
   return s;
 }
 }  // namespace

@@ -18,9 +18,10 @@ struct MetricsOptions {
 /// Settling by one band definition.
 struct Settling {
   std::string band;                 ///< "2%", "5%", "1%" of the gained power, or "0.5% of P_final"
-  long k_s = 0;                     ///< first step from which P̃ stays in the band (1-based; 0 = from the start)
-  double settle_s = 0.0;            ///< k_s · dt
-  double cumulative_update_s = 0.0; ///< Σ_{j ≤ k_s} update time
+  long k_s = 0;                     ///< first step from which P̃ stays in the band (1-based; 0 = from the start);
+                                    ///< the run's length K when not settled
+  double settle_s = 0.0;            ///< k_s · dt; NaN (null in JSON, "not settled" in tables) when not settled
+  double cumulative_update_s = 0.0; ///< Σ_{j ≤ k_s} update time; NaN when not settled
   bool settled = false;             ///< false if the last step is outside the band
 };
 

@@ -69,7 +69,7 @@ std::string fmt(const json& v, int digits = 4) {
 }
 
 const std::vector<std::string> kMetricColumns = {"gain_pct", "energy_gain_pct", "energy_MWh", "greedy_energy_MWh",
-                                                 "final_P_W", "max_abs_yaw_deg", "violations_ct", "violations_yaw",
+                                                 "P_last_step_W", "max_abs_yaw_deg", "violations_ct", "violations_yaw",
                                                  "update_s_median", "R_max", "wall_s"};
 }  // namespace
 
@@ -195,7 +195,7 @@ json run_scenario(const SweepPlan& plan, const ScenarioSpec& s, const fs::path& 
     const json& m = summary.at("metrics");
     for (const char* k : {"gain_pct", "energy_gain_pct", "energy_MWh", "greedy_energy_MWh", "update_s_median", "R_max"})
       row[k] = m.at(k);
-    row["final_P_W"] = summary.at("final").at("P_total_W");
+    row["P_last_step_W"] = summary.at("final").at("P_total_W");
     for (const char* k : {"max_abs_yaw_deg", "violations_ct", "violations_yaw"}) row[k] = summary.at("bounds").at(k);
   } catch (const NumericalError& e) {
     row["status"] = "failed";

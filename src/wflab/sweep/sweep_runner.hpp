@@ -22,7 +22,7 @@ namespace wflab::sweep {
 /// The schema version of results.json and of every row.json ("schema_version"); raise it with the
 /// "const"s in docs/schemas/sweep-results.schema.json when a key is renamed, removed or changes
 /// meaning. A rerun runs a scenario again whose row.json has another version.
-inline constexpr int kSweepResultsVersion = 1;
+inline constexpr int kSweepResultsVersion = 2;  // 2: final_P_W renamed P_last_step_W
 
 /// Creates OUT and writes OUT/sweep.json, or checks that an existing one is this sweep's.
 /// @throws ConfigError (key "--out") if OUT holds another sweep (different fingerprint).

@@ -313,7 +313,7 @@ TEST(Sfo, SignalsAreTheCostThePowerAndTheLargestYaw) {
   m.applied = &s.applied;
   m.flow_estimate = &s.state;
   const TurbineCommands q = sfo.update(m);
-  ASSERT_EQ(sfo.signal_names(), (std::vector<std::string>{"J", "P_total_w", "max_abs_yaw_deg"}));
+  ASSERT_EQ(sfo.signal_names(), (std::vector<std::string>{"sfo_J", "sfo_P_measured_W", "sfo_max_abs_yaw_deg"}));
   double sig[3];
   sfo.signals(sig);
   const double p = s.power[0] + s.power[1] + s.power[2];

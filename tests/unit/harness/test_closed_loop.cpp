@@ -8,6 +8,7 @@
 #include "wflab/core/error.hpp"
 #include "wflab/harness/closed_loop.hpp"
 #include "wflab/harness/metrics.hpp"
+#include "wflab/harness/run_summary.hpp"
 #include "../../support/control_setup.hpp"
 #include "../../support/small_cases.hpp"
 
@@ -223,6 +224,24 @@ TEST(Metrics, GainSettlingAndRealTimeRatioOfAKnownSeries) {
   EXPECT_DOUBLE_EQ(m.r_max, 0.5);
   EXPECT_DOUBLE_EQ(m.r_final, 0.5);
   EXPECT_DOUBLE_EQ(m.update_s_median, 0.5);
+}
+
+TEST(Metrics, ABandThatHasNotSettledHasNoSettlingTime) {
+  // P rises from 100 to 200 over steps 1..100, then alternates 200 ± 10 to the end: P̄_final is
+  // 200 and the last step is 10 W from it, outside the 2 % band (2 W) of the gained 100 W.
+  std::vector<double> p, g(300, 100.0), upd(300, 0.5);
+  for (int k = 1; k <= 300; ++k) p.push_back(k <= 100 ? 100.0 + k : 200.0 + (k % 2 ? -10.0 : 10.0));
+  harness::MetricsOptions o;
+  const auto m = harness::compute_metrics(p, upd, g, o);
+  ASSERT_FALSE(m.settling[0].settled);
+  EXPECT_EQ(m.settling[0].k_s, 300);  // the run's length, documented as such
+  EXPECT_TRUE(std::isnan(m.settling[0].settle_s)) << m.settling[0].settle_s;  // not 300 s: no settling time
+  EXPECT_TRUE(std::isnan(m.settling[0].cumulative_update_s)) << m.settling[0].cumulative_update_s;
+  const auto j = harness::to_json(m);
+  EXPECT_TRUE(j["settling"][0]["settle_s"].is_null()) << j["settling"][0].dump();
+  EXPECT_TRUE(j["settling"][0]["cumulative_update_s_to_settle"].is_null());
+  EXPECT_TRUE(j["settle_s"].is_null()) << j.dump();
+  EXPECT_EQ(j["settling"][0]["settled"], false);
 }
 
 TEST(Metrics, VaryingUpdateTimesAveragingWindowsAndAnEvenCountMedian) {
