@@ -28,7 +28,8 @@ int main(int argc, char** argv) {
   cli::RunOptions run;
   auto* run_cmd = app.add_subcommand("run", "Simulate a case with constant or scheduled turbine inputs");
   run_cmd->add_option("--case", run.case_file, "Case file (YAML)")->required();
-  run_cmd->add_option("--duration", run.duration_s, "Simulated time [s]")->required()->check(cli::finite_number());
+  // A required option has no default to show (its member's initial value is never used).
+  run_cmd->add_option("--duration", run.duration_s, "Simulated time [s]")->required()->check(cli::finite_number())->default_str("");
   run_cmd->add_option("--out", run.out_dir, "Output folder (created if missing)")->required();
   run_cmd->add_option("--ct", run.ct, "C'_T of every turbine, or a comma list (one per turbine); default 2");
   run_cmd->add_option("--yaw", run.yaw_deg, "Yaw [deg] of every turbine, or a comma list; default 0");
@@ -75,7 +76,7 @@ int main(int argc, char** argv) {
                         "(next to the case's folder) or a file; writes OUT/scenario_results.{json,md}");
   bench_cmd->add_flag("--quiet", bench.quiet, "No progress on stderr");
   // Fault injection for the tests (docs/testing.md), not shown by --help.
-  bench_cmd->add_option("--debug-damage", bench.debug_damage, "LABEL=summary|timeseries: damage a run's output")
+  bench_cmd->add_option("--debug-damage", bench.debug_damage, "LABEL=summary|timeseries|diverge: damage a run's output, or fail it numerically")
       ->group("");
 
   cli::PlotOptions plot;

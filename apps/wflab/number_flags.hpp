@@ -12,13 +12,16 @@
 
 namespace wflab::cli {
 
+// The validators have no description: --help shows the option's type alone ("FLOAT", not
+// "FLOAT:NUMBER"); their messages say what is allowed.
+
 /// A finite decimal number within a double's range.
 inline CLI::Validator finite_number() {
   return {[](std::string& text) -> std::string {
             if (parse_finite(text)) return {};
             return "'" + text + "' is not a finite number (digits, '.', an exponent; within a double's range)";
           },
-          "NUMBER"};
+          ""};
 }
 
 /// A whole number (an optional sign and digits, within a long's range) of at least `min`.
@@ -30,7 +33,7 @@ inline CLI::Validator whole_number(long min = std::numeric_limits<long>::min()) 
             if (min != std::numeric_limits<long>::min()) allowed = "a whole number of at least " + std::to_string(min);
             return "'" + text + "' is not " + allowed;
           },
-          "INTEGER"};
+          ""};
 }
 
 }  // namespace wflab::cli

@@ -115,7 +115,7 @@ int sweep_command(const SweepOptions& o) {
 
     SweepDispatchStats stats;
     std::map<std::string, std::string> spin_errors;
-    std::size_t finished = 0, failed = 0;
+    std::size_t finished = 0, failed = 0, spins_done = 0, scenarios_done = 0;  // the counts shown: spin-ups apart
     const std::size_t total_tasks = spin_tasks.size() + scen_tasks.size();
     const Stopwatch since;
     // The estimate of the time left: the steps still to run, each at the wall time per step
@@ -141,13 +141,15 @@ int sweep_command(const SweepOptions& o) {
       json r = json::parse(text, nullptr, false);
       if (r.is_discarded()) r = json({{"fatal", "an unreadable result"}});
       ++finished;
+      const std::string count = t.kind == 0 ? "spin-up " + std::to_string(++spins_done) + "/" + std::to_string(spin_tasks.size())
+                                            : std::to_string(++scenarios_done) + "/" + std::to_string(scen_tasks.size());
       std::string what;
       if (t.kind == 0) {
         if (r.contains("error") || r.contains("fatal")) {
           spin_errors[s.spinup_key] = r.contains("error") ? r["error"].get<std::string>() : r["fatal"].get<std::string>();
-          what = "spin-up " + s.spinup_key.substr(0, 8) + " failed: " + spin_errors[s.spinup_key];
+          what = s.spinup_key.substr(0, 8) + " failed: " + spin_errors[s.spinup_key];
         } else {
-          what = "spin-up " + s.spinup_key.substr(0, 8) + " done";
+          what = s.spinup_key.substr(0, 8) + " done";
         }
       } else {
         if (r.contains("fatal")) {  // not written to the folder: a rerun redoes it
@@ -170,7 +172,7 @@ int sweep_command(const SweepOptions& o) {
       if (!o.quiet) {
         const double el = since.seconds();
         const double eta = time_left(el);
-        std::fprintf(stderr, "[%zu/%zu] %s; %zu failed, elapsed %s, about %s left\n", finished, total_tasks, what.c_str(), failed,
+        std::fprintf(stderr, "[%s] %s; %zu failed, elapsed %s, about %s left\n", count.c_str(), what.c_str(), failed,
                      duration_text(el).c_str(), duration_text(eta).c_str());
       }
     };

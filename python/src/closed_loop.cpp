@@ -14,6 +14,7 @@
 #include "convert.hpp"
 #include "simulator.hpp"
 #include "wflab/control/registry.hpp"
+#include "wflab/core/number.hpp"
 #include "wflab/harness/run.hpp"
 #include "wflab/io/checkpoint.hpp"
 
@@ -90,7 +91,7 @@ class PyController final : public control::Controller {
     for (double y : setup.initial_commands.yaw) yaw0.push_back(y * kRadToDeg);
     py::object s = ns("n_turbines"_a = n_, "dt_s"_a = setup.dt_s, "start_time_s"_a = setup.start_time_s,
                       "ct_min"_a = setup.bounds.ct_min, "ct_max"_a = setup.bounds.ct_max,
-                      "yaw_min_deg"_a = setup.bounds.yaw_min * kRadToDeg, "yaw_max_deg"_a = setup.bounds.yaw_max * kRadToDeg,
+                      "yaw_min_deg"_a = degrees_as_given(setup.bounds.yaw_min), "yaw_max_deg"_a = degrees_as_given(setup.bounds.yaw_max),
                       "initial_ct"_a = copy_array(ct0), "initial_yaw_deg"_a = copy_array(yaw0));
     if (py::hasattr(obj_, "reset")) obj_.attr("reset")(s);
   }

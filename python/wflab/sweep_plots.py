@@ -10,7 +10,9 @@ Reads SWEEP_DIR/results.json and writes into FIGDIR (default SWEEP_DIR/figures):
   dimensions, when there are any);
 - heatmap_<dim1>_<dim2>_<controller>[_<other dim>_<value>...].png: the gain over the first two
   numeric dimensions, one figure per controller and per value of every other dimension, when
-  the sweep has at least two numeric dimensions.
+  the sweep has at least two numeric dimensions;
+- gain_by_scenario.png: the gain of every scenario as a bar, when the sweep has no numeric
+  dimension with two values or more (e.g. only controllers or scenarios).
 
 Failed scenarios are left out (a gap in the line, a blank cell). Each file is written under a
 temporary name and renamed when complete. Exit 0, 1 if a figure failed, 2 if there is nothing
@@ -18,6 +20,7 @@ to read.
 """
 
 import argparse
+import json
 import os
 import sys
 
@@ -108,6 +111,26 @@ def heatmaps(rows, dims, a, b, figdir):
         _save(fig, os.path.join(figdir, f"heatmap_{_safe(a)}_{_safe(b)}_{_safe(ctrl)}{suffix}.png"))
 
 
+def gain_bars(rows, dims, figdir):
+    """The gain of every scenario as a bar (a failed one: an empty slot named FAILED)."""
+    labels, gains = [], []
+    for r in rows:
+        parts = [f"{d}={r['values'].get(d)}" for d in dims if d != "controller"]
+        labels.append(", ".join([r["controller"]] + parts))
+        gains.append(r["gain_pct"] if r["status"] == "ok" and r.get("gain_pct") is not None else float("nan"))
+    fig, ax = plt.subplots(figsize=(6.4, 1.2 + 0.45 * len(rows)))
+    pos = list(range(len(rows)))
+    ax.barh(pos, [g if g == g else 0.0 for g in gains], color="tab:blue")
+    for p, g in zip(pos, gains):
+        ax.text(g if g == g else 0.0, p, f" {g:+.2f} %" if g == g else " FAILED", va="center", fontsize=8)
+    ax.set_yticks(pos, labels, fontsize=8)
+    ax.invert_yaxis()  # the sweep's order from the top
+    ax.axvline(0.0, color="0.6", lw=0.8)
+    ax.set_xlabel("gain over greedy [%]")
+    ax.grid(alpha=0.3, axis="x")
+    _save(fig, os.path.join(figdir, "gain_by_scenario.png"))
+
+
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("sweep_dir")
@@ -124,10 +147,12 @@ def main(argv=None):
     num = _numeric_dims(rows, dims)
     status = 0
     if not num:
-        print("sweep_plots: no numeric dimension with two values or more; no figure", file=sys.stderr)
-        return 0
-    x = "inflow.u_ms" if "inflow.u_ms" in num else num[0]
-    jobs = [lambda: gain_lines(rows, dims, x, figdir)]
+        print("sweep_plots: no numeric dimension with two values or more: the gain of each scenario as bars",
+              file=sys.stderr)
+        jobs = [lambda: gain_bars(rows, dims, figdir)]
+    else:
+        x = "inflow.u_ms" if "inflow.u_ms" in num else num[0]
+        jobs = [lambda: gain_lines(rows, dims, x, figdir)]
     if len(num) >= 2:
         jobs.append(lambda: heatmaps(rows, dims, num[0], num[1], figdir))
     for job in jobs:

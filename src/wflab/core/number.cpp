@@ -2,6 +2,9 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <numbers>
 #include <system_error>
 
 #include "wflab/core/error.hpp"
@@ -53,6 +56,18 @@ double parse_finite_or_throw(std::string_view text, const std::string& key) {
   const auto v = parse_finite(text);
   if (!v) throw ConfigError(key, std::string(text), "a finite number");
   return *v;
+}
+
+double degrees_as_given(double rad) {
+  const double deg = rad * (180.0 / std::numbers::pi);
+  if (!std::isfinite(deg)) return deg;
+  for (int digits = 1; digits <= 17; ++digits) {
+    char buf[40];
+    std::snprintf(buf, sizeof buf, "%.*g", digits, deg);
+    const double d = std::strtod(buf, nullptr);
+    if (d * std::numbers::pi / 180.0 == rad || d * (std::numbers::pi / 180.0) == rad) return d;
+  }
+  return deg;
 }
 
 }  // namespace wflab

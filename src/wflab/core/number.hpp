@@ -29,4 +29,10 @@ namespace wflab {
 /// @throws ConfigError naming key, the value as written, and "a finite number" unless it is one.
 [[nodiscard]] double parse_finite_or_throw(std::string_view text, const std::string& key);
 
+/// An angle in radians back in degrees as the user wrote it: the decimal with the fewest
+/// significant digits whose conversion to radians (deg · π/180, either order of the operations)
+/// gives `rad` exactly, so a bound given as -30 deg reads -30 and not -29.999999999999996; the
+/// plain product rad · 180/π when no shorter decimal does (an angle computed, not given).
+[[nodiscard]] double degrees_as_given(double rad);
+
 }  // namespace wflab

@@ -9,6 +9,7 @@
 #include "wflab/core/assert.hpp"
 #include "wflab/core/build_info.hpp"
 #include "wflab/core/error.hpp"
+#include "wflab/core/number.hpp"
 #include "wflab/core/timer.hpp"
 #include "wflab/harness/estimator.hpp"
 #include "wflab/harness/metrics.hpp"
@@ -174,7 +175,7 @@ RunResult run_case(const RunRequest& r, control::Controller& controller, const P
                     controller.config_json(),
                     estimator.name(),
                     static_cast<long>(controller.threads()),
-                    {setup.bounds.ct_min, setup.bounds.ct_max, setup.bounds.yaw_min * kRadToDeg, setup.bounds.yaw_max * kRadToDeg},
+                    {setup.bounds.ct_min, setup.bounds.ct_max, degrees_as_given(setup.bounds.yaw_min), degrees_as_given(setup.bounds.yaw_max)},
                     r.controller_meta};
   sum.robustness = robustness;
   sum.solver_backend = std::string(plant.solver_name());

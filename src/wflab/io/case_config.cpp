@@ -48,6 +48,8 @@ std::string fmt(double x) {
 }
 
 std::string turbine_path(std::size_t t) { return "farm.turbines[" + std::to_string(t) + "]"; }
+// The key path and the name check-config, the outputs and the plots use (T1 is farm.turbines[0]).
+std::string turbine_name(std::size_t t) { return turbine_path(t) + " (T" + std::to_string(t + 1) + ")"; }
 
 std::string with_reason(const FieldSpec& f, const std::string& rule) {
   std::string s(f.what);
@@ -218,18 +220,28 @@ class CaseChecker {
     const auto& m = c_.model;
     const auto& ts = m.turbines;
     if (!usable("farm.turbines")) return;
+    const bool grid_ok = good("domain.length_x_m") && good("domain.length_y_m") &&
+                         good("domain.nx") && good("domain.ny");
+    std::optional<model::Grid> grid_if;
+    if (grid_ok) grid_if.emplace(m.length_x, m.length_y, m.nx, m.ny);
     std::vector<bool> placed(ts.size(), false);
     for (std::size_t t = 0; t < ts.size(); ++t) {
-      const bool x_ok = check_coordinate(t, ".x_m", ts[t].x, "domain.length_x_m", m.length_x, "Lx");
-      const bool y_ok = check_coordinate(t, ".y_m", ts[t].y, "domain.length_y_m", m.length_y, "Ly");
+      // Outside the domain: the range where the rotor's cells fit too, when the grid is known
+      // (the range a second attempt would meet).
+      std::optional<std::pair<double, double>> x_fit, y_fit;
+      if (grid_if) {
+        x_fit = column_range(*grid_if);
+        const std::string dkey = ts[t].diameter ? turbine_path(t) + ".diameter_m" : "turbine.diameter_m";
+        if (good(dkey) || (ts[t].diameter && usable(dkey))) y_fit = row_range(*grid_if, m.diameter_of(t));
+      }
+      const bool x_ok = check_coordinate(t, ".x_m", ts[t].x, "domain.length_x_m", m.length_x, "Lx", x_fit);
+      const bool y_ok = check_coordinate(t, ".y_m", ts[t].y, "domain.length_y_m", m.length_y, "Ly", y_fit);
       placed[t] = x_ok && y_ok;
     }
 
-    const bool grid_ok = good("domain.length_x_m") && good("domain.length_y_m") &&
-                         good("domain.nx") && good("domain.ny");
     if (!grid_ok || !good("turbine.diameter_m") || ts.empty()) return;
 
-    const model::Grid grid(m.length_x, m.length_y, m.nx, m.ny);
+    const model::Grid& grid = *grid_if;
     std::set<std::string> too_small;
     for (std::size_t t = 0; t < ts.size(); ++t) {
       const double d = m.diameter_of(t);
@@ -254,9 +266,22 @@ class CaseChecker {
     check_overlaps(fitted);
   }
 
-  // Finite and inside [0, L]; reports and returns false otherwise.
+  // Where a rotor's u column fits the equations: i_t = argmin |X_i - x| with ties to the smaller
+  // i: i_t >= 3 <=> x > 1.5 dx and i_t <= nx - 3 <=> x <= (nx - 3.5) dx.
+  static std::pair<double, double> column_range(const model::Grid& grid) {
+    return {1.5 * grid.dx(), (grid.nx() - 3.5) * grid.dx()};
+  }
+  // Where a rotor of diameter d fits the rows: J_lo >= 2 <=> y - D/2 > 0.5 dy; J_hi <= ny - 2 <=>
+  // y + D/2 <= (ny - 2.5) dy (ties to the smaller index). Empty (lo >= hi) when none does.
+  static std::pair<double, double> row_range(const model::Grid& grid, double d) {
+    return {0.5 * grid.dy() + d / 2, (grid.ny() - 2.5) * grid.dy() - d / 2};
+  }
+
+  // Finite and inside [0, L]; reports and returns false otherwise (with `fit`, the range where
+  // its cells also fit, see column_range/row_range).
   bool check_coordinate(std::size_t t, const char* suffix, double value,
-                        const std::string& length_key, double length, const char* length_symbol) {
+                        const std::string& length_key, double length, const char* length_symbol,
+                        const std::optional<std::pair<double, double>>& fit) {
     const std::string key = turbine_path(t) + suffix;
     if (!usable(key)) return false;
     const std::string written = text(key, format_real(value));
@@ -267,9 +292,12 @@ class CaseChecker {
     }
     if (!good(length_key)) return false;
     if (value < 0.0 || value > length) {
-      add(key, written,
-          "turbine " + axis + " position is outside the domain [0, " + fmt(length) + "] m (" +
-              length_symbol + " = " + length_key + ")");
+      std::string where = "turbine " + axis + " position is outside the domain [0, " + fmt(length) + "] m (" +
+                          length_symbol + " = " + length_key + ")";
+      if (fit && fit->first < fit->second)
+        where += "; with its cells inside the equations on this grid, " + axis + "_m must be in (" + fmt(fit->first) +
+                 ", " + fmt(fit->second) + "] m";
+      add(key, written, where);
       return false;
     }
     return true;
@@ -279,17 +307,13 @@ class CaseChecker {
     const int nx = grid.nx();
     if (cells.column >= 3 && cells.column + 2 <= nx - 1) return true;
     const std::string key = turbine_path(t) + ".x_m";
-    // i_t = argmin |X_i - x| with ties to the smaller i: i_t >= 3 <=> x > 1.5 dx and
-    // i_t <= nx - 3 <=> x <= (nx - 3.5) dx.
-    const double lo = 1.5 * grid.dx();
-    const double hi = (nx - 3.5) * grid.dx();
+    const auto [lo, hi] = column_range(grid);
     add(key, text(key, format_real(c_.model.turbines[t].x)),
-        "turbine column i_t = " + std::to_string(cells.column) + " must be in 3.." +
-            std::to_string(nx - 3) +
-            " (the thrust acts on the u unknowns of column i_t >= 3, the lateral force on v "
-            "columns "
-            "i_t..i_t+2 <= nx-1): x_m must be in (" +
-            fmt(lo) + ", " + fmt(hi) + "] m on this grid (dx = " + fmt(grid.dx()) + " m)");
+        "the rotor is too close to the " + std::string(cells.column < 3 ? "inflow edge (x = 0)" : "outlet edge (x = Lx)") +
+            " for its cells: x_m must be in (" + fmt(lo) + ", " + fmt(hi) + "] m on this grid (dx = " + fmt(grid.dx()) +
+            " m), so that the grid column its thrust acts on and the two after it, where its lateral force acts, "
+            "are inside the equations (turbine column i_t = " + std::to_string(cells.column) + " must be in 3.." +
+            std::to_string(nx - 3) + ")");
     return false;
   }
 
@@ -298,20 +322,17 @@ class CaseChecker {
     const int ny = grid.ny();
     if (cells.j_lo >= 2 && cells.j_hi + 1 <= ny - 1) return true;
     const std::string key = turbine_path(t) + ".y_m";
-    // J_lo >= 2 <=> y - D/2 > 0.5 dy; J_hi <= ny - 2 <=> y + D/2 <= (ny - 2.5) dy (ties to the
-    // smaller index).
-    const double lo = 0.5 * grid.dy() + d / 2;
-    const double hi = (ny - 2.5) * grid.dy() - d / 2;
+    const auto [lo, hi] = row_range(grid, d);
     std::string where = lo < hi ? "y_m must be in (" + fmt(lo) + ", " + fmt(hi) +
                                       "] m for D = " + fmt(d) +
                                       " m on this grid (dy = " + fmt(grid.dy()) + " m)"
                                 : "no y fits: the rotor (D = " + fmt(d) +
                                       " m) is too large for this grid; increase length_y_m or ny";
     add(key, text(key, format_real(c_.model.turbines[t].y)),
-        "rotor rows J_lo..J_hi = " + std::to_string(cells.j_lo) + ".." +
-            std::to_string(cells.j_hi) +
-            " must satisfy J_lo >= 2 and J_hi + 1 <= ny-1 = " + std::to_string(ny - 1) +
-            " (the rotor's u rows must be unknowns and it uses v rows J_lo+1..J_hi+1): " + where);
+        "the rotor's cells reach the " + std::string(cells.j_lo < 2 ? "lower edge (y = 0)" : "upper edge (y = Ly)") +
+            ", where the lateral boundary conditions are: " + where +
+            " (its cell rows J_lo..J_hi = " + std::to_string(cells.j_lo) + ".." + std::to_string(cells.j_hi) +
+            " must satisfy J_lo >= 2 and J_hi + 1 <= ny-1 = " + std::to_string(ny - 1) + ")");
     return false;
   }
 
@@ -339,7 +360,7 @@ class CaseChecker {
         }
         if (shared.empty()) continue;
         add(turbine_path(tb), position_text(tb),
-            "shares forcing cells with " + turbine_path(ta) + " = " + position_text(ta) + ": " +
+            "shares forcing cells with " + turbine_name(ta) + " = " + position_text(ta) + ": " +
                 shared +
                 "; the later turbine would overwrite the earlier one's forcing: move them apart or "
                 "refine "
@@ -480,8 +501,11 @@ class CaseReader {
   }
 
   // Unknown, duplicate and non-scalar keys of a mapping.
+  // `suggest` (default: `allowed`) gives the "did you mean"; `allowed_text` (default: `where` and
+  // the allowed keys) what the message lists.
   void check_keys(const YAML::Node& map, const std::string& path,
-                  const std::vector<std::string>& allowed, const std::string& where) {
+                  const std::vector<std::string>& allowed, const std::string& where,
+                  const std::vector<std::string>* suggest = nullptr, const std::string& allowed_text = "") {
     std::set<std::string> seen;
     const std::string full_prefix = path.empty() ? "" : path + ".";
     for (auto it = map.begin(); it != map.end(); ++it) {
@@ -494,10 +518,10 @@ class CaseReader {
       const std::string name = key.Scalar();
       const std::string full = full_prefix + name;
       if (std::find(allowed.begin(), allowed.end(), name) == allowed.end()) {
-        const std::string hint = did_you_mean(name, allowed);
+        const std::string hint = did_you_mean(name, suggest ? *suggest : allowed);
         add(full, as_written(it->second),
-            "unknown key" + (hint.empty() ? "" : "; " + hint) + " (allowed " + where + ": " +
-                join_names(allowed) + ")");
+            "unknown key" + (hint.empty() ? "" : "; " + hint) + " (allowed " +
+                (allowed_text.empty() ? where + ": " + join_names(allowed) : allowed_text) + ")");
       } else if (!seen.insert(name).second) {
         add(full, as_written(it->second), "duplicate key: each key may be given only once");
       }
@@ -678,7 +702,10 @@ class CaseReader {
     }
     std::vector<std::string> allowed = keys;
     if (s.name == "inflow") allowed.insert(allowed.end(), {"schedule", "schedule_file"});  // not scalars: read_inflow_schedule
-    check_keys(node, name, allowed, "in " + name);
+    if (s.name == "domain")  // a misspelt margin key is one of the margin domain's
+      check_keys(node, name, allowed, "in " + name, &detail::domain_keys_of_both_forms(), detail::domain_keys_text());
+    else
+      check_keys(node, name, allowed, "in " + name);
     for (const auto& f : detail::case_fields()) {
       if (f.section != s.name) continue;
       const YAML::Node v = node[std::string(f.key)];
@@ -842,7 +869,22 @@ class CaseReader {
 
 // Issues grouped as the file reads: by top-level key in schema order (unknown top-level keys and
 // file-level problems first), turbines by index; stable, so each group keeps its own order.
+// A turbine's issue names it as check-config, the outputs and the plots do too: "T7: ..." for
+// farm.turbines[6] (the key path counts from 0, the names from 1).
+void name_turbines(std::vector<ConfigIssue>& issues) {
+  const std::string prefix = "farm.turbines[";
+  for (auto& i : issues) {
+    if (!i.key.starts_with(prefix)) continue;
+    const char* digits = i.key.c_str() + prefix.size();
+    char* end = nullptr;
+    const long t = std::strtol(digits, &end, 10);
+    if (end == digits || *end != ']') continue;
+    i.allowed = "T" + std::to_string(t + 1) + ": " + i.allowed;
+  }
+}
+
 void sort_issues(std::vector<ConfigIssue>& issues) {
+  name_turbines(issues);
   const auto& roots = detail::root_keys();
   const auto rank = [&](const std::string& key) {
     const std::string head = key.substr(0, key.find_first_of(".["));
@@ -882,7 +924,9 @@ std::string yaml_double_quoted(const std::string& s) {
 // ---------------------------------------------------------------------------------------------
 
 std::vector<ConfigIssue> check_case(const CaseConfig& config) {
-  return CaseChecker(config, nullptr).run();
+  auto issues = CaseChecker(config, nullptr).run();
+  name_turbines(issues);
+  return issues;
 }
 
 void validate_case(const CaseConfig& config) {

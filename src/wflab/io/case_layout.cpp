@@ -87,7 +87,25 @@ class Reader {
 YAML::Node number(double x) { return YAML::Load(format_real(x)); }
 YAML::Node number(long long x) { return YAML::Load(std::to_string(x)); }
 
+const std::vector<std::string> kMarginKeys = {"margin_upstream_D", "margin_downstream_D", "margin_lateral_D", "cell_x_D",
+                                              "cell_y_D"};
+const std::vector<std::string> kExplicitDomainKeys = {"length_x_m", "length_y_m", "nx", "ny"};
+
 }  // namespace
+
+const std::vector<std::string>& domain_keys_of_both_forms() {
+  static const std::vector<std::string> both = [] {
+    std::vector<std::string> v = kExplicitDomainKeys;
+    v.insert(v.end(), kMarginKeys.begin(), kMarginKeys.end());
+    return v;
+  }();
+  return both;
+}
+
+std::string domain_keys_text() {
+  return "in domain: " + join_names(kExplicitDomainKeys) + " for an explicit domain, or " + join_names(kMarginKeys) +
+         " for a margin domain";
+}
 
 void resolve_layout(YAML::Node& root, std::vector<ConfigIssue>& issues) {
   if (!root.IsMap()) return;
@@ -103,6 +121,18 @@ void resolve_layout(YAML::Node& root, std::vector<ConfigIssue>& issues) {
   const bool margins = domain && domain.IsMap() &&
                        (domain["margin_upstream_D"] || domain["margin_downstream_D"] || domain["margin_lateral_D"] ||
                         domain["cell_x_D"] || domain["cell_y_D"]);
+  // A margin domain's keys: a misspelt key is named with the nearest of either form (the case
+  // reader checks an explicit domain's, with the same list).
+  if (margins) {
+    const auto& both = domain_keys_of_both_forms();
+    for (auto it = domain.begin(); it != domain.end(); ++it) {
+      const std::string k = it->first.IsScalar() ? it->first.Scalar() : "";
+      if (k.empty() || std::find(both.begin(), both.end(), k) != both.end()) continue;
+      const std::string hint = did_you_mean(k, both);
+      r.add("domain." + k, written(it->second),
+            "unknown key" + (hint.empty() ? "" : "; " + hint) + " (allowed " + domain_keys_text() + ")");
+    }
+  }
   if (farm && farm.IsMap() && farm["grid"]) {
     const YAML::Node g = farm["grid"];
     const std::string p = "farm.grid";

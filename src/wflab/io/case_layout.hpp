@@ -30,4 +30,12 @@ namespace wflab::io::detail {
 /// description, e.g. "farm.grid.rows"); then the node is left as it was for that part.
 void resolve_layout(YAML::Node& root, std::vector<ConfigIssue>& issues);
 
+/// The keys of both forms of the domain (explicit: length_x_m, length_y_m, nx, ny; margins:
+/// margin_upstream_D, margin_downstream_D, margin_lateral_D, cell_x_D, cell_y_D): a misspelt domain
+/// key gets its "did you mean" from these.
+[[nodiscard]] const std::vector<std::string>& domain_keys_of_both_forms();
+
+/// "in domain: ... for an explicit domain, or ... for a margin domain": the allowed keys of both forms.
+[[nodiscard]] std::string domain_keys_text();
+
 }  // namespace wflab::io::detail

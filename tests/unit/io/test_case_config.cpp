@@ -512,16 +512,17 @@ TEST(CaseConfigErrors, GridTooLarge) {
 
 TEST(CaseConfigErrors, TurbineOutsideTheDomain) {
   expect_single_issue(with_turbines("    - {x_m: 5200.0, y_m: 60.0}\n"), "farm.turbines[0].x_m",
-                      "5200.0", {"outside the domain [0, 140] m"});
+                      "5200.0", {"T1: ", "outside the domain [0, 140] m", "x_m must be in (15, 115] m"});
   expect_single_issue(with_turbines("    - {x_m: 40.0, y_m: -1}\n"), "farm.turbines[0].y_m", "-1",
-                      {"outside the domain [0, 120] m"});
+                      {"outside the domain [0, 120] m", "y_m must be in (20, 90] m"});
 }
 
 TEST(CaseConfigErrors, TurbineColumnMustLeaveRoomForTheEquations) {
   // dx = 10 m: x = 10 -> i_t = 2 (not a u unknown); x = 120 -> i_t = 13, lateral force up to
   // v column 15 > nx-1 = 14. Allowed: x in (15, 115].
   expect_single_issue(with_turbines("    - {x_m: 10.0, y_m: 60.0}\n"), "farm.turbines[0].x_m",
-                      "10.0", {"turbine column i_t = 2 must be in 3..12", "(15, 115] m"});
+                      "10.0", {"T1: the rotor is too close to the inflow edge", "turbine column i_t = 2 must be in 3..12",
+                               "(15, 115] m"});
   expect_single_issue(with_turbines("    - {x_m: 120.0, y_m: 60.0}\n"), "farm.turbines[0].x_m",
                       "120.0", {"turbine column i_t = 13 must be in 3..12"});
   EXPECT_NO_THROW(
@@ -532,7 +533,7 @@ TEST(CaseConfigErrors, TurbineRowsMustLeaveRoomForTheEquations) {
   // dy = 10 m, D = 30 m: y = 15 -> rows 1..4; y = 95 -> rows 9..12 (J_hi + 1 = 13 > ny-1 = 12).
   // Allowed: y in (20, 90].
   expect_single_issue(with_turbines("    - {x_m: 40.0, y_m: 15.0}\n"), "farm.turbines[0].y_m",
-                      "15.0", {"rotor rows J_lo..J_hi = 1..4", "(20, 90] m"});
+                      "15.0", {"T1: the rotor's cells reach the lower edge", "cell rows J_lo..J_hi = 1..4", "(20, 90] m"});
   expect_single_issue(with_turbines("    - {x_m: 40.0, y_m: 95.0}\n"), "farm.turbines[0].y_m",
                       "95.0", {"J_lo..J_hi = 9..12", "J_hi + 1 <= ny-1 = 12"});
 }
@@ -549,7 +550,7 @@ TEST(CaseConfigErrors, TurbinesSharingThrustCellsNameBoth) {
       error_for(with_turbines("    - {x_m: 40.0, y_m: 60.0}\n    - {x_m: 40.0, y_m: 70.0}\n"));
   EXPECT_EQ(e.issues().size(), 1u) << e.what();
   expect_issue(e, "farm.turbines[1]", "{x_m: 40.0, y_m: 70.0}",
-               {"farm.turbines[0] = {x_m: 40.0, y_m: 60.0}", "u column 5", "5..8 and 6..9"});
+               {"T2: shares forcing cells with farm.turbines[0] (T1) = {x_m: 40.0, y_m: 60.0}", "u column 5", "5..8 and 6..9"});
 }
 
 TEST(CaseConfigErrors, TurbinesSharingLateralForceCellsNameBoth) {
