@@ -53,12 +53,13 @@ bench: build
 
 # The AMPC study of issue 10 (controllers.md §2.3a): the author's rule, each factor flipped, the
 # separate-α candidates and SFO, 1000 s each from the greedy spin-up, into bench/out/ampc_study/
-# (results.md: "AMPC study" table), then docs/figures/fig7_ampc_study.png. Not in `make bench`;
+# (results.md: "AMPC study" table), then bench/out/ampc_study/figures/fig7_ampc_study.png (`make docs`
+# copies it to docs/figures/). Not in `make bench`;
 # about 30-40 minutes. Exit code 3 of wflab bench (a run diverged) is a result, not a failure.
 bench-ampc-study: build
 	@rc=0; $(BUILD)/bin/wflab bench --case cases/paper_3x3.yaml --out bench/out/ampc_study --only ampc_study || rc=$$?; \
 	  if [ $$rc -ne 0 ] && [ $$rc -ne 3 ]; then exit $$rc; fi
-	@/usr/bin/python3 python/wflab/plots.py --ampc-study bench/out/ampc_study --out docs/figures
+	@/usr/bin/python3 python/wflab/plots.py --ampc-study bench/out/ampc_study --out bench/out/ampc_study/figures
 
 # Every micro-benchmark (plant incl. the 400 x 200 grid, linearization, SFO, ESC, AMPC-RTI),
 # median of 5, into bench/out/micro/ (plant_summary.md after a `make bench`); about 15 minutes.
@@ -90,9 +91,11 @@ bench-speed: build
 	@if [ -z "$(BASELINE)" ]; then echo "make bench-speed BASELINE=path/to/bin/wflab [REPS=5]"; exit 2; fi
 	@/usr/bin/python3 bench/speed/compare.py --baseline "$(BASELINE)" --candidate $(BUILD)/bin/wflab --reps $(or $(REPS),5) --out bench/out/speed
 
-# docs/cases.md and docs/controllers.md from the code (a test fails when they are stale).
+# docs/cases.md and docs/controllers.md from the code (a test fails when they are stale), and the
+# committed figures of README.md and docs/ (docs/figures/) from the last benchmarks' bench/out/.
 docs: build
 	@/usr/bin/python3 scripts/make_reference_docs.py $(BUILD)/bin/wflab
+	@bash scripts/copy_doc_figures.sh .
 
 # SFO, ESC and AMPC-RTI on the paper case under c_f mismatch (+-10 %), 1 % power noise and a 0.3 deg/s
 # yaw rate limit, each alone (docs/sweeps.md): a sweep on JOBS workers (resumable: rerun to continue),

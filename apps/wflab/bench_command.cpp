@@ -47,6 +47,9 @@ struct BenchRun {
   std::string paper_method;  ///< the paper's method this run reproduces ("" for a sensitivity run)
   bool by_default = true;    ///< false: runs only when named in --only (keeps `make bench` under 10 min)
   std::string group = "";    ///< --only GROUP runs every run of the group (e.g. ampc_study)
+  /// The run diverges by design (a documented sensitivity row, docs/reproducing-the-paper.md): its
+  /// numerical failure is its result, reported as such, and does not make `wflab bench` exit 3.
+  bool diverges_by_design = false;
 };
 
 /// The group of the AMPC study (controllers.md §2.3a; issue 10): `wflab bench --only ampc_study`.
@@ -96,7 +99,7 @@ std::vector<BenchRun> bench_plan() {
        1000, kAuthorRule, "AMPC-RTI"},
       {"ampc_rti_spec_delta", "ampc_rti",
        "sensitivity: the spec's §2.3 proposal, separate α with δ_ν = 1, δ_γ = 10° (diverges)", 1000,
-       {"init_step_ct=1", "init_step_yaw_deg=10"}, ""},
+       {"init_step_ct=1", "init_step_yaw_deg=10"}, "", true, "", true},
       {"ampc_rti_fixed_step", "ampc_rti",
        "step_rule = fixed (0.05 C'_T, 0.5 deg per update; controllers.md §2.3's alternative, no line search)", 1000,
        {"step_rule=fixed"}, "", false},
@@ -124,7 +127,7 @@ std::vector<BenchRun> bench_plan() {
        1000, {"init_step_ct=1", "init_step_yaw_deg=1"}, "", false, kAmpcStudy},
       {"ampc_study_spec_delta", "ampc_rti",
        "spec §2.3 proposal: separate α, δ_ν = 1, δ_γ = 10° (no freeze, rate limit or relaxation)", 1000,
-       {"init_step_ct=1", "init_step_yaw_deg=10"}, "", false, kAmpcStudy},
+       {"init_step_ct=1", "init_step_yaw_deg=10"}, "", false, kAmpcStudy, true},
       {"ampc_study_sfo", "sfo", "SFO, paper settings, over the study's 1000 s (reference curve)", 1000, {}, "", false,
        kAmpcStudy},
   };
@@ -218,6 +221,12 @@ harness::BenchRecord run_record(const BenchRun& run, double duration_s, const fs
 /// "summary": summary.json cut to half its length; "timeseries": the P_total_W cell of the first
 /// row of timeseries.csv emptied.
 void damage_run_output(const fs::path& dir, const std::string& what) {
+  if (what == "diverge") {
+    // As a run that fails numerically leaves its folder: the steps before, no summary.
+    fs::rename(dir / "timeseries.csv", dir / "failed_run_steps_before_failure.csv");
+    fs::remove(dir / "summary.json");
+    throw NumericalError(0, std::nan(""), "bench", "fault injected (--debug-damage LABEL=diverge)");
+  }
   const fs::path file = dir / (what == "summary" ? "summary.json" : "timeseries.csv");
   std::ifstream in(file, std::ios::binary);
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -301,8 +310,9 @@ int bench_command(const BenchOptions& o) {
     const auto eq = d.find('=');
     const std::string label = d.substr(0, eq);
     const bool ran = std::any_of(selected.begin(), selected.end(), [&](const BenchRun& r) { return r.label == label; });
-    if (eq == std::string::npos || !ran || (d.substr(eq + 1) != "summary" && d.substr(eq + 1) != "timeseries"))
-      issues.push_back({"--debug-damage", d, "LABEL=summary or LABEL=timeseries, LABEL one of the runs that run"});
+    const std::string what = eq == std::string::npos ? "" : d.substr(eq + 1);
+    if (eq == std::string::npos || !ran || (what != "summary" && what != "timeseries" && what != "diverge"))
+      issues.push_back({"--debug-damage", d, "LABEL=summary, LABEL=timeseries or LABEL=diverge, LABEL one of the runs that run"});
   }
   for (const auto& r : selected) {  // the controllers' settings, as run_command() will build them
     try {
@@ -380,8 +390,9 @@ int bench_command(const BenchOptions& o) {
 
   // (b) the runs, each from the spin-up's state. A run that fails (numerically, or its output
   // cannot be written or read back) is a failed row with its error; the others still run.
-  bool any_failed = false;
+  bool any_failed = false;  // a failure the plan does not expect
   bool any_io_failed = false;
+  std::vector<std::string> diverged_by_design;
   for (std::size_t i = 0; i < selected.size(); ++i) {
     const BenchRun& run = selected[i];
     const fs::path dir = out / run.label;
@@ -401,9 +412,16 @@ int bench_command(const BenchOptions& o) {
     const Stopwatch w;
     // The row of a run that failed: what it kept for diagnosis, no results.
     const auto failed_row = [&](const std::string& kind, const std::string& error, std::optional<double> failed_at_s) {
-      any_failed = true;
-      print_line(o.quiet, "[%zu/%zu] %s FAILED after %.1f s: %s\n", i + 2, total, run.label.c_str(), w.seconds(), error.c_str());
-      harness::BenchRecord::Failed f{kind, error, failed_at_s, {}, nullptr};
+      const bool expected = kind == "numerical" && run.diverges_by_design;
+      if (expected) {
+        diverged_by_design.push_back(run.label);
+        print_line(o.quiet, "[%zu/%zu] %s diverged after %.1f s, as documented (a sensitivity row that diverges by design, "
+                   "docs/reproducing-the-paper.md): %s\n", i + 2, total, run.label.c_str(), w.seconds(), error.c_str());
+      } else {
+        any_failed = true;
+        print_line(o.quiet, "[%zu/%zu] %s FAILED after %.1f s: %s\n", i + 2, total, run.label.c_str(), w.seconds(), error.c_str());
+      }
+      harness::BenchRecord::Failed f{kind, error, failed_at_s, {}, nullptr, expected};
       if (fs::is_directory(dir))
         for (const auto& e : fs::directory_iterator(dir)) f.files_left.push_back(e.path().filename().string());
       std::sort(f.files_left.begin(), f.files_left.end());
@@ -444,9 +462,13 @@ int bench_command(const BenchOptions& o) {
   }
   results["bench"]["complete"] = true;
   write_results();
-  print_line(o.quiet, "wflab bench: %zu runs in %.1f s%s -> %s\n", selected.size(), wall.seconds(),
-             any_failed ? " (some FAILED, see results.md)" : "", (out / "results.md").c_str());
-  // An I/O failure is not a result (make bench-ampc-study accepts 3, a diverged run): it wins.
+  std::string as_documented;
+  for (const auto& l : diverged_by_design) as_documented += (as_documented.empty() ? "" : ", ") + l;
+  if (!as_documented.empty()) as_documented = " (" + as_documented + " diverged, as documented)";
+  print_line(o.quiet, "wflab bench: %zu runs in %.1f s%s%s -> %s\n", selected.size(), wall.seconds(),
+             any_failed ? " (some FAILED, see results.md)" : "", as_documented.c_str(), (out / "results.md").c_str());
+  // An I/O failure is not a result (make bench-ampc-study accepts 3, a diverged run): it wins. A run
+  // that diverges by design is a result as documented: no exit 3 for it.
   return any_io_failed ? 4 : any_failed ? 3 : 0;
 }
 

@@ -129,14 +129,16 @@ json compare_with_paper(const std::vector<BenchRecord>& runs) {
     if (p.settle_cumulative_s < 0) continue;
     const MethodRun r = run_of_method(runs, p.method);
     const harness::Settling* b = band_of(r, kMainBand);
+    // A band that has not settled has no settling time (null), and says so.
+    const std::string unsettled = b && !b->settled ? "; not settled by the end of the run" : "";
     add(std::string(p.method) + " cumulative computation time to settle", "s", r, p.settle_cumulative_s,
         b ? b->cumulative_update_s : kMissing,
         "[BENCH] §4.2 (settling not defined there); wflab: 2 % band of the gained power (controllers.md §5), "
-        "other bands in the settling table");
+        "other bands in the settling table" + unsettled);
     add(std::string(p.method) + " updates to settle", "updates", r, p.settle_cumulative_s / p.update_s,
-        b ? static_cast<double>(b->k_s) : kMissing,
+        b && b->settled ? static_cast<double>(b->k_s) : kMissing,
         "paper: derived as cumulative time / per-update time (controllers.md §6); wflab: k_s of the 2 % band "
-        "(one update per 1 s step)");
+        "(one update per 1 s step)" + unsettled);
   }
   // Ratios between methods measured in the same run on the same machine (STYLE §10).
   const auto method_ratio = [&](std::size_t num, std::size_t den) { return ratio_of(update_mean[num], update_mean[den]); };
@@ -238,7 +240,9 @@ std::string render_results_markdown(const json& res) {
     md << "| " << r.label << " | " << esc(r.changes) << " | " << fixed(r.duration_s, 0) << " | ";
     const auto* c = std::get_if<BenchRecord::Complete>(&r.outcome);
     if (c == nullptr) {
-      md << "— | **failed** (see below) | | | | | | | | | | | | " << fixed(r.wall_s, 1) << " |\n";
+      const bool expected = std::get<BenchRecord::Failed>(r.outcome).expected;
+      md << "— | " << (expected ? "diverged, as documented (see below)" : "**failed** (see below)")
+         << " | | | | | | | | | | | | " << fixed(r.wall_s, 1) << " |\n";
       continue;
     }
     const harness::RunMetrics* m = c->metrics ? &*c->metrics : nullptr;
@@ -258,8 +262,7 @@ std::string render_results_markdown(const json& res) {
     if (baseline) {
       md << "— | — | | | ";
     } else {
-      std::string settle = b ? fixed(b->settle_s, 0) : "—";
-      if (b && !b->settled) settle += " (not settled)";
+      const std::string settle = !b ? "—" : b->settled ? fixed(b->settle_s, 0) : "not settled";
       md << settle << " | " << sig3(c_settle) << " | " << sig3(paper_settle) << " | " << ratio(paper_settle, c_settle) << " | ";
     }
     md << sig3(m ? m->r_max : kMissing) << " | " << sig3(m ? m->r_final : kMissing) << " | " << fixed(c->max_abs_yaw_deg, 2)
@@ -291,7 +294,8 @@ std::string render_results_markdown(const json& res) {
     const double paper_settle = p && p->settle_cumulative_s >= 0 ? p->settle_cumulative_s : kMissing;
     for (const auto& b : c->metrics->settling) {
       md << "| " << r.label << " | " << b.band << " | " << (b.settled ? "yes" : "no") << " | "
-         << fixed(static_cast<double>(b.k_s), 0) << " | " << fixed(b.settle_s, 0) << " | " << sig3(b.cumulative_update_s)
+         << fixed(static_cast<double>(b.k_s), 0) << " | " << (b.settled ? fixed(b.settle_s, 0) : "not settled") << " | "
+         << sig3(b.cumulative_update_s)
          << " | " << sig3(paper_settle) << " | " << ratio(paper_settle, b.cumulative_update_s) << " |\n";
     }
   }
@@ -332,8 +336,7 @@ std::string render_results_markdown(const json& res) {
       const auto pct = [](double v) { return have(v) ? fmt("%+.2f", v) : std::string("—"); };
       std::string settle = "—";
       if (const harness::Settling* b = band_of(MethodRun{&r, m}, kMainBand)) {
-        settle = fixed(static_cast<double>(b->k_s), 0);
-        if (!b->settled) settle += " (not settled)";
+        settle = b->settled ? fixed(static_cast<double>(b->k_s), 0) : "not settled";
       }
       const json& fb = st["fallbacks"];
       md << "| " << r.label << " | " << esc(r.changes) << " | "
@@ -355,6 +358,9 @@ std::string render_results_markdown(const json& res) {
     if (!header) md << "\n## Failed runs\n\n";
     header = true;
     md << "- " << r.label;
+    if (f->expected)
+      md << " (diverges by design, as documented in docs/reproducing-the-paper.md: a result of the benchmark, not a "
+            "fault of the build)";
     if (f->failed_at_s && have(*f->failed_at_s))
       md << ", at t = " << fixed(*f->failed_at_s, 0) << " s of the run (time since the end of the spin-up)";
     md << ": " << f->error;

@@ -109,14 +109,21 @@ TEST_F(Bench, SmallCaseWritesEveryOutputWithFiniteMetrics) {
     EXPECT_FALSE(run["changes"].get<std::string>().empty());
     EXPECT_GE(run["threads"].get<int>(), 1);
     for (const char* k : {"gain_pct", "gain_last_step_pct", "P_final_W", "P_greedy_W", "update_s_median", "update_s_mean",
-                          "update_s_max", "settle_s", "cumulative_update_s_to_settle", "R_max", "R_final",
-                          "max_abs_yaw_deg", "wall_s", "plant_step_s_median"})
+                          "update_s_max", "R_max", "R_final", "max_abs_yaw_deg", "wall_s", "plant_step_s_median"})
       expect_finite_number(run[k], k);
     ASSERT_EQ(run["settling"].size(), 4u);  // 2 %, 5 %, 1 % of the gained power, 0.5 % of P_final
+    // A settling time only where the band settled: null otherwise (the run's length is none).
     for (const auto& b : run["settling"]) {
-      expect_finite_number(b["settle_s"], "settle_s");
-      expect_finite_number(b["cumulative_update_s_to_settle"], "cumulative_update_s_to_settle");
+      SCOPED_TRACE(b.dump());
+      if (b["settled"].get<bool>()) {
+        expect_finite_number(b["settle_s"], "settle_s");
+        expect_finite_number(b["cumulative_update_s_to_settle"], "cumulative_update_s_to_settle");
+      } else {
+        EXPECT_TRUE(b["settle_s"].is_null());
+        EXPECT_TRUE(b["cumulative_update_s_to_settle"].is_null());
+      }
     }
+    EXPECT_EQ(run["settle_s"], run["settling"][0]["settle_s"]);
     EXPECT_EQ(run["steps_at_bound_ct"].size(), 2u);
     const fs::path d = out() / label;
     EXPECT_EQ(csv_rows(d / "timeseries.csv"), seconds);
@@ -151,11 +158,17 @@ TEST_F(Bench, SmallCaseWritesEveryOutputWithFiniteMetrics) {
   EXPECT_DOUBLE_EQ(json::parse(std::ifstream(out() / "esc_gain_yaw_x10/summary.json"))["controller"]["config"]["gain_yaw"],
                    10.0 * json::parse(std::ifstream(out() / "esc/summary.json"))["controller"]["config"]["gain_yaw"].get<double>());
 
-  // Every paper number is compared with a wflab number (all runs ran) and a finite ratio.
+  // Every paper number is compared with a wflab number (all runs ran) and a finite ratio; a
+  // settling quantity whose band has not settled in these short runs has none and says so.
   ASSERT_FALSE(res["paper"]["quantities"].empty());
   for (const auto& q : res["paper"]["quantities"]) {
     SCOPED_TRACE(q["quantity"].get<std::string>());
     expect_finite_number(q["paper"], "paper");
+    if (q["wflab"].is_null() && q["note"].get<std::string>().ends_with("not settled by the end of the run")) {
+      EXPECT_NE(q["quantity"].get<std::string>().find("settle"), std::string::npos);
+      EXPECT_TRUE(q["ratio_paper_over_wflab"].is_null());
+      continue;
+    }
     expect_finite_number(q["wflab"], "wflab");
     expect_finite_number(q["ratio_paper_over_wflab"], "ratio");
   }

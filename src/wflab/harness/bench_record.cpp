@@ -22,7 +22,7 @@ constexpr const char* kCommonKeys[] = {"label", "controller", "changes", "overri
 constexpr const char* kCompleteKeys[] = {"steps", "threads", "estimator", "plant_step_s_median", "steps_at_bound_ct",
                                          "steps_at_bound_yaw", "violations_ct", "violations_yaw", "max_abs_yaw_deg",
                                          "P_last_step_W"};
-constexpr const char* kFailedKeys[] = {"error_kind", "failed_at_s", "files_left", "before_failure"};
+constexpr const char* kFailedKeys[] = {"error_kind", "failed_at_s", "files_left", "before_failure", "expected_failure"};
 }  // namespace
 
 BenchRecord BenchRecord::complete(std::string label, std::string controller, std::string changes,
@@ -85,6 +85,7 @@ nlohmann::json to_json(const BenchRecord& r) {
     j["failed_at_s"] = f.failed_at_s ? real(*f.failed_at_s) : json();
     j["files_left"] = f.files_left;
     j["before_failure"] = f.before_failure;
+    j["expected_failure"] = f.expected;
   }
   return j;
 }
@@ -127,6 +128,7 @@ BenchRecord bench_record_from_json(const nlohmann::json& row, const std::string&
     if (!r.at("failed_at_s").is_null()) f.failed_at_s = r.number("failed_at_s");
     f.files_left = r.strings("files_left");
     f.before_failure = r.at("before_failure");
+    if (r.has("expected_failure")) f.expected = r.boolean("expected_failure");
     b.outcome = std::move(f);
   } else {
     r.fail("status", r.at("status"), "ok or failed");

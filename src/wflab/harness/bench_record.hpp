@@ -35,6 +35,9 @@ struct BenchFailure {
   std::optional<double> failed_at_s;  ///< numerical: simulated time of the failure since the run's start [s]
   std::vector<std::string> files_left;  ///< what is in its folder
   nlohmann::json before_failure;  ///< numerical: the update times of the steps it kept (null if none)
+  /// numerical: the bench's plan expects it (a sensitivity row that diverges by design, documented
+  /// in docs/reproducing-the-paper.md): a result, not a fault; `wflab bench` exits 0 for it.
+  bool expected = false;
 };
 
 /// One row of results.json.
