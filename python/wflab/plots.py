@@ -316,6 +316,19 @@ def field_panel(ax, field, geom, yaw_deg, vmin, vmax, component="u", cmap=FIELD_
     return mesh
 
 
+def draw_wind(ax, wind):
+    """An arrow at the inflow edge in the wind's direction, with its speed and direction."""
+    u, v = wind
+    if not (np.isfinite(u) and np.isfinite(v)) or math.hypot(u, v) == 0:
+        return
+    s = math.hypot(u, v)
+    dx, dy = 0.1 * u / s, 0.1 * v / s  # in axes fractions (the axes keep the domain's aspect)
+    ax.annotate("", xy=(0.03 + dx, 0.88 + dy), xytext=(0.03, 0.88), xycoords="axes fraction",
+                arrowprops={"arrowstyle": "-|>", "lw": 1.6, "color": "w"}, zorder=7)
+    ax.text(0.03, 0.83, f"wind {s:.3g} m/s, {math.degrees(math.atan2(v, u)):+.3g}°", transform=ax.transAxes,
+            color="w", fontsize=8, va="top", zorder=7, bbox={"facecolor": "k", "alpha": 0.35, "lw": 0, "pad": 1.5})
+
+
 def field_limits(fields):
     lo = min(np.nanmin(f.u) for f in fields)
     hi = max(np.nanmax(f.u) for f in fields)
@@ -355,17 +368,75 @@ def fig_layout(run, path, title=None):
     save(fig, path)
 
 
+def inflow_of(run):
+    """(speed [m/s], direction [deg]) per step from timeseries.csv's inflow columns, or None."""
+    if run.ts is None or "inflow_u_ms" not in run.ts or "inflow_v_ms" not in run.ts:
+        return None
+    u, v = run.ts["inflow_u_ms"], run.ts["inflow_v_ms"]
+    return np.hypot(u, v), np.degrees(np.arctan2(v, u))
+
+
 def fig_power(run, path):
+    """The farm power; with the greedy comparison (summary.json's metrics) the two means the gain in
+    the title compares, P_final and P_greedy over the final window (shaded); with an inflow that
+    changes, its speed and direction in a panel below (a constant one is named in the title)."""
     if run.ts is None or "P_total_W" not in run.ts:
         note(f"{run.folder}: no timeseries.csv; no power figure")
         return
-    fig, ax = plt.subplots(figsize=(7, 3.6))
-    ax.plot(run.time_since_start(), run.ts["P_total_W"] / 1e6, color=CONTROLLER_COLORS.get(run.controller, "k"),
-            lw=1.2, label=run.title)
-    ax.set_xlabel(time_label(run))
+    t = run.time_since_start()
+    inflow = inflow_of(run)
+    varying = inflow is not None and len(t) and (np.ptp(inflow[0]) > 0 or np.ptp(inflow[1]) > 0)
+    if varying:
+        fig, (ax, ai) = plt.subplots(2, 1, figsize=(7, 5.6), sharex=True, gridspec_kw={"height_ratios": [2, 1]})
+    else:
+        fig, ax = plt.subplots(figsize=(7, 3.6))
+    color = CONTROLLER_COLORS.get(run.controller, "k")
+    ax.plot(t, run.ts["P_total_W"] / 1e6, color=color, lw=1.2, label=run.title)
+    m = (run.summary or {}).get("metrics") or {}
+    window = int(m.get("final_window_steps") or 0)
+    if m.get("P_final_W") is not None and m.get("P_greedy_W") is not None and window > 0 and len(t):
+        w = min(window, len(t))
+        t0, t1 = float(t[-w]) - run.dt(), float(t[-1])
+        ax.axvspan(t0, t1, color="0.92", zorder=0)
+        ax.hlines(m["P_final_W"] / 1e6, t0, t1, color=color, lw=2.2, alpha=0.55,
+                  label=rf"$\bar{{P}}_{{final}}$ = {m['P_final_W'] / 1e6:.4g} MW (mean of the last {w * run.dt():g} s)")
+        ax.hlines(m["P_greedy_W"] / 1e6, t0, t1, color=CONTROLLER_COLORS["greedy"], lw=1.6, ls="--",
+                  label=rf"$\bar{{P}}_{{greedy}}$ = {m['P_greedy_W'] / 1e6:.4g} MW (greedy from the same state, same window)")
     ax.set_ylabel("total farm power [MW]")
-    ax.set_title(f"Farm power, {run.title}" + gain_text(run))
+    ax.legend(loc="best", fontsize=8)
+    title = f"Farm power, {run.title}" + gain_text(run)
+    if inflow is not None and len(t) and not varying:
+        title += f"\ninflow {inflow[0][0]:.3g} m/s at {inflow[1][0]:.3g}° (constant)"
+    ax.set_title(title, fontsize=10)
+    if varying:
+        ai.plot(t, inflow[0], color="tab:blue", lw=1.2)
+        ai.set_ylabel("inflow speed [m/s]", color="tab:blue")
+        ad = ai.twinx()
+        ad.plot(t, inflow[1], color="tab:red", lw=1.0, ls="--")
+        ad.set_ylabel("direction [deg]", color="tab:red")
+        ad.grid(False)
+        ai.set_xlabel(time_label(run))
+    else:
+        ax.set_xlabel(time_label(run))
     save(fig, path)
+
+
+def turbine_rows(run):
+    """The row of each turbine (0 = the first the wind meets): turbines within half a rotor
+    diameter of each other in x share a row. All 0 without the case's geometry."""
+    g = run.geometry()
+    n = run.n_turbines
+    if not g or len(g["turbines"]) != n:
+        return [0] * n
+    xs = sorted({x for x, _ in g["turbines"]})
+    starts = [xs[0]] if xs else []
+    for x in xs[1:]:
+        if x - starts[-1] > 0.5 * g["D"]:
+            starts.append(x)
+    return [max(i for i, s in enumerate(starts) if x >= s - 1e-9) for x, _ in g["turbines"]]
+
+
+ROW_LINESTYLES = ["-", "--", ":", "-."]
 
 
 def fig_inputs(run, path, title=None):
@@ -375,10 +446,18 @@ def fig_inputs(run, path, title=None):
         return
     t = run.time_since_start()
     fig, (a1, a2) = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
-    colors = plt.cm.tab10(np.arange(n) % 10)
+    # A line style per row and, within a row, colours spread over one colour map: every turbine
+    # has its own (colour, style) and neighbours in a row differ most (nine default colours cannot
+    # be told apart where their lines overlap).
+    rows = turbine_rows(run)
+    place = [sum(1 for j in range(k) if rows[j] == rows[k]) for k in range(n)]  # position in its row
+    per_row = max(place) + 1 if n else 1
+    colors = plt.cm.viridis(np.linspace(0.0, 0.85, per_row)) if per_row > 1 else ["tab:blue"]
     for k in range(1, n + 1):
-        a1.plot(t, run.ts[f"CT_{k}"], color=colors[k - 1], lw=1.0, label=f"T{k}")
-        a2.plot(t, run.ts[f"yaw_{k}_deg"], color=colors[k - 1], lw=1.0, label=f"T{k}")
+        style = {"color": colors[place[k - 1]], "lw": 1.1, "ls": ROW_LINESTYLES[rows[k - 1] % len(ROW_LINESTYLES)]}
+        label = f"T{k}" + (f" (row {rows[k - 1] + 1})" if max(rows) > 0 else "")
+        a1.plot(t, run.ts[f"CT_{k}"], label=label, **style)
+        a2.plot(t, run.ts[f"yaw_{k}_deg"], label=label, **style)
     b = run.bounds()
     if b:
         for ax, (lo, hi) in ((a1, b[:2]), (a2, b[2:])):
@@ -429,8 +508,10 @@ def fig_realtime_ratio(runs, path, title="Real-time ratio R$_k$ = (cumulative up
     save(fig, path)
 
 
-def fig_fields(panels, path, suptitle, ncols=None):
-    """panels: list of (title, Field, geometry, yaw_deg); one shared colour scale and colour bar."""
+def fig_fields(panels, path, suptitle, ncols=None, winds=None):
+    """panels: list of (title, Field, geometry, yaw_deg); one shared colour scale and colour bar.
+    winds: the inflow (u, v) [m/s] of each panel, drawn as an arrow (None: no arrows). The title is
+    centred over the panels (not over panels and colour bar)."""
     if not panels:
         return
     fields = [p[1] for p in panels]
@@ -444,14 +525,21 @@ def fig_fields(panels, path, suptitle, ncols=None):
     fig, axes = plt.subplots(nrows, ncols, figsize=(w + 1.0, nrows * (6.0 * aspect + 0.9) + 0.3), squeeze=False,
                              constrained_layout=True)
     mesh = None
-    for ax, (title, field, g, yaw) in zip(axes.flat, panels):
+    for k, (ax, (title, field, g, yaw)) in enumerate(zip(axes.flat, panels)):
         mesh = field_panel(ax, field, g, yaw, vmin, vmax)
         ax.set_title(title, fontsize=10)
+        if winds and k < len(winds) and winds[k] is not None:
+            draw_wind(ax, winds[k])
     for ax in list(axes.flat)[n:]:
         ax.remove()
     cb = fig.colorbar(mesh, ax=axes.ravel().tolist()[:n], shrink=0.8 if nrows > 1 else 1.0, aspect=30, pad=0.02)
     cb.set_label("u [m/s]")
-    fig.suptitle(suptitle)
+    head = fig.suptitle(suptitle)
+    # Centre the title over the panels: lay out once, keep those positions, move the title.
+    fig.draw_without_rendering()
+    fig.set_layout_engine("none")
+    boxes = [ax.get_position() for ax in list(axes.flat)[:n]]
+    head.set_x(0.5 * (min(b.x0 for b in boxes) + max(b.x1 for b in boxes)))
     save(fig, path)
 
 
@@ -565,24 +653,29 @@ def single_run(folder, out):
 def single_run_fields(run, out):
     geom = run.geometry()
     n = len(geom["turbines"]) if geom else 0
-    panels = []
+    panels, winds = [], []
+    inflow = inflow_of(run)
+    wind_at = (lambda k: (float(run.ts["inflow_u_ms"][k]), float(run.ts["inflow_v_ms"][k]))) if inflow is not None \
+        and len(run.ts["inflow_u_ms"]) else (lambda k: None)
     idx = run.snapshot_index
     if idx is not None and len(idx["file"]) and float(idx["step"][0]) == 0:
         yaw0 = [float(idx[f"yaw_{t}_deg"][0]) for t in range(1, n + 1)] if n else []
         panels.append((field_title("start of run", run, float(idx["t_s"][0]), yaw0),
                        Field(os.path.join(run.snapshot_dir, idx["file"][0])), geom, yaw0))
+        winds.append(wind_at(0))
     if run.fields_path:
         t_end = (run.summary or {}).get("run", {}).get("end_time_s")
         yaw = run.final_yaw_deg(n)
         panels.append((field_title("end of run", run, float(t_end) if t_end is not None else float("nan"), yaw),
                        Field(run.fields_path), geom, yaw))
+        winds.append(wind_at(-1))
     else:
         note(f"{run.folder}: no fields.csv; no final u field")
     if not panels:
         return
     wide = geom is None or geom["ly"] / geom["lx"] < 0.7  # wide domains stacked, others side by side
     fig_fields(panels, os.path.join(out, "u_field.png"), f"Streamwise velocity u, {run.title}",
-               ncols=1 if wide else 2)
+               ncols=1 if wide else 2, winds=winds)
 
 
 def run_jobs(jobs):
@@ -601,6 +694,10 @@ def run_jobs(jobs):
 # Benchmark (paper) figures
 
 PAPER_CONTROLLERS = ["sfo", "ampc_rti", "esc"]
+# The sensitivity runs of one controller in a Fig. 2 panel (e.g. sfo_step_yaw_3, sfo_wfsim_linear):
+# each its own colour and line style, none the controller's own colour or greedy's grey dashes.
+SENSITIVITY_STYLES = [("tab:orange", ":"), ("tab:purple", "-."), ("tab:olive", (0, (5, 1, 1, 1, 1, 1))),
+                      ("tab:brown", (0, (1, 1)))]
 
 
 def load_bench(folder):
@@ -652,11 +749,13 @@ def fig_bench_power(runs, path):
         run = runs[c]
         ax.plot(run.time_since_start(), run.ts["P_total_W"] / 1e6, color=CONTROLLER_COLORS[c], lw=1.1,
                 label=run.title)
-        for label, other in runs.items():  # sensitivity runs of this controller, e.g. sfo_step_yaw_3
-            if label.startswith(c + "_") and other.ts is not None and other.controller == c:
-                g = other.gain_pct()
-                ax.plot(other.time_since_start(), other.ts["P_total_W"] / 1e6, color=CONTROLLER_COLORS[c], lw=0.9,
-                        ls=":", label=other.title + (f", gain {g[0]:+.2f} %" if g else ""))
+        variants = [(label, other) for label, other in runs.items()  # sensitivity runs, e.g. sfo_step_yaw_3
+                    if label.startswith(c + "_") and other.ts is not None and other.controller == c]
+        for k, (label, other) in enumerate(variants):
+            g = other.gain_pct()
+            color, ls = SENSITIVITY_STYLES[k % len(SENSITIVITY_STYLES)]
+            ax.plot(other.time_since_start(), other.ts["P_total_W"] / 1e6, color=color, lw=1.0, ls=ls,
+                    label=other.title + (f", gain {g[0]:+.2f} %" if g else ""))
         base = baseline_cut(greedy, run)
         if base is not None:
             ax.plot(base[0], base[1], color=CONTROLLER_COLORS["greedy"], lw=1.0, ls="--", label="greedy")
