@@ -40,6 +40,7 @@ wflab_add_test(cli test_cli)
 wflab_add_test(cli test_plots LABELS smoke)
 wflab_add_test(cli test_bench LABELS smoke)
 wflab_add_test(cli test_optimize)
+wflab_add_test(cli test_first_use)
 wflab_add_test(unit/harness test_closed_loop)
 wflab_add_test(unit/harness test_perturbations)
 wflab_add_test(unit/harness test_run_summary)
@@ -56,7 +57,7 @@ wflab_add_test(unit/optim test_steady_optimizer)
 # The Python package's tests (pytest from Debian's python3-pytest, for WFLAB_PYTHON), one ctest
 # per file; not in the sanitizer build (WFLAB_BUILD_PYTHON=OFF there).
 if(WFLAB_BUILD_PYTHON)
-  foreach(name test_case test_simulator test_closed_loop test_steady test_env test_examples test_records)
+  foreach(name test_case test_simulator test_closed_loop test_steady test_env test_examples test_records test_first_use)
     add_test(NAME python_${name}
       COMMAND ${WFLAB_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/${name}.py)
     set_tests_properties(python_${name} PROPERTIES LABELS quick TIMEOUT 600

@@ -15,6 +15,7 @@
 #include <string>
 
 #include "../support/run_process.hpp"
+#include "../support/scratch_dir.hpp"
 
 namespace fs = std::filesystem;
 
@@ -24,19 +25,8 @@ using wflab::test_support::run_cli;
 
 std::string repo(const std::string& rel) { return std::string(WFLAB_SOURCE_DIR) + "/" + rel; }
 
-class Cli : public ::testing::Test {
+class Cli : public wflab::test_support::ScratchDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("wflab_cli_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
-  std::string write(const std::string& name, const std::string& text) const {
-    std::ofstream(path(name)) << text;
-    return path(name);
-  }
   // A small two-turbine case: quick to run.
   std::string small_case(const std::string& extra_turbine_lines = "") const {
     return write("case.yaml", "name: small\n"
@@ -55,7 +45,6 @@ class Cli : public ::testing::Test {
     for (const auto& f : fragments) EXPECT_NE(r.output.find(f), std::string::npos) << "missing '" << f << "' in:\n" << r.output;
     EXPECT_FALSE(fs::exists(out)) << "bad input must write nothing";
   }
-  fs::path dir_;
 };
 
 std::string case_with(const std::string& from, const std::string& to) {
