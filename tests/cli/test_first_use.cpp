@@ -196,6 +196,17 @@ TEST_F(FirstUse, ARowThatDivergesByDesignIsReportedAsDocumented) {
   EXPECT_EQ(res["runs"][2]["expected_failure"], true);
   const std::string md = read(path("expected/results.md"));
   expect_has(md, {"diverged, as documented (see below)", "diverges by design, as documented in docs/reproducing-the-paper.md"});
+  // Issue 29 item 2: a band that has not settled (SFO's, in 10 s here) has no settling time:
+  // null in results.json, "not settled" in the tables (not the run's length).
+  int unsettled = 0;
+  for (const auto& b : res["runs"][1]["settling"]) {
+    if (b["settled"].get<bool>()) continue;
+    ++unsettled;
+    EXPECT_TRUE(b["settle_s"].is_null()) << b.dump();
+    expect_has(md, {"| sfo | " + b["band"].get<std::string>() + " | no | " + std::to_string(b["k_s"].get<long>()) +
+                    " | not settled |"});
+  }
+  EXPECT_GT(unsettled, 0) << res["runs"][1]["settling"].dump();
 
   r = run_cli(args + " --out " + path("unexpected") + " --debug-damage sfo=diverge");
   EXPECT_EQ(r.code, 3) << r.output;
