@@ -64,6 +64,22 @@ if(WFLAB_BUILD_PYTHON)
   endforeach()
 endif()
 
+# The MEX interface's checks through octave-cli (docs/matlab.md), one ctest per file of
+# tests/matlab/; only when the MEX file is built (matlab/CMakeLists.txt: mkoctfile found, no sanitizer).
+if(WFLAB_HAVE_MEX AND WFLAB_OCTAVE_CLI)
+  set(mex_env "WFLAB_CLI=$<TARGET_FILE:wflab_cli>;WFLAB_SOURCE_DIR=${CMAKE_SOURCE_DIR};TMPDIR=${WFLAB_TEST_TMPDIR}")
+  if(WFLAB_BUILD_PYTHON)
+    string(APPEND mex_env ";WFLAB_PYTHON=${WFLAB_PYTHON};PYTHONPATH=${CMAKE_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1")
+  endif()
+  foreach(name test_mex_timeseries test_mex_checkpoint test_mex_wp test_mex_handles test_mex_memory test_mex_help)
+    add_test(NAME matlab_${name} COMMAND ${WFLAB_OCTAVE_CLI} --no-gui --norc --quiet --eval
+      "addpath('${CMAKE_BINARY_DIR}/matlab'); addpath('${CMAKE_CURRENT_SOURCE_DIR}/matlab'); ${name}")
+    set_tests_properties(matlab_${name} PROPERTIES LABELS quick TIMEOUT 300 ENVIRONMENT "${mex_env}")
+  endforeach()
+elseif(WFLAB_HAVE_MEX)
+  message(STATUS "wflab MEX tests: skipped (no octave-cli)")
+endif()
+
 # The layering of docs/architecture.md: an include against it fails this test.
 add_test(NAME architecture_layers COMMAND ${WFLAB_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_layers.py ${CMAKE_SOURCE_DIR})
 set_tests_properties(architecture_layers PROPERTIES LABELS quick)
