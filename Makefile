@@ -5,7 +5,7 @@ ASAN      ?= build-asan
 CMAKE_ARGS ?=
 WERROR    ?= $(if $(CI),ON,OFF)
 
-.PHONY: all deps build test test-asan test-tsan bench bench-micro bench-python bench-scaling bench-ampc-study bench-robustness bench-speed docs clean
+.PHONY: all deps build test test-asan test-tsan bench bench-micro bench-python bench-matlab bench-scaling bench-ampc-study bench-robustness bench-speed docs clean
 
 all: build
 
@@ -77,6 +77,11 @@ bench-micro: build
 # on the paper case at the greedy state, into bench/out/python/; about a minute.
 bench-python: build
 	@PYTHONPATH=$(BUILD)/python /usr/bin/python3 bench/python/python_overhead.py --out bench/out/python
+
+# Octave's overhead of a plant step over the C++ step (the MEX interface, docs/matlab.md) on the paper
+# case at the greedy state (6000 s spin-up), into bench/out/matlab/; about a minute. Needs Octave.
+bench-matlab: build
+	@octave-cli --no-gui --norc --quiet --eval "addpath('$(BUILD)/matlab'); addpath('bench/matlab'); mex_step_overhead()"
 
 # Plant step and SFO update time against grid size (paper farm, 50x25 .. 400x200) and turbine count
 # (3x3 .. 10x10 farms), fitted exponents and a log-log figure, into bench/out/scaling/.
