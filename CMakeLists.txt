@@ -19,7 +19,7 @@ set_property(CACHE WFLAB_SANITIZE PROPERTY STRINGS OFF ON address thread)
 option(WFLAB_BUILD_PYTHON "Build the Python package (pybind11 module for WFLAB_PYTHON)" ON)
 set(WFLAB_PYTHON /usr/bin/python3 CACHE FILEPATH "The Python the package is built for (Debian's, with numpy)")
 option(WFLAB_BUILD_MATLAB "Build the MEX interface for GNU Octave (matlab/; skipped without mkoctfile)" ON)
-if(WFLAB_BUILD_PYTHON OR WFLAB_BUILD_MATLAB)
+if(WFLAB_BUILD_PYTHON OR (WFLAB_BUILD_MATLAB AND NOT WFLAB_SANITIZE))
   # The library is linked into a Python extension module or a MEX file: position-independent code throughout.
   set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 endif()

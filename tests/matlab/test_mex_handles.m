@@ -82,6 +82,27 @@ err = expect_error(@() wflab_case(bad_file), 'wflab:config', 'nxx');
 if ~strcmp(['wflab: error: ' err.message], strtrim(cli_out))
   error('test:fail', 'message differs from the CLI''s:\n  octave: %s\n  cli:    %s', err.message, strtrim(cli_out));
 end
+% A numerical failure: wflab:numerical with the CLI's message; the simulator keeps its state.
+div_file = fullfile(d, 'diverges.yaml');
+text = strrep(strrep(fileread(case_file), 'u_ms: 8.0', 'u_ms: 1.0e6'), 'dt_s: 1.0', 'dt_s: 100.0');
+fid = fopen(div_file, 'w');
+fprintf(fid, '%s', text);
+fclose(fid);
+[status, cli_out] = system(sprintf('"%s" run --case "%s" --duration 100 --ct 10 --out "%s" --quiet 2>&1', ...
+                                   env_or_fail('WFLAB_CLI'), div_file, fullfile(d, 'div_run')));
+cli_lines = strsplit(strtrim(cli_out), "\n");
+if status ~= 3
+  error('test:fail', 'wflab run of a diverging case exited %d (expected 3): %s', status, cli_out);
+end
+div = wflab_simulator(div_file);
+err = expect_error(@() wflab_step(div, 10, 0), 'wflab:numerical', 'numerical failure at step 1', 'diverged');
+if ~strcmp(['wflab: ' err.message], cli_lines{1})
+  error('test:fail', 'numerical message differs from the CLI''s:\n  octave: %s\n  cli:    %s', err.message, cli_lines{1});
+end
+fd = wflab_fields(div);
+if fd.step ~= 0 || fd.time_s ~= 0
+  error('test:fail', 'after a failed step the simulator is at step %g, t = %g s (expected 0, 0)', fd.step, fd.time_s);
+end
 printf('test_mex_handles: stale, wrong and foreign handles -> wflab:handle; errors carry identifiers\n');
 end
 
