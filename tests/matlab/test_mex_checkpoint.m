@@ -73,6 +73,19 @@ else
   end
 end
 
+% wflab_run from the checkpoint with a controller's settings = `wflab run --load-state --set`.
+run_cli(sprintf(['run --case "%s" --load-state "%s" --duration 20 --controller sfo --set step_yaw_deg=30 ' ...
+                 '--set step_ct=0.25 --out "%s" --quiet'], case_file, ckpt, fullfile(d, 'sfo')));
+sfo_cli = read_csv(fullfile(d, 'sfo', 'timeseries.csv'));
+ts = wflab_run(c, 'controller', 'sfo', 'duration', 20, 'state', ckpt, 'compare_greedy', false, ...
+               'settings', struct('step_yaw_deg', 30, 'step_ct', 0.25));
+for name = {'t_s', 'P_total_W', 'CT_1', 'yaw_1_deg', 'yaw_4_deg', 'P_9_W'}
+  assert_bits(ts.(name{1}), sfo_cli.(name{1}), ['wflab_run sfo from the checkpoint vs the CLI, ' name{1}]);
+end
+if ts.yaw_1_deg(end) == 0
+  error('test:fail', 'SFO did not move the yaw of turbine 1 in 20 s');
+end
+
 % A checkpoint of another case is refused with the CLI's message.
 other = c;
 other.inflow.u_ms = 9;
