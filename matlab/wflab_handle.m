@@ -27,7 +27,7 @@ classdef wflab_handle < handle
       end
     end
     function disp(obj)
-      fprintf('  wflab %s handle (id %s)\n', obj.kind, num2str(obj.id));
+      fprintf('  wflab %s handle\n', obj.kind);
     end
   end
 end

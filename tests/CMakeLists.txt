@@ -76,6 +76,10 @@ if(WFLAB_HAVE_MEX AND WFLAB_OCTAVE_CLI)
       "addpath('${CMAKE_BINARY_DIR}/matlab'); addpath('${CMAKE_CURRENT_SOURCE_DIR}/matlab'); ${name}")
     set_tests_properties(matlab_${name} PROPERTIES LABELS quick TIMEOUT 300 ENVIRONMENT "${mex_env}")
   endforeach()
+  # The example of docs/matlab.md runs as written (200 s of the paper case).
+  add_test(NAME matlab_example_wfsim_style_loop COMMAND ${WFLAB_OCTAVE_CLI} --no-gui --norc --quiet --eval
+    "addpath('${CMAKE_BINARY_DIR}/matlab'); addpath('${CMAKE_SOURCE_DIR}/examples/matlab'); wfsim_style_loop(200)")
+  set_tests_properties(matlab_example_wfsim_style_loop PROPERTIES LABELS quick TIMEOUT 300)
 elseif(WFLAB_HAVE_MEX)
   message(STATUS "wflab MEX tests: skipped (no octave-cli)")
 endif()
