@@ -69,6 +69,9 @@ if mod(numel(args), 2) ~= 0
   error('wflab:config', 'wflab_case_from_wp: options = %d values: name, value pairs (''name'', ''solver'')', numel(args));
 end
 for k = 1:2:numel(args)
+  if ~ischar(args{k})
+    error('wflab:config', 'wflab_case_from_wp option name = %s: ''name'' or ''solver''', disp_value(args{k}));
+  end
   switch args{k}
     case 'name'
       name = args{k + 1};

@@ -10,7 +10,9 @@ function mex_step_overhead(case_file, out_dir, spinup_s, steps, reps)
 % (so every variant does the same plant work):
 %   cpp   wflab_advance(sim, steps, 2, 0): the plant stepped in one C++ loop (no Octave per step)
 %   mex   `steps` calls of wflab_mex('step', id, 2, 0): the gateway alone
-%   step  `steps` calls of wflab_step(sim, 2, 0): what a user calls (gateway + .m wrapper)
+%   step  `steps` calls of wflab_step(sim, 2, 0): what a user calls (the MEX function, reading the
+%         handle object's id with mxGetProperty)
+%   step_id  `steps` calls of wflab_step(id, 2, 0) with id = sim.id (no property read per call)
 % Reports the median time per step of each over the repetitions and the ratios to cpp, into
 % out_dir/step_overhead.md and .json (default bench/out/matlab).
 if nargin < 1 || isempty(case_file), case_file = 'cases/paper_3x3.yaml'; end
@@ -25,11 +27,11 @@ ckpt = fullfile(out_dir, 'greedy_state.ckpt');
 sim = wflab_simulator(c);
 tic;
 wflab_advance(sim, round(spinup_s / c.time.dt_s), 2, 0);
-printf('greedy spin-up %g s: %.1f s wall\n', spinup_s, toc);
+fprintf('greedy spin-up %g s: %.1f s wall\n', spinup_s, toc);
 wflab_save_state(sim, ckpt);
 clear sim
 
-names = {'cpp', 'mex', 'step'};
+names = {'cpp', 'mex', 'step', 'step_id'};
 t = zeros(reps, numel(names));
 for r = 1:reps
   for v = 1:numel(names)
@@ -52,6 +54,12 @@ for r = 1:reps
           wflab_step(sim, 2, 0);
         end
         t(r, v) = toc / steps;
+      case 'step_id'
+        tic;
+        for k = 1:steps
+          wflab_step(id, 2, 0);
+        end
+        t(r, v) = toc / steps;
     end
     clear sim
   end
@@ -72,13 +80,13 @@ end
 lines{end + 1} = '';
 lines{end + 1} = sprintf('Target (issue 27): step <= 10 %% over cpp: %s.', ...
                          ifelse_text(med(3) / med(1) - 1 <= 0.10, 'met', 'NOT met'));
-text = strjoin(lines, "\n");
-printf('%s\n', text);
+text = strjoin(lines, sprintf('\n'));
+fprintf('%s\n', text);
 fid = fopen(fullfile(out_dir, 'step_overhead.md'), 'w');
 fprintf(fid, '%s\n', text);
 fclose(fid);
 res = struct('case', c.name, 'steps', steps, 'reps', reps, 'spinup_s', spinup_s, 'cpu', strtrim(cpu), ...
-             'host', strtrim(host), 'load_average', strtrim(load_avg), 'octave', version(), 'median_step_s', struct('cpp', med(1), 'mex', med(2), 'step', med(3)), ...
+             'host', strtrim(host), 'load_average', strtrim(load_avg), 'octave', version(), 'median_step_s', struct('cpp', med(1), 'mex', med(2), 'step', med(3), 'step_id', med(4)), ...
              'overhead_step_vs_cpp', med(3) / med(1) - 1, 'overhead_mex_vs_cpp', med(2) / med(1) - 1, 'all_s', t);
 fid = fopen(fullfile(out_dir, 'step_overhead.json'), 'w');
 fprintf(fid, '%s\n', jsonencode(res));

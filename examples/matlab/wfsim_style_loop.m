@@ -40,6 +40,6 @@ for k = 1:steps
 end
 wall = toc;
 f = wflab_fields(sim);                        % sol.u, sol.v, sol.p in WFSim's orientation
-printf('%d steps in %.2f s (%.3f ms a step); farm power %.3f MW at t = %g s; u in [%.2f, %.2f] m/s\n', ...
+fprintf('%d steps in %.2f s (%.3f ms a step); farm power %.3f MW at t = %g s; u in [%.2f, %.2f] m/s\n', ...
        steps, wall, 1e3 * wall / steps, sum(P(end, :)) / 1e6, f.time_s, min(f.u(:)), max(f.u(:)));
 end
