@@ -79,7 +79,7 @@ bench-python: build
 	@PYTHONPATH=$(BUILD)/python /usr/bin/python3 bench/python/python_overhead.py --out bench/out/python
 
 # Octave's overhead of a plant step over the C++ step (the MEX interface, docs/matlab.md) on the paper
-# case at the greedy state (6000 s spin-up), into bench/out/matlab/; about a minute. Needs Octave.
+# case at the greedy state (6000 s spin-up), into bench/out/matlab/; seconds. Needs Octave.
 bench-matlab: build
 	@octave-cli --no-gui --norc --quiet --eval "addpath('$(BUILD)/matlab'); addpath('bench/matlab'); mex_step_overhead()"
 
