@@ -47,7 +47,11 @@ std::string describe(const mxArray* a) {
   if (a == nullptr) return "(missing)";
   if (mxIsChar(a)) {
     char* c = mxArrayToString(a);
-    std::string s = c != nullptr ? "'" + std::string(c) + "'" : "(char)";
+    std::string s = "(char)";
+    if (c != nullptr) {
+      s.assign(1, '\'');
+      s.append(c).push_back('\'');
+    }
     mxFree(c);
     return s;
   }
@@ -87,6 +91,8 @@ nlohmann::json to_json(const mxArray* a, const std::string& key) {
   }
   if (mxIsChar(a)) return get_string(a, at);
   if (mxIsLogical(a) && mxGetNumberOfElements(a) == 1) return mxIsLogicalScalarTrue(a);
+  // int32(50), single(8): one number of another numeric class reads as that number.
+  if (mxIsNumeric(a) && !mxIsDouble(a) && !mxIsComplex(a) && mxGetNumberOfElements(a) == 1) return number_json(mxGetScalar(a));
   if (mxIsDouble(a) && !mxIsComplex(a) && !mxIsSparse(a)) {
     const double* d = mxGetPr(a);
     const std::size_t m = mxGetM(a), n = mxGetN(a);

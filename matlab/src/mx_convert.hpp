@@ -13,7 +13,8 @@
 namespace wflab::mex {
 
 /// A struct (object), struct array or cell (list), char row (string), logical or real double
-/// (scalar: a number, whole values as integers; vector: a list; matrix: a list of rows) as JSON.
+/// (scalar: a number, whole values as integers; vector: a list; matrix: a list of rows), or a
+/// scalar of another real numeric class (int32, single, ...), as JSON.
 /// @throws wflab::ConfigError naming `key` for anything else (complex, int types, objects, ...).
 nlohmann::json to_json(const mxArray* a, const std::string& key);
 /// JSON as arrays: objects -> 1x1 structs, lists of numbers -> 1xn double, other lists -> 1xn
