@@ -30,14 +30,14 @@ test-asan: deps
 	@cmake --build $(ASAN) -j $(JOBS)
 	@cd $(ASAN) && ctest --output-on-failure -j $(JOBS) -LE long
 
-# The multi-threaded code under ThreadSanitizer: the AMPC line search (trials on two threads), the
+# The multi-threaded code under ThreadSanitizer: the EnKF members on threads, the AMPC line search (trials on two threads), the
 # adjoint's helper thread (model/horizon.cpp) and the optimiser's parallel starts (optim/),
 # through their quick tests; no Python, MPI or
 # benchmarks (as test-asan). WFLAB_ASSERT stays on.
 TSAN ?= build-tsan
 # Only the library and these test binaries are built (the other tests are single-threaded).
-TSAN_TARGETS ?= unit_control_test_ampc_rti unit_model_test_horizon_warm_start physics_test_horizon_gradient unit_core_test_assert unit_optim_test_steady_optimizer
-TSAN_TESTS ?= AmpcRti|HorizonAdjoint|HorizonWarmStart|HorizonGradient|Assert|SteadyOptimizerThreads
+TSAN_TARGETS ?= unit_estimation_test_enkf unit_control_test_ampc_rti unit_model_test_horizon_warm_start physics_test_horizon_gradient unit_core_test_assert unit_optim_test_steady_optimizer
+TSAN_TESTS ?= Enkf\.IsBitIdentical|AmpcRti|HorizonAdjoint|HorizonWarmStart|HorizonGradient|Assert|SteadyOptimizerThreads
 # -O2 with line tables only (-g1): TSan's reports keep file:line and function names; the full -g of
 # RelWithDebInfo made this build about a third slower (mostly DWARF for Eigen's templates).
 TSAN_FLAGS ?= -O2 -g1 -DNDEBUG
@@ -61,11 +61,11 @@ bench-ampc-study: build
 	  if [ $$rc -ne 0 ] && [ $$rc -ne 3 ]; then exit $$rc; fi
 	@/usr/bin/python3 python/wflab/plots.py --ampc-study bench/out/ampc_study --out bench/out/ampc_study/figures
 
-# Every micro-benchmark (plant incl. the 400 x 200 grid, linearization, SFO, ESC, AMPC-RTI),
+# Every micro-benchmark (plant incl. the 400 x 200 grid, linearization, SFO, ESC, AMPC-RTI, EnKF),
 # median of 5, into bench/out/micro/ (plant_summary.md after a `make bench`); about 15 minutes.
 bench-micro: build
 	@mkdir -p bench/out/micro
-	@for b in plant linearization sfo esc ampc; do \
+	@for b in plant linearization sfo esc ampc estimation; do \
 	  echo "== $${b}_benchmark =="; \
 	  $(BUILD)/bin/$${b}_benchmark --benchmark_repetitions=5 --benchmark_report_aggregates_only=true \
 	    --benchmark_out=bench/out/micro/$${b}.json --benchmark_out_format=json | tee bench/out/micro/$${b}.txt; \

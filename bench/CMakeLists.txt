@@ -16,3 +16,6 @@ target_link_libraries(ampc_benchmark PRIVATE wflab::wflab wflab_warnings benchma
 target_include_directories(ampc_benchmark PRIVATE ${CMAKE_SOURCE_DIR}/tests)
 add_executable(esc_benchmark micro/esc_benchmark.cpp)
 target_link_libraries(esc_benchmark PRIVATE wflab::wflab wflab_warnings benchmark::benchmark)
+add_executable(estimation_benchmark micro/estimation_benchmark.cpp)
+target_link_libraries(estimation_benchmark PRIVATE wflab::wflab wflab_warnings benchmark::benchmark)
+target_include_directories(estimation_benchmark PRIVATE ${CMAKE_SOURCE_DIR}/tests)

@@ -228,7 +228,7 @@ void cmd_run(const Args& a) {
     else if (name == "duration") duration = get_scalar(v, name);
     else if (name == "state") state = v;
     else if (name == "settings") settings = v;
-    else if (name == "estimator") req.estimator = get_string(v, name);
+    else if (name == "estimator") req.estimator.name = get_string(v, name);
     else if (name == "out") req.out_dir = std::filesystem::path(get_string(v, name));
     else if (name == "save_state") req.save_state = std::filesystem::path(get_string(v, name));
     else if (name == "compare_greedy") req.compare_with_greedy = get_flag(v, name);
@@ -251,7 +251,7 @@ void cmd_run(const Args& a) {
     add_settings(s, settings, "");
   }
   auto controller = control::make_controller(req.controller_name, s, "controller");
-  harness::Estimator check_estimator(req.estimator);  // an unknown name fails before anything runs
+  harness::Estimator check_estimator(req.estimator);  // an unknown name fails before anything runs (default settings)
   if (state != nullptr && mxIsChar(state)) {
     const std::string path = get_string(state, "state");
     const model::Grid g(req.config.model.length_x, req.config.model.length_y, req.config.model.nx, req.config.model.ny);

@@ -152,10 +152,15 @@ def test_info_has_the_same_keys_from_reset_and_step(small_case):
     # Issue 29.13: reset's info had farm_power_w, step's only time_s.
     env = FarmEnv(small_case, control_period_steps=2)
     _, info0 = env.reset()
+    before = env.simulator.copy()
     _, _, _, _, info1 = env.step(env.action_space.sample())
     assert set(info0) == set(info1) == {"time_s", "farm_power_w", "numerical_error"}
     assert info1["numerical_error"] is None and info1["time_s"] == 2.0
-    assert info1["farm_power_w"] == pytest.approx(env.simulator.copy().outputs()[0].sum(), rel=0.05)
+    # The power of the last plant step: the same two steps with the inputs the env applied.
+    ct, yaw = env.simulator.ct.copy(), env.simulator.yaw_deg.copy()
+    before.step(ct=ct, yaw_deg=yaw)
+    last, _ = before.step(ct=ct, yaw_deg=yaw)
+    assert info1["farm_power_w"] == pytest.approx(last.sum(), rel=1e-12)
     assert info0["farm_power_w"] > 0
 
 
