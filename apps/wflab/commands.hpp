@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "wflab/harness/loads.hpp"
 #include "wflab/io/case_config.hpp"
 
 namespace wflab::cli {
@@ -27,6 +28,7 @@ struct RunOptions {
   std::vector<std::string> set;             // --set key=value
   std::string estimator = "perfect";
   long snapshot_every = 0;                  // --snapshot-every N: u, v every N steps (0 = none)
+  harness::LoadsOptions loads;              // --wohler-exponent, --del-cycles, --yaw-dead-band
   bool quiet = false;
   long debug_internal_error_at_step = 0;    // hidden, for tests: an internal error after step K (0 = none)
 };

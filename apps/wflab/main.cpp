@@ -48,6 +48,15 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--controller-config", run.controller_config, "Controller settings (YAML)");
   run_cmd->add_option("--set", run.set, "Override one controller setting: key=value (repeatable)");
   run_cmd->add_option("--estimator", run.estimator, "Flow estimator for model-based controllers (perfect)");
+  run_cmd->add_option("--wohler-exponent", run.loads.wohler_exponent,
+                      "Wöhler exponent m of the DELs in summary.json's loads (default 4, a steel tower; 10 for blades)")
+      ->check(cli::finite_number());
+  run_cmd->add_option("--del-cycles", run.loads.equivalent_cycles,
+                      "Equivalent cycles N_eq of the DELs (default 0: the run's duration in seconds, 1 Hz)")
+      ->check(cli::finite_number());
+  run_cmd->add_option("--yaw-dead-band", run.loads.yaw_dead_band_deg,
+                      "Yaw moves above this [deg] count in yaw_duty and yaw_reversals (default 0.01)")
+      ->check(cli::finite_number());
   run_cmd->add_option("--snapshot-every", run.snapshot_every,
                       "Write the u, v field, time and turbine commands every N steps (and at the first and last "
                       "step) to OUT/snapshots/ (0 = none)")->check(cli::whole_number());

@@ -48,6 +48,7 @@ int run_command(const RunOptions& o) {
   const long steps = harness::steps_for(o.duration_s, config.model.dt, "--duration");
   if (o.snapshot_every < 0)
     throw ConfigError("--snapshot-every", std::to_string(o.snapshot_every), "a number of steps N >= 0 (0 = no snapshots)");
+  harness::validate(o.loads, {"--wohler-exponent", "--del-cycles", "--yaw-dead-band"});
   if (o.inputs && (o.ct || o.yaw_deg))
     throw ConfigError("--inputs", *o.inputs, "either --inputs FILE or constant --ct/--yaw, not both");
 
@@ -101,6 +102,7 @@ int run_command(const RunOptions& o) {
                   {"initial_commands", o.initial_commands ? nlohmann::json(*o.initial_commands) : nlohmann::json()},
                   {"save_state", o.save_state ? nlohmann::json(*o.save_state) : nlohmann::json()}};
   req.snapshot_every = o.snapshot_every;
+  req.loads = o.loads;
   req.out_dir = std::filesystem::path(o.out_dir);
   if (o.save_state) req.save_state = std::filesystem::path(*o.save_state);
 

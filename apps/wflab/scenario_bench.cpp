@@ -164,6 +164,7 @@ int scenario_bench_command(const BenchOptions& o) {
       row["R_max"] = harness::real_time_ratio_summary(upd, dt).r_max;
       row["final_P_W"] = p.back();
       row["max_abs_yaw_deg"] = res.summary.bounds.max_abs_yaw_deg;
+      row["loads"] = harness::to_json(*res.summary.loads);
       if (!greedy_p.empty()) {
         const double eg = sum(greedy_p, 0, greedy_p.size());
         row["energy_gain_pct"] = 100.0 * (sum(p, 0, p.size()) / eg - 1.0);
@@ -210,8 +211,10 @@ int scenario_bench_command(const BenchOptions& o) {
      << "Case `" << o.case_file << "`, greedy spin-up " << o.spinup_s << " s, then " << static_cast<double>(steps) * dt
      << " s of the scenario (the wind holds after " << t_change_end << " s). wflab " << b.version << " (" << b.git_commit
      << "), " << cpu_model() << ". Command: `wflab bench --case " << o.case_file << " --scenario " << *o.scenario << "`.\n\n"
-     << "| run | energy [MWh] | vs greedy | gain 1st / 2nd / 3rd / 4th quarter [%] | final gain [%] | recovery after the change [s] | max yaw [deg] | update median [s] | R_max |\n"
-     << "|---|---|---|---|---|---|---|---|---|\n";
+     << "| run | energy [MWh] | vs greedy | gain 1st / 2nd / 3rd / 4th quarter [%] | final gain [%] | recovery after the change [s] | max yaw [deg] "
+        "| farm DEL thrust [kN] | farm DEL moment [MN m] | yaw travel [deg] | yaw reversals | yaw duty [%] | C'_T travel "
+        "| update median [s] | R_max |\n"
+     << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& r : runs) {
     if (r["status"] != "ok") {
       md << "| " << r["label"].get<std::string>() << " | failed: " << r["error"].get<std::string>() << " |||||||\n";
@@ -225,12 +228,20 @@ int scenario_bench_command(const BenchOptions& o) {
        << (r.contains("final_gain_pct") ? fmt(r["final_gain_pct"].get<double>(), 3) : "") << " | "
        << (r.contains("recovery_after_change_s") && !r["recovery_after_change_s"].is_null() ? fmt(r["recovery_after_change_s"].get<double>())
                                                                                               : "—")
-       << " | " << fmt(r["max_abs_yaw_deg"].get<double>(), 3) << " | " << fmt(r["update_s_median"].get<double>(), 3) << " | "
+       << " | " << fmt(r["max_abs_yaw_deg"].get<double>(), 3) << " | ";
+    const json& lf = r["loads"]["farm"];
+    md << fmt(lf["del_thrust_N"].get<double>() / 1e3, 4) << " | " << fmt(lf["del_moment_Nm"].get<double>() / 1e6, 4) << " | "
+       << fmt(lf["yaw_travel_deg"].get<double>(), 4) << " | " << lf["yaw_reversals"].get<long>() << " | "
+       << fmt(100 * lf["yaw_duty"].get<double>(), 3) << " | " << fmt(lf["ct_travel"].get<double>(), 3) << " | "
+       << fmt(r["update_s_median"].get<double>(), 3) << " | "
        << fmt(r["R_max"].get<double>(), 3) << " |\n";
   }
   md << "\nEnergy: Σ P_total·dt over the scenario. Quarters: the scenario in four equal parts, energy against greedy's "
         "in the same part. Recovery: from the end of the wind change, the time until the gain over greedy (100 s means) "
-        "stays within 2 percentage points of its last-100-s value (— if never, or for greedy itself).\n";
+        "stays within 2 percentage points of its last-100-s value (— if never, or for greedy itself). Loads: farm "
+        "totals of summary.json's loads (docs/outputs.md): DELs of the thrust and of the tower-base moment proxy by rainflow "
+        "counting, m = 4, N_eq = the scenario's length in seconds; yaw travel Σ|Δγ|; yaw duty: share of steps moving more "
+        "than 0.01 deg.\n";
   write_file_atomically(out / "scenario_results.md", md.str());
   if (!o.quiet) std::fprintf(stderr, "wflab bench --scenario %s: %.1f s -> %s\n", sc.name.c_str(), wall.seconds(), (out / "scenario_results.md").c_str());
   for (const auto& r : runs)

@@ -38,6 +38,7 @@ import matplotlib
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))  # records.py beside this file (run as a script)
 import records  # noqa: E402
+import loads_plots  # noqa: E402
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402  (after the backend is chosen)
@@ -755,7 +756,9 @@ def bench(folder, out):
     return run_jobs([("Fig. 1", layout), ("Fig. 2", lambda: fig_bench_power(runs, os.path.join(out, "fig2_power.png"))),
                      ("Fig. 3", inputs), ("Fig. 4", ratio),
                      ("u fields", lambda: bench_fields(runs, os.path.join(out, "fig5_u_fields.png"))),
-                     ("AMPC-RTI flow", ampc_flow), ("movie", sfo_movie)])
+                     ("AMPC-RTI flow", ampc_flow), ("movie", sfo_movie),
+                     ("loads", lambda: loads_plots.fig_gain_vs_loads(runs, os.path.join(out, "fig7_gain_vs_loads.png"),
+                                                                     plt, CONTROLLER_COLORS, save, note))])
 
 
 def fig_ampc_study(folder, path):

@@ -125,6 +125,14 @@ TEST_F(Bench, SmallCaseWritesEveryOutputWithFiniteMetrics) {
     EXPECT_TRUE(fs::exists(d / "fields.csv"));
   }
   EXPECT_EQ(res["runs"][2]["overrides"], json::array({"step_yaw_deg=3"}));
+  // Every complete row carries its summary's loads and its greedy baseline's farm DELs (issue 25).
+  for (const auto& run : res["runs"]) {
+    SCOPED_TRACE(run["label"].get<std::string>());
+    ASSERT_TRUE(run["loads"].is_object());
+    EXPECT_EQ(run["loads"]["turbines"]["del_thrust_N"].size(), 2u);
+    if (run["controller"] != "greedy") EXPECT_GT(run["loads"]["farm"]["del_moment_Nm"].get<double>(), 0.0);
+    EXPECT_GE(run["greedy_del_moment_Nm"].get<double>(), 0.0);
+  }
   // results.json and every summary.json against their JSON Schemas (docs/schemas/; records.py with jsonschema).
   EXPECT_EQ(res["schema_version"], 1);
   const std::string records = "/usr/bin/python3 " WFLAB_SOURCE_DIR "/python/wflab/records.py ";
@@ -163,7 +171,7 @@ TEST_F(Bench, SmallCaseWritesEveryOutputWithFiniteMetrics) {
   std::ifstream md_in(out() / "results.md");
   std::stringstream md;
   md << md_in.rdbuf();
-  for (const char* heading : {"## Runs", "## Settling, every band", "## Against the paper"})
+  for (const char* heading : {"## Runs", "## Loads and actuator activity", "## Settling, every band", "## Against the paper"})
     EXPECT_NE(md.str().find(heading), std::string::npos) << heading;
   for (const auto& label : kLabels) EXPECT_NE(md.str().find("| " + label + " |"), std::string::npos) << label;
   EXPECT_EQ(md.str().find("nan"), std::string::npos);

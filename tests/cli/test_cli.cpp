@@ -77,7 +77,7 @@ TEST_F(Cli, GoodRunWritesEveryOutput) {
   std::ifstream ts(path("out/timeseries.csv"));
   std::string header, line;
   std::getline(ts, header);
-  EXPECT_EQ(header, "t_s,P_total_W,P_1_W,P_2_W,U_1_ms,U_2_ms,CT_1,CT_2,yaw_1_deg,yaw_2_deg,inflow_u_ms,inflow_v_ms,update_s");
+  EXPECT_EQ(header, "t_s,P_total_W,P_1_W,P_2_W,U_1_ms,U_2_ms,CT_1,CT_2,yaw_1_deg,yaw_2_deg,F_1_N,F_2_N,M_1_Nm,M_2_Nm,inflow_u_ms,inflow_v_ms,update_s");
   int rows = 0;
   std::string first;
   while (std::getline(ts, line)) {
@@ -91,6 +91,12 @@ TEST_F(Cli, GoodRunWritesEveryOutput) {
   EXPECT_EQ(summary["solver_backend"], "gmres");
   EXPECT_EQ(summary["run"]["steps"], 20);
   EXPECT_EQ(summary["final"]["P_W"].size(), 2u);
+  // loads: turbine 2 yaws from the initial 0 to 10 deg and C'_T from 2 to 1.5 in the first step
+  EXPECT_EQ(summary["loads"]["turbines"]["del_thrust_N"].size(), 2u);
+  EXPECT_DOUBLE_EQ(summary["loads"]["turbines"]["yaw_travel_deg"][1].get<double>(), 10.0);
+  EXPECT_DOUBLE_EQ(summary["loads"]["farm"]["ct_travel"].get<double>(), 0.5);
+  EXPECT_EQ(summary["loads"]["farm"]["yaw_reversals"], 0);
+  EXPECT_EQ(summary["loads"]["equivalent_cycles"], 20.0);
   EXPECT_EQ(summary["case"]["farm"]["turbines"].size(), 2u);
   EXPECT_TRUE(summary["wflab"].contains("git_commit"));
   EXPECT_GT(summary["timing"]["median_step_s"].get<double>(), 0.0);
@@ -232,6 +238,12 @@ TEST_F(Cli, BadCommandLinesAreRefused) {
   const auto s = write("in.csv", "t_s,CT_1,CT_2,yaw_1_deg,yaw_2_deg\n0,2,2,0,0\n");
   expect_bad_input("run --case " + c + " --duration 10 --inputs " + s + " --ct 2", {"--inputs", "not both"});
   expect_bad_input("run --case " + c + " --duration 10 --snapshot-every -1", {"--snapshot-every", "-1"});
+  // The loads' options (harness::LoadsOptions), named by their flags.
+  expect_bad_input("run --case " + c + " --duration 10 --wohler-exponent 0", {"--wohler-exponent = 0", "m > 0"});
+  expect_bad_input("run --case " + c + " --duration 10 --wohler-exponent -4", {"--wohler-exponent = -4"});
+  expect_bad_input("run --case " + c + " --duration 10 --del-cycles -1", {"--del-cycles = -1", ">= 0"});
+  expect_bad_input("run --case " + c + " --duration 10 --yaw-dead-band -0.5", {"--yaw-dead-band = -0.5", ">= 0 deg"});
+  expect_bad_input("run --case " + c + " --duration 10 --wohler-exponent four", {"--wohler-exponent", "'four'"});
   // Numeric flags follow the number rule of the case files (core/number.hpp) before CLI11 converts them.
   expect_bad_input("run --case " + c + " --duration 10s", {"--duration", "'10s'", "a finite number"});
   expect_bad_input("run --case " + c + " --duration 1e-400", {"--duration", "'1e-400'", "within a double's range"});

@@ -21,7 +21,7 @@ constexpr const char* kCommonKeys[] = {"label", "controller", "changes", "overri
                                        "status", "error", "dir", "wall_s", "study"};
 constexpr const char* kCompleteKeys[] = {"steps", "threads", "estimator", "plant_step_s_median", "steps_at_bound_ct",
                                          "steps_at_bound_yaw", "violations_ct", "violations_yaw", "max_abs_yaw_deg",
-                                         "P_last_step_W"};
+                                         "P_last_step_W", "loads", "greedy_del_thrust_N", "greedy_del_moment_Nm"};
 constexpr const char* kFailedKeys[] = {"error_kind", "failed_at_s", "files_left", "before_failure"};
 }  // namespace
 
@@ -42,9 +42,12 @@ BenchRecord BenchRecord::complete(std::string label, std::string controller, std
   c.violations_yaw = s.bounds.violations_yaw;
   c.max_abs_yaw_deg = s.bounds.max_abs_yaw_deg;
   c.p_last_step_w = s.final_step.p_total_w;
+  c.loads = s.loads;
   if (s.metrics) {
     c.metrics = s.metrics->against_greedy;
     c.final_window_steps = s.metrics->final_window_steps;
+    c.greedy_del_thrust_n = s.metrics->greedy_del_thrust_n;
+    c.greedy_del_moment_nm = s.metrics->greedy_del_moment_nm;
   }
   r.outcome = std::move(c);
   return r;
@@ -74,6 +77,9 @@ nlohmann::json to_json(const BenchRecord& r) {
     j["violations_yaw"] = c->violations_yaw;
     j["max_abs_yaw_deg"] = real(c->max_abs_yaw_deg);
     j["P_last_step_W"] = real(c->p_last_step_w);
+    j["loads"] = c->loads ? to_json(*c->loads) : json();
+    j["greedy_del_thrust_N"] = real(c->greedy_del_thrust_n);
+    j["greedy_del_moment_Nm"] = real(c->greedy_del_moment_nm);
     const json m = c->metrics ? to_json(*c->metrics) : json::object();
     for (const char* k : kMetricKeys) j[k] = m.contains(k) ? m[k] : json();
     if (c->metrics) j["final_window_steps"] = c->final_window_steps;
@@ -114,6 +120,9 @@ BenchRecord bench_record_from_json(const nlohmann::json& row, const std::string&
     c.violations_yaw = r.integer("violations_yaw");
     c.max_abs_yaw_deg = r.number("max_abs_yaw_deg");
     c.p_last_step_w = r.number("P_last_step_W");
+    if (r.has("loads") && !r.at("loads").is_null()) c.loads = loads_from(r.object("loads"));
+    if (r.has("greedy_del_thrust_N")) c.greedy_del_thrust_n = r.number("greedy_del_thrust_N");
+    if (r.has("greedy_del_moment_Nm")) c.greedy_del_moment_nm = r.number("greedy_del_moment_Nm");
     if (!r.at("gain_pct_other_windows").is_null()) {
       c.metrics = run_metrics_from(r);
       c.final_window_steps = r.integer("final_window_steps");

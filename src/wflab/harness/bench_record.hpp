@@ -2,6 +2,7 @@
 /// @file The typed row of a bench's results.json ("runs", docs/outputs.md; schema
 /// docs/schemas/bench-results.schema.json): one run of `wflab bench`'s plan, complete (its numbers
 /// from its RunSummary) or failed (its error). The bench writes it, the report and the plots read it.
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -27,6 +28,10 @@ struct BenchComplete {
   double max_abs_yaw_deg = 0, p_last_step_w = 0;
   std::optional<RunMetrics> metrics;  ///< none (the keys null) for a run without the greedy comparison
   long final_window_steps = 0;
+  std::optional<LoadsSummary> loads;  ///< "loads" of its summary (null in a row written before them)
+  /// its greedy baseline's farm DELs (summary metrics.greedy_del_*; NaN without the comparison)
+  double greedy_del_thrust_n = std::numeric_limits<double>::quiet_NaN();
+  double greedy_del_moment_nm = std::numeric_limits<double>::quiet_NaN();
 };
 /// A failed run (status "failed").
 struct BenchFailure {

@@ -49,6 +49,9 @@ RunSummary::Metrics metrics_against_greedy(const RunRequest& r, const model::Flo
   metrics.energy_gain_pct = 100.0 * (metrics.energy_mwh / metrics.greedy_energy_mwh - 1.0);
   metrics.final_window_steps = mo.final_window_steps;
   metrics.settle_average_steps = mo.settle_average_steps;
+  const auto greedy_loads = compute_loads(grec, setup.initial_commands, setup.bounds, static_cast<double>(r.steps) * mo.dt_s, r.loads);
+  metrics.greedy_del_thrust_n = greedy_loads.farm.del_thrust_n;
+  metrics.greedy_del_moment_nm = greedy_loads.farm.del_moment_nm;
   return metrics;
 }
 }  // namespace
@@ -81,6 +84,7 @@ control::ControlSetup make_setup(const io::CaseConfig& config, double start_time
 RunResult run_case(const RunRequest& r, control::Controller& controller, const ProgressCallback& progress,
                    FailedRun* failed) {
   WFLAB_DEMAND(r.steps >= 1);
+  validate(r.loads);
   model::WindFarmModel plant(r.config.model, r.config.solver);
   const std::size_t n = plant.num_turbines();
   if (n == 0)
@@ -183,6 +187,7 @@ RunResult run_case(const RunRequest& r, control::Controller& controller, const P
                 {rec.at_bound_yaw.begin(), rec.at_bound_yaw.end()}, rec.max_abs_yaw_rad * kRadToDeg};
   sum.final_step = {state.time_s, rec.last.total_power(), rec.last.power, rec.last.rotor_u, rec.last_commands.ct_prime, {}};
   for (double y : rec.last_commands.yaw) sum.final_step.yaw_deg.push_back(y * kRadToDeg);
+  sum.loads = compute_loads(res.timeseries, setup.initial_commands, setup.bounds, sum.run.duration_s, r.loads);
 
   // Results only after a complete run (a NumericalError above leaves no result files).
   if (r.out_dir) {

@@ -9,6 +9,7 @@
 
 #include "wflab/control/controller.hpp"
 #include "wflab/harness/closed_loop.hpp"
+#include "wflab/harness/loads.hpp"
 #include "wflab/harness/run_summary.hpp"
 #include "wflab/io/case_config.hpp"
 #include "wflab/io/output.hpp"
@@ -40,6 +41,7 @@ struct RunRequest {
   /// lm_slope, the inflow, the turbine positions and the grid resolution may differ (on another
   /// grid the estimator interpolates the plant's state onto it, Estimator::resample_to).
   std::optional<model::ModelParams> controller_model;
+  LoadsOptions loads;               ///< how summary.loads is evaluated (m, N_eq, yaw dead band)
   long snapshot_every = 0;          ///< u, v every N steps into OUT/snapshots/ (needs out_dir)
   std::optional<std::filesystem::path> out_dir;   ///< result folder; none: nothing is written
   std::optional<std::filesystem::path> save_state;  ///< checkpoint of the final state
@@ -69,8 +71,9 @@ struct FailedRun {
 /// OUT/failed_run_snapshots_before_failure/), `failed` says so, and the error is rethrown; on any
 /// other exception (e.g. from a Python controller) nothing is written and it is rethrown as is.
 /// The greedy baseline of the metrics runs unperturbed (the farm as it is operated today).
-/// summary.robustness records request.perturb and the controller model's differences.
-/// @throws ConfigError if the case has no turbine, the controller cannot serve the setup, the
+/// summary.robustness records request.perturb and the controller model's differences; summary.loads
+/// the run's DELs and actuator activity (compute_loads with request.loads).
+/// @throws ConfigError if request.loads is invalid (before anything runs), the case has no turbine, the controller cannot serve the setup, the
 ///   controller model has other domain lengths or another number of turbines than the plant, or
 ///   the initial commands are not one per turbine.
 RunResult run_case(const RunRequest& request, control::Controller& controller,

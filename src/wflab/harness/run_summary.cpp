@@ -31,6 +31,8 @@ json metrics_json(const RunSummary::Metrics& m) {
   j["energy_gain_pct"] = real(m.energy_gain_pct);
   j["final_window_steps"] = m.final_window_steps;
   j["settle_average_steps"] = m.settle_average_steps;
+  j["greedy_del_thrust_N"] = real(m.greedy_del_thrust_n);
+  j["greedy_del_moment_Nm"] = real(m.greedy_del_moment_nm);
   return j;
 }
 
@@ -42,9 +44,59 @@ RunSummary::Metrics metrics_from(const Reader& r) {
   m.energy_gain_pct = r.number("energy_gain_pct");
   m.final_window_steps = r.integer("final_window_steps");
   m.settle_average_steps = r.integer("settle_average_steps");
+  if (r.has("greedy_del_thrust_N")) m.greedy_del_thrust_n = r.number("greedy_del_thrust_N");
+  if (r.has("greedy_del_moment_Nm")) m.greedy_del_moment_nm = r.number("greedy_del_moment_Nm");
   return m;
 }
 }  // namespace
+
+nlohmann::json to_json(const LoadsSummary& l) {
+  const auto& t = l.turbines;
+  const auto& f = l.farm;
+  return {{"wohler_exponent", real(l.wohler_exponent)},
+          {"equivalent_cycles", real(l.equivalent_cycles)},
+          {"yaw_dead_band_deg", real(l.yaw_dead_band_deg)},
+          {"turbines",
+           {{"del_thrust_N", reals(t.del_thrust_n)},
+            {"del_moment_Nm", reals(t.del_moment_nm)},
+            {"yaw_travel_deg", reals(t.yaw_travel_deg)},
+            {"yaw_reversals", t.yaw_reversals},
+            {"yaw_duty", reals(t.yaw_duty)},
+            {"ct_travel", reals(t.ct_travel)},
+            {"steps_at_ct_min", t.steps_at_ct_min},
+            {"steps_at_ct_max", t.steps_at_ct_max},
+            {"steps_at_yaw_min", t.steps_at_yaw_min},
+            {"steps_at_yaw_max", t.steps_at_yaw_max}}},
+          {"farm",
+           {{"del_thrust_N", real(f.del_thrust_n)},
+            {"del_moment_Nm", real(f.del_moment_nm)},
+            {"yaw_travel_deg", real(f.yaw_travel_deg)},
+            {"yaw_reversals", f.yaw_reversals},
+            {"yaw_duty", real(f.yaw_duty)},
+            {"ct_travel", real(f.ct_travel)},
+            {"steps_at_ct_min", f.steps_at_ct_min},
+            {"steps_at_ct_max", f.steps_at_ct_max},
+            {"steps_at_yaw_min", f.steps_at_yaw_min},
+            {"steps_at_yaw_max", f.steps_at_yaw_max}}}};
+}
+
+LoadsSummary loads_from(const io::JsonReader& r) {
+  LoadsSummary l;
+  l.wohler_exponent = r.number("wohler_exponent");
+  l.equivalent_cycles = r.number("equivalent_cycles");
+  l.yaw_dead_band_deg = r.number("yaw_dead_band_deg");
+  const Reader t = r.object("turbines");
+  l.turbines = {t.numbers("del_thrust_N"),     t.numbers("del_moment_Nm"),    t.numbers("yaw_travel_deg"),
+                t.integers("yaw_reversals"),   t.numbers("yaw_duty"),         t.numbers("ct_travel"),
+                t.integers("steps_at_ct_min"), t.integers("steps_at_ct_max"), t.integers("steps_at_yaw_min"),
+                t.integers("steps_at_yaw_max")};
+  const Reader f = r.object("farm");
+  l.farm = {f.number("del_thrust_N"),      f.number("del_moment_Nm"),    f.number("yaw_travel_deg"),
+            f.number("yaw_duty"),          f.number("ct_travel"),        f.integer("yaw_reversals"),
+            f.integer("steps_at_ct_min"),  f.integer("steps_at_ct_max"), f.integer("steps_at_yaw_min"),
+            f.integer("steps_at_yaw_max")};
+  return l;
+}
 
 nlohmann::json to_json(const RunMetrics& m) {
   json j = m.to_json();
@@ -133,6 +185,7 @@ nlohmann::json to_json(const RunSummary& s) {
                  {"commands", {{"ct_prime", reals(s.final_step.ct_prime)}, {"yaw_deg", reals(s.final_step.yaw_deg)}}}}},
   };
   if (s.metrics) doc["metrics"] = metrics_json(*s.metrics);
+  if (s.loads) doc["loads"] = to_json(*s.loads);
   return doc;
 }
 
@@ -197,6 +250,7 @@ RunSummary run_summary_from_json(const nlohmann::json& doc, const std::string& s
   s.final_step = {f.number("t_s"), f.number("P_total_W"), f.numbers("P_W"), f.numbers("U_ms"), fc.numbers("ct_prime"),
                   fc.numbers("yaw_deg")};
   if (top.has("metrics")) s.metrics = metrics_from(top.object("metrics"));
+  if (top.has("loads")) s.loads = loads_from(top.object("loads"));
   return s;
 }
 

@@ -5,11 +5,13 @@
 /// same keys and types, and a file of another schema version is refused by name.
 #include <cstdint>
 #include <filesystem>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "wflab/harness/loads.hpp"
 #include "wflab/harness/metrics.hpp"
 #include "wflab/io/json_reader.hpp"
 
@@ -79,9 +81,20 @@ struct RunSummary {
     RunMetrics against_greedy;  ///< its keys at the top level of "metrics"
     double energy_mwh = 0, greedy_energy_mwh = 0, energy_gain_pct = 0;
     long final_window_steps = 0, settle_average_steps = 0;
+    /// The greedy baseline's farm DELs (loads.farm of its run; NaN in a summary written before them)
+    double greedy_del_thrust_n = std::numeric_limits<double>::quiet_NaN();
+    double greedy_del_moment_nm = std::numeric_limits<double>::quiet_NaN();
   };
   std::optional<Metrics> metrics;  ///< none for an open-loop run or without the greedy comparison
+  /// "loads": DELs and actuator activity (harness/loads.hpp); none in a summary written before them
+  std::optional<LoadsSummary> loads;
 };
+
+/// The "loads" object of summary.json (and of a bench record).
+[[nodiscard]] nlohmann::json to_json(const LoadsSummary& loads);
+/// The inverse of to_json(LoadsSummary).
+/// @throws ConfigError naming the key path if a key is missing or of the wrong type.
+[[nodiscard]] LoadsSummary loads_from(const io::JsonReader& r);
 
 /// The keys of RunMetrics in summary.json's "metrics" and a bench record (non-finite values: null).
 [[nodiscard]] nlohmann::json to_json(const RunMetrics& metrics);

@@ -811,9 +811,11 @@ class CaseReader {
         check_keys(entry, path, detail::turbine_keys(), "in a turbine");
         read_coordinate(entry, path + ".x_m", "turbine x position [m]", pos.x);
         read_coordinate(entry, path + ".y_m", "turbine y position [m]", pos.y);
-        // This rotor's own D, c_f, c_p (optional; the turbine section's otherwise).
-        const std::pair<const char*, std::optional<double>*> own[] = {
-            {"diameter_m", &pos.diameter}, {"force_scale", &pos.force_scale}, {"power_scale", &pos.power_scale}};
+        // This rotor's own D, c_f, c_p, hub height (optional; the turbine section's otherwise).
+        const std::pair<const char*, std::optional<double>*> own[] = {{"diameter_m", &pos.diameter},
+                                                                      {"force_scale", &pos.force_scale},
+                                                                      {"power_scale", &pos.power_scale},
+                                                                      {"hub_height_m", &pos.hub_height}};
         for (const auto& [key, slot] : own) {
           const std::string k = path + "." + key;
           if (const YAML::Node n = entry[key]) {
@@ -1002,6 +1004,7 @@ std::string case_to_yaml(const CaseConfig& config) {
       if (t.diameter) out += ", diameter_m: " + format_real(*t.diameter);
       if (t.force_scale) out += ", force_scale: " + format_real(*t.force_scale);
       if (t.power_scale) out += ", power_scale: " + format_real(*t.power_scale);
+      if (t.hub_height) out += ", hub_height_m: " + format_real(*t.hub_height);
       out += "}\n";
     }
   }
@@ -1019,12 +1022,15 @@ std::uint64_t physics_fingerprint(const model::ModelParams& params) {
   // An inflow schedule drives a state but is not part of it: a greedy spin-up's checkpoint
   // starts a run of the same farm under a time-varying inflow.
   c.model.inflow_schedule = {};
+  // Hub heights only turn the thrust into the moment proxy: the flow does not see them.
+  for (auto& t : c.model.turbines) t.hub_height.reset();
   // Solver settings are not physics (every backend converges to the same state), and the text
   // holds only their defaults. Keys added to the solver section after the fingerprint was
   // defined are left out, so checkpoints written before them stay valid.
   std::string text = case_to_yaml(c);
   for (const auto& f : detail::case_fields()) {
-    if (f.section != "solver" || (f.key != "krylov_preconditioner" && f.key != "schur_solver")) continue;
+    const bool later_solver_key = f.section == "solver" && (f.key == "krylov_preconditioner" || f.key == "schur_solver");
+    if (!later_solver_key && !(f.section == "turbine" && f.key == "hub_height_m")) continue;
     std::string line = "  ";
     line += f.key;
     line += ": ";

@@ -38,6 +38,7 @@ nlohmann::json case_to_json(const CaseConfig& config) {
     if (t.diameter) e["diameter_m"] = *t.diameter;
     if (t.force_scale) e["force_scale"] = *t.force_scale;
     if (t.power_scale) e["power_scale"] = *t.power_scale;
+    if (t.hub_height) e["hub_height_m"] = *t.hub_height;
     turbines.push_back(std::move(e));
   }
   j["farm"]["turbines"] = std::move(turbines);

@@ -87,6 +87,8 @@ std::vector<FieldSpec> make_fields() {
      "thrust scaling c_f [-]", kGt, 0, kNone, 0, ""},
     {"turbine", "power_scale", &ModelParams::power_scale, false,
      "power scaling c_p [-]", kGt, 0, kNone, 0, ""},
+    {"turbine", "hub_height_m", &ModelParams::hub_height, false,
+     "hub height [m]: the tower-base moment proxy is thrust x hub height (not part of the 2-D flow)", kGt, 0, kNone, 0, ""},
     {"turbulence", "lm_slope", &ModelParams::lm_slope, false,
      "mixing-length ramp slope [-]", kGe, 0, kNone, 0, ""},
     {"turbulence", "d_lower_m", &ModelParams::d_lower, false,
@@ -162,7 +164,7 @@ const std::vector<std::string>& root_keys() {
 }
 
 const std::vector<std::string>& turbine_keys() {
-  static const std::vector<std::string> keys{"x_m", "y_m", "diameter_m", "force_scale", "power_scale"};
+  static const std::vector<std::string> keys{"x_m", "y_m", "diameter_m", "force_scale", "power_scale", "hub_height_m"};
   return keys;
 }
 

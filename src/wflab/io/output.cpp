@@ -61,6 +61,7 @@ void TimeseriesRecorder::record(double t_s, const model::TurbineOutputs& out,
                                 std::span<const double> extra) {
   const std::size_t n = n_turbines_;
   WFLAB_DEMAND(out.power.size() == n && out.rotor_u.size() == n);
+  WFLAB_DEMAND(out.thrust.size() == n && out.tower_moment.size() == n);
   WFLAB_DEMAND(cmd.ct_prime.size() == n && cmd.yaw.size() == n);
   WFLAB_DEMAND(extra.size() == extra_columns_.size());
   values_.push_back(t_s);
@@ -69,6 +70,8 @@ void TimeseriesRecorder::record(double t_s, const model::TurbineOutputs& out,
   values_.insert(values_.end(), out.rotor_u.begin(), out.rotor_u.end());
   values_.insert(values_.end(), cmd.ct_prime.begin(), cmd.ct_prime.end());
   for (const double yaw_rad : cmd.yaw) values_.push_back(yaw_rad * kRadToDeg);
+  values_.insert(values_.end(), out.thrust.begin(), out.thrust.end());
+  values_.insert(values_.end(), out.tower_moment.begin(), out.tower_moment.end());
   values_.insert(values_.end(), extra.begin(), extra.end());
 }
 
@@ -84,6 +87,8 @@ std::vector<std::string> TimeseriesRecorder::column_names() const {
   add_per_turbine("U_", "_ms");
   add_per_turbine("CT_", "");
   add_per_turbine("yaw_", "_deg");
+  add_per_turbine("F_", "_N");
+  add_per_turbine("M_", "_Nm");
   names.insert(names.end(), extra_columns_.begin(), extra_columns_.end());
   return names;
 }

@@ -25,11 +25,14 @@ namespace wflab::io {
 ///
 /// Columns, for N turbines (turbines numbered 1..N in layout order):
 ///
-///     t_s, P_total_W, P_1_W..P_N_W, U_1_ms..U_N_ms, CT_1..CT_N, yaw_1_deg..yaw_N_deg, extra...
+///     t_s, P_total_W, P_1_W..P_N_W, U_1_ms..U_N_ms, CT_1..CT_N, yaw_1_deg..yaw_N_deg,
+///     F_1_N..F_N_N, M_1_Nm..M_N_Nm, extra...
 ///
 /// P = turbine power [W], U = rotor-averaged u [m/s] (TurbineOutputs::rotor_u), CT = the applied
 /// disk-based C'_T [-] (TurbineCommands::ct_prime), yaw = the applied yaw, converted from rad to
-/// degrees for the file (STYLE §5). P_total_W is TurbineOutputs::total_power(). The extra columns
+/// degrees for the file (STYLE §5), F = rotor thrust force [N] (TurbineOutputs::thrust), M = the
+/// tower-base moment proxy F · hub height [N m] (TurbineOutputs::tower_moment). P_total_W is
+/// TurbineOutputs::total_power(). The extra columns
 /// are signals a controller adds (names fixed at construction, values given to every record()).
 class TimeseriesRecorder {
  public:
@@ -40,7 +43,7 @@ class TimeseriesRecorder {
   explicit TimeseriesRecorder(std::size_t n_turbines, std::vector<std::string> extra_columns = {});
 
   /// Appends one row: the outputs at time `t_s` [s] and the commands applied over that step.
-  /// @pre out.power, out.rotor_u, cmd.ct_prime, cmd.yaw have N entries and `extra` has one value
+  /// @pre out.power, out.rotor_u, out.thrust, out.tower_moment, cmd.ct_prime, cmd.yaw have N entries and `extra` has one value
   ///      per extra column (checked, abort otherwise).
   void record(double t_s, const model::TurbineOutputs& out, const model::TurbineCommands& cmd,
               std::span<const double> extra = {});
@@ -52,10 +55,16 @@ class TimeseriesRecorder {
 
   /// The column names of the header, in order.
   [[nodiscard]] std::vector<std::string> column_names() const;
-  /// Number of columns: 2 + 4 N + number of extra columns.
+  /// Number of columns: 2 + 6 N + number of extra columns.
   [[nodiscard]] std::size_t n_columns() const noexcept {
-    return 2 + 4 * n_turbines_ + extra_columns_.size();
+    return 2 + 6 * n_turbines_ + extra_columns_.size();
   }
+  [[nodiscard]] std::size_t n_turbines() const noexcept { return n_turbines_; }
+  /// The column of turbine t's (0-based) C'_T, yaw [deg], thrust [N] and moment proxy [N m] in row().
+  [[nodiscard]] std::size_t ct_column(std::size_t t) const noexcept { return 2 + 2 * n_turbines_ + t; }
+  [[nodiscard]] std::size_t yaw_column(std::size_t t) const noexcept { return 2 + 3 * n_turbines_ + t; }
+  [[nodiscard]] std::size_t thrust_column(std::size_t t) const noexcept { return 2 + 4 * n_turbines_ + t; }
+  [[nodiscard]] std::size_t moment_column(std::size_t t) const noexcept { return 2 + 5 * n_turbines_ + t; }
   /// Number of recorded rows.
   [[nodiscard]] std::size_t n_rows() const noexcept { return values_.size() / n_columns(); }
   /// The values of row `k` (0-based) in column order, yaw already in degrees.

@@ -22,6 +22,7 @@ struct TurbinePosition {
   std::optional<double> diameter;     ///< D [m] of this rotor
   std::optional<double> force_scale;  ///< c_f of this rotor
   std::optional<double> power_scale;  ///< c_p of this rotor
+  std::optional<double> hub_height;   ///< hub height [m] of this turbine (loads only, not the flow)
   friend bool operator==(const TurbinePosition&, const TurbinePosition&) = default;
 };
 
@@ -47,6 +48,9 @@ struct ModelParams {
   double rotor_diameter = 126.4;  ///< D [m] of every turbine that does not set its own
   double force_scale = 1.9;       ///< c_f, thrust scaling (spec §4.2)
   double power_scale = 0.99;      ///< c_p, power scaling (spec §4.3)
+  /// Hub height [m] of every turbine that does not set its own (NREL 5 MW: 90 m). Not part of the
+  /// 2-D flow model: it turns the thrust into the tower-base moment proxy (TurbineOutputs::tower_moment).
+  double hub_height = 90.0;
 
   double lm_slope = 0.05;  ///< mixing-length ramp slope [-] (spec §3)
   double d_lower = 140.0;  ///< start of the mixing-length ramp behind a rotor [m]
@@ -58,6 +62,7 @@ struct ModelParams {
   [[nodiscard]] double diameter_of(std::size_t t) const { return turbines[t].diameter.value_or(rotor_diameter); }
   [[nodiscard]] double force_scale_of(std::size_t t) const { return turbines[t].force_scale.value_or(force_scale); }
   [[nodiscard]] double power_scale_of(std::size_t t) const { return turbines[t].power_scale.value_or(power_scale); }
+  [[nodiscard]] double hub_height_of(std::size_t t) const { return turbines[t].hub_height.value_or(hub_height); }
   /// The largest rotor diameter of the farm (rotor_diameter without turbines).
   [[nodiscard]] double max_diameter() const {
     double d = turbines.empty() ? rotor_diameter : 0.0;

@@ -18,6 +18,7 @@ RotorEvaluation evaluate_rotor(const Grid& grid, std::span<const double> u, std:
   const double cos_yaw = std::cos(yaw);
   const double thrust_coef = params.force_scale * 0.5 * params.rho * ct_prime;
   double sum_ue3 = 0.0;
+  double sum_ue2 = 0.0;
   double sum_u = 0.0;
   const int i = cells.column;
   for (int j = cells.j_lo; j <= cells.j_hi; ++j) {
@@ -25,6 +26,7 @@ RotorEvaluation evaluate_rotor(const Grid& grid, std::span<const double> u, std:
     const double vb = 0.5 * (v[grid.field(i, j)] + v[grid.field(i, j + 1)]);
     const double ue = cos_yaw * std::sqrt(ub * ub + vb * vb);
     sum_ue3 += ue * ue * ue;
+    sum_ue2 += ue * ue;
     sum_u += ub;
     if (!thrust.empty()) thrust[j - cells.j_lo] = thrust_coef * ue * ue;
   }
@@ -32,6 +34,7 @@ RotorEvaluation evaluate_rotor(const Grid& grid, std::span<const double> u, std:
   RotorEvaluation out;
   out.power = params.power_scale * 0.5 * params.rho * params.area() * ct_prime * sum_ue3 / n;
   out.rotor_u = sum_u / n;
+  out.thrust = thrust_coef * params.area() * sum_ue2 / n;
   return out;
 }
 

@@ -19,6 +19,10 @@ struct TurbineCommands {
 struct TurbineOutputs {
   std::vector<double> power;   ///< P_t [W]
   std::vector<double> rotor_u; ///< mean of u over the rotor cells [m/s]
+  std::vector<double> thrust;  ///< F_t, the rotor's thrust force [N] (RotorEvaluation::thrust, spec §4.2)
+  /// M_t = F_t · hub height [N m]: a proxy of the tower-base fore-aft bending moment (the thrust
+  /// acting at the hub, the tower's own wind load and the rotor's weight moment left out)
+  std::vector<double> tower_moment;
   [[nodiscard]] double total_power() const {
     double s = 0.0;
     for (double p : power) s += p;

@@ -150,11 +150,15 @@ TurbineOutputs WindFarmModel::outputs(const FlowState& state, const TurbineComma
   TurbineOutputs out;
   out.power.resize(rotors_.size());
   out.rotor_u.resize(rotors_.size());
+  out.thrust.resize(rotors_.size());
+  out.tower_moment.resize(rotors_.size());
   for (std::size_t t = 0; t < rotors_.size(); ++t) {
     const auto e = evaluate_rotor(grid_, state.u, state.v, rotors_[t], commands.ct_prime[t],
                                   commands.yaw[t], disc_.actuator(t), {});
     out.power[t] = e.power;
     out.rotor_u[t] = e.rotor_u;
+    out.thrust[t] = e.thrust;
+    out.tower_moment[t] = e.thrust * params_.hub_height_of(t);
   }
   return out;
 }

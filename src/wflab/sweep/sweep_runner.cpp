@@ -70,7 +70,9 @@ std::string fmt(const json& v, int digits = 4) {
 
 const std::vector<std::string> kMetricColumns = {"gain_pct", "energy_gain_pct", "energy_MWh", "greedy_energy_MWh",
                                                  "final_P_W", "max_abs_yaw_deg", "violations_ct", "violations_yaw",
-                                                 "update_s_median", "R_max", "wall_s"};
+                                                 "del_thrust_N", "del_moment_Nm", "greedy_del_thrust_N",
+                                                 "greedy_del_moment_Nm", "yaw_travel_deg", "yaw_reversals", "yaw_duty",
+                                                 "ct_travel", "update_s_median", "R_max", "wall_s"};
 }  // namespace
 
 const std::vector<std::string>& timing_columns() {
@@ -197,6 +199,10 @@ json run_scenario(const SweepPlan& plan, const ScenarioSpec& s, const fs::path& 
       row[k] = m.at(k);
     row["final_P_W"] = summary.at("final").at("P_total_W");
     for (const char* k : {"max_abs_yaw_deg", "violations_ct", "violations_yaw"}) row[k] = summary.at("bounds").at(k);
+    // loads: the farm totals (summary.json "loads"), and the greedy baseline's DELs
+    for (const char* k : {"del_thrust_N", "del_moment_Nm", "yaw_travel_deg", "yaw_reversals", "yaw_duty", "ct_travel"})
+      row[k] = summary.at("loads").at("farm").at(k);
+    for (const char* k : {"greedy_del_thrust_N", "greedy_del_moment_Nm"}) row[k] = m.at(k);
   } catch (const NumericalError& e) {
     row["status"] = "failed";
     row["error"] = e.what();
@@ -250,9 +256,10 @@ void write_results(const SweepPlan& plan, const std::vector<json>& rows, const f
      << " after a greedy spin-up of " << plan.spinup_s << " s; wflab " << b.version << " (" << b.git_commit << "), "
      << cpu_model() << ".\n\n| scenario |";
   for (const auto& k : dims) md << " " << k << " |";
-  md << " controller | status | gain [%] | energy vs greedy [%] | max yaw [deg] | update median [s] | R_max |\n|---|";
+  md << " controller | status | gain [%] | energy vs greedy [%] | max yaw [deg] | farm DEL moment [MN m] | vs greedy [%] "
+        "| yaw travel [deg] | update median [s] | R_max |\n|---|";
   for (std::size_t i = 0; i < dims.size(); ++i) md << "---|";
-  md << "---|---|---|---|---|---|---|\n";
+  md << "---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& r : rows) {
     md << "| " << r["id"].get<std::string>() << " |";
     for (const auto& k : dims) md << " " << (r["values"].contains(k) ? fmt(r["values"][k]) : "") << " |";
@@ -260,14 +267,23 @@ void write_results(const SweepPlan& plan, const std::vector<json>& rows, const f
     if (r["status"] != "ok") {
       std::string e = r.value("error", "");
       for (char& c : e) if (c == '|' || c == '\n') c = ' ';
-      md << "failed: " << e << " | | | | | |\n";
+      md << "failed: " << e << " | | | | | | | | |\n";
       continue;
     }
+    const auto ratio_pct = [&](const char* key, const char* ref) -> json {
+      if (!r.contains(key) || !r.contains(ref) || !r[key].is_number() || !r[ref].is_number() || r[ref].get<double>() == 0)
+        return nullptr;
+      return 100.0 * (r[key].get<double>() / r[ref].get<double>() - 1.0);
+    };
+    const json del_m = r.contains("del_moment_Nm") && r["del_moment_Nm"].is_number() ? json(r["del_moment_Nm"].get<double>() / 1e6) : json();
     md << "ok | " << fmt(r["gain_pct"]) << " | " << fmt(r["energy_gain_pct"]) << " | " << fmt(r["max_abs_yaw_deg"], 3) << " | "
+       << fmt(del_m) << " | " << fmt(ratio_pct("del_moment_Nm", "greedy_del_moment_Nm"), 3) << " | "
+       << fmt(r.contains("yaw_travel_deg") ? r["yaw_travel_deg"] : json(), 4) << " | "
        << fmt(r["update_s_median"], 3) << " | " << fmt(r["R_max"], 3) << " |\n";
   }
   md << "\ngain: final-window mean power against greedy from the same state (controllers.md §5); energy: Σ P dt over "
-        "the whole run against greedy's.\n";
+        "the whole run against greedy's; farm DEL moment: the sum over the turbines of the DEL of thrust x hub height "
+        "(rainflow, m = 4, N_eq = the run's seconds), against the greedy baseline's (docs/outputs.md, loads).\n";
   write_file_atomically(out / "results.md", md.str());
 }
 

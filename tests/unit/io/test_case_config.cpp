@@ -369,6 +369,31 @@ TEST(CaseConfig, PhysicsFingerprintIgnoresSolverSettingsAndKeepsOldCheckpointsVa
   EXPECT_EQ(wflab::io::physics_fingerprint(paper.model), 0x70899e5cf4342317ULL);
 }
 
+// Hub heights (issue 25) turn the thrust into the tower-base moment proxy; the flow does not see
+// them, so they leave the fingerprint alone, and they read and write back like the other rotor keys.
+TEST(CaseConfig, HubHeightsAreReadWrittenBackAndOutsideTheFingerprint) {
+  const CaseConfig paper = wflab::io::load_case_file(kCases + "paper_3x3.yaml");
+  EXPECT_EQ(paper.model.hub_height, 90.0);  // the NREL 5 MW's, by default
+  CaseConfig c = paper;
+  c.model.hub_height = 119.0;
+  c.model.turbines[4].hub_height = 150.0;
+  EXPECT_EQ(c.model.hub_height_of(4), 150.0);
+  EXPECT_EQ(c.model.hub_height_of(3), 119.0);
+  EXPECT_EQ(wflab::io::physics_fingerprint(c.model), 0x70899e5cf4342317ULL);
+  const std::string yaml = wflab::io::case_to_yaml(c);
+  EXPECT_NE(yaml.find("hub_height_m: 150.0"), std::string::npos) << yaml;
+  EXPECT_EQ(parse_case_yaml(yaml, "roundtrip.yaml"), c) << yaml;
+  c.model.force_scale = 2.0;  // physics: a new fingerprint
+  EXPECT_NE(wflab::io::physics_fingerprint(c.model), 0x70899e5cf4342317ULL);
+}
+
+TEST(CaseConfigErrors, HubHeightMustBePositive) {
+  expect_single_issue(edit(kSmall, "  power_scale: 0.99", "  power_scale: 0.99\n  hub_height_m: -90"),
+                      "turbine.hub_height_m", "-90", {"must be > 0"});
+  expect_single_issue(with_turbines("    - {x_m: 40.0, y_m: 60.0, hub_height_m: 0}\n"), "farm.turbines[0].hub_height_m",
+                      "0", {"must be > 0"});
+}
+
 TEST(CaseConfigErrors, DuplicateKey) {
   expect_single_issue(edit(kSmall, "  u_ms: 8.0\n", "  u_ms: 8.0\n  u_ms: 9.0\n"), "inflow.u_ms",
                       "9.0", {"duplicate key"});

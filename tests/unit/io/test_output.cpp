@@ -70,25 +70,25 @@ TEST_F(Output, TimeseriesHeaderForTwoTurbines) {
   rec.write_csv(dir_ / "ts.csv");
   const auto lines = read_lines(dir_ / "ts.csv");
   ASSERT_EQ(lines.size(), 1U);
-  EXPECT_EQ(lines[0], "t_s,P_total_W,P_1_W,P_2_W,U_1_ms,U_2_ms,CT_1,CT_2,yaw_1_deg,yaw_2_deg");
+  EXPECT_EQ(lines[0], "t_s,P_total_W,P_1_W,P_2_W,U_1_ms,U_2_ms,CT_1,CT_2,yaw_1_deg,yaw_2_deg,F_1_N,F_2_N,M_1_Nm,M_2_Nm");
 }
 
 TEST_F(Output, TimeseriesHeaderAppendsExtraColumns) {
   const TimeseriesRecorder rec(2, {"P_ref_W", "sfo_iterations"});
-  EXPECT_EQ(rec.n_columns(), 12U);
+  EXPECT_EQ(rec.n_columns(), 16U);
   rec.write_csv(dir_ / "ts.csv");
   EXPECT_EQ(read_lines(dir_ / "ts.csv").at(0),
-            "t_s,P_total_W,P_1_W,P_2_W,U_1_ms,U_2_ms,CT_1,CT_2,yaw_1_deg,yaw_2_deg,P_ref_W,"
+            "t_s,P_total_W,P_1_W,P_2_W,U_1_ms,U_2_ms,CT_1,CT_2,yaw_1_deg,yaw_2_deg,F_1_N,F_2_N,M_1_Nm,M_2_Nm,P_ref_W,"
             "sfo_iterations");
 }
 
 TEST_F(Output, TimeseriesRowsParseBackExactly) {
   TimeseriesRecorder rec(2, {"P_ref_W"});
-  const TurbineOutputs out1{{1.96189e6 + 0.1, 2.23417e6 / 3.0}, {7.9, 6.0 + 1.0 / 3.0}};
+  const TurbineOutputs out1{{1.96189e6 + 0.1, 2.23417e6 / 3.0}, {7.9, 6.0 + 1.0 / 3.0}, {1.1e6, 4e5 / 3.0}, {9.9e7, 3.6e7 / 7.0}};
   const TurbineCommands cmd1{{2.0, 1.7}, {0.0, 0.3}};
   const double extra1[] = {4.5e6};
   rec.record(1.0, out1, cmd1, extra1);
-  const TurbineOutputs out2{{1e-300, 0.0}, {8.0, 8.0}};
+  const TurbineOutputs out2{{1e-300, 0.0}, {8.0, 8.0}, {0.0, 1.0}, {0.0, 90.0}};
   const TurbineCommands cmd2{{0.1, 0.2}, {-std::numbers::pi / 6.0, 1e-9}};
   const double extra2[] = {0.1 + 0.2};
   rec.record(6000.0, out2, cmd2, extra2);
@@ -114,13 +114,15 @@ TEST_F(Output, TimeseriesRowsParseBackExactly) {
   EXPECT_NEAR(parse(first[9]), 0.3 * 180.0 / std::numbers::pi, 1e-12);
   const auto second = split(lines[2]);
   EXPECT_EQ(second[0], "6000");
+  EXPECT_EQ(parse(first[11]), out1.thrust[1]);
+  EXPECT_EQ(parse(first[13]), out1.tower_moment[1]);
   EXPECT_NEAR(parse(second[8]), -30.0, 1e-12);
-  EXPECT_EQ(parse(second[10]), 0.1 + 0.2);
+  EXPECT_EQ(parse(second[14]), 0.1 + 0.2);
 }
 
 TEST_F(Output, TimeseriesIntegerTimesAreWrittenAsIntegers) {
   TimeseriesRecorder rec(1);
-  const TurbineOutputs out{{1.0}, {1.0}};
+  const TurbineOutputs out{{1.0}, {1.0}, {1.0}, {1.0}};
   const TurbineCommands cmd = TurbineCommands::uniform(1, 2.0, 0.0);
   rec.record(0.0, out, cmd);
   rec.record(1e6, out, cmd);

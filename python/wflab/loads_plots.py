@@ -1,0 +1,71 @@
+"""The loads figure of a bench folder (issue 25): each controller's power gain over greedy against
+its farm DEL (the tower-base moment proxy, relative to greedy's) and against its yaw travel, from
+the runs' summary.json ("loads", "metrics"; docs/outputs.md). Needs only matplotlib.
+
+Gain: metrics.gain_pct (final window against the run's greedy baseline) when the run has it, else
+(a `wflab bench --scenario` folder, where greedy is a run of its own) the energy of the run against
+the greedy run's. The DEL reference likewise: metrics.greedy_del_moment_Nm, else the greedy run's
+loads.farm.del_moment_Nm.
+"""
+
+import math
+
+
+def _farm(run):
+    return ((run.summary or {}).get("loads") or {}).get("farm")
+
+
+def _energy(run):
+    if run.ts is None or "P_total_W" not in run.ts:
+        return float("nan")
+    return float(sum(run.ts["P_total_W"]))
+
+
+def points(runs):
+    """[(label, controller, gain [%], farm DEL of M relative to greedy's [%], yaw travel [deg])] of
+    every run with loads, greedy's own run left out."""
+    greedy = runs.get("greedy")
+    greedy_farm = _farm(greedy) if greedy is not None else None
+    out = []
+    for label, run in runs.items():
+        farm = _farm(run)
+        if farm is None or run.controller == "greedy" or label == "spinup":
+            continue
+        m = (run.summary or {}).get("metrics") or {}
+        gain = m.get("gain_pct")
+        if gain is None and greedy is not None:
+            eg = _energy(greedy)
+            gain = 100.0 * (_energy(run) / eg - 1.0) if eg and math.isfinite(eg) else None
+        ref = m.get("greedy_del_moment_Nm")
+        if ref is None and greedy_farm is not None:
+            ref = greedy_farm.get("del_moment_Nm")
+        dm = farm.get("del_moment_Nm")
+        del_change = 100.0 * (dm / ref - 1.0) if dm is not None and ref else None
+        if gain is None or del_change is None:
+            continue
+        out.append((label, run.controller, float(gain), float(del_change), float(farm.get("yaw_travel_deg") or 0.0)))
+    return out
+
+
+def fig_gain_vs_loads(runs, path, plt, colors, save, note):
+    """Two panels: gain against the farm DEL change and against the farm's yaw travel, one marker
+    per run (the controller's colour), labelled with its folder name."""
+    pts = points(runs)
+    if not pts:
+        note("no run with loads and a gain over greedy; no loads figure")
+        return
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
+    for label, controller, gain, del_change, travel in pts:
+        c = colors.get(controller, "k")
+        for ax, x in zip(axes, (del_change, travel)):
+            ax.scatter([x], [gain], color=c, s=30, zorder=3)
+            ax.annotate(label, (x, gain), xytext=(4, 3), textcoords="offset points", fontsize=7)
+    for ax in axes:
+        ax.axhline(0.0, color="0.5", lw=0.8)
+        ax.set_ylabel("power gain over greedy [%]")
+    axes[0].axvline(0.0, color="0.5", lw=0.8)
+    axes[0].set_xlabel("farm DEL of the tower-base moment proxy against greedy's [%]")
+    axes[1].set_xlabel("farm yaw travel Σ|Δγ| [deg]")
+    fig.suptitle("Power gain against loads (rainflow DEL, m = 4) and yaw activity")
+    fig.tight_layout()
+    save(fig, path)
