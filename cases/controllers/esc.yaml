@@ -13,3 +13,5 @@ esc:
   power_unit: MW                # W | MW
   gradient_scaling: two_over_amplitude   # two_over_amplitude | none
   filter_discretization: tustin # tustin | backward_euler
+  yaw_rate_limit_deg_s: 0.0     # extension (issue 25): ESC's own yaw drive, at most this rate [deg/s]; 0 = none
+  yaw_dead_band_deg: 0.0        # extension: the drive starts only when the yaw command is farther than this [deg]; 0 = none

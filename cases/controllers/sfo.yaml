@@ -14,3 +14,7 @@ sfo:
   output_jacobian: exact        # exact | simplified (the author's surrogate power)
   sensitivity: exact            # K of S: exact | wfsim_linear (WFSim's Linearversion terms, docs/optimum.md)
   adjoint_refactor_every: 10    # extension: with adjoint, factorize K every R calls, refine in between (1 with forward)
+  thrust_weight: 0.0            # extension (issue 25): w_F of the thrust penalty w_F sum_i (F_i/F_ref)^2 in J; 0 = the paper's J
+  thrust_ref_n: 1.0e6           # F_ref [N] of the thrust penalty
+  yaw_rate_limit_deg_s: 0.0     # extension: SFO's own yaw drive, at most this rate [deg/s]; 0 = none
+  yaw_dead_band_deg: 0.0        # extension: the drive starts only when SFO's yaw iterate is farther than this [deg]; 0 = none

@@ -7,6 +7,8 @@
 #include <numbers>
 #include <vector>
 
+#include "wflab/model/sensitivity.hpp"
+#include "wflab/model/steady_state.hpp"
 #include "wflab/model/wind_farm_model.hpp"
 #include "../support/small_cases.hpp"
 
@@ -86,3 +88,42 @@ TEST(Thrust, UniformFlowIsTheHandFormula) {
   EXPECT_NEAR(yawed.thrust[0] / out.thrust[0], std::pow(std::cos(0.5), 2), 1e-14);
 }
 
+// The thrust's steady sensitivity S_F = C_F K⁻¹ B + D_F (SFO's thrust penalty, issue 25) at a
+// converged steady state is the derivative of the steady input→thrust map: S_Fᵀ w against
+// central differences of Σ_i w_i F_i over steady states solved by Newton (model::SteadySolver),
+// and the forward and adjoint modes agree.
+TEST(Thrust, SteadySensitivityEqualsFiniteDifferencesOfSteadyStates) {
+  const auto p = test_support::three_turbine_jacobian_case();
+  solver::SolverOptions klu;
+  klu.linear_solver = solver::LinearSolverKind::klu;
+  model::WindFarmModel m(p, klu);
+  model::SteadySolver steady(m);
+  const double deg = std::numbers::pi / 180;
+  const model::TurbineCommands q{{1.9, 1.5, 1.2}, {8 * deg, -5 * deg, 3 * deg}};
+  auto base = m.initial_state();
+  ASSERT_TRUE(steady.solve(m, base, q).converged);
+  const Eigen::Vector3d w(1.0, -0.4, 0.7);
+  const auto weighted = [&](const model::TurbineCommands& c) {
+    auto s = base;
+    EXPECT_TRUE(steady.solve(m, s, c).converged);
+    const auto f = m.outputs(s, c).thrust;
+    return w[0] * f[0] + w[1] * f[1] + w[2] * f[2];
+  };
+  model::SteadySensitivity sens(m);
+  sens.linearize(base, q);
+  (void)sens.forward();
+  sens.linearize_thrust(base, q);
+  const Eigen::VectorXd fwd = sens.thrust_forward().transpose() * w;
+  const Eigen::VectorXd adj = sens.thrust_adjoint(w);
+  EXPECT_LT((fwd - adj).norm(), 1e-10 * adj.norm());
+  for (int j = 0; j < 6; ++j) {
+    const double h = j < 3 ? 0.005 : 0.1 * deg;
+    auto up = q, down = q;
+    (j < 3 ? up.ct_prime : up.yaw)[static_cast<std::size_t>(j % 3)] += h;
+    (j < 3 ? down.ct_prime : down.yaw)[static_cast<std::size_t>(j % 3)] -= h;
+    const double fd = (weighted(up) - weighted(down)) / (2 * h);
+    const double scale = std::max(std::abs(adj[j]), 0.1 * (j < 3 ? adj.head(3) : adj.tail(3)).cwiseAbs().maxCoeff());
+    EXPECT_LT(std::abs(fd - adj[j]), 1e-4 * scale) << (j < 3 ? "C'_T" : "yaw") << " of T" << j % 3 + 1 << ": FD " << fd
+                                                    << ", S_F^T w " << adj[j];
+  }
+}

@@ -63,6 +63,7 @@ void check_config(const EscConfig& c, Settings& s) {
   positive("lpf_rad_s", c.lpf_rad_s, "a low-pass cut-off > 0 [rad/s]");
   non_negative("gain_yaw", c.gain_yaw);
   non_negative("gain_ct", c.gain_ct);
+  check_yaw_actuator(c.yaw_actuator, s);
 
   const std::pair<std::string, const std::vector<double>*> lists[] = {{"freq_yaw_rad_s", &c.freq_yaw_rad_s},
                                                                        {"freq_ct_rad_s", &c.freq_ct_rad_s}};
@@ -150,6 +151,8 @@ Esc::Esc(Settings& s) : key_prefix_(s.key_path("")) {
       s.get_choice("gradient_scaling", "two_over_amplitude", kGradientScalingNames), kGradientScalingNames);
   c.filter_discretization = enum_from<FilterDiscretization>(
       s.get_choice("filter_discretization", "tustin", filter_discretization_names()), filter_discretization_names());
+  c.yaw_actuator.rate_limit_deg_s = s.get_double("yaw_rate_limit_deg_s", c.yaw_actuator.rate_limit_deg_s);
+  c.yaw_actuator.dead_band_deg = s.get_double("yaw_dead_band_deg", c.yaw_actuator.dead_band_deg);
   check_config(c, s);
   coeff_ = to_coefficients(c);
 }
@@ -249,6 +252,8 @@ void Esc::reset(const ControlSetup& setup) {
   dither_ct_.assign(n_, 0.0);
   dither_yaw_.assign(n_, 0.0);
   commands_ = {est_ct_, est_yaw_};
+  yaw_drive_.reset(config_.yaw_actuator, dt_s_, n_);
+  previous_yaw_ = commands_.yaw;
   started_ = false;
   last_k_ = 0;
 }
@@ -276,6 +281,12 @@ const model::TurbineCommands& Esc::step(const Measurements& m) {
     est_yaw_[i] = std::clamp(est_yaw_[i] + coeff_.gain_yaw * grad_yaw_[i], yaw_lo_, yaw_hi_);
     dither_yaw_[i] = std::sin(omega_yaw_[i] * t);
     commands_.yaw[i] = std::clamp(est_yaw_[i] + coeff_.amp_yaw * dither_yaw_[i], bounds_.yaw_min, bounds_.yaw_max);
+  }
+  if (config_.yaw_actuator.active()) {
+    yaw_wanted_ = commands_.yaw;
+    const std::vector<double>& from = m.applied != nullptr ? m.applied->yaw : previous_yaw_;
+    yaw_drive_.apply(yaw_wanted_, from, commands_.yaw);
+    previous_yaw_ = commands_.yaw;
   }
   return commands_;
 }
@@ -321,7 +332,9 @@ nlohmann::json Esc::config_json() const {
                       {"gain_ct", c.gain_ct},
                       {"power_unit", to_string(c.power_unit)},
                       {"gradient_scaling", to_string(c.gradient_scaling)},
-                      {"filter_discretization", to_string(c.filter_discretization)}};
+                      {"filter_discretization", to_string(c.filter_discretization)},
+                      {"yaw_rate_limit_deg_s", c.yaw_actuator.rate_limit_deg_s},
+                      {"yaw_dead_band_deg", c.yaw_actuator.dead_band_deg}};
   // The frequencies actually used (known once reset() has seen the number of turbines).
   j["resolved_freq_yaw_rad_s"] = omega_yaw_;
   j["resolved_freq_ct_rad_s"] = omega_ct_;

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "wflab/control/controller.hpp"
+#include "wflab/control/yaw_actuator.hpp"
 #include "wflab/control/filters.hpp"
 #include "wflab/control/settings.hpp"
 
@@ -43,6 +44,12 @@ struct EscConfig {
   PowerUnit power_unit = PowerUnit::mw;
   GradientScaling gradient_scaling = GradientScaling::two_over_amplitude;
   FilterDiscretization filter_discretization = FilterDiscretization::tustin;
+  /// Extension (issue 25): the controller's own yaw drive between its yaw command γ̂ + A sin(ωt)
+  /// and the returned command (control/yaw_actuator.hpp; keys yaw_rate_limit_deg_s,
+  /// yaw_dead_band_deg; 0 = none, the default: then the loop is the paper's bit for bit). The
+  /// demodulation still assumes the dither it asked for, so a drive that cuts it also cuts the
+  /// gradient estimate: that is the trade-off to measure.
+  YawActuatorConfig yaw_actuator;
 };
 
 /// The same settings in wflab's internal units (radians, power unit per W), i.e. the numbers the
@@ -149,6 +156,9 @@ class Esc final : public Controller {
   std::vector<double> est_ct_, est_yaw_, grad_ct_, grad_yaw_;
   std::vector<double> dither_ct_, dither_yaw_;  // sin(ω t_{k-1}): the dither of the last command
   model::TurbineCommands commands_;
+  YawActuator yaw_drive_;
+  std::vector<double> yaw_wanted_;    // the loop's yaw command before the drive
+  std::vector<double> previous_yaw_;  // the last returned yaw (the drive's position without m.applied)
   bool started_ = false;
   long last_k_ = 0;
 };

@@ -57,6 +57,14 @@ void check(const SfoConfig& c, Settings& s) {
   else if (c.adjoint_refactor_every > 1 && c.sensitivity_solve != SensitivitySolve::adjoint)
     s.add_issue("adjoint_refactor_every", value_text(s, "adjoint_refactor_every", c.adjoint_refactor_every),
                 "1 unless sensitivity_solve = adjoint (the forward mode factorizes every K)");
+  if (!(c.thrust_weight >= 0) || !std::isfinite(c.thrust_weight))
+    s.add_issue("thrust_weight", value_text(s, "thrust_weight", c.thrust_weight), "a weight >= 0 (0 = no thrust penalty)");
+  else if (c.thrust_weight > 0 && c.relinearize_every != 1)
+    s.add_issue("thrust_weight", value_text(s, "thrust_weight", c.thrust_weight),
+                "0 unless relinearize_every = 1 (the penalty's gradient is evaluated at every update)");
+  if (!(c.thrust_ref_n > 0) || !std::isfinite(c.thrust_ref_n))
+    s.add_issue("thrust_ref_n", value_text(s, "thrust_ref_n", c.thrust_ref_n), "a positive force [N]");
+  check_yaw_actuator(c.yaw_actuator, s);
 }
 
 SfoConfig read(Settings& s) {
@@ -81,6 +89,10 @@ SfoConfig read(Settings& s) {
   // The default R belongs to the adjoint mode; the forward mode factorizes every K.
   if (c.sensitivity_solve == SensitivitySolve::forward && !s.has("adjoint_refactor_every")) c.adjoint_refactor_every = 1;
   c.adjoint_refactor_every = s.get_int("adjoint_refactor_every", c.adjoint_refactor_every);
+  c.thrust_weight = s.get_double("thrust_weight", c.thrust_weight);
+  c.thrust_ref_n = s.get_double("thrust_ref_n", c.thrust_ref_n);
+  c.yaw_actuator.rate_limit_deg_s = s.get_double("yaw_rate_limit_deg_s", c.yaw_actuator.rate_limit_deg_s);
+  c.yaw_actuator.dead_band_deg = s.get_double("yaw_dead_band_deg", c.yaw_actuator.dead_band_deg);
   check(c, s);
   return c;
 }
@@ -114,6 +126,9 @@ SfoCoefficients SfoCoefficients::from_config(const SfoConfig& c) {
   k.output_jacobian = c.output_jacobian;
   k.sensitivity = c.sensitivity;
   k.adjoint_refactor_every = c.adjoint_refactor_every;
+  k.thrust_weight = c.thrust_weight;
+  k.thrust_ref_n = c.thrust_ref_n;
+  k.yaw_actuator = c.yaw_actuator;
   return k;
 }
 
@@ -130,6 +145,9 @@ SfoConfig SfoCoefficients::to_config() const {
   c.output_jacobian = output_jacobian;
   c.sensitivity = sensitivity;
   c.adjoint_refactor_every = adjoint_refactor_every;
+  c.thrust_weight = thrust_weight;
+  c.thrust_ref_n = thrust_ref_n;
+  c.yaw_actuator = yaw_actuator;
   return c;
 }
 
@@ -171,6 +189,10 @@ void Sfo::reset(const ControlSetup& setup) {
   calls_ = 0;
   updates_ = 0;
   s_sum_ = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(2 * n));
+  thrust_grad_ = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(2 * n));
+  last_thrust_penalty_ = 0.0;
+  yaw_drive_.reset(coef_.yaw_actuator, setup.dt_s, n);
+  yaw_target_ = commands_.yaw;
   s_per_deg_.resize(0, 0);
   last_cost_ = 0.0;
   last_power_ = 0.0;
@@ -185,7 +207,7 @@ double Sfo::cost(const model::TurbineCommands& q, double p_total) const {
   double j = e * e;
   for (double c : q.ct_prime) j += coef_.mu * c * c;
   for (double g : q.yaw) j += coef_.mu_yaw * g * g;
-  return j;
+  return j + last_thrust_penalty_;
 }
 
 model::TurbineCommands Sfo::update(const Measurements& m) {
@@ -195,6 +217,18 @@ model::TurbineCommands Sfo::update(const Measurements& m) {
   WFLAB_DEMAND(m.power_w.size() == n && m.applied->ct_prime.size() == n && m.applied->yaw.size() == n);
   const model::TurbineCommands& applied = *m.applied;  // q_{k−1}
   last_power_ = m.total_power_w();                     // P_{k−1}
+  const bool thrust_penalty = coef_.thrust_weight > 0.0;
+  Eigen::VectorXd thrust_weights;  // ∂(w_F Σ (F/F_ref)²)/∂F = 2 w_F F / F_ref²
+  if (thrust_penalty) {
+    const auto f = model_->outputs(*m.flow_estimate, applied).thrust;
+    thrust_weights.resize(static_cast<Eigen::Index>(n));
+    last_thrust_penalty_ = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double r = f[i] / coef_.thrust_ref_n;
+      last_thrust_penalty_ += coef_.thrust_weight * r * r;
+      thrust_weights[static_cast<Eigen::Index>(i)] = 2.0 * coef_.thrust_weight * r / coef_.thrust_ref_n;
+    }
+  }
   last_cost_ = cost(applied, last_power_);
   last_relinearized_ = false;
   last_factorized_ = false;
@@ -214,6 +248,12 @@ model::TurbineCommands Sfo::update(const Measurements& m) {
       } else {
         s_sum_ = sensitivity_->adjoint(Eigen::VectorXd::Ones(static_cast<Eigen::Index>(n)));
       }
+      if (thrust_penalty) {  // relinearize_every = 1 (checked): the penalty's gradient of this update
+        sensitivity_->linearize_thrust(*m.flow_estimate, applied);
+        thrust_grad_ = coef_.sensitivity_solve == SensitivitySolve::forward
+                           ? Eigen::VectorXd(sensitivity_->thrust_forward().transpose() * thrust_weights)
+                           : sensitivity_->thrust_adjoint(thrust_weights);
+      }
     } catch (const solver::LinearSolverFailure& e) {
       throw NumericalError(m.k + 1, m.t_s, "SFO sensitivity (KLU factorization of K = dF_ss/dX)", e.what());
     }
@@ -226,14 +266,21 @@ model::TurbineCommands Sfo::update(const Measurements& m) {
   // Eq. (1.3): one projected gradient step from q_{k−1}, ∇_y J = c 1 with the measured power.
   const double c = 2.0 * (last_power_ - coef_.p_ref_w) / (coef_.p_ref_w * coef_.p_ref_w);
   const Bounds& b = setup_.bounds;
+  const bool drive = coef_.yaw_actuator.active();
   for (std::size_t i = 0; i < n; ++i) {
     const auto ii = static_cast<Eigen::Index>(i);
+    const auto iy = static_cast<Eigen::Index>(n) + ii;
     const double nu = applied.ct_prime[i];
-    const double gamma = applied.yaw[i];
-    const double g_nu = 2.0 * coef_.mu * nu + c * s_sum_[ii];
-    const double g_gamma = 2.0 * coef_.mu_yaw * gamma + c * s_sum_[static_cast<Eigen::Index>(n) + ii];
+    const double gamma = drive ? yaw_target_[i] : applied.yaw[i];  // the step starts from γ̃ with a yaw drive
+    double g_nu = 2.0 * coef_.mu * nu + c * s_sum_[ii];
+    double g_gamma = 2.0 * coef_.mu_yaw * gamma + c * s_sum_[iy];
+    if (thrust_penalty) g_nu += thrust_grad_[ii], g_gamma += thrust_grad_[iy];
     commands_.ct_prime[i] = std::clamp(nu - coef_.step_ct * g_nu, b.ct_min, b.ct_max);
     commands_.yaw[i] = std::clamp(gamma - coef_.step_yaw * g_gamma, b.yaw_min, b.yaw_max);
+  }
+  if (drive) {
+    yaw_target_ = commands_.yaw;
+    yaw_drive_.apply(yaw_target_, applied.yaw, commands_.yaw);
   }
   return commands_;
 }
@@ -267,7 +314,11 @@ nlohmann::json Sfo::config_json() const {
           {"sensitivity_solve", std::string(to_string(config_.sensitivity_solve))},
           {"output_jacobian", std::string(to_string(config_.output_jacobian))},
           {"sensitivity", std::string(to_string(config_.sensitivity))},
-          {"adjoint_refactor_every", config_.adjoint_refactor_every}};
+          {"adjoint_refactor_every", config_.adjoint_refactor_every},
+          {"thrust_weight", config_.thrust_weight},
+          {"thrust_ref_n", config_.thrust_ref_n},
+          {"yaw_rate_limit_deg_s", config_.yaw_actuator.rate_limit_deg_s},
+          {"yaw_dead_band_deg", config_.yaw_actuator.dead_band_deg}};
 }
 
 }  // namespace wflab::control

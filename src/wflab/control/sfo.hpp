@@ -26,6 +26,16 @@
 /// updates 0, M, 2M, … (M = relinearize_every, the multi-timescale variant of §1.4) and
 /// between refreshes reuses the whole frozen S (as Sᵀ1), with the current ν, γ and P_{k−1}.
 ///
+/// Loads and actuator activity (issue 25, extensions; both off by default, and then the update is
+/// the one above bit for bit):
+/// * a thrust penalty in the steady cost, J + w_F Σ_i (F_i / F_ref)², F_i the rotor thrust
+///   (TurbineOutputs::thrust) of the controller's model at (X̂_k, q_{k−1}); its gradient is
+///   S_Fᵀ (2 w_F F / F_ref²), S_F = C_F K⁻¹ B + D_F the thrust's sensitivity at the same point
+///   (model::SteadySensitivity::thrust_adjoint, one more transposed solve, or thrust_forward);
+/// * a yaw drive inside the controller (control/yaw_actuator.hpp: rate limit, dead band): the
+///   gradient step then moves SFO's own yaw iterate γ̃ (from γ̃_{k−1}, not from the applied yaw),
+///   and the command follows γ̃ through the drive's constraints from the applied yaw.
+///
 /// Needs the flow estimate (needs_flow_estimate() = true); never touches the plant: its model is
 /// its own WindFarmModel built from ControlSetup::model_params.
 #include <Eigen/Core>
@@ -33,6 +43,7 @@
 
 #include "wflab/control/controller.hpp"
 #include "wflab/control/settings.hpp"
+#include "wflab/control/yaw_actuator.hpp"
 #include "wflab/model/sensitivity.hpp"
 
 namespace wflab::model {
@@ -77,6 +88,12 @@ struct SfoConfig {
   /// update takes 0.2x the forward mode's time and the powers over 3000 s stay within 3e-12 of
   /// it (docs/performance.md). Must be 1 with forward (read() makes it 1 there unless it is set).
   long adjoint_refactor_every = 10;
+  /// w_F, weight of the thrust penalty Σ_i (F_i / F_ref)² in J (>= 0; 0 = the paper's J).
+  /// With w_F > 0, relinearize_every must be 1 (the penalty's gradient is evaluated every update).
+  double thrust_weight = 0.0;
+  double thrust_ref_n = 1e6;  ///< F_ref [N] (> 0)
+  /// The controller's own yaw drive (keys yaw_rate_limit_deg_s, yaw_dead_band_deg; 0 = none).
+  YawActuatorConfig yaw_actuator;
 };
 
 /// The same settings with every yaw quantity in radians: what the update law uses.
@@ -92,6 +109,9 @@ struct SfoCoefficients {
   model::OutputJacobian output_jacobian = model::OutputJacobian::exact;
   SensitivityModel sensitivity = SensitivityModel::exact;
   long adjoint_refactor_every = 10;
+  double thrust_weight = 0.0;
+  double thrust_ref_n = 1e6;
+  YawActuatorConfig yaw_actuator;
 
   /// μ_γ,rad = μ_γ (180/π)², α_γ,rad = α_γ (π/180)² (controllers.md §0.2); the rest copied.
   [[nodiscard]] static SfoCoefficients from_config(const SfoConfig& config);
@@ -128,8 +148,8 @@ class Sfo final : public Controller {
   /// @pre m.flow_estimate (a state of this model's grid), m.applied and m.power_w (N entries).
   /// @throws NumericalError if K is singular at the linearisation point.
   model::TurbineCommands update(const Measurements& m) override;
-  /// "J" (cost at the last step's inputs and measured power), "P_total_w" (P_{k−1}),
-  /// "max_abs_yaw_deg" (of the returned command).
+  /// "J" (cost at the last step's inputs and measured power, with the thrust penalty if it is
+  /// on), "P_total_w" (P_{k−1}), "max_abs_yaw_deg" (of the returned command).
   [[nodiscard]] std::vector<std::string> signal_names() const override;
   void signals(std::span<double> out) const override;
   /// {"updated", "relinearized", "factorized", "linear_solves"} of the last call.
@@ -156,6 +176,10 @@ class Sfo final : public Controller {
   long calls_ = 0;
   long updates_ = 0;
   Eigen::VectorXd s_sum_;       // Sᵀ1 (yaw per rad), frozen between relinearisations
+  Eigen::VectorXd thrust_grad_;  // S_Fᵀ (2 w_F F / F_ref²) (yaw per rad), thrust penalty on
+  double last_thrust_penalty_ = 0.0;
+  YawActuator yaw_drive_;
+  std::vector<double> yaw_target_;  // γ̃, SFO's own yaw iterate (yaw drive on)
   Eigen::MatrixXd s_per_deg_;   // S for logging (forward mode)
   double last_cost_ = 0.0;
   double last_power_ = 0.0;

@@ -124,7 +124,9 @@ Linearization::Linearization(const Grid& grid, const ModelParams& params, std::v
       u_source_(static_cast<std::size_t>(grid.field_size()), -1),
       v_source_(static_cast<std::size_t>(grid.field_size()), -1),
       power_input_(Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(rotors_.size()),
-                                         2 * static_cast<Eigen::Index>(rotors_.size()))) {
+                                         2 * static_cast<Eigen::Index>(rotors_.size()))),
+      thrust_input_(Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(rotors_.size()),
+                                          2 * static_cast<Eigen::Index>(rotors_.size()))) {
   const int nx = grid_.nx();
   const int ny = grid_.ny();
   const int n = grid_.n();
@@ -209,6 +211,11 @@ Linearization::Linearization(const Grid& grid, const ModelParams& params, std::v
     PatternSink sink;
     emit_power(sink, s, q);
     power_ = sink.finish(nt, n);
+  }
+  {
+    PatternSink sink;
+    emit_thrust(sink, s, q);
+    thrust_ = sink.finish(nt, n);
   }
 
   std::vector<Triplet> diag;
@@ -482,6 +489,59 @@ void Linearization::emit_power(Sink& sink, const FlowState& at, const TurbineCom
       dv(t, c.column, j, 0.5 * k * speed * vb);
       dv(t, c.column, j + 1, 0.5 * k * speed * vb);
     }
+  }
+}
+
+// ∂F_t/∂X: F_t = k Σ_J (ū_J² + v̄_J²), k = c_f ½ρA C'_T cos²γ_t / n_t, v̄_J = ½(v[i_t][J] + v[i_t][J+1]).
+template <class Sink>
+void Linearization::emit_thrust(Sink& sink, const FlowState& at, const TurbineCommands& commands) const {
+  auto U = [&](int i, int j) { return at.u[static_cast<std::size_t>(grid_.field(i, j))]; };
+  auto V = [&](int i, int j) { return at.v[static_cast<std::size_t>(grid_.field(i, j))]; };
+  auto du = [&](int row, int i, int j, double c) {
+    if (const int col = u_source_[static_cast<std::size_t>(grid_.field(i, j))]; col >= 0) sink(row, col, c);
+  };
+  auto dv = [&](int row, int i, int j, double c) {
+    if (const int col = v_source_[static_cast<std::size_t>(grid_.field(i, j))]; col >= 0) sink(row, col, c);
+  };
+  for (int t = 0; t < num_turbines(); ++t) {
+    const auto tt = static_cast<std::size_t>(t);
+    const RotorCells& c = rotors_[tt];
+    const ActuatorParams& a = disc_.actuator(tt);
+    const double cos_yaw = std::cos(commands.yaw[tt]);
+    const double k = a.force_scale * 0.5 * a.rho * a.area() * commands.ct_prime[tt] * cos_yaw * cos_yaw / c.count();
+    for (int j = c.j_lo; j <= c.j_hi; ++j) {
+      const double ub = U(c.column, j);
+      const double vb = 0.5 * (V(c.column, j) + V(c.column, j + 1));
+      du(t, c.column, j, 2.0 * k * ub);
+      dv(t, c.column, j, k * vb);
+      dv(t, c.column, j + 1, k * vb);
+    }
+  }
+}
+
+void Linearization::assemble_thrust_jacobians(const FlowState& at, const TurbineCommands& commands) {
+  check_point(at, commands);
+  {
+    ValueSink sink(thrust_);
+    emit_thrust(sink, at, commands);
+  }
+  const int nt = num_turbines();
+  for (int t = 0; t < nt; ++t) {
+    const auto tt = static_cast<std::size_t>(t);
+    const RotorCells& c = rotors_[tt];
+    double sum_u2 = 0.0;  // Σ_J U_J²
+    for (int j = c.j_lo; j <= c.j_hi; ++j) {
+      const double ub = at.u[static_cast<std::size_t>(grid_.field(c.column, j))];
+      const double vb = 0.5 * (at.v[static_cast<std::size_t>(grid_.field(c.column, j))] +
+                               at.v[static_cast<std::size_t>(grid_.field(c.column, j + 1))]);
+      sum_u2 += ub * ub + vb * vb;
+    }
+    const ActuatorParams& a = disc_.actuator(tt);
+    const double k = a.force_scale * 0.5 * a.rho * a.area() * sum_u2 / c.count();
+    const double cg = std::cos(commands.yaw[tt]);
+    const double sg = std::sin(commands.yaw[tt]);
+    thrust_input_(t, t) = k * cg * cg;                                      // F / C'_T
+    thrust_input_(t, nt + t) = -2.0 * k * commands.ct_prime[tt] * cg * sg;  // −2 tan γ F
   }
 }
 

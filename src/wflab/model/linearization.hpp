@@ -147,6 +147,13 @@ class Linearization {
   [[nodiscard]] const solver::SparseMatrix& power_state_jacobian() const noexcept { return power_.matrix; }
   [[nodiscard]] const Eigen::MatrixXd& power_input_jacobian() const noexcept { return power_input_; }
 
+  /// C_F = ∂F/∂X (N × n) and D_F = ∂F/∂q (N × 2N, yaw per radian) of the rotor thrust force
+  /// F_t = c_f ½ρA C'_T (1/n_t) Σ_J (cos γ_t U_J)² (TurbineOutputs::thrust, spec §4.2):
+  /// D_F(t, t) = F_t / C'_T,t, D_F(t, N + t) = −2 tan(γ_t) F_t (both computed without dividing).
+  void assemble_thrust_jacobians(const FlowState& at, const TurbineCommands& commands);
+  [[nodiscard]] const solver::SparseMatrix& thrust_state_jacobian() const noexcept { return thrust_.matrix; }
+  [[nodiscard]] const Eigen::MatrixXd& thrust_input_jacobian() const noexcept { return thrust_input_; }
+
   /// Everything the SFO sensitivity S = C K⁻¹ B + D needs (controllers.md eq. 1.2), at one
   /// point: K, B, C and D.
   void assemble_steady_linearization(const FlowState& at, const TurbineCommands& commands);
@@ -169,6 +176,8 @@ class Linearization {
   void emit_input(Sink& sink, const FlowState& at, const TurbineCommands& commands) const;
   template <class Sink>
   void emit_power(Sink& sink, const FlowState& at, const TurbineCommands& commands) const;
+  template <class Sink>
+  void emit_thrust(Sink& sink, const FlowState& at, const TurbineCommands& commands) const;
 
   void check_point(const FlowState& at, const TurbineCommands& commands) const;
   /// The mixing length for the inflow direction of `at`; @throws ConfigError if it reaches a cell
@@ -195,8 +204,10 @@ class Linearization {
   TapedMatrix db_;
   TapedMatrix input_;
   TapedMatrix power_;
+  TapedMatrix thrust_;
   solver::SparseMatrix time_matrix_;
   Eigen::MatrixXd power_input_;
+  Eigen::MatrixXd thrust_input_;
   // Combinations, with slot maps from their terms: 𝒜 = A + ∂b/∂X − J_E and K = (E − A) − ∂b/∂X + J_E.
   struct Combination {
     solver::SparseMatrix matrix;

@@ -97,6 +97,8 @@ void SteadySensitivity::linearize(const FlowState& at, const TurbineCommands& co
   if (output_ == OutputJacobian::simplified) assemble_simplified_outputs(at, commands);
   linearized_ = false;
   current_factorized_ = false;
+  thrust_linearized_ = false;
+  forward_done_ = false;
   solves_ = 0;
   ++factor_age_;
   if (!analyzed_ || factor_age_ >= refinement_.refactor_every) factorize_current();
@@ -147,7 +149,33 @@ const Eigen::MatrixXd& SteadySensitivity::forward() {
   solves_ += static_cast<int>(z_.cols());
   s_.noalias() = output_state_jacobian() * z_;
   s_ += output_input_jacobian();
+  forward_done_ = true;
   return s_;
+}
+
+void SteadySensitivity::linearize_thrust(const FlowState& at, const TurbineCommands& commands) {
+  WFLAB_DEMAND(linearized_);
+  lin_.assemble_thrust_jacobians(at, commands);
+  thrust_linearized_ = true;
+}
+
+const Eigen::MatrixXd& SteadySensitivity::thrust_forward() {
+  WFLAB_DEMAND(thrust_linearized_ && forward_done_);
+  s_thrust_.noalias() = lin_.thrust_state_jacobian() * z_;
+  s_thrust_ += lin_.thrust_input_jacobian();
+  return s_thrust_;
+}
+
+const Eigen::VectorXd& SteadySensitivity::thrust_adjoint(const Eigen::VectorXd& w) {
+  WFLAB_DEMAND(thrust_linearized_);
+  WFLAB_DEMAND(w.size() == lin_.num_turbines());
+  if (!current_factorized_) factorize_current();
+  rhs_.noalias() = lin_.thrust_state_jacobian().transpose() * w;
+  klu_->solve_transposed(rhs_, lambda_thrust_);
+  solves_ += 1;
+  stw_thrust_.noalias() = lin_.input_matrix().transpose() * lambda_thrust_;
+  stw_thrust_.noalias() += lin_.thrust_input_jacobian().transpose() * w;
+  return stw_thrust_;
 }
 
 const Eigen::VectorXd& SteadySensitivity::adjoint(const Eigen::VectorXd& w) {

@@ -97,6 +97,16 @@ class SteadySensitivity {
   /// @pre linearize() was called, w.size() == N. @throws solver::LinearSolverFailure.
   const Eigen::VectorXd& adjoint(const Eigen::VectorXd& w);
 
+  /// The thrust's sensitivity S_F = C_F K⁻¹ B + D_F (N × 2N, yaw per radian; C_F, D_F of
+  /// Linearization::assemble_thrust_jacobians) at the last linearize() point, whose K it uses:
+  /// call linearize_thrust() with the same point first.
+  void linearize_thrust(const FlowState& at, const TurbineCommands& commands);
+  /// S_F after forward() (reuses its K⁻¹ B). @pre forward() and linearize_thrust() at this point.
+  const Eigen::MatrixXd& thrust_forward();
+  /// S_Fᵀ w (2N, yaw per radian): one transposed solve with this point's K (factorized if it was
+  /// not). @pre linearize_thrust() at this point, w.size() == N. @throws solver::LinearSolverFailure.
+  const Eigen::VectorXd& thrust_adjoint(const Eigen::VectorXd& w);
+
   /// Right-hand sides solved with K or Kᵀ (or a refinement's K_f⁻ᵀ) since the last linearize()
   /// (forward: 2N, adjoint: 1, or the number of refinement steps).
   [[nodiscard]] int linear_solves() const noexcept { return solves_; }
@@ -139,6 +149,11 @@ class SteadySensitivity {
   Eigen::VectorXd residual_;           // refinement scratch (n)
   Eigen::VectorXd correction_;         // refinement scratch (n)
   Eigen::VectorXd stw_;                // Sᵀ w (2N)
+  bool thrust_linearized_ = false;     // linearize_thrust() since the last linearize()
+  bool forward_done_ = false;          // z_ holds K⁻¹ B of the current K
+  Eigen::MatrixXd s_thrust_;           // S_F (N × 2N)
+  Eigen::VectorXd lambda_thrust_;      // K⁻ᵀ C_Fᵀ w (n)
+  Eigen::VectorXd stw_thrust_;         // S_Fᵀ w (2N)
 };
 
 }  // namespace wflab::model

@@ -381,6 +381,38 @@ std::vector<model::TurbineCommands> trajectory(Esc& esc, std::size_t n, long ste
   return out;
 }
 
+// The controller's own yaw drive (issue 25): a rate limit below the dither's A ω caps every yaw
+// step; off, the trajectory is the paper's command for command; a dead band wider than the dither
+// holds the yaw at its start.
+TEST(Esc, YawDriveLimitsTheRateAndTheDeadBandHoldsTheDither) {
+  const std::size_t n = 3;
+  Esc free_esc{EscConfig{}};
+  const auto free_t = trajectory(free_esc, n, 2000);
+  EscConfig off;
+  off.yaw_actuator = {0.0, 0.0};
+  Esc off_esc{off};
+  const auto off_t = trajectory(off_esc, n, 2000);
+  for (std::size_t k = 0; k < free_t.size(); ++k) EXPECT_EQ(free_t[k].yaw, off_t[k].yaw) << k;
+  EscConfig lim;
+  lim.yaw_actuator.rate_limit_deg_s = 0.02;
+  Esc lim_esc{lim};
+  const auto lim_t = trajectory(lim_esc, n, 2000);
+  double max_free = 0, max_lim = 0;
+  for (std::size_t k = 1; k < free_t.size(); ++k)
+    for (std::size_t i = 0; i < n; ++i) {
+      max_free = std::max(max_free, std::abs(free_t[k].yaw[i] - free_t[k - 1].yaw[i]));
+      max_lim = std::max(max_lim, std::abs(lim_t[k].yaw[i] - lim_t[k - 1].yaw[i]));
+    }
+  EXPECT_GT(max_free, 0.025 * kDeg);  // the fastest dither: A ω = 2 deg x 0.008 rad/s on three turbines
+  EXPECT_LE(max_lim, 0.02 * kDeg * (1 + 1e-12));
+  EscConfig band;
+  band.yaw_actuator.dead_band_deg = 5.0;
+  Esc band_esc{band};
+  const auto band_t = trajectory(band_esc, n, 500);
+  for (const auto& q : band_t)
+    for (double y : q.yaw) EXPECT_EQ(y, 0.0);
+}
+
 // controllers.md §0.2: configured in degrees = configured with the converted radian coefficients.
 TEST(Esc, DegreeConfigEqualsRadianCoefficientsToRoundOff) {
   EscConfig c;
@@ -539,7 +571,7 @@ TEST(Esc, ShippedConfigFileIsTheDefaults) {
   auto from_file = control::make_controller("esc", settings);
   Esc defaults{EscConfig{}};
   EXPECT_EQ(from_file->config_json(), defaults.config_json());
-  EXPECT_EQ(settings.values().size(), 10u);  // every key of EscConfig but the explicit lists
+  EXPECT_EQ(settings.values().size(), 12u);  // every key of EscConfig but the explicit lists
 }
 
 TEST(Esc, SignalNamesCarryUnits) {

@@ -331,7 +331,9 @@ TEST(Sfo, RegistryBuildsItAndConfigJsonHasEveryField) {
   EXPECT_EQ(c->name(), "sfo");
   EXPECT_TRUE(c->needs_flow_estimate());
   const auto j = c->config_json();
-  EXPECT_EQ(j.size(), 11u);
+  EXPECT_EQ(j.size(), 15u);
+  EXPECT_EQ(j["thrust_weight"].get<double>(), 0.0);
+  EXPECT_EQ(j["yaw_dead_band_deg"].get<double>(), 0.0);
   EXPECT_EQ(j["adjoint_refactor_every"].get<long>(), 10);  // the adjoint mode's default
   EXPECT_EQ(j["sensitivity"].get<std::string>(), "exact");
   EXPECT_EQ(j["p_ref_w"].get<double>(), 18e6);
@@ -432,4 +434,123 @@ TEST(Sfo, AdjointRefinementBetweenFactorizationsGivesTheDirectTrajectory) {
   const auto fwd = control::make_controller("sfo", settings({{"sensitivity_solve", "forward"}}))->config_json();
   EXPECT_EQ(fwd["adjoint_refactor_every"].get<long>(), 1);
   EXPECT_EQ(control::make_controller("sfo", settings({}))->config_json()["sensitivity_solve"].get<std::string>(), "adjoint");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Loads and actuator activity (issue 25): the thrust penalty and the yaw drive inside SFO.
+
+// Weight 0 (whatever F_ref) and no yaw drive is the paper's SFO, command for command; a positive
+// weight changes the trajectory (so the comparison can fail).
+TEST(Sfo, ThrustWeightZeroAndNoYawDriveIsTodaysSfoBitForBit) {
+  SfoConfig today;
+  today.step_yaw_deg = 300;
+  Sfo a(today);
+  SfoConfig off = today;
+  off.thrust_weight = 0.0;
+  off.thrust_ref_n = 3.7e5;
+  off.yaw_actuator = {0.0, 0.0};
+  Sfo b(off);
+  const auto ta = trajectory(a, 30, spin_up_commands());
+  EXPECT_EQ(ta, trajectory(b, 30, spin_up_commands()));
+  SfoConfig on = today;
+  on.thrust_weight = 0.05;
+  Sfo c(on);
+  EXPECT_NE(ta, trajectory(c, 30, spin_up_commands()));
+}
+
+// One update with the penalty: ν_k = Π(ν − α_ν(2μν + c (Sᵀ1)_ν + (S_Fᵀ g)_ν)), g = 2 w F / F_ref²,
+// with S and S_F from a SteadySensitivity of the test's own and F from the model's outputs; the
+// forward and adjoint modes agree.
+TEST(Sfo, ThrustPenaltyStepIsTheProjectedGradientOfThePenalisedCost) {
+  Start s;
+  for (auto mode : {control::SensitivitySolve::adjoint, control::SensitivitySolve::forward}) {
+    SfoConfig cfg;
+    cfg.thrust_weight = 0.02;
+    cfg.thrust_ref_n = 2e5;
+    cfg.step_yaw_deg = 300;
+    cfg.sensitivity_solve = mode;
+    cfg.adjoint_refactor_every = 1;
+    Sfo sfo(cfg);
+    sfo.reset(setup_for(s.applied));
+    control::Measurements m;
+    m.k = 0;
+    m.t_s = s.state.time_s;
+    m.power_w = s.power;
+    m.applied = &s.applied;
+    m.flow_estimate = &s.state;
+    const TurbineCommands q = sfo.update(m);
+
+    model::SteadySensitivity sens(s.plant);
+    sens.linearize(s.state, s.applied);
+    const Eigen::MatrixXd S = sens.forward();
+    sens.linearize_thrust(s.state, s.applied);
+    const Eigen::MatrixXd SF = sens.thrust_forward();
+    const auto f = s.plant.outputs(s.state, s.applied).thrust;
+    Eigen::Vector3d g;
+    for (int i = 0; i < 3; ++i) g[i] = 2 * cfg.thrust_weight * f[static_cast<std::size_t>(i)] / (cfg.thrust_ref_n * cfg.thrust_ref_n);
+    double p = 0;
+    for (double x : s.power) p += x;
+    const double c = 2 * (p - cfg.p_ref_w) / (cfg.p_ref_w * cfg.p_ref_w);
+    const Eigen::VectorXd grad = c * S.colwise().sum().transpose() + SF.transpose() * g;
+    const auto coef = SfoCoefficients::from_config(cfg);
+    const control::Bounds b;
+    for (int i = 0; i < 3; ++i) {
+      const auto ii = static_cast<std::size_t>(i);
+      const double nu = s.applied.ct_prime[ii], ga = s.applied.yaw[ii];
+      const double nu_k = std::clamp(nu - coef.step_ct * (2 * coef.mu * nu + grad[i]), b.ct_min, b.ct_max);
+      const double ga_k = std::clamp(ga - coef.step_yaw * (2 * coef.mu_yaw * ga + grad[3 + i]), b.yaw_min, b.yaw_max);
+      EXPECT_NEAR(q.ct_prime[ii], nu_k, 1e-12) << control::to_string(mode) << " T" << i + 1;
+      EXPECT_NEAR(q.yaw[ii], ga_k, 1e-12) << control::to_string(mode) << " T" << i + 1;
+    }
+    // The penalty pulls C'_T down: the C'_T entries of S_Fᵀ g are positive (more C'_T, more thrust).
+    for (int i = 0; i < 3; ++i) EXPECT_GT((SF.transpose() * g)[i], 0.0);
+  }
+}
+
+TEST(Sfo, YawDriveLimitsTheRateAndHoldsInsideTheDeadBand) {
+  SfoConfig cfg;
+  cfg.step_yaw_deg = 3000;  // SFO alone would move the yaw by far more than 0.05 deg a step
+  Sfo free_sfo(cfg);
+  const auto free_t = trajectory(free_sfo, 40, spin_up_commands());
+  cfg.yaw_actuator.rate_limit_deg_s = 0.05;
+  Sfo limited(cfg);
+  const auto lim = trajectory(limited, 40, spin_up_commands());
+  double max_free = 0, max_lim = 0;
+  std::vector<double> prev(spin_up_commands().yaw);
+  std::vector<double> prev_free(prev);
+  for (std::size_t k = 0; k < 40; ++k)
+    for (std::size_t i = 0; i < 3; ++i) {
+      max_lim = std::max(max_lim, std::abs(lim[6 * k + 3 + i] - prev[i]));
+      max_free = std::max(max_free, std::abs(free_t[6 * k + 3 + i] - prev_free[i]));
+      prev[i] = lim[6 * k + 3 + i];
+      prev_free[i] = free_t[6 * k + 3 + i];
+    }
+  EXPECT_GT(max_free, 0.2 * kDeg);
+  EXPECT_LE(max_lim, 0.05 * kDeg * (1 + 1e-12));
+  EXPECT_GT(max_lim, 0.04 * kDeg);
+  // A dead band wider than the free run's whole excursion: the yaw never leaves the initial value.
+  double excursion = 0;
+  for (std::size_t k = 0; k < 40; ++k)
+    for (std::size_t i = 0; i < 3; ++i) excursion = std::max(excursion, std::abs(free_t[6 * k + 3 + i] - spin_up_commands().yaw[i]));
+  cfg.yaw_actuator = {0.0, 1.5 * excursion / kDeg};
+  Sfo banded(cfg);
+  const auto band = trajectory(banded, 40, spin_up_commands());
+  for (std::size_t k = 0; k < 40; ++k)
+    for (std::size_t i = 0; i < 3; ++i)
+      EXPECT_NEAR(band[6 * k + 3 + i], spin_up_commands().yaw[i], 1e-15) << k;  // held (recorded in deg, read back)
+  EXPECT_GT(excursion, 1e-3 * kDeg);  // the free run did move
+}
+
+TEST(Sfo, RefusesBadLoadSettingsNamingKeyAndValue) {
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {"thrust_weight", "-1"}, {"thrust_ref_n", "0"}, {"yaw_rate_limit_deg_s", "-0.3"}, {"yaw_dead_band_deg", "-2"}};
+  for (const auto& [key, value] : bad) {
+    const std::string msg = message_of([&] { (void)control::make_controller("sfo", settings({{key, value}})); });
+    EXPECT_NE(msg.find("sfo." + key), std::string::npos) << msg;
+    EXPECT_NE(msg.find(value), std::string::npos) << msg;
+  }
+  const std::string msg =
+      message_of([] { (void)control::make_controller("sfo", settings({{"thrust_weight", "0.1"}, {"relinearize_every", "5"}})); });
+  EXPECT_NE(msg.find("sfo.thrust_weight = 0.1"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("relinearize_every = 1"), std::string::npos) << msg;
 }
