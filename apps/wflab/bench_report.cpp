@@ -99,10 +99,9 @@ std::string cell(const json& j) {
 std::string render_loads_markdown(const std::vector<BenchRecord>& runs) {
   std::ostringstream md;
   md << "## Loads and actuator activity\n\n";
-  md << "| run | gain over greedy [%] | farm DEL thrust [kN] | vs greedy [%] | farm DEL moment [MN m] | vs greedy [%] "
+  md << "| run | gain over greedy [%] | farm DEL thrust [kN] | greedy's [kN] | farm DEL moment [MN m] | greedy's [MN m] "
         "| yaw travel [deg] | yaw reversals | yaw duty [%] | C'_T travel | steps at C'_T min / max | at yaw min / max |\n";
   md << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
-  const auto change = [](double v, double ref) { return have(v) && have(ref) && ref != 0 ? fmt("%+.1f", 100 * (v / ref - 1)) : "—"; };
   const harness::LoadsSummary* any = nullptr;
   for (const auto& r : runs) {
     const auto* c = std::get_if<BenchRecord::Complete>(&r.outcome);
@@ -111,8 +110,8 @@ std::string render_loads_markdown(const std::vector<BenchRecord>& runs) {
     const auto& f = c->loads->farm;
     const double g = c->metrics ? c->metrics->gain_pct : kMissing;
     md << "| " << r.label << " | " << (have(g) ? fmt("%+.2f", g) : "—") << " | " << fixed(f.del_thrust_n / 1e3, 1) << " | "
-       << change(f.del_thrust_n, c->greedy_del_thrust_n) << " | " << fixed(f.del_moment_nm / 1e6, 2) << " | "
-       << change(f.del_moment_nm, c->greedy_del_moment_nm) << " | " << fixed(f.yaw_travel_deg, 1) << " | "
+       << fixed(c->greedy_del_thrust_n / 1e3, 1) << " | " << fixed(f.del_moment_nm / 1e6, 2) << " | "
+       << fixed(c->greedy_del_moment_nm / 1e6, 2) << " | " << fixed(f.yaw_travel_deg, 1) << " | "
        << f.yaw_reversals << " | " << fixed(100 * f.yaw_duty, 1) << " | " << sig3(f.ct_travel) << " | "
        << f.steps_at_ct_min << " / " << f.steps_at_ct_max << " | " << f.steps_at_yaw_min << " / " << f.steps_at_yaw_max
        << " |\n";
@@ -120,8 +119,9 @@ std::string render_loads_markdown(const std::vector<BenchRecord>& runs) {
   if (any == nullptr) return "";
   md << "\nFarm totals over the turbines (docs/outputs.md, \"loads\"): DELs by rainflow counting (ASTM E1049-85) of "
         "each turbine's thrust F_i and tower-base moment proxy M_i = F_i x hub height, Wöhler exponent m = "
-     << sig3(any->wohler_exponent) << ", N_eq = the run's duration in seconds, summed over the turbines; vs greedy: "
-        "against the greedy baseline of the same run. Yaw duty: share of steps moving more than "
+     << sig3(any->wohler_exponent) << ", N_eq = the run's duration in seconds, summed over the turbines; greedy's: "
+        "the greedy baseline of the same run (about 0 when the flow is steady: no ratio is taken). Yaw duty: share of "
+        "steps moving more than "
      << sig3(any->yaw_dead_band_deg) << " deg, the farm's mean.\n\n";
   return md.str();
 }

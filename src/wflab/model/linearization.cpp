@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "wflab/core/assert.hpp"
 #include "wflab/core/error.hpp"
@@ -463,9 +464,11 @@ void Linearization::emit_input(Sink& sink, const FlowState& at, const TurbineCom
 }
 
 // C = ∂P/∂X with P_t = c_p ½ρA C'_T (1/n_t) Σ_J cos³γ U_J³, U_J = sqrt(ū² + v̄²):
-// ∂P/∂ū_J = c_p ½ρA C'_T (1/n_t) 3 cos³γ U_J ū_J, and ½ of ∂P/∂v̄_J on each of the two v faces.
-template <class Sink>
-void Linearization::emit_power(Sink& sink, const FlowState& at, const TurbineCommands& commands) const {
+// The state Jacobian of a rotor output that sums a law of the rotor-cell velocities: for each
+// turbine t the factor k = factor(t), for each of its cells J the derivatives (∂/∂ū_J, ∂/∂v̄_J ·
+// ½) = cell(k, ū_J, v̄_J), the second on each of the two v faces of v̄_J = ½(v[i_t][J] + v[i_t][J+1]).
+template <class Sink, class Factor, class Cell>
+void Linearization::emit_rotor_output(Sink& sink, const FlowState& at, Factor factor, Cell cell) const {
   auto U = [&](int i, int j) { return at.u[static_cast<std::size_t>(grid_.field(i, j))]; };
   auto V = [&](int i, int j) { return at.v[static_cast<std::size_t>(grid_.field(i, j))]; };
   auto du = [&](int row, int i, int j, double c) {
@@ -475,48 +478,45 @@ void Linearization::emit_power(Sink& sink, const FlowState& at, const TurbineCom
     if (const int col = v_source_[static_cast<std::size_t>(grid_.field(i, j))]; col >= 0) sink(row, col, c);
   };
   for (int t = 0; t < num_turbines(); ++t) {
-    const auto tt = static_cast<std::size_t>(t);
-    const RotorCells& c = rotors_[tt];
-    const ActuatorParams& a = disc_.actuator(tt);
-    const double cos_yaw = std::cos(commands.yaw[tt]);
-    const double k = a.power_scale * 0.5 * a.rho * a.area() * commands.ct_prime[tt] * 3.0 * cos_yaw *
-                     cos_yaw * cos_yaw / c.count();
+    const RotorCells& c = rotors_[static_cast<std::size_t>(t)];
+    const double k = factor(t);
     for (int j = c.j_lo; j <= c.j_hi; ++j) {
       const double ub = U(c.column, j);
       const double vb = 0.5 * (V(c.column, j) + V(c.column, j + 1));
-      const double speed = std::sqrt(ub * ub + vb * vb);
-      du(t, c.column, j, k * speed * ub);
-      dv(t, c.column, j, 0.5 * k * speed * vb);
-      dv(t, c.column, j + 1, 0.5 * k * speed * vb);
+      const auto [d_u, d_v_face] = cell(k, ub, vb);
+      du(t, c.column, j, d_u);
+      dv(t, c.column, j, d_v_face);
+      dv(t, c.column, j + 1, d_v_face);
     }
   }
+}
+
+// ∂P/∂ū_J = c_p ½ρA C'_T (1/n_t) 3 cos³γ U_J ū_J, and ½ of ∂P/∂v̄_J on each of the two v faces.
+template <class Sink>
+void Linearization::emit_power(Sink& sink, const FlowState& at, const TurbineCommands& commands) const {
+  const auto factor = [&](int t) {
+    const auto tt = static_cast<std::size_t>(t);
+    const ActuatorParams& a = disc_.actuator(tt);
+    const double cos_yaw = std::cos(commands.yaw[tt]);
+    return a.power_scale * 0.5 * a.rho * a.area() * commands.ct_prime[tt] * 3.0 * cos_yaw * cos_yaw * cos_yaw /
+           rotors_[tt].count();
+  };
+  emit_rotor_output(sink, at, factor, [](double k, double ub, double vb) {
+    const double speed = std::sqrt(ub * ub + vb * vb);
+    return std::pair{k * speed * ub, 0.5 * k * speed * vb};
+  });
 }
 
 // ∂F_t/∂X: F_t = k Σ_J (ū_J² + v̄_J²), k = c_f ½ρA C'_T cos²γ_t / n_t, v̄_J = ½(v[i_t][J] + v[i_t][J+1]).
 template <class Sink>
 void Linearization::emit_thrust(Sink& sink, const FlowState& at, const TurbineCommands& commands) const {
-  auto U = [&](int i, int j) { return at.u[static_cast<std::size_t>(grid_.field(i, j))]; };
-  auto V = [&](int i, int j) { return at.v[static_cast<std::size_t>(grid_.field(i, j))]; };
-  auto du = [&](int row, int i, int j, double c) {
-    if (const int col = u_source_[static_cast<std::size_t>(grid_.field(i, j))]; col >= 0) sink(row, col, c);
-  };
-  auto dv = [&](int row, int i, int j, double c) {
-    if (const int col = v_source_[static_cast<std::size_t>(grid_.field(i, j))]; col >= 0) sink(row, col, c);
-  };
-  for (int t = 0; t < num_turbines(); ++t) {
+  const auto factor = [&](int t) {
     const auto tt = static_cast<std::size_t>(t);
-    const RotorCells& c = rotors_[tt];
     const ActuatorParams& a = disc_.actuator(tt);
     const double cos_yaw = std::cos(commands.yaw[tt]);
-    const double k = a.force_scale * 0.5 * a.rho * a.area() * commands.ct_prime[tt] * cos_yaw * cos_yaw / c.count();
-    for (int j = c.j_lo; j <= c.j_hi; ++j) {
-      const double ub = U(c.column, j);
-      const double vb = 0.5 * (V(c.column, j) + V(c.column, j + 1));
-      du(t, c.column, j, 2.0 * k * ub);
-      dv(t, c.column, j, k * vb);
-      dv(t, c.column, j + 1, k * vb);
-    }
-  }
+    return a.force_scale * 0.5 * a.rho * a.area() * commands.ct_prime[tt] * cos_yaw * cos_yaw / rotors_[tt].count();
+  };
+  emit_rotor_output(sink, at, factor, [](double k, double ub, double vb) { return std::pair{2.0 * k * ub, k * vb}; });
 }
 
 void Linearization::assemble_thrust_jacobians(const FlowState& at, const TurbineCommands& commands) {

@@ -174,6 +174,8 @@ class Linearization {
   void emit_rhs(Sink& sink, const FlowState& at, const TurbineCommands& commands) const;
   template <class Sink>
   void emit_input(Sink& sink, const FlowState& at, const TurbineCommands& commands) const;
+  template <class Sink, class Factor, class Cell>
+  void emit_rotor_output(Sink& sink, const FlowState& at, Factor factor, Cell cell) const;
   template <class Sink>
   void emit_power(Sink& sink, const FlowState& at, const TurbineCommands& commands) const;
   template <class Sink>

@@ -256,7 +256,7 @@ void write_results(const SweepPlan& plan, const std::vector<json>& rows, const f
      << " after a greedy spin-up of " << plan.spinup_s << " s; wflab " << b.version << " (" << b.git_commit << "), "
      << cpu_model() << ".\n\n| scenario |";
   for (const auto& k : dims) md << " " << k << " |";
-  md << " controller | status | gain [%] | energy vs greedy [%] | max yaw [deg] | farm DEL moment [MN m] | vs greedy [%] "
+  md << " controller | status | gain [%] | energy vs greedy [%] | max yaw [deg] | farm DEL moment [MN m] | greedy's [MN m] "
         "| yaw travel [deg] | update median [s] | R_max |\n|---|";
   for (std::size_t i = 0; i < dims.size(); ++i) md << "---|";
   md << "---|---|---|---|---|---|---|---|---|---|\n";
@@ -270,20 +270,18 @@ void write_results(const SweepPlan& plan, const std::vector<json>& rows, const f
       md << "failed: " << e << " | | | | | | | | |\n";
       continue;
     }
-    const auto ratio_pct = [&](const char* key, const char* ref) -> json {
-      if (!r.contains(key) || !r.contains(ref) || !r[key].is_number() || !r[ref].is_number() || r[ref].get<double>() == 0)
-        return nullptr;
-      return 100.0 * (r[key].get<double>() / r[ref].get<double>() - 1.0);
+    // The DELs in MN m (the greedy baseline's is ~0 for a steady flow, so no ratio).
+    const auto mega = [&](const char* key) {
+      return r.contains(key) && r[key].is_number() ? json(r[key].get<double>() / 1e6) : json();
     };
-    const json del_m = r.contains("del_moment_Nm") && r["del_moment_Nm"].is_number() ? json(r["del_moment_Nm"].get<double>() / 1e6) : json();
     md << "ok | " << fmt(r["gain_pct"]) << " | " << fmt(r["energy_gain_pct"]) << " | " << fmt(r["max_abs_yaw_deg"], 3) << " | "
-       << fmt(del_m) << " | " << fmt(ratio_pct("del_moment_Nm", "greedy_del_moment_Nm"), 3) << " | "
+       << fmt(mega("del_moment_Nm")) << " | " << fmt(mega("greedy_del_moment_Nm"), 3) << " | "
        << fmt(r.contains("yaw_travel_deg") ? r["yaw_travel_deg"] : json(), 4) << " | "
        << fmt(r["update_s_median"], 3) << " | " << fmt(r["R_max"], 3) << " |\n";
   }
   md << "\ngain: final-window mean power against greedy from the same state (controllers.md §5); energy: Σ P dt over "
         "the whole run against greedy's; farm DEL moment: the sum over the turbines of the DEL of thrust x hub height "
-        "(rainflow, m = 4, N_eq = the run's seconds), against the greedy baseline's (docs/outputs.md, loads).\n";
+        "(rainflow, m = 4, N_eq = the run's seconds), and the greedy baseline's (docs/outputs.md, loads).\n";
   write_file_atomically(out / "results.md", md.str());
 }
 
