@@ -9,8 +9,9 @@ class RunResult:
     """One complete closed-loop run.
 
     timeseries: the columns of timeseries.csv (t_s, P_total_W, P_i_W, U_i_ms, CT_i, yaw_i_deg,
-        update_s, the controller's signals) as numpy arrays, one entry per step.
-    summary: the document of summary.json (metrics against greedy, timing, bounds, final state).
+        F_i_N, M_i_Nm, update_s, the controller's signals) as numpy arrays, one entry per step.
+    summary: the document of summary.json (metrics against greedy, timing, bounds, final state,
+        loads).
     final: a Simulator at the state the run ended in (continue from it, or save_state()).
     """
     timeseries: dict
