@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "wflab/harness/loads.hpp"
 #include "wflab/io/case_config.hpp"
 
 namespace wflab::cli {
@@ -29,6 +30,7 @@ struct RunOptions {
   std::optional<std::string> estimator_config;  // --estimator-config YAML: the estimator's settings, measurements
   std::optional<std::string> wind_preview;      // --wind-preview perfect|persistence
   long snapshot_every = 0;                  // --snapshot-every N: u, v every N steps (0 = none)
+  harness::LoadsOptions loads;              // --wohler-exponent, --del-cycles, --yaw-dead-band
   bool quiet = false;
   long debug_internal_error_at_step = 0;    // hidden, for tests: an internal error after step K (0 = none)
 };
