@@ -36,11 +36,15 @@ import traceback
 import numpy as np
 import matplotlib
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))  # records.py beside this file (run as a script)
-import records  # noqa: E402
-import loads_plots  # noqa: E402
+if __package__:  # imported as wflab.plots: the package's modules; the caller's backend (Jupyter's) stays
+    from . import records  # noqa: E402
+    from . import loads_plots  # noqa: E402
+else:  # run as a script (`wflab plot`, the bench): records.py beside this file, no display
+    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+    import records  # noqa: E402
+    import loads_plots  # noqa: E402
 
-matplotlib.use("Agg")
+    matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402  (after the backend is chosen)
 from matplotlib import animation  # noqa: E402
 

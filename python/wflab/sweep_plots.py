@@ -26,11 +26,14 @@ import sys
 
 import matplotlib
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
+if __package__:  # imported as wflab.sweep_plots: the package's records; the caller's backend stays
+    from . import records  # noqa: E402
+else:  # run as a script: records.py beside this file, no display
+    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+    import records  # noqa: E402
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))  # records.py beside this file (run as a script)
-import records  # noqa: E402
+    matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
 
 
 def _save(fig, path):

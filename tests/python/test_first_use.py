@@ -159,3 +159,14 @@ def test_make_docs_refreshes_the_committed_figures_from_the_bench(tmp_path):
     assert (figs / "fig7_ampc_study.png").read_text() == "committed"  # no AMPC study run: kept, and named
     assert "fig7_ampc_study.png kept as committed" in p.stdout, p.stdout
     assert sorted(os.listdir(figs)) == ["fig2_power.png", "fig7_ampc_study.png"]  # no temporary left
+
+
+def test_importing_the_plot_modules_leaves_sys_path_and_the_backend_alone():
+    # Issue 26 item 5: `import wflab.plots` put its folder first on sys.path and forced Agg
+    # (which breaks an interactive backend in Jupyter). In a fresh interpreter with another backend:
+    code = ("import sys, matplotlib; matplotlib.use('svg'); before = list(sys.path); "
+            "import wflab.plots, wflab.sweep_plots; "
+            "assert sys.path == before, [p for p in sys.path if p not in before]; "
+            "assert matplotlib.get_backend() == 'svg', matplotlib.get_backend(); print('ok')")
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=dict(os.environ))
+    assert r.returncode == 0 and r.stdout.strip() == "ok", r.stdout + r.stderr
