@@ -156,7 +156,9 @@ TEST_F(Bench, SmallCaseWritesEveryOutputWithFiniteMetrics) {
     SCOPED_TRACE(run["label"].get<std::string>());
     ASSERT_TRUE(run["loads"].is_object());
     EXPECT_EQ(run["loads"]["turbines"]["del_thrust_N"].size(), 2u);
-    if (run["controller"] != "greedy") EXPECT_GT(run["loads"]["farm"]["del_moment_Nm"].get<double>(), 0.0);
+    if (run["controller"] != "greedy") {
+      EXPECT_GT(run["loads"]["farm"]["del_moment_Nm"].get<double>(), 0.0);
+    }
     EXPECT_GE(run["greedy_del_moment_Nm"].get<double>(), 0.0);
   }
   // results.json and every summary.json against their JSON Schemas (docs/schemas/; records.py with jsonschema).

@@ -268,10 +268,12 @@ std::vector<ConfigIssue> check_estimator_settings(const estimation::EstimatorSet
     const auto& p = s.measurements.probes[i];
     const std::string key = "measurements.probes[" + std::to_string(i) + "]";
     whole(p.period_s, key + ".period_s");
-    if (p.x_m < 0 || p.x_m > plant.length_x || p.y_m < 0 || p.y_m > plant.length_y)
-      issues.push_back({key, "(" + text_of(p.x_m) + ", " + text_of(p.y_m) + ") m",
-                        "a point inside the domain, x in [0, " + text_of(plant.length_x) + "] m and y in [0, " +
-                            text_of(plant.length_y) + "] m"});
+    if (p.x_m < 0 || p.x_m > plant.length_x || p.y_m < 0 || p.y_m > plant.length_y) {
+      std::ostringstream at, allowed;  // (streams: GCC 12 warns, wrongly, on "(" + std::string&&)
+      at << "(" << p.x_m << ", " << p.y_m << ") m";
+      allowed << "a point inside the domain, x in [0, " << plant.length_x << "] m and y in [0, " << plant.length_y << "] m";
+      issues.push_back({key, at.str(), allowed.str()});
+    }
   }
   return issues;
 }
