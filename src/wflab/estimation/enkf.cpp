@@ -27,10 +27,6 @@ std::uint64_t name_key(const std::string& s) {
   return h;
 }
 
-model::ModelParams member_params(model::ModelParams p) {
-  p.inflow_schedule = {};  // each member carries its own inflow in its inflow columns
-  return p;
-}
 solver::SolverOptions member_options(solver::SolverOptions o, double tol) {
   o.krylov_rel_tol = tol;
   return o;
@@ -41,7 +37,7 @@ Enkf::Enkf(const model::ModelParams& params, const solver::SolverOptions& option
            std::vector<Sensor> sensors)
     : settings_(settings), sensors_(std::move(sensors)) {
   WFLAB_DEMAND(settings_.members >= 2 && settings_.threads >= 1);
-  const auto mp = member_params(params);
+  const auto mp = without_schedule(params);  // each member carries its own inflow
   const auto mo = member_options(options, settings_.member_krylov_rel_tol);
   const int threads = std::min(settings_.threads, settings_.members);
   for (int t = 0; t < threads; ++t) models_.push_back(std::make_unique<model::WindFarmModel>(mp, mo));
@@ -150,7 +146,6 @@ void Enkf::analyse(const model::TurbineCommands& q, const Observation& y) {
   // sensitivity"); wflab weights it by the mean of ρ_yy, which is that 1/m when ρ_yy is the
   // identity and 1 when it is all ones (a length beyond the domain: no localisation).
   if (localise && extra) rxy.bottomRows(extra).setConstant(ryy.mean());
-  const Eigen::MatrixXd before = X.topRows(nvel);
   // WFObs_o_enkf.m: the forecast's anomalies are inflated by sqrt(r_infl) (a covariance inflation
   // by r) before the analysis, the predicted outputs are not: C_xy grows by sqrt(r), C_yy stays.
   // With localisation, each unknown's factor is 1 + (sqrt(r) - 1) max_s ρ(unknown, sensor): the
@@ -169,7 +164,7 @@ void Enkf::analyse(const model::TurbineCommands& q, const Observation& y) {
   const double case_speed = std::max({std::hypot(p.u_inf, p.v_inf), 1.0});
   for (Eigen::Index j = 0; j < N; ++j) {
     auto& mem = members_[static_cast<std::size_t>(j)];
-    delta = X.col(j).head(nvel) - before.col(j);
+    delta = X.col(j).head(nvel) - mem.x.head(nvel);
     add_to_velocities(*models_.front(), mem, delta);
     if (extra) {
       speed_[static_cast<std::size_t>(j)] = std::clamp(X(nvel, j), 0.1 * case_speed, 2.0 * case_speed);

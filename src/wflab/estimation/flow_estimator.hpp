@@ -8,6 +8,7 @@
 
 #include "wflab/estimation/sensors.hpp"
 #include "wflab/model/flow_state.hpp"
+#include "wflab/model/model_params.hpp"
 #include "wflab/model/turbine_commands.hpp"
 
 namespace wflab::estimation {
@@ -39,5 +40,9 @@ class FlowEstimator {
 
 /// (u, v) of the inflow columns of `s` (u[1][1], v[1][1]: set together by the model).
 [[nodiscard]] InflowEstimate inflow_of(const model::FlowState& s);
+
+/// The controller's parameters as an estimator's models use them: no inflow schedule, so a
+/// step keeps the inflow its state carries (each member's own, or the initial estimate's).
+[[nodiscard]] model::ModelParams without_schedule(model::ModelParams params);
 
 }  // namespace wflab::estimation

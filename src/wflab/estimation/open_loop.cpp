@@ -6,12 +6,10 @@ namespace wflab::estimation {
 
 InflowEstimate inflow_of(const model::FlowState& s) { return {s.u.front(), s.v.front()}; }
 
-namespace {
-model::ModelParams without_schedule(model::ModelParams p) {
-  p.inflow_schedule = {};
-  return p;
+model::ModelParams without_schedule(model::ModelParams params) {
+  params.inflow_schedule = {};
+  return params;
 }
-}  // namespace
 
 OpenLoop::OpenLoop(const model::ModelParams& params, const solver::SolverOptions& options)
     : model_(std::make_unique<model::WindFarmModel>(without_schedule(params), options)) {}

@@ -153,14 +153,13 @@ ClosedLoopRecord run_closed_loop(model::WindFarmModel& plant, model::FlowState& 
       extra[c++] = s;
     }
     if (estimator.active()) {
-      const auto est = std::span<double>(extra).subspan(c, n_est);
-      estimator.record(state, q, estimator_s, est);
-      // The column order of Estimator::columns(): ..., rmse_u, rmse_v, est_U_1..N, inflow_u, inflow_v, estimator_s.
+      estimator.record(state, q, estimator_s, std::span<double>(extra).subspan(c, n_est));
+      const auto& e = estimator.last_recorded();
       rec.estimator_s.push_back(estimator_s);
-      rec.est_rmse_u_ms.push_back(est[n_est - 5 - n]);
-      rec.est_rmse_v_ms.push_back(est[n_est - 4 - n]);
-      rec.est_inflow_u_ms = est[n_est - 3];
-      rec.est_inflow_v_ms = est[n_est - 2];
+      rec.est_rmse_u_ms.push_back(e.rmse_u_ms);
+      rec.est_rmse_v_ms.push_back(e.rmse_v_ms);
+      rec.est_inflow_u_ms = e.inflow_u_ms;
+      rec.est_inflow_v_ms = e.inflow_v_ms;
     }
     recorder.record(state.time_s, out, q, extra);
     if (observer) observer(k + 1, state, q);

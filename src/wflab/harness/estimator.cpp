@@ -33,11 +33,6 @@ void check_name(const std::string& name) {
   }
 }
 
-model::ModelParams without_schedule(model::ModelParams p) {
-  p.inflow_schedule = {};
-  return p;
-}
-
 // Bilinear interpolation of a plant field (nx_p x ny_p, 1-based (i, J) -> (i-1) ny + J-1) at the
 // fractional 0-based indices (a, b).
 double bilinear(const std::vector<double>& f, int nx, int ny, double a, double b) {
@@ -62,7 +57,7 @@ void Estimator::resample_to(const model::ModelParams& plant, const model::ModelP
                             const solver::SolverOptions& options) {
   plant_nx_ = plant.nx;
   plant_ny_ = plant.ny;
-  target_ = std::make_unique<model::WindFarmModel>(without_schedule(controller), options);
+  target_ = std::make_unique<model::WindFarmModel>(estimation::without_schedule(controller), options);
   estimate_ = target_->initial_state();
   plant_on_grid_ = estimate_;
 }
@@ -101,7 +96,7 @@ void Estimator::prepare(const model::WindFarmModel& plant, const model::FlowStat
   if (settings_.name == "perfect") return;
   if (auto issues = io::check_estimator_settings(settings_, plant.params()); !issues.empty())
     throw ConfigError(std::move(issues));
-  if (!target_) target_ = std::make_unique<model::WindFarmModel>(without_schedule(controller), options);
+  if (!target_) target_ = std::make_unique<model::WindFarmModel>(estimation::without_schedule(controller), options);
   plant_sensors_ = estimation::make_sensors(settings_.measurements, plant);
 
   // The initial estimate (estimation.md §4), at the plant's time and step count.
@@ -136,7 +131,6 @@ void Estimator::prepare(const model::WindFarmModel& plant, const model::FlowStat
     target_->set_inflow(x0, speed * std::cos(dir), speed * std::sin(dir));
   x0.time_s = plant_start.time_s;
   x0.step = plant_start.step;
-  if (plant_on_grid_.u.empty()) plant_on_grid_ = x0;
 
   if (settings_.name == "open_loop") {
     impl_ = std::make_unique<estimation::OpenLoop>(controller, options);
@@ -149,6 +143,7 @@ void Estimator::prepare(const model::WindFarmModel& plant, const model::FlowStat
   y_.value = Eigen::VectorXd::Zero(m);
   y_.present.assign(plant_sensors_.size(), 0);
   truth_ = Eigen::VectorXd::Zero(m);
+  n_columns_ = columns().size();
 }
 
 void Estimator::measure(const model::WindFarmModel& plant, const model::FlowState& state, const model::TurbineCommands& q) {
@@ -189,7 +184,7 @@ std::vector<std::string> Estimator::columns() const {
 
 void Estimator::record(const model::FlowState& plant_after, const model::TurbineCommands& q, double estimator_s,
                        std::span<double> out) {
-  WFLAB_DEMAND(active() && out.size() == columns().size());
+  WFLAB_DEMAND(active() && out.size() == n_columns_);
   std::size_t c = 0;
   for (std::size_t r = 0; r < plant_sensors_.size(); ++r)
     out[c++] = y_.present[r] ? y_.value[static_cast<Eigen::Index>(r)] : NAN;
@@ -215,13 +210,13 @@ void Estimator::record(const model::FlowState& plant_after, const model::Turbine
       const auto f = static_cast<std::size_t>(g.field(i, j));
       sv += (est.v[f] - truth->v[f]) * (est.v[f] - truth->v[f]);
     }
-  out[c++] = std::sqrt(su / g.nu());
-  out[c++] = std::sqrt(sv / g.nv());
+  recorded_.rmse_u_ms = out[c++] = std::sqrt(su / g.nu());
+  recorded_.rmse_v_ms = out[c++] = std::sqrt(sv / g.nv());
   const auto o = target_->outputs(est, q);
   for (double u : o.rotor_u) out[c++] = u;
   const auto in = impl_->inflow();
-  out[c++] = in.u_ms;
-  out[c++] = in.v_ms;
+  recorded_.inflow_u_ms = out[c++] = in.u_ms;
+  recorded_.inflow_v_ms = out[c++] = in.v_ms;
   out[c++] = estimator_s;
 }
 

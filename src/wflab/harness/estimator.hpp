@@ -75,6 +75,12 @@ class Estimator {
   /// Their values after assimilate() of step k, against the plant's state X_{k+1}: one per column.
   void record(const model::FlowState& plant_after, const model::TurbineCommands& q, double estimator_s,
               std::span<double> out);
+  /// What the last record() found, for the run's summary.
+  struct Recorded {
+    double rmse_u_ms = 0, rmse_v_ms = 0;      ///< RMSE of û, v̂ against the plant [m/s]
+    double inflow_u_ms = 0, inflow_v_ms = 0;  ///< the estimated inflow
+  };
+  [[nodiscard]] const Recorded& last_recorded() const noexcept { return recorded_; }
 
   /// {"settings": the resolved settings, "sensors": [{name, sigma, every_steps}]} (for the summary).
   [[nodiscard]] nlohmann::json describe() const;
@@ -95,6 +101,8 @@ class Estimator {
   estimation::Observation y_;
   Eigen::VectorXd truth_;  ///< the sensors' noise-free values of the last measure()
   long measured_steps_ = 0;
+  std::size_t n_columns_ = 0;  ///< columns().size(), fixed by prepare()
+  Recorded recorded_;
 };
 
 }  // namespace wflab::harness
