@@ -5,7 +5,7 @@ ASAN      ?= build-asan
 CMAKE_ARGS ?=
 WERROR    ?= $(if $(CI),ON,OFF)
 
-.PHONY: all deps build test test-asan test-tsan bench bench-micro bench-python bench-matlab bench-scaling bench-ampc-study bench-robustness bench-speed docs clean
+.PHONY: all deps build test test-asan test-tsan bench bench-micro bench-python bench-matlab bench-scaling bench-ampc-study bench-estimation bench-robustness bench-speed docs clean
 
 all: build
 
@@ -113,6 +113,14 @@ bench-robustness: build
 	@out=bench/out/$$(basename $(ROBUSTNESS) .yaml); \
 	  $(BUILD)/bin/wflab sweep $(ROBUSTNESS) --out $$out --jobs $(JOBS) || [ $$? -eq 3 ]; \
 	  /usr/bin/python3 bench/robustness/robustness_table.py $$out
+
+# The estimation study of issue 23 (docs/estimation.md, "The study"): SFO and AMPC-RTI on the
+# plant's state against the EnKF (power; power + nacelle anemometers), and ESC, in four situations
+# (cases/sweeps/estimation_study.yaml, 28 runs), into bench/out/estimation_study/ (study.md,
+# figures/estimation_study.png). Not in `make bench`. A diverged run (exit 3) is a result.
+bench-estimation: build
+	@$(BUILD)/bin/wflab sweep cases/sweeps/estimation_study.yaml --out bench/out/estimation_study --jobs $(JOBS) --no-figures || [ $$? -eq 3 ]
+	@/usr/bin/python3 bench/estimation/estimation_study.py bench/out/estimation_study
 
 clean:
 	rm -rf $(BUILD) $(ASAN) $(TSAN)

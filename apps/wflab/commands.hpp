@@ -29,6 +29,7 @@ struct RunOptions {
   std::string estimator = "perfect";
   std::optional<std::string> estimator_config;  // --estimator-config YAML: the estimator's settings, measurements
   std::optional<std::string> wind_preview;      // --wind-preview perfect|persistence
+  std::optional<std::string> faults;            // --faults YAML: drop-outs, stuck sensors, trips (docs/estimation.md)
   long snapshot_every = 0;                  // --snapshot-every N: u, v every N steps (0 = none)
   harness::LoadsOptions loads;              // --wohler-exponent, --del-cycles, --yaw-dead-band
   bool quiet = false;

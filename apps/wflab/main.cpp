@@ -53,6 +53,9 @@ int main(int argc, char** argv) {
                       "(docs/estimation.md)");
   run_cmd->add_option("--estimator-config", run.estimator_config,
                       "The estimator's settings, its measurements and wind_preview (YAML, docs/estimation.md)");
+  run_cmd->add_option("--faults", run.faults,
+                      "Faults during the run: sensor drop-outs, stuck sensors, turbine trips (a YAML faults: list, or a "
+                      "scenario file's; times from the run's start; docs/estimation.md)");
   run_cmd->add_option("--wind-preview", run.wind_preview,
                       "What a model-based controller's model knows of the wind: perfect (the inflow schedule) or "
                       "persistence (its estimate's inflow held); default perfect with --estimator perfect, else persistence");

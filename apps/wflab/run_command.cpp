@@ -23,6 +23,7 @@
 #include "wflab/io/checkpoint.hpp"
 #include "wflab/io/controller_config.hpp"
 #include "wflab/io/estimator_config.hpp"
+#include "wflab/io/fault_config.hpp"
 #include "wflab/io/input_schedule.hpp"
 #include "wflab/io/inflow_schedule.hpp"
 #include "wflab/io/output.hpp"
@@ -103,6 +104,7 @@ int run_command(const RunOptions& o) {
   if (o.initial_commands) initial = read_commands_file("--initial-commands", *o.initial_commands, n);
 
   harness::RunRequest req;
+  if (o.faults) req.perturb.faults = io::load_faults_file(*o.faults);
   if (initial) req.initial_commands = initial->q;
   req.config = config;
   req.case_file = o.case_file;
@@ -117,7 +119,8 @@ int run_command(const RunOptions& o) {
   req.run_meta = {{"duration_s", o.duration_s},
                   {"load_state", o.load_state ? nlohmann::json(*o.load_state) : nlohmann::json()},
                   {"initial_commands", o.initial_commands ? nlohmann::json(*o.initial_commands) : nlohmann::json()},
-                  {"save_state", o.save_state ? nlohmann::json(*o.save_state) : nlohmann::json()}};
+                  {"save_state", o.save_state ? nlohmann::json(*o.save_state) : nlohmann::json()},
+                  {"faults", o.faults ? nlohmann::json(*o.faults) : nlohmann::json()}};
   req.snapshot_every = o.snapshot_every;
   req.loads = o.loads;
   req.out_dir = std::filesystem::path(o.out_dir);

@@ -149,6 +149,7 @@ int scenario_bench_command(const BenchOptions& o) {
     req.compare_with_greedy = false;  // greedy is its own run here, once
     req.steps = steps;
     req.start_state = start;
+    req.perturb.faults = sc.faults;  // the scenario's events (a trip), the same for every controller
     req.out_dir = out / r.label;
     req.run_meta = {{"scenario", sc.name}, {"scenario_file", spath}, {"load_state", (out / "spinup" / "state.ckp").string()}};
     json row = {{"label", r.label}, {"controller", r.controller}, {"overrides", r.set}};

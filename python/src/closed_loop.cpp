@@ -17,6 +17,7 @@
 #include "wflab/core/number.hpp"
 #include "wflab/harness/run.hpp"
 #include "wflab/io/estimator_config.hpp"
+#include "wflab/io/fault_config.hpp"
 #include "wflab/io/checkpoint.hpp"
 
 namespace wflab::py {
@@ -151,13 +152,18 @@ class PyController final : public control::Controller {
 
 py::tuple run(const io::CaseConfig& config, py::handle controller, py::handle settings, double duration_s,
               py::handle state, py::handle out, const std::string& estimator, py::handle estimator_config,
-              long snapshot_every, bool compare_greedy) {
+              long snapshot_every, bool compare_greedy, py::handle faults) {
   harness::RunRequest req;
   req.config = config;
   // The estimator's settings: the shape of an --estimator-config file, as a dict (None: defaults).
   req.estimator = io::estimator_settings_from_json(
       estimator_config.is_none() ? nlohmann::ordered_json() : nlohmann::ordered_json(to_json(estimator_config, "estimator_config")),
       estimator, "estimator_config");
+  if (!faults.is_none()) {  // a list of dicts, as a --faults file's faults: list
+    std::vector<ConfigIssue> issues;
+    req.perturb.faults = io::read_faults(nlohmann::ordered_json(to_json(faults, "faults")), "faults", "faults", issues);
+    if (!issues.empty()) throw ConfigError(std::move(issues));
+  }
   req.compare_with_greedy = compare_greedy;
   req.steps = harness::steps_for(duration_s, config.model.dt, "duration_s");
   if (snapshot_every < 0)
@@ -219,7 +225,7 @@ py::tuple run(const io::CaseConfig& config, py::handle controller, py::handle se
 void bind_closed_loop(py::module_& m) {
   m.def("_run_closed_loop", &run, py::arg("case"), py::arg("controller"), py::arg("settings"), py::arg("duration_s"),
         py::arg("state"), py::arg("out"), py::arg("estimator"), py::arg("estimator_config"), py::arg("snapshot_every"), py::arg("compare_greedy"),
-        "(columns, summary, final Simulator) of one closed-loop run; see wflab.run_closed_loop.");
+        py::arg("faults"), "(columns, summary, final Simulator) of one closed-loop run; see wflab.run_closed_loop.");
 }
 
 }  // namespace wflab::py

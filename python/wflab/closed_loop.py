@@ -25,7 +25,8 @@ class RunResult:
 
 
 def run_closed_loop(case, controller, duration_s, settings=None, state=None, out=None,
-                    estimator="perfect", snapshot_every=0, compare_greedy=True, estimator_config=None):
+                    estimator="perfect", snapshot_every=0, compare_greedy=True, estimator_config=None,
+                    faults=None):
     """Runs `controller` on the plant of `case` for `duration_s` seconds and returns a RunResult.
 
     controller: a registered name ("greedy", "sfo", "esc", "ampc_rti", "fixed"; see
@@ -46,6 +47,8 @@ def run_closed_loop(case, controller, duration_s, settings=None, state=None, out
     estimator: "perfect" (the plant's state, as in the paper), "open_loop" or "enkf"
         (docs/estimation.md); estimator_config: a dict of the shape of an --estimator-config
         file, e.g. {"enkf": {"members": 50}, "measurements": {"rotor_u": True}}.
+    faults: a list of dicts as a --faults file's faults: list (docs/estimation.md, Faults), e.g.
+        [{"type": "trip", "turbine": 5, "from_s": 600, "to_s": 1200}]; times from the run's start.
 
     An exception raised by a Python controller stops the run and propagates with its traceback;
     nothing is written. A numerical failure raises wflab.NumericalError. Ctrl-C stops the run (or
@@ -53,5 +56,6 @@ def run_closed_loop(case, controller, duration_s, settings=None, state=None, out
     """
     cols, summary, final = _wflab._run_closed_loop(case, controller, settings, float(duration_s), state,
                                                    None if out is None else str(out), estimator,
-                                                   estimator_config, int(snapshot_every), bool(compare_greedy))
+                                                   estimator_config, int(snapshot_every), bool(compare_greedy),
+                                                   faults)
     return RunResult(cols, summary, final)

@@ -39,10 +39,12 @@ import matplotlib
 if __package__:  # imported as wflab.plots: the package's modules; the caller's backend (Jupyter's) stays
     from . import records  # noqa: E402
     from . import loads_plots  # noqa: E402
+    from . import estimation_plots  # noqa: E402
 else:  # run as a script (`wflab plot`, the bench): records.py beside this file, no display
     sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
     import records  # noqa: E402
     import loads_plots  # noqa: E402
+    import estimation_plots  # noqa: E402
 
     matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402  (after the backend is chosen)
@@ -652,6 +654,10 @@ def single_run(folder, out):
             ("R_k", lambda: fig_realtime_ratio([run], os.path.join(out, "realtime_ratio.png"))),
             ("u fields", lambda: single_run_fields(run, out)),
             ("movie", lambda: movie(run, os.path.join(out, "u_field.mp4")))]
+    if estimation_plots.has_estimate(run):  # a controller that saw an estimate (docs/estimation.md)
+        jobs += [("estimation", lambda: estimation_plots.fig_estimation(run, os.path.join(out, "estimation.png"), plt, save, note)),
+                 ("estimation fields", lambda: estimation_plots.fig_estimation_fields(
+                     run, os.path.join(out, "estimation_fields.png"), plt, save, note, Field, read_csv))]
     return run_jobs(jobs)
 
 

@@ -5,7 +5,10 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <cmath>
+#include <map>
 #include <sstream>
+#include <vector>
 
 #include "../support/run_process.hpp"
 
@@ -87,4 +90,76 @@ TEST_F(EstimationCli, AnEnkfRunRecordsTheEstimateAndTheMeasurementsAndSaysWhatIt
   const auto sp = nlohmann::json::parse(std::ifstream(path("perfect") + "/summary.json"));
   EXPECT_FALSE(sp.contains("estimation"));
   EXPECT_EQ(sp["controller"]["wind_preview"], "perfect");
+}
+
+namespace {
+// The columns of a timeseries.csv by name.
+std::map<std::string, std::vector<double>> read_columns(const std::string& file) {
+  std::ifstream in(file);
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> names;
+  std::stringstream hs(line);
+  for (std::string c; std::getline(hs, c, ',');) names.push_back(c);
+  std::map<std::string, std::vector<double>> cols;
+  while (std::getline(in, line)) {
+    std::stringstream ls(line);
+    std::size_t i = 0;
+    for (std::string c; std::getline(ls, c, ',') && i < names.size(); ++i) cols[names[i]].push_back(std::stod(c));
+  }
+  return cols;
+}
+}  // namespace
+
+TEST_F(EstimationCli, FaultsReachTheEstimatorAsMissingOrStuckSensorsAndTheSummarySaysWhen) {
+  // (1) Every sensor of every turbine out for the whole run: the filter has nothing to assimilate,
+  // so its estimate is that of the same filter configured with no sensors at all. (Greedy: its
+  // inputs do not depend on what it is told, so both filters are given the same inputs.)
+  std::ofstream(path("all_out.yaml")) << "faults:\n"
+                                         "  - {type: dropout, turbine: 1, from_s: 0, to_s: 20}\n"
+                                         "  - {type: dropout, turbine: 2, from_s: 0, to_s: 20}\n";
+  const std::string enkf = "enkf: {members: 4, initial_inflow_u_ms: 7.0}\n";
+  const std::string greedy = "run --case " + path("case.yaml") + " --duration 20 --controller greedy --estimator enkf --quiet ";
+  auto r = run_cli(greedy + "--estimator-config " + config(enkf + "measurements: {rotor_u: {sigma_ms: 0.1}}\n") + " --faults " +
+                   path("all_out.yaml") + " --out " + path("out"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto faulty = read_columns(path("out") + "/timeseries.csv");
+  const auto s = nlohmann::json::parse(std::ifstream(path("out") + "/summary.json"));
+  ASSERT_EQ(s["faults"].size(), 2u);
+  EXPECT_EQ(s["faults"][0]["type"], "dropout");
+  EXPECT_EQ(s["faults"][0]["steps_active"], faulty.at("t_s").size());
+  EXPECT_EQ(s["faults"][0]["measurements_withheld"], 2 * faulty.at("t_s").size());  // its power and its anemometer
+  for (double m : faulty.at("meas_P_1_W")) EXPECT_TRUE(std::isnan(m));
+  r = run_cli(greedy + "--estimator-config " + config(enkf + "measurements: {power: false}\n") + " --out " + path("blind"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto blind = read_columns(path("blind") + "/timeseries.csv");
+  EXPECT_EQ(faulty.at("est_rmse_u_ms"), blind.at("est_rmse_u_ms"));
+  EXPECT_EQ(faulty.at("est_inflow_u_ms"), blind.at("est_inflow_u_ms"));
+  EXPECT_EQ(faulty.at("est_U_2_ms"), blind.at("est_U_2_ms"));
+
+  // (2) A stuck power sensor repeats its onset reading over its interval, then reads again.
+  std::ofstream(path("stuck.yaml")) << "faults: [{type: stuck, turbine: 2, from_s: 4, to_s: 10}]\n";
+  r = run_cli(run("enkf", "--estimator-config " + config(enkf) + " --faults " + path("stuck.yaml")));
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto st = read_columns(path("out") + "/timeseries.csv");
+  const auto& m2 = st.at("meas_P_2_W");
+  const double dt = st.at("t_s")[1] - st.at("t_s")[0];
+  const auto row = [&](double t_rel) { return static_cast<std::size_t>(std::lround(t_rel / dt)); };
+  for (std::size_t k = row(4); k < row(10); ++k) EXPECT_EQ(m2[k], m2[row(4)]) << k;
+  EXPECT_NE(m2[row(10)], m2[row(4)]);
+  EXPECT_NE(m2[row(4) - 1], m2[row(4)]);
+  for (const auto& [name, v] : st) {
+    if (name.rfind("meas_", 0) == 0) continue;  // no NaN anywhere but an absent measurement
+    for (double x : v) EXPECT_TRUE(std::isfinite(x)) << name;
+  }
+}
+
+TEST_F(EstimationCli, BadFaultsAreRefusedBeforeAnythingRuns) {
+  std::ofstream(path("f.yaml")) << "faults: [{type: trip, turbine: 3, from_s: 0, to_s: 5}]\n";
+  expect_refused(run("perfect", "--faults " + path("f.yaml")), {"faults[0].turbine", "3", "1..2"});
+  std::ofstream(path("f.yaml")) << "faults: [{type: dropout, probe: 1, from_s: 0, to_s: 5}]\n";
+  expect_refused(run("perfect", "--faults " + path("f.yaml")), {"faults[0].probe", "none"});
+  std::ofstream(path("f.yaml")) << "fault: []\n";
+  expect_refused(run("perfect", "--faults " + path("f.yaml")), {"fault", "did you mean", "faults"});
+  expect_refused(run("perfect", "--faults " + path("nope.yaml")), {"--faults", "nope.yaml"});
 }

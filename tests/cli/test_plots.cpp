@@ -73,6 +73,21 @@ TEST_F(Plots, EveryFigureOfASingleRun) {
   expect_figures(path("fig"), {"layout.png", "power.png", "inputs.png", "realtime_ratio.png", "u_field.png", "u_field.mp4"});
 }
 
+TEST_F(Plots, TheEstimationFiguresOfARunOnAnEstimate) {
+  // A run on the EnKF's estimate with a drop-out: the estimate is kept beside the plant's
+  // snapshots, and both estimation figures are drawn (issue 23 item 4).
+  std::ofstream(path("est.yaml")) << "enkf: {members: 4}\n";
+  std::ofstream(path("faults.yaml")) << "faults: [{type: dropout, turbine: 1, from_s: 5, to_s: 10}]\n";
+  ASSERT_EQ(wflab_cli("run --case " + small_case() + " --duration 20 --controller sfo --estimator enkf --estimator-config " +
+                      path("est.yaml") + " --faults " + path("faults.yaml") + " --snapshot-every 10 --out " + path("run"))
+                .code,
+            0);
+  ASSERT_TRUE(fs::exists(path("run/estimate_snapshots/index.csv")));
+  const Result r = plots(path("run") + " --out " + path("fig"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  expect_figures(path("fig"), {"estimation.png", "estimation_fields.png"});
+}
+
 TEST_F(Plots, DefaultOutputFolderAndMissingOptionalFiles) {
   ASSERT_EQ(wflab_cli("run --case " + small_case() + " --duration 5 --out " + path("run")).code, 0);
   fs::remove(path("run/fields.csv"));

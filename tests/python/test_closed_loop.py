@@ -185,3 +185,16 @@ def test_measurements_a_controller_keeps_stay_valid_after_the_run(small_case):
         assert np.array_equal(ct, ct_cols[k - 1]) and np.array_equal(yaw, yaw_cols[k - 1]), k
     for a in ctrl.kept[0]:
         assert a.base is None and a.flags.owndata
+
+
+def test_a_trip_from_python_holds_the_plants_ct_at_zero_for_its_interval(small_case):
+    # Issue 23.5: the plant's C'_T of the tripped turbine is 0 over [from_s, to_s) of the run, the
+    # greedy baseline trips too, and summary["faults"] says when.
+    res = wflab.run_closed_loop(small_case, "greedy", 10,
+                                faults=[{"type": "trip", "turbine": 2, "from_s": 3, "to_s": 7}])
+    ct2 = res.timeseries["CT_2"]
+    t = res.timeseries["t_s"] - res.timeseries["t_s"][0]  # row k: the step that starts at k dt
+    assert np.all(ct2[(t >= 3) & (t < 7)] == 0.0) and np.all(ct2[(t < 3) | (t >= 7)] == 2.0)
+    assert np.all(res.timeseries["P_2_W"][(t >= 3) & (t < 7)] == 0.0)
+    assert res.summary["faults"][0]["type"] == "trip" and res.summary["faults"][0]["steps_active"] == 4
+    assert res.metrics["gain_pct"] == 0.0  # greedy against a greedy baseline that tripped the same

@@ -9,6 +9,7 @@
 
 #include "wflab/core/error.hpp"
 #include "wflab/core/timer.hpp"
+#include "wflab/harness/faults.hpp"
 
 namespace wflab::harness {
 
@@ -26,6 +27,7 @@ std::vector<std::string> extra_columns(const control::Controller& controller, st
     for (std::size_t t = 1; t <= n_turbines; ++t) cols.push_back("yaw_req_" + std::to_string(t) + "_deg");
   }
   if (perturb.noisy()) cols.push_back("P_measured_total_W");
+  if (perturb.has_faults()) cols.push_back("faults_active");
   return cols;
 }
 
@@ -89,12 +91,18 @@ ClosedLoopRecord run_closed_loop(model::WindFarmModel& plant, model::FlowState& 
   model::TurbineCommands prev = setup.initial_commands;
   model::TurbineOutputs out = plant.outputs(state, prev);  // P_{-1}
   if (perturb.noisy()) measure(out);
+  FaultInjector faults(perturb.faults, state.time_s, plant.params().dt, n);
+  std::vector<double> told;  // with faults: the powers the controller is told
+  const auto tell = [&] { faults.filter_powers(perturb.noisy() ? std::span<const double>(measured) : std::span<const double>(out.power), told); };
+  if (!faults.empty()) tell();  // P_{-1}: no fault is active before the run
   const bool wants_estimate = controller.needs_flow_estimate();
   for (long k = 0; k < steps; ++k) {
     control::Measurements m;
     m.k = k;
     m.t_s = state.time_s;
-    m.power_w = perturb.noisy() ? std::span<const double>(measured) : std::span<const double>(out.power);
+    m.power_w = !faults.empty()   ? std::span<const double>(told)
+                : perturb.noisy() ? std::span<const double>(measured)
+                                  : std::span<const double>(out.power);
     m.applied = &prev;
     m.flow_estimate = wants_estimate ? &estimator.estimate(state) : nullptr;
 
@@ -126,13 +134,18 @@ ClosedLoopRecord run_closed_loop(model::WindFarmModel& plant, model::FlowState& 
       requested = q;
       limit_rates(q, prev, perturb, plant.params().dt);
     }
+    if (!faults.empty()) {
+      faults.begin_step(state.time_s);
+      faults.apply_trips(q);
+    }
     for (double y : q.yaw) rec.max_abs_yaw_rad = std::max(rec.max_abs_yaw_rad, std::abs(y));  // applied
 
     const auto [inflow_u, inflow_v] = plant.inflow_at(state.time_s);  // what step k uses (spec §10)
-    if (estimator.active()) estimator.measure(plant, state, q);  // y_k: the flow at the step's start, q_k applied
+    if (estimator.active()) estimator.measure(plant, state, q, faults);  // y_k: the flow at the step's start, q_k applied
     const Stopwatch ps;
     out = plant.step(state, q);
     if (perturb.noisy()) measure(out);
+    if (!faults.empty()) tell();
     rec.plant_step_s.push_back(ps.seconds());
     const double estimator_s = estimator.active() ? estimator.assimilate(q) : 0.0;  // afterwards X̂_{k+1}
     rec.t_s.push_back(state.time_s);
@@ -152,6 +165,7 @@ ClosedLoopRecord run_closed_loop(model::WindFarmModel& plant, model::FlowState& 
       for (double p : measured) s += p;
       extra[c++] = s;
     }
+    if (!faults.empty()) extra[c++] = faults.active_count();
     if (estimator.active()) {
       estimator.record(state, q, estimator_s, std::span<double>(extra).subspan(c, n_est));
       const auto& e = estimator.last_recorded();
@@ -168,6 +182,7 @@ ClosedLoopRecord run_closed_loop(model::WindFarmModel& plant, model::FlowState& 
   }
   rec.last = out;
   rec.last_commands = prev;
+  if (!faults.empty()) rec.faults = faults.describe();
   return rec;
 }
 

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "wflab/control/controller.hpp"
+#include "wflab/estimation/faults.hpp"
 #include "wflab/harness/estimator.hpp"
 #include "wflab/io/output.hpp"
 #include "wflab/model/flow_state.hpp"
@@ -36,8 +37,12 @@ struct Perturbations {
   /// onto the bounds first, then moved at most this far from the previously applied one.
   double yaw_rate_deg_s = 0.0;
   double ct_rate_per_step = 0.0;
+  /// Faults (issue 23 item 5, harness/faults.hpp): sensor drop-outs, stuck sensors, turbine
+  /// trips; times from the run's start. The recorder then needs the column "faults_active".
+  std::vector<estimation::Fault> faults;
 
   [[nodiscard]] bool noisy() const { return power_noise_rel_sigma > 0.0; }
+  [[nodiscard]] bool has_faults() const { return !faults.empty(); }
   [[nodiscard]] bool rate_limited() const { return yaw_rate_deg_s > 0.0 || ct_rate_per_step > 0.0; }
 };
 
@@ -57,6 +62,8 @@ struct ClosedLoopRecord {
   std::vector<double> estimator_s;
   std::vector<double> est_rmse_u_ms, est_rmse_v_ms;
   double est_inflow_u_ms = 0.0, est_inflow_v_ms = 0.0;
+  /// With faults: FaultInjector::describe() after the run (what happened when); else null.
+  nlohmann::json faults;
   model::TurbineOutputs last;          ///< outputs of the last step
   model::TurbineCommands last_commands;
 };
@@ -72,7 +79,10 @@ struct ClosedLoopRecord {
 /// the *applied* commands (Measurements::applied) and the *noisy* powers. An active estimator
 /// (prepared by the caller) measures the plant at the start of every step, assimilates after it,
 /// and its estimate is what the controller gets; the recorder then needs
-/// extra_columns(controller, n, perturb, estimator).
+/// extra_columns(controller, n, perturb, estimator). perturb.faults act there too: a trip sets
+/// the plant's C'_T of its turbine to 0 (the controller and the estimator are told the applied
+/// 0), drop-outs and stuck sensors change what the estimator and the controller read
+/// (harness/faults.hpp); the powers a controller is told stay finite.
 /// @throws NumericalError from the plant, or if the controller returns a non-finite command.
 /// @throws ConfigError if the controller returns the wrong number of commands.
 /// @throws whatever `observer` throws (e.g. ConfigError when a snapshot cannot be written).
@@ -87,7 +97,8 @@ ClosedLoopRecord run_closed_loop(model::WindFarmModel& plant, model::FlowState& 
 [[nodiscard]] std::vector<std::string> extra_columns(const control::Controller& controller);
 /// extra_columns(controller), then with a rate limit "ct_req_1".."ct_req_N", "yaw_req_1_deg"..
 /// (the commands the controller asked for, clipped onto the bounds, before the rate limit) and with
-/// noise "P_measured_total_W" (row k: the noisy P_k the controller is given at the next call).
+/// noise "P_measured_total_W" (row k: the noisy P_k the controller is given at the next call), with
+/// faults "faults_active" (how many were active in step k).
 [[nodiscard]] std::vector<std::string> extra_columns(const control::Controller& controller, std::size_t n_turbines,
                                                      const Perturbations& perturb);
 /// extra_columns(controller, n, perturb), then the estimator's columns (Estimator::columns(),

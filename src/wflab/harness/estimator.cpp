@@ -80,6 +80,11 @@ void Estimator::interpolate(const model::FlowState& plant_state, model::FlowStat
   out.x = target_->gather(out);
 }
 
+const model::Grid& Estimator::grid() const {
+  WFLAB_DEMAND(target_ != nullptr);
+  return target_->grid();
+}
+
 const model::FlowState& Estimator::estimate(const model::FlowState& plant_state) {
   if (impl_) return impl_->estimate();
   if (!resamples()) {
@@ -146,7 +151,8 @@ void Estimator::prepare(const model::WindFarmModel& plant, const model::FlowStat
   n_columns_ = columns().size();
 }
 
-void Estimator::measure(const model::WindFarmModel& plant, const model::FlowState& state, const model::TurbineCommands& q) {
+void Estimator::measure(const model::WindFarmModel& plant, const model::FlowState& state, const model::TurbineCommands& q,
+                        FaultInjector& faults) {
   WFLAB_DEMAND(active());
   estimation::predict(plant_sensors_, plant, state, q, truth_);
   for (std::size_t r = 0; r < plant_sensors_.size(); ++r) {
@@ -157,6 +163,7 @@ void Estimator::measure(const model::WindFarmModel& plant, const model::FlowStat
                                    estimation::Purpose::measurement);
     y_.value[e] = truth_[e] + s.sigma * noise.next();
   }
+  if (!faults.empty()) faults.filter(plant_sensors_, y_);
   ++measured_steps_;
 }
 

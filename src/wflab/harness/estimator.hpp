@@ -12,12 +12,14 @@
 
 #include "wflab/estimation/flow_estimator.hpp"
 #include "wflab/estimation/settings.hpp"
+#include "wflab/harness/faults.hpp"
 #include "wflab/model/flow_state.hpp"
 #include "wflab/model/model_params.hpp"
 #include "wflab/solver/solver_options.hpp"
 
 namespace wflab::model {
 class WindFarmModel;
+class Grid;
 }
 
 namespace wflab::harness {
@@ -56,14 +58,18 @@ class Estimator {
                const std::optional<model::FlowState>& initial = std::nullopt);
   /// True for every estimator but `perfect`.
   [[nodiscard]] bool active() const noexcept { return static_cast<bool>(impl_); }
+  /// The grid of the estimate (the controller's). @pre active() or resamples().
+  [[nodiscard]] const model::Grid& grid() const;
 
   /// The estimate X̂_k given the plant state X_k (`perfect`: a copy or its interpolation; the
   /// others ignore the plant and return their own estimate).
   const model::FlowState& estimate(const model::FlowState& plant_state);
 
   /// Measures the plant at the start of step k with q_k applied (y_k: the sensors' values plus
-  /// noise, absent where a sample period skips them). @pre active().
-  void measure(const model::WindFarmModel& plant, const model::FlowState& state, const model::TurbineCommands& q);
+  /// noise, absent where a sample period skips them), then the active faults' drop-outs and
+  /// stuck sensors (FaultInjector::filter). @pre active().
+  void measure(const model::WindFarmModel& plant, const model::FlowState& state, const model::TurbineCommands& q,
+               FaultInjector& faults);
   /// Gives the estimator y_k and q_k (afterwards its estimate is of X_{k+1}); returns its wall
   /// time [s]. @pre active(). @throws NumericalError from a member's step.
   double assimilate(const model::TurbineCommands& q);

@@ -16,6 +16,7 @@
 #include "wflab/io/case_json.hpp"
 #include "wflab/io/case_config.hpp"
 #include "wflab/io/checkpoint.hpp"
+#include "wflab/io/fault_config.hpp"
 #include "wflab/io/run_folder.hpp"
 #include "wflab/io/snapshots.hpp"
 #include "wflab/model/wind_farm_model.hpp"
@@ -35,9 +36,13 @@ RunSummary::Metrics metrics_against_greedy(const RunRequest& r, const model::Flo
   greedy->reset(setup);
   model::WindFarmModel baseline_plant(r.config.model, r.config.solver);
   model::FlowState gstate = start;
-  io::TimeseriesRecorder grec(setup.n_turbines, extra_columns(*greedy));
+  // The baseline is the farm as it is operated today, unperturbed, but the plant's own events
+  // (a trip) happen to it too; sensor faults do not matter to greedy.
+  Perturbations events;
+  events.faults = r.perturb.faults;
+  io::TimeseriesRecorder grec(setup.n_turbines, extra_columns(*greedy, setup.n_turbines, events));
   Estimator gest("perfect");
-  const auto g = run_closed_loop(baseline_plant, gstate, *greedy, gest, setup, r.steps, grec, progress);
+  const auto g = run_closed_loop(baseline_plant, gstate, *greedy, gest, setup, r.steps, grec, progress, {}, events);
   const auto hint = controller.metrics_hint();
   MetricsOptions mo;
   mo.dt_s = r.config.model.dt;
@@ -96,6 +101,10 @@ RunResult run_case(const RunRequest& r, control::Controller& controller, const P
   if (n == 0)
     throw ConfigError("case", r.case_file.empty() ? r.config.name : r.case_file,
                       "a case with at least one turbine (a run records turbine data)");
+  if (auto issues = io::check_faults(r.perturb.faults, n, r.estimator.name == "perfect" ? 0 : r.estimator.measurements.probes.size(),
+                                     r.config.model.dt, "faults");
+      !issues.empty())
+    throw ConfigError(std::move(issues));
   Estimator estimator(r.estimator);
   RunResult res;
   res.final_state = r.start_state ? *r.start_state : plant.initial_state();
@@ -146,12 +155,21 @@ RunResult run_case(const RunRequest& r, control::Controller& controller, const P
   if (r.out_dir) io::begin_run_folder(*r.out_dir);  // an earlier run's summary.json goes first
   res.timeseries = io::TimeseriesRecorder(n, extra_columns(controller, n, r.perturb, estimator));
   // Snapshots go to a temporary folder during the run; commit() below, with the other results.
-  std::optional<io::SnapshotWriter> snapshots;
+  // With an active estimator its estimate is kept at the same steps (on its own grid), for the
+  // estimation figure (python/wflab/estimation_plots.py).
+  std::optional<io::SnapshotWriter> snapshots, estimate_snapshots;
   StepObserver on_state;
   if (r.snapshot_every > 0 && r.out_dir) {
     snapshots.emplace(*r.out_dir / "snapshots", plant.grid(), n, r.snapshot_every, r.steps);
     snapshots->observe(0, state, setup.initial_commands);
-    on_state = [&](long k, const model::FlowState& s, const model::TurbineCommands& q) { snapshots->observe(k, s, q); };
+    if (estimator.active()) {
+      estimate_snapshots.emplace(*r.out_dir / "estimate_snapshots", estimator.grid(), n, r.snapshot_every, r.steps);
+      estimate_snapshots->observe(0, estimator.estimate(state), setup.initial_commands);
+    }
+    on_state = [&](long k, const model::FlowState& s, const model::TurbineCommands& q) {
+      snapshots->observe(k, s, q);
+      if (estimate_snapshots) estimate_snapshots->observe(k, estimator.estimate(s), q);  // X̂_k beside X_k
+    };
   }
   const Stopwatch wall;
   try {
@@ -220,6 +238,7 @@ RunResult run_case(const RunRequest& r, control::Controller& controller, const P
                                             rec.est_inflow_v_ms,
                                             median(rec.estimator_s)};
   }
+  if (r.perturb.has_faults()) sum.faults = rec.faults;
   sum.solver_backend = std::string(plant.solver_name());
   sum.timing = {wall_s, median(rec.plant_step_s), mean_step, max_step, median(rec.update_s)};
   sum.bounds = {rec.violations_ct, rec.violations_yaw, {rec.at_bound_ct.begin(), rec.at_bound_ct.end()},
@@ -233,6 +252,7 @@ RunResult run_case(const RunRequest& r, control::Controller& controller, const P
     res.timeseries.write_csv(*r.out_dir / "timeseries.csv");
     io::write_fields_csv(*r.out_dir / "fields.csv", plant.grid(), state);
     if (snapshots) snapshots->commit();
+    if (estimate_snapshots) estimate_snapshots->commit();
   }
   if (r.save_state) io::save_checkpoint(*r.save_state, state, io::physics_fingerprint(r.config.model));
   if (r.out_dir) write_run_summary(*r.out_dir / io::kRunCompleteMark, res.summary);  // last: the folder is complete

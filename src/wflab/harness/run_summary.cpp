@@ -199,6 +199,7 @@ nlohmann::json to_json(const RunSummary& s) {
                          {"estimator_s_median", real(e->estimator_s_median)}};
     doc["timing"]["estimator_s_median"] = real(e->estimator_s_median);
   }
+  if (s.faults) doc["faults"] = *s.faults;
   if (s.loads) doc["loads"] = to_json(*s.loads);
   return doc;
 }
@@ -278,6 +279,7 @@ RunSummary run_summary_from_json(const nlohmann::json& doc, const std::string& s
                                           e.number("inflow_v_ms_final"),
                                           e.number("estimator_s_median")};
   }
+  if (top.has("faults")) s.faults = top.at("faults");
   if (top.has("loads")) s.loads = loads_from(top.object("loads"));
   return s;
 }

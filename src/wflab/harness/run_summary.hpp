@@ -98,6 +98,8 @@ struct RunSummary {
     double estimator_s_median = 0;    ///< wall time of a step's assimilation (also timing.estimator_s_median)
   };
   std::optional<Estimation> estimation;  ///< none with the `perfect` estimator
+  /// "faults": what each configured fault did and when (FaultInjector::describe()); none without faults
+  std::optional<nlohmann::json> faults;
   /// "loads": DELs and actuator activity (harness/loads.hpp); none in a summary written before them
   std::optional<LoadsSummary> loads;
 };

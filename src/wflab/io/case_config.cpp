@@ -19,8 +19,10 @@
 
 #include "wflab/io/case_layout.hpp"
 #include "wflab/io/case_schema.hpp"
+#include "wflab/io/fault_config.hpp"
 #include "wflab/io/inflow_schedule.hpp"
 #include "wflab/io/scenario.hpp"
+#include "wflab/io/yaml_tree.hpp"
 #include "wflab/core/number.hpp"
 #include "wflab/core/suggest.hpp"
 #include "wflab/model/grid.hpp"
@@ -461,7 +463,7 @@ class CaseReader {
   Scenario read_scenario(const YAML::Node& root) {
     Scenario s;
     s.name = default_name();
-    check_keys(root, "", {"name", "description", "duration_s", "inflow"}, "at the top level of a scenario");
+    check_keys(root, "", {"name", "description", "duration_s", "inflow", "faults"}, "at the top level of a scenario");
     if (const YAML::Node n = root["name"]; n)
       if (auto v = read_string(n, "name", "scenario name")) s.name = *v;
     if (const YAML::Node n = root["description"]; n)
@@ -1000,11 +1002,13 @@ Scenario load_scenario_file(const std::string& path) {
   if (!root.IsMap()) throw ConfigError(path, as_written(root), "a scenario is a mapping with name, duration_s and inflow");
   CaseReader reader(path);
   Scenario s = reader.read_scenario(root);
-  if (!reader.issues().empty()) {
-    auto issues = reader.issues();
-    for (auto& i : issues) i.key = path + ": " + i.key;
-    throw ConfigError(std::move(issues));
+  auto issues = reader.issues();
+  for (auto& i : issues) i.key = path + ": " + i.key;
+  if (root["faults"]) {
+    const auto doc = yaml_to_json(text.str(), path);
+    s.faults = read_faults(doc.at("faults"), path, "faults", issues);
   }
+  if (!issues.empty()) throw ConfigError(std::move(issues));
   return s;
 }
 

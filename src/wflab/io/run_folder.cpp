@@ -13,6 +13,7 @@ const std::vector<std::string>& run_folder_entries() {
                                              "timeseries.csv",
                                              "fields.csv",
                                              "snapshots",
+                                             "estimate_snapshots",
                                              "failed_run_steps_before_failure.csv",
                                              "failed_run_snapshots_before_failure"};
   return e;

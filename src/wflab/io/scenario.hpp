@@ -12,7 +12,12 @@
 ///         - {t_s: 0, u_ms: 8}
 ///         - {t_s: 600, u_ms: 8}
 ///         - {t_s: 1200, u_ms: 10}
+///     faults:                      # optional (io/fault_config.hpp)
+///       - {type: trip, turbine: 5, from_s: 600, to_s: 1200}
 #include <string>
+#include <vector>
+
+#include "wflab/estimation/faults.hpp"
 
 #include "wflab/model/inflow.hpp"
 
@@ -23,6 +28,7 @@ struct Scenario {
   std::string description;
   double duration_s = 0.0;
   model::InflowSchedule inflow;  ///< times from the start of the run [s]
+  std::vector<estimation::Fault> faults;  ///< times from the start of the run [s] (io/fault_config.hpp)
 
   /// The schedule with every time moved by `start_s` (a run that starts at t = start_s).
   [[nodiscard]] model::InflowSchedule inflow_from(double start_s) const {
@@ -33,7 +39,7 @@ struct Scenario {
 };
 
 /// Reads and checks a scenario file (strict, as a case file: unknown keys, types, the schedule's
-/// rules, duration_s > 0, a non-empty schedule). @throws ConfigError naming key, value, allowed.
+/// rules, duration_s > 0, a non-empty schedule, the faults' rules). @throws ConfigError naming key, value, allowed.
 [[nodiscard]] Scenario load_scenario_file(const std::string& path);
 
 }  // namespace wflab::io

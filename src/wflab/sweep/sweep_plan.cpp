@@ -14,6 +14,8 @@
 #include "wflab/harness/estimator.hpp"
 #include "wflab/harness/run.hpp"
 #include "wflab/io/checkpoint.hpp"
+#include "wflab/io/estimator_config.hpp"
+#include "wflab/io/fault_config.hpp"
 #include "wflab/io/scenario.hpp"
 #include "wflab/io/yaml_tree.hpp"
 #include "wflab/core/suggest.hpp"
@@ -24,6 +26,14 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 using nlohmann::ordered_json;
+
+// A file's bytes ("" if it cannot be read: the reader that needs it reports that).
+std::string file_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream os;
+  os << in.rdbuf();
+  return os.str();
+}
 using Assignments = std::vector<std::pair<std::string, ordered_json>>;
 
 const std::vector<std::string> kTopKeys = {"name", "description", "base_case", "spinup_s", "duration_s", "fixed",
@@ -137,6 +147,8 @@ class Resolver {
         } catch (const ConfigError& err) {
           for (const auto& i : err.issues()) issue(k, i.value, i.allowed);
         }
+      } else if (k == "estimator_config") {
+        if (as_text(v) != "none") s.estimator_config_file = resolve_path(as_text(v));
       } else if (k == "scenario") {
         const std::string name = as_text(v);
         if (name == "none") continue;
@@ -148,6 +160,7 @@ class Resolver {
           s.inflow_scenario = sc.name;
           s.inflow_scenario_file = file;
           s.scenario_inflow = sc.inflow;
+          s.perturb.faults = sc.faults;
           scenario_duration = sc.duration_s;
         } catch (const ConfigError& err) {
           for (const auto& i : err.issues()) issue(k, name, i.key + " = " + i.value + ": " + i.allowed);
@@ -179,6 +192,22 @@ class Resolver {
           for (const auto& i : err.issues()) issue(k, as_text(v), i.key + " = " + i.value + ": " + i.allowed);
         }
       }
+    }
+
+    // The estimator's settings (its name and estimator_config may come in either order).
+    try {
+      s.estimator_settings = s.estimator_config_file.empty()
+                                 ? io::estimator_settings_from_json({}, s.estimator, "estimator")
+                                 : io::load_estimator_settings(s.estimator_config_file, s.estimator);
+      if (have_case) {
+        for (auto& i : io::check_estimator_settings(s.estimator_settings, s.plant.model)) issue("estimator_config", i.value, i.key + ": " + i.allowed);
+        for (auto& i : io::check_faults(s.perturb.faults, s.plant.model.turbines.size(),
+                                        s.estimator == "perfect" ? 0 : s.estimator_settings.measurements.probes.size(),
+                                        s.plant.model.dt, s.inflow_scenario_file))
+          issue("scenario", s.inflow_scenario, i.key + " = " + i.value + ": " + i.allowed);
+      }
+    } catch (const ConfigError& err) {
+      for (const auto& i : err.issues()) issue("estimator_config", i.value, i.key + ": " + i.allowed);
     }
 
     // The controller and its settings, built once here so a bad setting fails before anything runs.
@@ -254,6 +283,14 @@ class Resolver {
     json pts = json::array();
     for (const auto& p : s.scenario_inflow.points) pts.push_back({p.t_s, p.u, p.v});
     canon["scenario_inflow"] = pts;
+    // Keys added later enter the fingerprint only when used, so older sweeps' rows stay theirs.
+    if (!s.estimator_config_file.empty()) canon["estimator_config"] = hex(io::fingerprint_bytes(file_text(s.estimator_config_file)));
+    if (!s.perturb.faults.empty()) {
+      json fl = json::array();
+      for (const auto& f : s.perturb.faults)
+        fl.push_back({estimation::to_string(f.kind), f.turbine, f.probe, estimation::to_string(f.sensors), f.from_s, f.to_s});
+      canon["faults"] = fl;
+    }
     s.fingerprint = hex(io::fingerprint_bytes(canon.dump()));
     return s;
   }
@@ -291,7 +328,7 @@ std::vector<std::size_t> SweepPlan::spinup_owners() const {
 }
 
 const std::vector<std::string>& scenario_keys() {
-  static const std::vector<std::string> keys = {"case", "controller", "settings.KEY", "scenario", "estimator", "duration_s",
+  static const std::vector<std::string> keys = {"case", "controller", "settings.KEY", "scenario", "estimator", "estimator_config", "duration_s",
                                                 "noise.power_rel_sigma", "noise.seed", "limits.yaw_rate_deg_s",
                                                 "limits.ct_rate_per_step", "mismatch.force_scale_rel",
                                                 "mismatch.power_scale_rel", "mismatch.lm_slope_rel", "mismatch.u_ms_rel",

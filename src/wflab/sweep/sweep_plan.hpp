@@ -17,7 +17,7 @@
 /// (`inflow.u_ms`, `domain.nx`, `turbine.force_scale`, `farm.grid.rows`, ...), `case` (a case
 /// file replacing base_case), `controller` (a name, or {name, label, settings}), `settings.KEY`
 /// (one controller setting), `scenario` (an inflow scenario NAME of cases/scenarios/, a file, or
-/// none), `estimator`, `duration_s` (this scenario's run length), `noise.power_rel_sigma`, `noise.seed`, `limits.yaw_rate_deg_s`,
+/// none), `estimator`, `estimator_config` (its settings file), `duration_s` (this scenario's run length), `noise.power_rel_sigma`, `noise.seed`, `limits.yaw_rate_deg_s`,
 /// `limits.ct_rate_per_step`, `mismatch.force_scale_rel`, `mismatch.power_scale_rel`,
 /// `mismatch.lm_slope_rel`, `mismatch.u_ms_rel`, `mismatch.case`.
 #include <cstdint>
@@ -27,6 +27,7 @@
 #include <string>
 #include <vector>
 
+#include "wflab/estimation/settings.hpp"
 #include "wflab/harness/closed_loop.hpp"
 #include "wflab/io/case_config.hpp"
 #include "wflab/model/inflow.hpp"
@@ -60,6 +61,8 @@ struct ScenarioSpec {
   std::string controller_label;   ///< name, or the label given
   std::map<std::string, std::string> settings;  ///< controller settings
   std::string estimator = "perfect";
+  std::string estimator_config_file;  ///< estimator_config: its settings file ("" = the defaults)
+  estimation::EstimatorSettings estimator_settings;  ///< resolved from both
   std::string inflow_scenario;    ///< "" = the case's inflow
   std::string inflow_scenario_file;
   model::InflowSchedule scenario_inflow;  ///< times from the start of the run

@@ -73,7 +73,8 @@ const std::vector<std::string> kMetricColumns = {"gain_pct", "energy_gain_pct", 
                                                  "P_last_step_W", "max_abs_yaw_deg", "violations_ct", "violations_yaw",
                                                  "del_thrust_N", "del_moment_Nm", "greedy_del_thrust_N",
                                                  "greedy_del_moment_Nm", "yaw_travel_deg", "yaw_reversals", "yaw_duty",
-                                                 "ct_travel", "update_s_median", "R_max", "wall_s"};
+                                                 "ct_travel", "est_rmse_u_ms_mean", "est_rmse_u_ms_last_quarter",
+                                                 "update_s_median", "R_max", "wall_s"};
 }  // namespace
 
 const std::vector<std::string>& timing_columns() {
@@ -186,7 +187,7 @@ json run_scenario(const SweepPlan& plan, const ScenarioSpec& s, const fs::path& 
     req.config = s.plant;
     req.case_file = s.case_file;
     req.controller_name = s.controller;
-    req.estimator.name = s.estimator;
+    req.estimator = s.estimator_settings;
     req.steps = s.steps;
     if (s.spinup_steps > 0) req.start_state = load_spinup(s, out);
     const double t0 = req.start_state ? req.start_state->time_s : 0.0;
@@ -216,6 +217,10 @@ json run_scenario(const SweepPlan& plan, const ScenarioSpec& s, const fs::path& 
     for (const char* k : {"del_thrust_N", "del_moment_Nm", "yaw_travel_deg", "yaw_reversals", "yaw_duty", "ct_travel"})
       row[k] = summary.at("loads").at("farm").at(k);
     for (const char* k : {"greedy_del_thrust_N", "greedy_del_moment_Nm"}) row[k] = m.at(k);
+    if (summary.contains("estimation")) {  // the estimate's error against the plant (docs/estimation.md)
+      row["est_rmse_u_ms_mean"] = summary.at("estimation").at("rmse_u_ms_mean");
+      row["est_rmse_u_ms_last_quarter"] = summary.at("estimation").at("rmse_u_ms_last_quarter");
+    }
   } catch (const NumericalError& e) {
     row["status"] = "failed";
     row["error"] = e.what();

@@ -98,3 +98,35 @@ TEST_F(SweepPlanTest, EveryBadValueIsReportedWithItsPlace) {
     EXPECT_NE(m.find("-0.1"), std::string::npos) << m;
   }
 }
+
+// Every sweep and scenario file the repository ships resolves (the strict readers, every case,
+// controller setting, estimator settings file and fault), so `make bench-estimation` and the
+// robustness studies cannot fail on a typo after hours of runs. Nothing runs.
+TEST(ShippedSweeps, EveryShippedSweepFileResolves) {
+  const fs::path cases = fs::path(WFLAB_SOURCE_DIR) / "cases";
+  int n = 0;
+  for (const auto& e : fs::directory_iterator(cases / "sweeps")) {
+    if (e.path().extension() != ".yaml") continue;
+    std::ifstream in(e.path());
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (text.find("\nbase_case:") == std::string::npos) continue;  // a case file the sweeps use
+    ++n;
+    try {
+      const auto plan = sweep::load_sweep_file(e.path().string());
+      EXPECT_FALSE(plan.scenarios.empty()) << e.path();
+    } catch (const ConfigError& err) {
+      ADD_FAILURE() << e.path() << ": " << err.what();
+    }
+  }
+  EXPECT_GE(n, 1);
+  const auto study = sweep::load_sweep_file((cases / "sweeps" / "estimation_study.yaml").string());
+  ASSERT_EQ(study.scenarios.size(), 28u);
+  const auto& trip = study.scenarios.back();  // (d): the trip reaches the run's perturbations
+  ASSERT_EQ(trip.perturb.faults.size(), 1u);
+  EXPECT_EQ(trip.perturb.faults[0].turbine, 5);
+  EXPECT_EQ(study.scenarios[1].estimator_settings.name, "enkf");
+  EXPECT_EQ(study.scenarios[1].estimator_settings.enkf.members, 50);
+  EXPECT_FALSE(study.scenarios[1].estimator_settings.measurements.rotor_u);
+  EXPECT_TRUE(study.scenarios[2].estimator_settings.measurements.rotor_u);
+  EXPECT_NE(study.scenarios[1].fingerprint, study.scenarios[2].fingerprint);
+}
