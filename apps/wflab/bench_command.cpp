@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iterator>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -245,13 +246,86 @@ void print_line(bool quiet, const char* format, auto... args) {
   std::fprintf(stderr, format, args...);
   std::fflush(stderr);
 }
-}  // namespace
 
-int bench_command(const BenchOptions& o) {
-  const Stopwatch wall;
+/// The runs of the plan that this bench runs, in order, each with its length [s].
+struct Selection {
+  std::vector<BenchRun> runs;
+  std::vector<double> durations_s;
+};
 
-  // Every option is checked before anything runs or is written.
-  const io::CaseConfig config = load_case(o.case_file);
+/// --only: every label (or group) is one of the plan's (check_label adds an issue for one that is
+/// not); the selected runs with their lengths scaled by --duration-scale (whole steps, at least one).
+Selection select_runs(const BenchOptions& o, const std::vector<BenchRun>& plan, double dt,
+                      const std::function<bool(const std::string&, const std::string&)>& check_label) {
+  std::vector<std::string> groups;
+  for (const auto& r : plan)
+    if (!r.group.empty() && std::find(groups.begin(), groups.end(), r.group) == groups.end()) groups.push_back(r.group);
+  groups.push_back(kOptimum);  // not a run: `wflab optimize` on the case after the runs
+  for (const auto& l : o.only)
+    if (std::find(groups.begin(), groups.end(), l) == groups.end()) check_label("--only", l);
+  const auto named = [&](const BenchRun& r) {
+    return std::find(o.only.begin(), o.only.end(), r.label) != o.only.end() ||
+           (!r.group.empty() && std::find(o.only.begin(), o.only.end(), r.group) != o.only.end());
+  };
+  Selection sel;
+  for (const auto& r : plan) {
+    if (o.only.empty() ? !r.by_default : !named(r)) continue;
+    sel.runs.push_back(r);
+    sel.durations_s.push_back(std::max(1.0, std::round(r.duration_s * o.duration_scale / dt)) * dt);
+  }
+  return sel;
+}
+
+/// --duration LABEL=SECONDS: each a label of the plan and a whole number of steps; applied to the
+/// selected run of that label. Adds an issue per bad override.
+void apply_duration_overrides(const BenchOptions& o, double dt,
+                              const std::function<bool(const std::string&, const std::string&)>& check_label,
+                              Selection& sel, std::vector<ConfigIssue>& issues) {
+  for (const auto& d : o.durations) {
+    const auto eq = d.find('=');
+    if (eq == std::string::npos) {
+      issues.push_back({"--duration", d, "LABEL=SECONDS, e.g. sfo=2000"});
+      continue;
+    }
+    const std::string label = d.substr(0, eq);
+    if (!check_label("--duration", label)) continue;
+    const auto parsed = parse_finite(d.substr(eq + 1));  // the one number rule (core/number.hpp)
+    if (!parsed) {
+      issues.push_back({"--duration " + label, d.substr(eq + 1), "a finite number of seconds"});
+      continue;
+    }
+    const double seconds = *parsed;
+    if (whole_steps("--duration " + label, seconds, dt, issues) == 0) continue;
+    for (std::size_t i = 0; i < sel.runs.size(); ++i)
+      if (sel.runs[i].label == label) sel.durations_s[i] = seconds;
+  }
+}
+
+/// --debug-damage LABEL=WHAT names a run that runs and a damage damage_run_output() knows; the
+/// selected controllers' settings build as run_command() will build them. Adds an issue per problem.
+void check_damage_and_settings(const BenchOptions& o, const Selection& sel, std::vector<ConfigIssue>& issues) {
+  for (const auto& d : o.debug_damage) {
+    const auto eq = d.find('=');
+    const std::string label = d.substr(0, eq);
+    const bool ran = std::any_of(sel.runs.begin(), sel.runs.end(), [&](const BenchRun& r) { return r.label == label; });
+    const std::string what = eq == std::string::npos ? "" : d.substr(eq + 1);
+    if (eq == std::string::npos || !ran || (what != "summary" && what != "timeseries" && what != "diverge"))
+      issues.push_back({"--debug-damage", d, "LABEL=summary, LABEL=timeseries or LABEL=diverge, LABEL one of the runs that run"});
+  }
+  for (const auto& r : sel.runs) {  // the controllers' settings, as run_command() will build them
+    try {
+      control::Settings settings(r.controller);
+      io::apply_overrides(settings, r.set, r.controller);
+      (void)control::make_controller(r.controller, settings);
+    } catch (const ConfigError& e) {
+      issues.insert(issues.end(), e.issues().begin(), e.issues().end());
+    }
+  }
+}
+
+/// Every option checked before anything runs or is written: the runs to run.
+/// @throws ConfigError naming every bad option
+Selection checked_selection(const BenchOptions& o, const io::CaseConfig& config) {
   const double dt = config.model.dt;
   std::vector<ConfigIssue> issues;
   if (config.model.turbines.empty())
@@ -270,69 +344,17 @@ int bench_command(const BenchOptions& o) {
                                       (hint.empty() ? "" : "; " + hint)});
     return false;
   };
-  std::vector<std::string> groups;
-  for (const auto& r : plan)
-    if (!r.group.empty() && std::find(groups.begin(), groups.end(), r.group) == groups.end()) groups.push_back(r.group);
-  groups.push_back(kOptimum);  // not a run: `wflab optimize` on the case after the runs
-  for (const auto& l : o.only)
-    if (std::find(groups.begin(), groups.end(), l) == groups.end()) check_label("--only", l);
-  const auto named = [&](const BenchRun& r) {
-    return std::find(o.only.begin(), o.only.end(), r.label) != o.only.end() ||
-           (!r.group.empty() && std::find(o.only.begin(), o.only.end(), r.group) != o.only.end());
-  };
-
-  std::vector<BenchRun> selected;
-  std::vector<double> durations;
-  for (const auto& r : plan) {
-    if (o.only.empty() ? !r.by_default : !named(r)) continue;
-    selected.push_back(r);
-    durations.push_back(std::max(1.0, std::round(r.duration_s * o.duration_scale / dt)) * dt);
-  }
-  for (const auto& d : o.durations) {
-    const auto eq = d.find('=');
-    if (eq == std::string::npos) {
-      issues.push_back({"--duration", d, "LABEL=SECONDS, e.g. sfo=2000"});
-      continue;
-    }
-    const std::string label = d.substr(0, eq);
-    if (!check_label("--duration", label)) continue;
-    const auto parsed = parse_finite(d.substr(eq + 1));  // the one number rule (core/number.hpp)
-    if (!parsed) {
-      issues.push_back({"--duration " + label, d.substr(eq + 1), "a finite number of seconds"});
-      continue;
-    }
-    const double seconds = *parsed;
-    if (whole_steps("--duration " + label, seconds, dt, issues) == 0) continue;
-    for (std::size_t i = 0; i < selected.size(); ++i)
-      if (selected[i].label == label) durations[i] = seconds;
-  }
-  for (const auto& d : o.debug_damage) {
-    const auto eq = d.find('=');
-    const std::string label = d.substr(0, eq);
-    const bool ran = std::any_of(selected.begin(), selected.end(), [&](const BenchRun& r) { return r.label == label; });
-    const std::string what = eq == std::string::npos ? "" : d.substr(eq + 1);
-    if (eq == std::string::npos || !ran || (what != "summary" && what != "timeseries" && what != "diverge"))
-      issues.push_back({"--debug-damage", d, "LABEL=summary, LABEL=timeseries or LABEL=diverge, LABEL one of the runs that run"});
-  }
-  for (const auto& r : selected) {  // the controllers' settings, as run_command() will build them
-    try {
-      control::Settings settings(r.controller);
-      io::apply_overrides(settings, r.set, r.controller);
-      (void)control::make_controller(r.controller, settings);
-    } catch (const ConfigError& e) {
-      issues.insert(issues.end(), e.issues().begin(), e.issues().end());
-    }
-  }
+  Selection sel = select_runs(o, plan, dt, check_label);
+  apply_duration_overrides(o, dt, check_label, sel, issues);
+  check_damage_and_settings(o, sel, issues);
   if (!issues.empty()) throw ConfigError(issues);
+  return sel;
+}
 
-  const fs::path out(o.out_dir);
-  std::error_code ec;
-  fs::create_directories(out, ec);
-  if (ec || !fs::is_directory(out))
-    throw IoError(o.out_dir, "the output folder cannot be created (" + (ec ? ec.message() : std::string("not a folder")) + ")");
-
+/// results.json before the spin-up: the options, the machine and the build; not complete.
+json results_before_runs(const BenchOptions& o) {
   const BuildInfo b = build_info();
-  json results = {
+  return {
       {"schema_version", harness::kBenchResultsVersion},
       {"bench",
        {{"case_file", o.case_file}, {"out_dir", o.out_dir}, {"spinup_s", o.spinup_s}, {"duration_scale", o.duration_scale},
@@ -344,6 +366,140 @@ int bench_command(const BenchOptions& o) {
       {"spinup", nullptr},
       {"runs", json::array()},
   };
+}
+
+/// (a) The greedy spin-up from uniform flow (controllers.md §4.1) into OUT/spinup, its state saved
+/// as `checkpoint`: results.json's "spinup". Its failure ends the bench (the exception passes).
+json run_spinup(const BenchOptions& o, const fs::path& spin_dir, const fs::path& checkpoint, std::size_t total) {
+  print_line(o.quiet, "[1/%zu] spinup: greedy from uniform flow (%g s) ...\n", total, o.spinup_s);
+  fs::remove_all(spin_dir);
+  RunOptions r;
+  r.case_file = o.case_file;
+  r.duration_s = o.spinup_s;
+  r.out_dir = spin_dir.string();
+  r.save_state = checkpoint.string();
+  r.quiet = o.quiet;
+  const Stopwatch w;
+  run_command(r);
+  const double wall_s = w.seconds();
+  const auto p = read_column(spin_dir / "timeseries.csv", "P_total_W");
+  if (p.empty())
+    throw IoError((spin_dir / "timeseries.csv").string(), "no P_total_W column or no rows", IoError::Operation::read_back);
+  const double p_end = p.back();
+  const double p_before = p[p.size() > 100 ? p.size() - 101 : 0];
+  const double end_time = read_summary(spin_dir).run.end_time_s;
+  return {{"dir", "spinup"},
+          {"end_time_s", end_time},
+          {"checkpoint", "spinup/state.ckp"},
+          {"duration_s", o.spinup_s},
+          {"P_total_W", p_end},
+          {"rel_change_last_100s", std::abs(p_end - p_before) / std::abs(p_end)},
+          {"wall_s", wall_s}};
+}
+
+/// What every run of the plan starts from and is measured against.
+struct RunContext {
+  fs::path out;
+  fs::path checkpoint;   ///< the spin-up's state
+  double dt;             ///< the case's time step [s]
+  double spinup_end_s;   ///< the spin-up's end time [s]: a failure time is counted from it
+  /// The greedy power of the study's gains at given times: the spin-up's last step (steady to its
+  /// rel_change_last_100s; each complete run's gain_pct uses its own greedy baseline instead).
+  double p_greedy_w;
+  std::size_t n_turbines;
+};
+
+/// How the runs went, for the last line and the exit code.
+struct Tally {
+  bool any_failed = false;  ///< a failure the plan does not expect
+  bool any_io_failed = false;
+  std::vector<std::string> diverged_by_design;
+};
+
+/// The row of a run that failed: what it kept for diagnosis, no results. Counted in `tally` as
+/// expected (a numerical failure of a run that diverges by design) or not.
+harness::BenchRecord failed_row(const BenchOptions& o, const BenchRun& run, double duration_s, const fs::path& dir,
+                                std::size_t i, std::size_t total, double wall_s, const std::string& kind,
+                                const std::string& error, std::optional<double> failed_at_s, Tally& tally) {
+  const bool expected = kind == "numerical" && run.diverges_by_design;
+  if (expected) {
+    tally.diverged_by_design.push_back(run.label);
+    print_line(o.quiet, "[%zu/%zu] %s diverged after %.1f s, as documented (a sensitivity row that diverges by design, "
+               "docs/reproducing-the-paper.md): %s\n", i + 2, total, run.label.c_str(), wall_s, error.c_str());
+  } else {
+    tally.any_failed = true;
+    print_line(o.quiet, "[%zu/%zu] %s FAILED after %.1f s: %s\n", i + 2, total, run.label.c_str(), wall_s, error.c_str());
+  }
+  harness::BenchRecord::Failed f{kind, error, failed_at_s, {}, nullptr, expected};
+  if (fs::is_directory(dir))
+    for (const auto& e : fs::directory_iterator(dir)) f.files_left.push_back(e.path().filename().string());
+  std::sort(f.files_left.begin(), f.files_left.end());
+  return harness::BenchRecord{run.label, run.controller, run.changes, run.set,
+                              run.paper_method.empty() ? std::nullopt : std::optional(run.paper_method),
+                              duration_s, run.label, wall_s, std::move(f), nullptr, json::object()};
+}
+
+/// (b) Run i of the selection, from the spin-up's state, into OUT/<label>: its results.json row. A
+/// run that fails (numerically, or its output cannot be written or read back) is a failed row
+/// with its error; the bench goes on.
+json run_one(const BenchOptions& o, const BenchRun& run, double duration_s, std::size_t i, std::size_t total,
+             const RunContext& ctx, Tally& tally) {
+  const fs::path dir = ctx.out / run.label;
+  print_line(o.quiet, "[%zu/%zu] %s (%g s) ...\n", i + 2, total, run.label.c_str(), duration_s);
+  fs::remove_all(dir);  // no stale files from an earlier bench next to a failed run
+  RunOptions r;
+  r.case_file = o.case_file;
+  r.duration_s = duration_s;
+  r.out_dir = dir.string();
+  r.load_state = ctx.checkpoint.string();
+  r.controller = run.controller;
+  r.set = run.set;
+  r.quiet = o.quiet;
+  // The u-field movie of the SFO run (issue 5): about 200 frames.
+  if (run.label == "sfo") r.snapshot_every = std::max(1L, std::lround(duration_s / ctx.dt / 200.0));
+  if (run.label == "ampc_rti" || run.label == "ampc_rti_spec_delta") r.snapshot_every = std::max(1L, std::lround(duration_s / ctx.dt / 50.0));  // its flow (Fig. 6)
+  const Stopwatch w;
+  try {
+    run_command(r);
+    for (const auto& d : o.debug_damage)
+      if (d.substr(0, d.find('=')) == run.label) damage_run_output(dir, d.substr(d.find('=') + 1));
+    harness::BenchRecord rec = run_record(run, duration_s, dir, w.seconds());
+    if (!run.group.empty()) rec.study = study_metrics(dir / "timeseries.csv", ctx.p_greedy_w, ctx.dt, ctx.n_turbines);
+    const auto& m = std::get<harness::BenchRecord::Complete>(rec.outcome).metrics;
+    print_line(o.quiet, "[%zu/%zu] %s done in %.1f s: gain %+.3f %%, update mean %.3g s\n", i + 2, total,
+               run.label.c_str(), rec.wall_s, m ? m->gain_pct : NAN, m ? m->update_s_mean : NAN);
+    return harness::to_json(rec);
+  } catch (const NumericalError& e) {
+    harness::BenchRecord row = failed_row(o, run, duration_s, dir, i, total, w.seconds(), "numerical", e.what(),
+                                          e.time_s() - ctx.spinup_end_s, tally);
+    auto& failure = std::get<harness::BenchRecord::Failed>(row.outcome);
+    try {  // the steps the failed run kept, if they can be read
+      failure.before_failure = before_failure(dir, ctx.dt);
+      if (!run.group.empty())
+        row.study = study_metrics(dir / "failed_run_steps_before_failure.csv", ctx.p_greedy_w, ctx.dt, ctx.n_turbines);
+    } catch (const IoError& kept) {
+      failure.error += std::string("; its kept steps cannot be read: ") + kept.what();
+    }
+    return harness::to_json(row);
+  } catch (const IoError& e) {
+    tally.any_io_failed = true;
+    return harness::to_json(failed_row(o, run, duration_s, dir, i, total, w.seconds(), "io", e.what(), std::nullopt, tally));
+  }
+}
+}  // namespace
+
+int bench_command(const BenchOptions& o) {
+  const Stopwatch wall;
+  const io::CaseConfig config = load_case(o.case_file);
+  const Selection selected = checked_selection(o, config);  // every option, before anything runs or is written
+
+  const fs::path out(o.out_dir);
+  std::error_code ec;
+  fs::create_directories(out, ec);
+  if (ec || !fs::is_directory(out))
+    throw IoError(o.out_dir, "the output folder cannot be created (" + (ec ? ec.message() : std::string("not a folder")) + ")");
+
+  json results = results_before_runs(o);
   const auto write_results = [&] {
     results["bench"]["wall_s"] = wall.seconds();
     // The report reads the rows back as typed records: a row the schema does not describe fails here.
@@ -352,107 +508,16 @@ int bench_command(const BenchOptions& o) {
     write_file_atomically(out / "results.md", render_results_markdown(results));
   };
 
-  const std::size_t total = selected.size() + 1;
-  // (a) the greedy spin-up from uniform flow (controllers.md §4.1); its failure ends the bench.
-  const fs::path spin_dir = out / "spinup";
-  const fs::path checkpoint = spin_dir / "state.ckp";
-  {
-    print_line(o.quiet, "[1/%zu] spinup: greedy from uniform flow (%g s) ...\n", total, o.spinup_s);
-    fs::remove_all(spin_dir);
-    RunOptions r;
-    r.case_file = o.case_file;
-    r.duration_s = o.spinup_s;
-    r.out_dir = spin_dir.string();
-    r.save_state = checkpoint.string();
-    r.quiet = o.quiet;
-    const Stopwatch w;
-    run_command(r);
-    const double wall_s = w.seconds();
-    const auto p = read_column(spin_dir / "timeseries.csv", "P_total_W");
-    if (p.empty())
-      throw IoError((spin_dir / "timeseries.csv").string(), "no P_total_W column or no rows", IoError::Operation::read_back);
-    const double p_end = p.back();
-    const double p_before = p[p.size() > 100 ? p.size() - 101 : 0];
-    const double end_time = read_summary(spin_dir).run.end_time_s;
-    results["spinup"] = {{"dir", "spinup"},
-                         {"end_time_s", end_time},
-                         {"checkpoint", "spinup/state.ckp"},
-                         {"duration_s", o.spinup_s},
-                         {"P_total_W", p_end},
-                         {"rel_change_last_100s", std::abs(p_end - p_before) / std::abs(p_end)},
-                         {"wall_s", wall_s}};
-  }
+  const std::size_t total = selected.runs.size() + 1;
+  const fs::path checkpoint = out / "spinup" / "state.ckp";
+  results["spinup"] = run_spinup(o, out / "spinup", checkpoint, total);
   write_results();
-  // The greedy power of the study's gains at given times: the spin-up's last step (steady to its
-  // rel_change_last_100s; each complete run's gain_pct uses its own greedy baseline instead).
-  const double p_greedy = results["spinup"]["P_total_W"].get<double>();
-  const std::size_t n_turbines = config.model.turbines.size();
 
-  // (b) the runs, each from the spin-up's state. A run that fails (numerically, or its output
-  // cannot be written or read back) is a failed row with its error; the others still run.
-  bool any_failed = false;  // a failure the plan does not expect
-  bool any_io_failed = false;
-  std::vector<std::string> diverged_by_design;
-  for (std::size_t i = 0; i < selected.size(); ++i) {
-    const BenchRun& run = selected[i];
-    const fs::path dir = out / run.label;
-    print_line(o.quiet, "[%zu/%zu] %s (%g s) ...\n", i + 2, total, run.label.c_str(), durations[i]);
-    fs::remove_all(dir);  // no stale files from an earlier bench next to a failed run
-    RunOptions r;
-    r.case_file = o.case_file;
-    r.duration_s = durations[i];
-    r.out_dir = dir.string();
-    r.load_state = checkpoint.string();
-    r.controller = run.controller;
-    r.set = run.set;
-    r.quiet = o.quiet;
-    // The u-field movie of the SFO run (issue 5): about 200 frames.
-    if (run.label == "sfo") r.snapshot_every = std::max(1L, std::lround(durations[i] / dt / 200.0));
-    if (run.label == "ampc_rti" || run.label == "ampc_rti_spec_delta") r.snapshot_every = std::max(1L, std::lround(durations[i] / dt / 50.0));  // its flow (Fig. 6)
-    const Stopwatch w;
-    // The row of a run that failed: what it kept for diagnosis, no results.
-    const auto failed_row = [&](const std::string& kind, const std::string& error, std::optional<double> failed_at_s) {
-      const bool expected = kind == "numerical" && run.diverges_by_design;
-      if (expected) {
-        diverged_by_design.push_back(run.label);
-        print_line(o.quiet, "[%zu/%zu] %s diverged after %.1f s, as documented (a sensitivity row that diverges by design, "
-                   "docs/reproducing-the-paper.md): %s\n", i + 2, total, run.label.c_str(), w.seconds(), error.c_str());
-      } else {
-        any_failed = true;
-        print_line(o.quiet, "[%zu/%zu] %s FAILED after %.1f s: %s\n", i + 2, total, run.label.c_str(), w.seconds(), error.c_str());
-      }
-      harness::BenchRecord::Failed f{kind, error, failed_at_s, {}, nullptr, expected};
-      if (fs::is_directory(dir))
-        for (const auto& e : fs::directory_iterator(dir)) f.files_left.push_back(e.path().filename().string());
-      std::sort(f.files_left.begin(), f.files_left.end());
-      return harness::BenchRecord{run.label, run.controller, run.changes, run.set,
-                                  run.paper_method.empty() ? std::nullopt : std::optional(run.paper_method),
-                                  durations[i], run.label, w.seconds(), std::move(f), nullptr, json::object()};
-    };
-    try {
-      run_command(r);
-      for (const auto& d : o.debug_damage)
-        if (d.substr(0, d.find('=')) == run.label) damage_run_output(dir, d.substr(d.find('=') + 1));
-      harness::BenchRecord rec = run_record(run, durations[i], dir, w.seconds());
-      if (!run.group.empty()) rec.study = study_metrics(dir / "timeseries.csv", p_greedy, dt, n_turbines);
-      const auto& m = std::get<harness::BenchRecord::Complete>(rec.outcome).metrics;
-      print_line(o.quiet, "[%zu/%zu] %s done in %.1f s: gain %+.3f %%, update mean %.3g s\n", i + 2, total,
-                 run.label.c_str(), rec.wall_s, m ? m->gain_pct : NAN, m ? m->update_s_mean : NAN);
-      results["runs"].push_back(harness::to_json(rec));
-    } catch (const NumericalError& e) {
-      harness::BenchRecord row = failed_row("numerical", e.what(), e.time_s() - results["spinup"]["end_time_s"].get<double>());
-      auto& failure = std::get<harness::BenchRecord::Failed>(row.outcome);
-      try {  // the steps the failed run kept, if they can be read
-        failure.before_failure = before_failure(dir, dt);
-        if (!run.group.empty()) row.study = study_metrics(dir / "failed_run_steps_before_failure.csv", p_greedy, dt, n_turbines);
-      } catch (const IoError& kept) {
-        failure.error += std::string("; its kept steps cannot be read: ") + kept.what();
-      }
-      results["runs"].push_back(harness::to_json(row));
-    } catch (const IoError& e) {
-      any_io_failed = true;
-      results["runs"].push_back(harness::to_json(failed_row("io", e.what(), std::nullopt)));
-    }
+  const RunContext ctx{out, checkpoint, config.model.dt, results["spinup"]["end_time_s"].get<double>(),
+                       results["spinup"]["P_total_W"].get<double>(), config.model.turbines.size()};
+  Tally tally;
+  for (std::size_t i = 0; i < selected.runs.size(); ++i) {
+    results["runs"].push_back(run_one(o, selected.runs[i], selected.durations_s[i], i, total, ctx, tally));
     write_results();
   }
 
@@ -463,13 +528,13 @@ int bench_command(const BenchOptions& o) {
   results["bench"]["complete"] = true;
   write_results();
   std::string as_documented;
-  for (const auto& l : diverged_by_design) as_documented += (as_documented.empty() ? "" : ", ") + l;
+  for (const auto& l : tally.diverged_by_design) as_documented += (as_documented.empty() ? "" : ", ") + l;
   if (!as_documented.empty()) as_documented = " (" + as_documented + " diverged, as documented)";
-  print_line(o.quiet, "wflab bench: %zu runs in %.1f s%s%s -> %s\n", selected.size(), wall.seconds(),
-             any_failed ? " (some FAILED, see results.md)" : "", as_documented.c_str(), (out / "results.md").c_str());
+  print_line(o.quiet, "wflab bench: %zu runs in %.1f s%s%s -> %s\n", selected.runs.size(), wall.seconds(),
+             tally.any_failed ? " (some FAILED, see results.md)" : "", as_documented.c_str(), (out / "results.md").c_str());
   // An I/O failure is not a result (make bench-ampc-study accepts 3, a diverged run): it wins. A run
   // that diverges by design is a result as documented: no exit 3 for it.
-  return any_io_failed ? 4 : any_failed ? 3 : 0;
+  return tally.any_io_failed ? 4 : tally.any_failed ? 3 : 0;
 }
 
 }  // namespace wflab::cli
