@@ -236,11 +236,11 @@ json compare_with_paper(const std::vector<BenchRecord>& runs) {
           {"qualitative", qualitative}};
 }
 
-std::string render_results_markdown(const json& res) {
+namespace {
+/// The title, the machine, the build, the spin-up.
+std::string render_header_markdown(const json& res) {
   std::ostringstream md;
   const json& bench = res["bench"];
-  // The rows as typed records (harness/bench_record.hpp): a row the schema does not describe fails here.
-  const std::vector<BenchRecord> runs = harness::bench_records_from_results(res, "results.json");
   md << "# wflab bench: " << bench.value("case_file", "") << "\n\n";
   if (!bench.value("complete", false)) md << "**Incomplete: the bench is still running or was interrupted.**\n\n";
   md << "- machine: " << res["machine"].value("cpu", "?") << ", " << res["machine"].value("logical_cores", 0)
@@ -256,50 +256,60 @@ std::string render_results_markdown(const json& res) {
      << fixed(number(sp, "wall_s"), 1) << " s wall (" << sp.value("dir", "") << ")\n";
   md << "- every run starts from that state; the paper's figures (" << res["paper"].value("paper_hardware", "")
      << ") are in the same rows, with the ratio paper/wflab.\n\n";
+  return md.str();
+}
 
-  md << "## Runs\n\n";
-  md << "| run | changes | length [s] | threads | gain over greedy [%] | update median / mean / max [s] | paper mean [s] "
-        "| paper / wflab | settle, 2 % band [s] | cumulative update time to settle [s] | paper [s] | paper / wflab "
-        "| R_max | R_final | max \\|yaw\\| [deg] | steps at bound C'_T / yaw | wall [s] |\n";
-  md << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+/// One row of the runs table (a failed run: its row says so, the section below says why).
+std::string run_row_markdown(const BenchRecord& r) {
+  std::ostringstream md;
   const auto total = [](const std::vector<long>& per_turbine) {
     long n = 0;
     for (long v : per_turbine) n += v;
     return n;
   };
-  for (const auto& r : runs) {
-    md << "| " << r.label << " | " << esc(r.changes) << " | " << fixed(r.duration_s, 0) << " | ";
-    const auto* c = std::get_if<BenchRecord::Complete>(&r.outcome);
-    if (c == nullptr) {
-      const bool expected = std::get<BenchRecord::Failed>(r.outcome).expected;
-      md << "— | " << (expected ? "diverged, as documented (see below)" : "**failed** (see below)")
-         << " | | | | | | | | | | | | " << fixed(r.wall_s, 1) << " |\n";
-      continue;
-    }
-    const harness::RunMetrics* m = c->metrics ? &*c->metrics : nullptr;
-    const PaperTiming* p = paper_timing(r.paper_method.value_or(""));
-    const bool baseline = r.controller == "greedy";
-    const harness::Settling* b = band_of(MethodRun{&r, m}, kMainBand);
-    const double c_settle = b ? b->cumulative_update_s : kMissing;
-    const double paper_update = p ? p->update_s : kMissing;
-    const double paper_settle = p && p->settle_cumulative_s >= 0 ? p->settle_cumulative_s : kMissing;
-    const double g = m ? m->gain_pct : kMissing;
-    std::string gain = have(g) ? fmt("%+.2f", g) : "—";
-    // The window as used: the metrics clamp it to the run's length.
-    if (m) gain += fmt(" (last %.0f steps)", static_cast<double>(std::min(c->final_window_steps, c->steps)));
-    md << c->threads << " | " << gain << " | " << sig3(m ? m->update_s_median : kMissing) << " / "
-       << sig3(m ? m->update_s_mean : kMissing) << " / " << sig3(m ? m->update_s_max : kMissing) << " | "
-       << sig3(paper_update) << " | " << ratio(paper_update, m ? m->update_s_mean : kMissing) << " | ";
-    if (baseline) {
-      md << "— | — | | | ";
-    } else {
-      const std::string settle = !b ? "—" : b->settled ? fixed(b->settle_s, 0) : "not settled";
-      md << settle << " | " << sig3(c_settle) << " | " << sig3(paper_settle) << " | " << ratio(paper_settle, c_settle) << " | ";
-    }
-    md << sig3(m ? m->r_max : kMissing) << " | " << sig3(m ? m->r_final : kMissing) << " | " << fixed(c->max_abs_yaw_deg, 2)
-       << " | " << total(c->steps_at_bound_ct) << " / " << total(c->steps_at_bound_yaw) << " | " << fixed(r.wall_s, 1)
-       << " |\n";
+  md << "| " << r.label << " | " << esc(r.changes) << " | " << fixed(r.duration_s, 0) << " | ";
+  const auto* c = std::get_if<BenchRecord::Complete>(&r.outcome);
+  if (c == nullptr) {
+    const bool expected = std::get<BenchRecord::Failed>(r.outcome).expected;
+    md << "— | " << (expected ? "diverged, as documented (see below)" : "**failed** (see below)")
+       << " | | | | | | | | | | | | " << fixed(r.wall_s, 1) << " |\n";
+    return md.str();
   }
+  const harness::RunMetrics* m = c->metrics ? &*c->metrics : nullptr;
+  const PaperTiming* p = paper_timing(r.paper_method.value_or(""));
+  const bool baseline = r.controller == "greedy";
+  const harness::Settling* b = band_of(MethodRun{&r, m}, kMainBand);
+  const double c_settle = b ? b->cumulative_update_s : kMissing;
+  const double paper_update = p ? p->update_s : kMissing;
+  const double paper_settle = p && p->settle_cumulative_s >= 0 ? p->settle_cumulative_s : kMissing;
+  const double g = m ? m->gain_pct : kMissing;
+  std::string gain = have(g) ? fmt("%+.2f", g) : "—";
+  // The window as used: the metrics clamp it to the run's length.
+  if (m) gain += fmt(" (last %.0f steps)", static_cast<double>(std::min(c->final_window_steps, c->steps)));
+  md << c->threads << " | " << gain << " | " << sig3(m ? m->update_s_median : kMissing) << " / "
+     << sig3(m ? m->update_s_mean : kMissing) << " / " << sig3(m ? m->update_s_max : kMissing) << " | "
+     << sig3(paper_update) << " | " << ratio(paper_update, m ? m->update_s_mean : kMissing) << " | ";
+  if (baseline) {
+    md << "— | — | | | ";
+  } else {
+    const std::string settle = !b ? "—" : b->settled ? fixed(b->settle_s, 0) : "not settled";
+    md << settle << " | " << sig3(c_settle) << " | " << sig3(paper_settle) << " | " << ratio(paper_settle, c_settle) << " | ";
+  }
+  md << sig3(m ? m->r_max : kMissing) << " | " << sig3(m ? m->r_final : kMissing) << " | " << fixed(c->max_abs_yaw_deg, 2)
+     << " | " << total(c->steps_at_bound_ct) << " / " << total(c->steps_at_bound_yaw) << " | " << fixed(r.wall_s, 1)
+     << " |\n";
+  return md.str();
+}
+
+/// ## Runs: one row a run, then the gains over the other windows.
+std::string render_runs_markdown(const std::vector<BenchRecord>& runs) {
+  std::ostringstream md;
+  md << "## Runs\n\n";
+  md << "| run | changes | length [s] | threads | gain over greedy [%] | update median / mean / max [s] | paper mean [s] "
+        "| paper / wflab | settle, 2 % band [s] | cumulative update time to settle [s] | paper [s] | paper / wflab "
+        "| R_max | R_final | max \\|yaw\\| [deg] | steps at bound C'_T / yaw | wall [s] |\n";
+  md << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& r : runs) md << run_row_markdown(r);
   md << "\nGain: 100 (P̄_final − P̄_greedy) / P̄_greedy over the last W steps of the run (controllers.md §5); other "
         "windows:";
   bool any_other = false;
@@ -314,9 +324,12 @@ std::string render_results_markdown(const json& res) {
     any_other = true;
   }
   md << ".\n\n";
+  return md.str();
+}
 
-  md << render_loads_markdown(runs);
-
+/// ## Settling, every band, of every complete controller run.
+std::string render_settling_markdown(const std::vector<BenchRecord>& runs) {
+  std::ostringstream md;
   md << "## Settling, every band (controllers.md §5)\n\n";
   md << "| run | band | settled | k_s [steps] | settle [s] | cumulative update time [s] | paper [s] | paper / wflab |\n";
   md << "|---|---|---|---|---|---|---|---|\n";
@@ -334,7 +347,12 @@ std::string render_results_markdown(const json& res) {
   }
   md << "\nBands: |P̃ − P̄_final| within 2 %, 5 %, 1 % of the gained power |P̄_final − P̄_greedy|, or within 0.5 % of "
         "P̄_final, from k_s + 1 to the end (ESC: P̃ = moving average over 1047 s).\n\n";
+  return md.str();
+}
 
+/// ## Against the paper: results.json's "paper" (compare_with_paper) as two tables.
+std::string render_paper_markdown(const json& res) {
+  std::ostringstream md;
   md << "## Against the paper\n\n";
   md << "| quantity | run | paper | wflab | paper / wflab | note |\n|---|---|---|---|---|---|\n";
   for (const auto& q : res["paper"]["quantities"]) {
@@ -346,44 +364,56 @@ std::string render_results_markdown(const json& res) {
   for (const auto& q : res["paper"]["qualitative"])
     md << "| " << esc(q.value("claim", "")) << " | " << cell(q["paper"]) << " | " << cell(q["wflab"]) << " | " << cell(q["agrees"])
        << " |\n";
+  return md.str();
+}
 
+/// One row of the AMPC study's table.
+std::string study_row_markdown(const BenchRecord& r) {
+  std::ostringstream md;
+  const json& st = r.study;
+  const auto* c = std::get_if<BenchRecord::Complete>(&r.outcome);
+  const auto* f = std::get_if<BenchRecord::Failed>(&r.outcome);
+  const bool ok = c != nullptr;
+  const harness::RunMetrics* m = ok && c->metrics ? &*c->metrics : nullptr;
+  const auto pct = [](double v) { return have(v) ? fmt("%+.2f", v) : std::string("—"); };
+  std::string settle = "—";
+  if (const harness::Settling* b = band_of(MethodRun{&r, m}, kMainBand)) {
+    settle = b->settled ? fixed(static_cast<double>(b->k_s), 0) : "not settled";
+  }
+  const json& fb = st["fallbacks"];
+  md << "| " << r.label << " | " << esc(r.changes) << " | "
+     << (ok ? std::string("no") : "**yes, at " + fixed(f->failed_at_s.value_or(kMissing), 0) + " s**") << " | "
+     << pct(number(st["gain_at_pct"], "50")) << " | " << pct(number(st["gain_at_pct"], "100")) << " | "
+     << pct(number(st["gain_at_pct"], "250")) << " | " << pct(m ? m->gain_pct : kMissing) << " | " << settle
+     << " | " << fixed(number(st, "max_abs_yaw_deg"), 2) << " | " << fb.value("hold", 0L) << " / "
+     << fb.value("greedy", 0L) << " / " << fb.value("greedy_unoptimised", 0L) << " | " << st.value("updates_frozen", 0L)
+     << " | " << sig3(number(st, "update_s_median")) << " | " << sig3(number(st, "R_max")) << " |\n";
+  return md.str();
+}
+
+/// ## AMPC study, when the bench ran it ("" otherwise).
+std::string render_ampc_study_markdown(const std::vector<BenchRecord>& runs) {
+  std::ostringstream md;
   bool study = false;
   for (const auto& r : runs) study = study || !r.study.is_null();
-  if (study) {
-    md << "\n## AMPC study (controllers.md §2.3a; `wflab bench --only ampc_study`)\n\n";
-    md << "Every run 1000 s from the spin-up state, N_p = N_c = 200, N_r = 1. Gain at t: the power of the step "
-          "starting t s after the start against the spin-up's greedy power; last 100 s: the mean over the run's last "
-          "100 steps against its greedy baseline (complete runs only). Fallbacks: updates whose kept plan broke down "
-          "within the horizon, replaced by holding the last inputs / by greedy / greedy applied unoptimised.\n\n";
-    md << "| run | changes | diverged | gain at 50 s [%] | at 100 s [%] | at 250 s [%] | last 100 s [%] "
-          "| updates to settle (2 % band) | max \\|yaw\\| [deg] | fallbacks hold / greedy / unoptimised "
-          "| updates frozen | update median [s] | R_max |\n";
-    md << "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
-    for (const auto& r : runs) {
-      if (r.study.is_null()) continue;
-      const json& st = r.study;
-      const auto* c = std::get_if<BenchRecord::Complete>(&r.outcome);
-      const auto* f = std::get_if<BenchRecord::Failed>(&r.outcome);
-      const bool ok = c != nullptr;
-      const harness::RunMetrics* m = ok && c->metrics ? &*c->metrics : nullptr;
-      const auto pct = [](double v) { return have(v) ? fmt("%+.2f", v) : std::string("—"); };
-      std::string settle = "—";
-      if (const harness::Settling* b = band_of(MethodRun{&r, m}, kMainBand)) {
-        settle = b->settled ? fixed(static_cast<double>(b->k_s), 0) : "not settled";
-      }
-      const json& fb = st["fallbacks"];
-      md << "| " << r.label << " | " << esc(r.changes) << " | "
-         << (ok ? std::string("no") : "**yes, at " + fixed(f->failed_at_s.value_or(kMissing), 0) + " s**") << " | "
-         << pct(number(st["gain_at_pct"], "50")) << " | " << pct(number(st["gain_at_pct"], "100")) << " | "
-         << pct(number(st["gain_at_pct"], "250")) << " | " << pct(m ? m->gain_pct : kMissing) << " | " << settle
-         << " | " << fixed(number(st, "max_abs_yaw_deg"), 2) << " | " << fb.value("hold", 0L) << " / "
-         << fb.value("greedy", 0L) << " / " << fb.value("greedy_unoptimised", 0L) << " | " << st.value("updates_frozen", 0L)
-         << " | " << sig3(number(st, "update_s_median")) << " | " << sig3(number(st, "R_max")) << " |\n";
-    }
-  }
+  if (!study) return "";
+  md << "\n## AMPC study (controllers.md §2.3a; `wflab bench --only ampc_study`)\n\n";
+  md << "Every run 1000 s from the spin-up state, N_p = N_c = 200, N_r = 1. Gain at t: the power of the step "
+        "starting t s after the start against the spin-up's greedy power; last 100 s: the mean over the run's last "
+        "100 steps against its greedy baseline (complete runs only). Fallbacks: updates whose kept plan broke down "
+        "within the horizon, replaced by holding the last inputs / by greedy / greedy applied unoptimised.\n\n";
+  md << "| run | changes | diverged | gain at 50 s [%] | at 100 s [%] | at 250 s [%] | last 100 s [%] "
+        "| updates to settle (2 % band) | max \\|yaw\\| [deg] | fallbacks hold / greedy / unoptimised "
+        "| updates frozen | update median [s] | R_max |\n";
+  md << "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& r : runs)
+    if (!r.study.is_null()) md << study_row_markdown(r);
+  return md.str();
+}
 
-  md << render_optimum_markdown(res);
-
+/// ## Failed runs, when there are any ("" otherwise): why, where, what each left.
+std::string render_failed_runs_markdown(const std::vector<BenchRecord>& runs) {
+  std::ostringstream md;
   bool header = false;
   for (const auto& r : runs) {
     const auto* f = std::get_if<BenchRecord::Failed>(&r.outcome);
@@ -412,6 +442,16 @@ std::string render_results_markdown(const json& res) {
     md << "\n";
   }
   return md.str();
+}
+
+}  // namespace
+
+std::string render_results_markdown(const json& res) {
+  // The rows as typed records (harness/bench_record.hpp): a row the schema does not describe fails here.
+  const std::vector<BenchRecord> runs = harness::bench_records_from_results(res, "results.json");
+  return render_header_markdown(res) + render_runs_markdown(runs) + render_loads_markdown(runs) +
+         render_settling_markdown(runs) + render_paper_markdown(res) + render_ampc_study_markdown(runs) +
+         render_optimum_markdown(res) + render_failed_runs_markdown(runs);
 }
 
 }  // namespace wflab::cli
