@@ -70,6 +70,31 @@ std::string sanitize(const std::string& s) {
   return r.substr(0, 24);
 }
 
+/// The problems of one scenario, each key with the scenario's `where` in front.
+struct Problems {
+  const std::string& where;
+  std::vector<ConfigIssue>& issues;
+
+  void add(const std::string& key, const std::string& value, const std::string& allowed) const {
+    issues.push_back({where.empty() ? key : where + ": " + key, value, allowed});
+  }
+  /// `out` = j if it is a finite number > lo (lo_strict) or >= lo; else a problem.
+  void number(const std::string& key, const ordered_json& j, double lo, bool lo_strict, double& out) const {
+    if (!j.is_number() || !std::isfinite(j.get<double>()) || (lo_strict ? !(j.get<double>() > lo) : !(j.get<double>() >= lo))) {
+      add(key, as_text(j), std::string("a finite number ") + (lo_strict ? "> " : ">= ") + json(lo).dump());
+      return;
+    }
+    out = j.get<double>();
+  }
+};
+
+/// A scenario's run length: its own or the sweep's duration_s [s] (0: none given), and its inflow
+/// scenario's length [s] (0: none), which counts when no duration is given.
+struct Lengths {
+  double duration_s = 0;
+  double inflow_scenario_s = 0;
+};
+
 class Resolver {
  public:
   fs::path sweep_dir;
@@ -83,23 +108,12 @@ class Resolver {
   // Resolves one scenario; problems go to `issues` with `where` in front of the key.
   std::optional<ScenarioSpec> resolve(const Assignments& a, const std::string& where, std::vector<ConfigIssue>& issues) const {
     const std::size_t before = issues.size();
-    auto issue = [&](const std::string& key, const std::string& value, const std::string& allowed) {
-      issues.push_back({where.empty() ? key : where + ": " + key, value, allowed});
-    };
-    auto number = [&](const std::string& key, const ordered_json& j, double lo, bool lo_strict, double& out) {
-      if (!j.is_number() || !std::isfinite(j.get<double>()) || (lo_strict ? !(j.get<double>() > lo) : !(j.get<double>() >= lo))) {
-        issue(key, as_text(j), std::string("a finite number ") + (lo_strict ? "> " : ">= ") + json(lo).dump());
-        return;
-      }
-      out = j.get<double>();
-    };
-
+    const Problems problems{where, issues};
     ScenarioSpec s;
-    double duration = duration_s;  // the sweep's, unless the scenario sets its own
-    double scenario_duration = 0;  // an inflow scenario's own length, if nothing else is given
+    Lengths lengths{duration_s, 0};  // the sweep's duration, unless the scenario sets its own
     std::string case_path = base_case;
     const ordered_json* controller_node = nullptr;
-    std::vector<std::pair<std::string, ordered_json>> case_fields;
+    Assignments case_fields;
     for (const auto& [k, v] : a) {
       s.values[k] = plain(v);
       if (k == "case") case_path = resolve_path(as_text(v));
@@ -107,92 +121,112 @@ class Resolver {
       if (is_case_field(k)) case_fields.emplace_back(k, v);
     }
     s.case_file = case_path;
-
-    // The plant's case: the case file with the case fields set, through the strict case reader.
-    bool have_case = false;
-    try {
-      s.plant = io::load_case_with_fields(case_path, case_fields);
-      have_case = true;
-    } catch (const ConfigError& err) {
-      for (const auto& i : err.issues())
-        issue(i.key, i.value, i.key == "case" ? i.allowed + " (paths relative to the sweep file)" : i.allowed);
-    }
-
-    // Every other key.
-    const auto& allowed = scenario_keys();
+    const bool have_case = read_plant(case_path, case_fields, s, problems);
     for (const auto& [k, v] : a) {
       if (is_case_field(k) || is_setting(k) || k == "case" || k == "controller") continue;
-      if (std::find(allowed.begin(), allowed.end(), k) == allowed.end()) {
-        const std::string hint = did_you_mean(k, allowed);
-        issue(k, as_text(v), "a case field (" + join_names(kCaseSections) + " . KEY) or one of " +
-                                 join_names(allowed) + (hint.empty() ? "" : "; " + hint));
-        continue;
+      read_scenario_key(k, v, case_path, s, lengths, problems);
+    }
+    // The controller and its settings, built once here so a bad setting fails before anything runs.
+    read_controller(a, controller_node, s, problems);
+    if (have_case) check_against_the_case(case_path, case_fields, lengths, s, problems);
+    if (issues.size() > before) return std::nullopt;
+    stamp_keys(s);
+    return s;
+  }
+
+ private:
+  /// The plant's case: the case file with the case fields set, through the strict case reader.
+  /// False (and its problems) if it cannot be read.
+  static bool read_plant(const std::string& case_path, const Assignments& case_fields, ScenarioSpec& s,
+                         const Problems& problems) {
+    try {
+      s.plant = io::load_case_with_fields(case_path, case_fields);
+      return true;
+    } catch (const ConfigError& err) {
+      for (const auto& i : err.issues())
+        problems.add(i.key, i.value, i.key == "case" ? i.allowed + " (paths relative to the sweep file)" : i.allowed);
+      return false;
+    }
+  }
+
+  /// One key that is not a case field, a controller setting, `case` or `controller`: one of
+  /// scenario_keys() (else a problem with a "did you mean"), read into `s`.
+  void read_scenario_key(const std::string& k, const ordered_json& v, const std::string& case_path, ScenarioSpec& s,
+                         Lengths& lengths, const Problems& problems) const {
+    const auto& allowed = scenario_keys();
+    if (std::find(allowed.begin(), allowed.end(), k) == allowed.end()) {
+      const std::string hint = did_you_mean(k, allowed);
+      problems.add(k, as_text(v), "a case field (" + join_names(kCaseSections) + " . KEY) or one of " +
+                                      join_names(allowed) + (hint.empty() ? "" : "; " + hint));
+      return;
+    }
+    if (k == "duration_s") {
+      problems.number(k, v, 0.0, true, lengths.duration_s);
+    } else if (k == "estimator") {
+      s.estimator = as_text(v);
+      try {
+        harness::Estimator check(s.estimator);
+      } catch (const ConfigError& err) {
+        for (const auto& i : err.issues()) problems.add(k, i.value, i.allowed);
       }
-      if (k == "duration_s") {
-        number(k, v, 0.0, true, duration);
-      } else if (k == "estimator") {
-        s.estimator = as_text(v);
-        try {
-          harness::Estimator check(s.estimator);
-        } catch (const ConfigError& err) {
-          for (const auto& i : err.issues()) issue(k, i.value, i.allowed);
-        }
-      } else if (k == "scenario") {
-        const std::string name = as_text(v);
-        if (name == "none") continue;
-        const std::string file = (name.find('/') != std::string::npos || name.ends_with(".yaml"))
-                                     ? resolve_path(name)
-                                     : (fs::path(case_path).parent_path() / "scenarios" / (name + ".yaml")).string();
-        try {
-          const io::Scenario sc = io::load_scenario_file(file);
-          s.inflow_scenario = sc.name;
-          s.inflow_scenario_file = file;
-          s.scenario_inflow = sc.inflow;
-          scenario_duration = sc.duration_s;
-        } catch (const ConfigError& err) {
-          for (const auto& i : err.issues()) issue(k, name, i.key + " = " + i.value + ": " + i.allowed);
-        }
-      } else if (k == "noise.power_rel_sigma") {
-        number(k, v, 0.0, false, s.perturb.power_noise_rel_sigma);
-      } else if (k == "noise.seed") {
-        if (!v.is_number_integer() || v.get<long long>() < 0) issue(k, as_text(v), "an integer >= 0");
-        else s.perturb.noise_seed = static_cast<std::uint64_t>(v.get<long long>());
-      } else if (k == "limits.yaw_rate_deg_s") {
-        number(k, v, 0.0, false, s.perturb.yaw_rate_deg_s);
-      } else if (k == "limits.ct_rate_per_step") {
-        number(k, v, 0.0, false, s.perturb.ct_rate_per_step);
-      } else if (k == "mismatch.force_scale_rel") {
-        number(k, v, -1.0, true, s.mismatch.force_scale_rel);
-      } else if (k == "mismatch.power_scale_rel") {
-        number(k, v, -1.0, true, s.mismatch.power_scale_rel);
-      } else if (k == "mismatch.lm_slope_rel") {
-        number(k, v, -1.0, false, s.mismatch.lm_slope_rel);
-      } else if (k == "mismatch.u_ms_rel") {
-        number(k, v, -1.0, true, s.mismatch.u_ms_rel);
-      } else if (k == "mismatch.case") {
-        if (as_text(v) == "none") continue;
-        const std::string file = resolve_path(as_text(v));
-        try {
-          s.mismatch.controller_case = io::load_case_file(file);
-          s.mismatch.controller_case_file = file;
-        } catch (const ConfigError& err) {
-          for (const auto& i : err.issues()) issue(k, as_text(v), i.key + " = " + i.value + ": " + i.allowed);
-        }
+    } else if (k == "scenario") {
+      const std::string name = as_text(v);
+      if (name == "none") return;
+      const std::string file = (name.find('/') != std::string::npos || name.ends_with(".yaml"))
+                                   ? resolve_path(name)
+                                   : (fs::path(case_path).parent_path() / "scenarios" / (name + ".yaml")).string();
+      try {
+        const io::Scenario sc = io::load_scenario_file(file);
+        s.inflow_scenario = sc.name;
+        s.inflow_scenario_file = file;
+        s.scenario_inflow = sc.inflow;
+        lengths.inflow_scenario_s = sc.duration_s;
+      } catch (const ConfigError& err) {
+        for (const auto& i : err.issues()) problems.add(k, name, i.key + " = " + i.value + ": " + i.allowed);
+      }
+    } else if (k == "noise.power_rel_sigma") {
+      problems.number(k, v, 0.0, false, s.perturb.power_noise_rel_sigma);
+    } else if (k == "noise.seed") {
+      if (!v.is_number_integer() || v.get<long long>() < 0) problems.add(k, as_text(v), "an integer >= 0");
+      else s.perturb.noise_seed = static_cast<std::uint64_t>(v.get<long long>());
+    } else if (k == "limits.yaw_rate_deg_s") {
+      problems.number(k, v, 0.0, false, s.perturb.yaw_rate_deg_s);
+    } else if (k == "limits.ct_rate_per_step") {
+      problems.number(k, v, 0.0, false, s.perturb.ct_rate_per_step);
+    } else if (k == "mismatch.force_scale_rel") {
+      problems.number(k, v, -1.0, true, s.mismatch.force_scale_rel);
+    } else if (k == "mismatch.power_scale_rel") {
+      problems.number(k, v, -1.0, true, s.mismatch.power_scale_rel);
+    } else if (k == "mismatch.lm_slope_rel") {
+      problems.number(k, v, -1.0, false, s.mismatch.lm_slope_rel);
+    } else if (k == "mismatch.u_ms_rel") {
+      problems.number(k, v, -1.0, true, s.mismatch.u_ms_rel);
+    } else if (k == "mismatch.case") {
+      if (as_text(v) == "none") return;
+      const std::string file = resolve_path(as_text(v));
+      try {
+        s.mismatch.controller_case = io::load_case_file(file);
+        s.mismatch.controller_case_file = file;
+      } catch (const ConfigError& err) {
+        for (const auto& i : err.issues()) problems.add(k, as_text(v), i.key + " = " + i.value + ": " + i.allowed);
       }
     }
+  }
 
-    // The controller and its settings, built once here so a bad setting fails before anything runs.
+  /// The controller (a name, or name/label/settings) and its settings (also settings.KEY keys).
+  static void read_controller(const Assignments& a, const ordered_json* controller_node, ScenarioSpec& s,
+                              const Problems& problems) {
     if (!controller_node) {
-      issue("controller", "", "a controller (one of " + join_names(control::controller_names()) +
+      problems.add("controller", "", "a controller (one of " + join_names(control::controller_names()) +
                                   ") in fixed, dimensions or every entry of scenarios");
     } else if (controller_node->is_object()) {
       for (const auto& [ck, cv] : controller_node->items()) {
         if (ck == "name") s.controller = as_text(cv);
         else if (ck == "label") s.controller_label = sanitize(as_text(cv));
         else if (ck == "settings") flatten_settings(cv, "", s.settings);
-        else issue("controller." + ck, as_text(cv), "name, label or settings");
+        else problems.add("controller." + ck, as_text(cv), "name, label or settings");
       }
-      if (s.controller.empty()) issue("controller.name", "", "a controller name (" + join_names(control::controller_names()) + ")");
+      if (s.controller.empty()) problems.add("controller.name", "", "a controller name (" + join_names(control::controller_names()) + ")");
     } else {
       s.controller = as_text(*controller_node);
     }
@@ -206,41 +240,47 @@ class Resolver {
         (void)control::make_controller(s.controller, settings);
       } catch (const ConfigError& err) {
         // An unknown name comes keyed "controller" (the key already), a bad setting by its path.
-        for (const auto& i : err.issues()) issue(i.key == "controller" ? i.key : "controller setting " + i.key, i.value, i.allowed);
+        for (const auto& i : err.issues()) problems.add(i.key == "controller" ? i.key : "controller setting " + i.key, i.value, i.allowed);
       }
     }
+  }
 
-    if (have_case) {
-      const double dt = s.plant.model.dt;
-      try {
-        if (duration == 0) duration = scenario_duration;
-        if (duration > 0) s.steps = harness::steps_for(duration, dt, "duration_s");
-        else issue("duration_s", "", "a run length in seconds > 0: the sweep's duration_s, the scenario's, or its inflow scenario's");
-        if (spinup_s > 0) s.spinup_steps = harness::steps_for(spinup_s, dt, "spinup_s");
-      } catch (const ConfigError& err) {
-        for (const auto& i : err.issues()) issue(i.key, i.value, i.allowed);
-      }
-      if (s.plant.model.turbines.empty()) issue("case", case_path, "a case with at least one turbine");
-      if (!s.inflow_scenario.empty() && !s.plant.model.inflow_schedule.empty())
-        issue("scenario", s.inflow_scenario, "a case with a constant inflow (the scenario brings the schedule)");
-      // A case's inflow schedule sets the inflow at every time: a sweep value of its constant
-      // inflow would run the same flow under another name (docs/cases.md).
-      if (!s.plant.model.inflow_schedule.empty())
-        for (const auto& [k, v] : case_fields)
-          if (k == "inflow.u_ms" || k == "inflow.v_ms")
-            issue(k, as_text(v), "no " + k + " for a case with inflow.schedule (" + case_path +
-                                     "): the schedule sets the inflow at every time, before its first point its first "
-                                     "value, so this value would take no effect; sweep the schedule's case files instead");
-      if (const auto& cc = s.mismatch.controller_case) {
-        const auto& p = s.plant.model;
-        if (cc->model.length_x != p.length_x || cc->model.length_y != p.length_y || cc->model.turbines.size() != p.turbines.size())
-          issue("mismatch.case", s.mismatch.controller_case_file,
-                "a case with the plant's domain lengths and number of turbines (its grid resolution may differ: the "
-                "estimator interpolates the plant's state onto it)");
-      }
+  /// The run length in steps of the case's dt, and what the case rules out: no turbines, an inflow
+  /// scenario or a swept constant inflow on a case with a schedule, a controller case of another farm.
+  void check_against_the_case(const std::string& case_path, const Assignments& case_fields, Lengths lengths,
+                              ScenarioSpec& s, const Problems& problems) const {
+    const double dt = s.plant.model.dt;
+    try {
+      if (lengths.duration_s == 0) lengths.duration_s = lengths.inflow_scenario_s;
+      if (lengths.duration_s > 0) s.steps = harness::steps_for(lengths.duration_s, dt, "duration_s");
+      else problems.add("duration_s", "", "a run length in seconds > 0: the sweep's duration_s, the scenario's, or its inflow scenario's");
+      if (spinup_s > 0) s.spinup_steps = harness::steps_for(spinup_s, dt, "spinup_s");
+    } catch (const ConfigError& err) {
+      for (const auto& i : err.issues()) problems.add(i.key, i.value, i.allowed);
     }
-    if (issues.size() > before) return std::nullopt;
+    if (s.plant.model.turbines.empty()) problems.add("case", case_path, "a case with at least one turbine");
+    if (!s.inflow_scenario.empty() && !s.plant.model.inflow_schedule.empty())
+      problems.add("scenario", s.inflow_scenario, "a case with a constant inflow (the scenario brings the schedule)");
+    // A case's inflow schedule sets the inflow at every time: a sweep value of its constant
+    // inflow would run the same flow under another name (docs/cases.md).
+    if (!s.plant.model.inflow_schedule.empty())
+      for (const auto& [k, v] : case_fields)
+        if (k == "inflow.u_ms" || k == "inflow.v_ms")
+          problems.add(k, as_text(v), "no " + k + " for a case with inflow.schedule (" + case_path +
+                                   "): the schedule sets the inflow at every time, before its first point its first "
+                                   "value, so this value would take no effect; sweep the schedule's case files instead");
+    if (const auto& cc = s.mismatch.controller_case) {
+      const auto& p = s.plant.model;
+      if (cc->model.length_x != p.length_x || cc->model.length_y != p.length_y || cc->model.turbines.size() != p.turbines.size())
+        problems.add("mismatch.case", s.mismatch.controller_case_file,
+              "a case with the plant's domain lengths and number of turbines (its grid resolution may differ: the "
+              "estimator interpolates the plant's state onto it)");
+    }
+  }
 
+  /// The spin-up key (scenarios with the same one share a spin-up) and the fingerprint of
+  /// everything that changes the results.
+  static void stamp_keys(ScenarioSpec& s) {
     io::CaseConfig spin = s.plant;
     spin.name = "spinup";
     s.spinup_key = hex(io::fingerprint_bytes(io::case_to_yaml(spin) + "\nspinup_steps: " + std::to_string(s.spinup_steps)));
@@ -255,7 +295,6 @@ class Resolver {
     for (const auto& p : s.scenario_inflow.points) pts.push_back({p.t_s, p.u, p.v});
     canon["scenario_inflow"] = pts;
     s.fingerprint = hex(io::fingerprint_bytes(canon.dump()));
-    return s;
   }
 };
 
