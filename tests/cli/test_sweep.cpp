@@ -200,6 +200,24 @@ TEST_F(Sweep, WorkersThatDieAreReplacedAndEveryScenarioGetsARow) {
   EXPECT_NE(again.output.find("4 already done, 2 to run"), std::string::npos) << again.output;
 }
 
+TEST_F(Sweep, ANonFiniteGainIsNullInItsRowAndTheProgressLineSaysSo) {
+  // Issue 26.6: the progress line read gain_pct as a double while a non-finite metric is written
+  // as null, so such a row ended the sweep (a JSON type error) before any results were written.
+  // A power scale near the largest double: each step's power is finite, the window's sum is not,
+  // so P_final, P_greedy and the gain are not finite (the run itself completes).
+  const std::string f = write("inf.yaml", "base_case: case.yaml\nduration_s: 10\n"
+                                          "scenarios:\n  - {controller: greedy, turbine.power_scale: 8.0e300}\n"
+                                          "  - {controller: greedy}\n");
+  const auto r = run_cli("sweep " + f + " --out " + path("out") + " --no-figures");  // not --quiet: the progress line
+  ASSERT_EQ(r.code, 0) << r.output;
+  const json res = json::parse(read(path("out") + "/results.json"));
+  ASSERT_EQ(res["rows"].size(), 2u);
+  EXPECT_EQ(res["rows"][0]["status"], "ok") << res["rows"][0].dump();
+  EXPECT_TRUE(res["rows"][0]["gain_pct"].is_null()) << res["rows"][0].dump();
+  EXPECT_TRUE(res["rows"][1]["gain_pct"].is_number()) << res["rows"][1].dump();
+  EXPECT_NE(r.output.find("ok, gain not finite"), std::string::npos) << r.output;
+}
+
 TEST_F(Sweep, AnIoErrorIsTheSameFailedRowSerialAndWithJobs) {
   // Issue 26.6: serial mode ran a task unguarded and the spin-up caught only NumericalError, so an
   // I/O error aborted a serial sweep but was a failed row with --jobs.
