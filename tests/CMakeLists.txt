@@ -52,6 +52,7 @@ wflab_add_test(cli test_sweep)
 wflab_add_test(cli test_sweep_workers)  # the scheduler of apps/wflab, compiled in
 target_sources(cli_test_sweep_workers PRIVATE ${CMAKE_SOURCE_DIR}/apps/wflab/sweep_workers.cpp)
 target_include_directories(cli_test_sweep_workers PRIVATE ${CMAKE_SOURCE_DIR}/apps/wflab)
+wflab_add_test(cli test_sweep_mpi LABELS long)
 wflab_add_test(unit/sweep test_sweep_plan)
 wflab_add_test(unit/solver test_linear_solvers)
 wflab_add_test(physics test_horizon_gradient)
@@ -117,4 +118,5 @@ endif()
 # The sweep's MPI check runs the CLI under mpiexec when wflab is built with MPI.
 if(WFLAB_WITH_MPI)
   target_compile_definitions(cli_test_sweep PRIVATE WFLAB_TEST_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+  target_compile_definitions(cli_test_sweep_mpi PRIVATE WFLAB_TEST_MPIEXEC="${MPIEXEC_EXECUTABLE}")
 endif()
