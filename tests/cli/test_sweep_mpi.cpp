@@ -18,6 +18,7 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 using wflab::test_support::run_process;
 
+#ifdef WFLAB_TEST_MPIEXEC
 namespace {
 std::string read(const fs::path& p) {
   std::ifstream in(p);
@@ -26,6 +27,7 @@ std::string read(const fs::path& p) {
   return s.str();
 }
 }  // namespace
+#endif
 
 TEST(SweepMpi, ADeadRankEndsTheJobWithAResultsFileWhoseRowsSayWhatHappened) {
 #ifndef WFLAB_TEST_MPIEXEC
