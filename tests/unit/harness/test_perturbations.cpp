@@ -13,6 +13,7 @@
 #include "wflab/model/grid.hpp"
 #include "../../support/control_setup.hpp"
 #include "../../support/small_cases.hpp"
+#include "../../support/timeseries_column.hpp"
 
 using namespace wflab;
 
@@ -59,15 +60,7 @@ JumperRun run_jumper(const harness::Perturbations& perturb, long steps = 40) {
   return r;
 }
 
-std::vector<double> column(const io::TimeseriesRecorder& ts, const std::string& name) {
-  const auto names = ts.column_names();
-  const auto it = std::find(names.begin(), names.end(), name);
-  EXPECT_NE(it, names.end()) << name;
-  const auto c = static_cast<std::size_t>(it - names.begin());
-  std::vector<double> v;
-  for (std::size_t k = 0; k < ts.n_rows(); ++k) v.push_back(ts.row(k)[c]);
-  return v;
-}
+using test_support::column;
 
 harness::RunRequest sfo_request(long steps) {
   harness::RunRequest r;
