@@ -63,21 +63,46 @@ class Enkf final : public FlowEstimator {
   /// Members' inflow speed [m/s] and direction [rad].
   [[nodiscard]] const std::vector<double>& inflow_speeds() const noexcept { return speed_; }
   [[nodiscard]] const std::vector<double>& inflow_directions() const noexcept { return direction_; }
+  /// Krylov iterations of each member's last forecast step (for benchmarks and diagnostics).
+  [[nodiscard]] const std::vector<int>& krylov_iterations() const noexcept { return iterations_; }
 
  private:
-  void forecast(const model::TurbineCommands& q);
-  void forecast_member(model::WindFarmModel& model, std::size_t j, const model::TurbineCommands& q);
+  class Workers;  // the threads, kept for the filter's life (enkf.cpp)
+  /// The analysis's gain from the members' forecast (predicted measurements, anomalies, ρ,
+  /// inflation): false if no measurement is present.
+  bool prepare_analysis(const model::TurbineCommands& q, const Observation& y);
+  /// Member j's analysis update with the gain of prepare_analysis(); `delta` is scratch.
+  void apply_analysis(model::WindFarmModel& model, std::size_t j, Eigen::VectorXd& delta);
+  void forecast_member(model::WindFarmModel& model, std::size_t j, const model::TurbineCommands& q,
+                       Eigen::VectorXd& delta);
+  /// Runs body(member, model, scratch) for every member on the threads; a NumericalError of
+  /// any member is rethrown for the first failing member, whatever the threads.
+  template <class Body>
+  void for_each_member(Body&& body);
   void add_to_velocities(model::WindFarmModel& model, model::FlowState& s, const Eigen::VectorXd& delta) const;
   void update_mean();
 
   EnkfSettings settings_;
   std::vector<Sensor> sensors_;
   std::vector<std::unique_ptr<model::WindFarmModel>> models_;  // one per thread
+  std::unique_ptr<Workers> workers_;
   std::vector<model::FlowState> members_;
   std::vector<double> speed_, direction_;
+  std::vector<int> iterations_;
   model::FlowState mean_;
   Eigen::MatrixXd rho_xy_full_;  // (nvel + 2) x sensors: the velocity rows localised, the inflow rows 1
   Eigen::MatrixXd rho_yy_full_;
+  // The analysis of a step, from prepare_analysis() (sizes fixed at construction: no allocation
+  // per step). With K = G S⁻¹, S = ρ_yy ∘ C_yy + R, member j's update is
+  // (f − 1) ∘ (x_j − x̄) + G W_j, W = S⁻¹ D (D the innovations of the perturbed observations).
+  std::vector<Eigen::Index> used_;  // the sensors present
+  Eigen::MatrixXd predicted_;       // sensors x N: each member's predicted measurements
+  Eigen::MatrixXd gain_;            // G = ρ_xy ∘ (f ∘ C_xy), (nvel + extra) x used
+  Eigen::MatrixXd innovation_w_;    // W, used x N
+  Eigen::VectorXd xbar_;            // x̄ of the forecast (nvel + extra)
+  Eigen::VectorXd inflate_m1_;      // f − 1 per row (nvel + extra)
+  std::vector<Eigen::VectorXd> scratch_;  // per thread, nvel
+  std::vector<Eigen::VectorXd> sensor_scratch_;  // per thread, sensors
   long cycle_ = 0;               // assimilations done (the step of the random streams)
   int nu_ = 0, nv_ = 0;
 };

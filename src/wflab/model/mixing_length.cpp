@@ -1,5 +1,6 @@
 #include "wflab/model/mixing_length.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace wflab::model {
@@ -18,8 +19,22 @@ std::vector<double> mixing_length_field(const Grid& grid, const ModelParams& par
   for (std::size_t k = 0; k < params.turbines.size(); ++k) {
     const TurbinePosition& t = params.turbines[k];
     const double half_d = params.diameter_of(k) / 2;
-    for (int i = 1; i <= nx; ++i) {
-      for (int j = 1; j <= ny; ++j) {
+    // Only the points in the bounding box of the rotated ramp rectangle (its four corners), with
+    // two cells to spare, can pass the test below: the others are skipped (a ramp covers a few
+    // percent of the domain; an estimator's members rebuild this field for their own direction
+    // every step). The points inside get the same test and sums as before, so l is unchanged.
+    double lo_x = INFINITY, hi_x = -INFINITY, lo_y = INFINITY, hi_y = -INFINITY;
+    for (const double xr : {params.d_lower, params.d_upper})
+      for (const double yr : {-half_d, half_d}) {
+        const double px = xr * c - yr * s, py = xr * s + yr * c;
+        lo_x = std::min(lo_x, px), hi_x = std::max(hi_x, px), lo_y = std::min(lo_y, py), hi_y = std::max(hi_y, py);
+      }
+    const int i_lo = std::max(1, static_cast<int>(std::floor((t.x + lo_x) / grid.dx() + 0.5)) - 2);
+    const int i_hi = std::min(nx, static_cast<int>(std::ceil((t.x + hi_x) / grid.dx() + 0.5)) + 2);
+    const int j_lo = std::max(1, static_cast<int>(std::floor((t.y + lo_y) / grid.dy() + 1.0)) - 2);
+    const int j_hi = std::min(ny, static_cast<int>(std::ceil((t.y + hi_y) / grid.dy() + 1.0)) + 2);
+    for (int i = i_lo; i <= i_hi; ++i) {
+      for (int j = j_lo; j <= j_hi; ++j) {
         const double dx = grid.x_mid(i) - t.x;
         const double dy = grid.y(j) - t.y;
         const double xr = dx * c + dy * s;

@@ -8,7 +8,9 @@
 #include <cmath>
 
 #include "../../support/paper_case.hpp"
+#include "wflab/estimation/analysis.hpp"
 #include "wflab/estimation/enkf.hpp"
+#include "wflab/estimation/localization.hpp"
 #include "wflab/estimation/open_loop.hpp"
 #include "wflab/estimation/random.hpp"
 #include "wflab/estimation/sensors.hpp"
@@ -247,4 +249,71 @@ TEST(Enkf, TheNextStepRestoresTheContinuityThatTheAnalysisBreaks) {
   EXPECT_LT(before, 1e-9 * scale);
   EXPECT_GT(analysed, 1e-4 * scale);  // the analysis broke it
   EXPECT_LT(after, 1e-9 * scale) << "analysed " << analysed / scale;
+}
+
+TEST(Enkf, ItsMemberWiseAnalysisEqualsTheDenseMatrixFormOfAnalysisHpp) {
+  // The filter forms the gain from sums over the members, row by row, with no n x N copy of the
+  // ensemble; analysis.hpp's enkf_analysis and inflate_rows (checked entry by entry and against
+  // the Kalman filter in test_analysis) do it on the dense matrices. The same analysis, written
+  // out here as docs/estimation.md describes it: localisation, inflation scaled by ρ, the inflow
+  // rows weighted by the mean of ρ_yy, perturbed observations keyed by (seed ^ FNV-1a(name), j, k).
+  const auto p = test_support::paper_params();
+  model::WindFarmModel m(p, options());
+  const auto& plant = test_support::greedy_spin_up();
+  const auto sensors = power_sensors(m);
+  EnkfSettings s;  // the defaults: 131 m, inflation 1.025, the inflow estimated, noise
+  s.members = 8;
+  Enkf f(p, options(), s, sensors);
+  f.start(uniform_at(m, 7.5, plant.state.step));
+  estimation::Observation none;
+  none.value = Eigen::VectorXd::Zero(9);
+  none.present.assign(9, 0);
+  const std::uint64_t k = 3;
+  for (std::uint64_t i = 0; i < k; ++i) f.assimilate(kGreedy, none);  // a spread with wakes
+  const int nvel = m.grid().nu() + m.grid().nv(), N = s.members, ns = 9;
+  Eigen::MatrixXd X(nvel + 2, N), Y(ns, N), E(ns, N), rxy(nvel + 2, ns), ryy(ns, ns);
+  const auto y = measure(sensors, plant.model, plant.state, 0);
+  Eigen::VectorXd yj(ns), sigma(ns), px, py;
+  for (int j = 0; j < N; ++j) {
+    X.col(j).head(nvel) = f.members()[j].x.head(nvel);
+    X(nvel, j) = f.inflow_speeds()[j];
+    X(nvel + 1, j) = f.inflow_directions()[j];
+    estimation::predict(sensors, m, f.members()[j], kGreedy, yj);
+    Y.col(j) = yj;
+  }
+  for (int r = 0; r < ns; ++r) {
+    std::uint64_t h = 1469598103934665603ULL;
+    for (unsigned char c : sensors[r].name) h = (h ^ c) * 1099511628211ULL;
+    for (int j = 0; j < N; ++j)
+      E(r, j) = sensors[r].sigma * estimation::NormalStream(s.seed ^ h, j, k, estimation::Purpose::observation).next();
+    sigma[r] = sensors[r].sigma;
+  }
+  estimation::velocity_unknown_positions(m, px, py);
+  for (int r = 0; r < ns; ++r) {
+    for (int i = 0; i < nvel; ++i)
+      rxy(i, r) = estimation::gaspari_cohn(std::hypot(px[i] - sensors[r].x_m, py[i] - sensors[r].y_m), s.localization_m);
+    for (int q = 0; q < ns; ++q)
+      ryy(r, q) = estimation::gaspari_cohn(std::hypot(sensors[r].x_m - sensors[q].x_m, sensors[r].y_m - sensors[q].y_m),
+                                           s.localization_m);
+  }
+  rxy.bottomRows(2).setConstant(ryy.mean());
+  const double g = std::sqrt(s.inflation) - 1.0;
+  Eigen::VectorXd factor = Eigen::VectorXd::Constant(nvel + 2, 1.0 + g);
+  for (int i = 0; i < nvel; ++i) factor[i] = 1.0 + g * rxy.row(i).maxCoeff();
+  estimation::inflate_rows(X, factor);
+  estimation::enkf_analysis(X, Y, y.value, sigma, E, &rxy, &ryy);
+
+  std::vector<Eigen::VectorXd> before;
+  for (const auto& mem : f.members()) before.push_back(mem.x);
+  f.analyse(kGreedy, y);
+  double change = 0;
+  for (int j = 0; j < N; ++j) {
+    const auto& x = f.members()[j].x;
+    change = std::max(change, (x.head(nvel) - before[j].head(nvel)).cwiseAbs().maxCoeff());
+    EXPECT_LT((x.head(nvel) - X.col(j).head(nvel)).cwiseAbs().maxCoeff(), 1e-10) << j;
+    EXPECT_NEAR(f.inflow_speeds()[j], X(nvel, j), 1e-11) << j;
+    EXPECT_NEAR(f.inflow_directions()[j], X(nvel + 1, j), 1e-13) << j;
+    EXPECT_EQ(x.tail(x.size() - nvel), before[j].tail(x.size() - nvel)) << "p is not analysed";
+  }
+  EXPECT_GT(change, 0.01);  // the analysis did change the members
 }

@@ -1,5 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <vector>
+
 #include "wflab/model/grid.hpp"
 #include "wflab/model/layout.hpp"
 #include "wflab/model/mixing_length.hpp"
@@ -69,4 +72,40 @@ TEST(MixingLength, PaperFieldMatchesSpecSection3) {
   EXPECT_NEAR(l[g.field(26, 18)], 36.20, 0.005);
   EXPECT_NEAR(l[g.field(39, 18)], 39.12, 0.005);
   EXPECT_EQ(l[g.field(20, 16)], 0.0);
+}
+
+TEST(MixingLength, EqualsTheRampTestAtEveryPointForAnyDirection) {
+  // The field skips the points outside each ramp's bounding box; it must equal the spec §3
+  // definition evaluated at every point of the domain (bit for bit: the same sums), for rotated
+  // frames too, with ramps that leave the domain.
+  ModelParams p = wflab::test_support::paper_params();
+  p.turbines.push_back({2400.0, 50.0});  // a ramp cut by the outlet and the lower edge
+  const Grid g(p.length_x, p.length_y, p.nx, p.ny);
+  for (const double theta : {0.0, 0.2, -0.2, 0.5, -1.2, 3.0}) {
+    std::vector<double> raw(static_cast<std::size_t>(g.nx() * g.ny()), 0.0);
+    for (std::size_t k = 0; k < p.turbines.size(); ++k)
+      for (int i = 1; i <= g.nx(); ++i)
+        for (int j = 1; j <= g.ny(); ++j) {
+          const double dx = g.x_mid(i) - p.turbines[k].x, dy = g.y(j) - p.turbines[k].y;
+          const double xr = dx * std::cos(theta) + dy * std::sin(theta), yr = -dx * std::sin(theta) + dy * std::cos(theta);
+          if (xr > p.d_lower && xr < p.d_upper && yr > -p.diameter_of(k) / 2 && yr <= p.diameter_of(k) / 2)
+            raw[g.field(i, j)] += (xr - p.d_lower) * p.lm_slope;
+        }
+    const auto l = mixing_length_field(g, p, theta);
+    double nonzero = 0;
+    for (int i = 1; i <= g.nx(); ++i)
+      for (int j = 1; j <= g.ny(); ++j) {
+        // The 3x3 disk kernel (sum 1) with zero padding, as spec §3.
+        const double k0 = 0.3183098861837907, ke = 0.1453439474302194, kc = 0.02507858102383297;
+        const double kern[3][3] = {{kc, ke, kc}, {ke, k0, ke}, {kc, ke, kc}};
+        double acc = 0.0;
+        for (int a = -1; a <= 1; ++a)
+          for (int b = -1; b <= 1; ++b)
+            if (i + a >= 1 && i + a <= g.nx() && j + b >= 1 && j + b <= g.ny())
+              acc += kern[a + 1][b + 1] * raw[g.field(i + a, j + b)];
+        EXPECT_EQ(l[g.field(i, j)], acc) << theta << " at " << i << ", " << j;
+        nonzero += acc > 0;
+      }
+    EXPECT_GT(nonzero, 100) << theta;
+  }
 }
