@@ -5,7 +5,6 @@
 // (WFObs's spreads and noise), the plant applies a yaw step of -20/-10/0 deg on the first row, and
 // every iteration is one step of the plant's measurement, the analysis and the members' forecast
 // (only the EnKF's step is timed). Counter `krylov_its`: the members' mean GMRES iterations a step.
-// normals_*: the process noise of one member and step (2137 numbers), Box-Muller against ziggurat.
 #include <benchmark/benchmark.h>
 
 #include <numbers>
@@ -52,26 +51,13 @@ void enkf_step(benchmark::State& st, int members, int threads, double tol) {
   st.counters["krylov_its"] = its / static_cast<double>(st.iterations()) / members;
 }
 
-template <class Stream>
-void normals(benchmark::State& st) {
-  std::uint64_t k = 0;
-  for (auto _ : st) {
-    Stream w(1, 7, k++, estimation::Purpose::process_noise);
-    double s = 0;
-    for (int r = 0; r < 2137; ++r) s += w.next();
-    benchmark::DoNotOptimize(s);
-  }
-}
 }  // namespace
 
-BENCHMARK_CAPTURE(enkf_step, members50_threads1, 50, 1, 1e-9)->Unit(benchmark::kMillisecond)->Iterations(200);
-BENCHMARK_CAPTURE(enkf_step, members50_threads2, 50, 2, 1e-9)->Unit(benchmark::kMillisecond)->Iterations(200);
+// The members' default tolerance (1e-5), then the former default 1e-9 and the plant's 1e-13.
+BENCHMARK_CAPTURE(enkf_step, members50_threads1, 50, 1, 1e-5)->Unit(benchmark::kMillisecond)->Iterations(200);
+BENCHMARK_CAPTURE(enkf_step, members50_threads2, 50, 2, 1e-5)->Unit(benchmark::kMillisecond)->Iterations(200);
+BENCHMARK_CAPTURE(enkf_step, members50_threads1_tol9, 50, 1, 1e-9)->Unit(benchmark::kMillisecond)->Iterations(200);
+BENCHMARK_CAPTURE(enkf_step, members50_threads2_tol9, 50, 2, 1e-9)->Unit(benchmark::kMillisecond)->Iterations(200);
 BENCHMARK_CAPTURE(enkf_step, members50_threads1_tol13, 50, 1, 1e-13)->Unit(benchmark::kMillisecond)->Iterations(200);
-BENCHMARK_CAPTURE(enkf_step, members50_threads1_tol7, 50, 1, 1e-7)->Unit(benchmark::kMillisecond)->Iterations(200);
-BENCHMARK_CAPTURE(enkf_step, members50_threads1_tol6, 50, 1, 1e-6)->Unit(benchmark::kMillisecond)->Iterations(200);
-BENCHMARK_CAPTURE(enkf_step, members50_threads1_tol5, 50, 1, 1e-5)->Unit(benchmark::kMillisecond)->Iterations(200);
-
-BENCHMARK_TEMPLATE(normals, estimation::NormalStream)->Unit(benchmark::kMicrosecond);
-BENCHMARK_TEMPLATE(normals, estimation::ZigguratStream)->Unit(benchmark::kMicrosecond);
 
 BENCHMARK_MAIN();

@@ -43,9 +43,12 @@ constexpr Eigen::Index kRowChunk = 512;
 }  // namespace
 
 /// The filter's threads, started once (not per step): run(count, fn) calls fn(task, worker) for
-/// every task in [0, count), handing the tasks out in turn to whichever thread is free, and
-/// returns when all are done. A task's result must not depend on the worker that runs it (each
-/// worker has its own model instance, whose step depends only on its inputs); fn must not throw.
+/// every task in [0, count), each task claimed by whichever thread is free, and returns when all
+/// are done. The caller's thread takes tasks too and waits only for tasks a worker has claimed,
+/// never for a worker to wake up (on a loaded machine a wake-up can take a time slice): a worker
+/// that wakes after the last task was claimed finds nothing to do. A task's result must not
+/// depend on the worker that runs it (each worker has its own model instance, whose step depends
+/// only on its inputs); fn must not throw.
 class Enkf::Workers {
  public:
   explicit Workers(std::size_t threads) {
@@ -67,48 +70,67 @@ class Enkf::Workers {
       for (std::size_t i = 0; i < count; ++i) fn(i, 0);
       return;
     }
+    Job job{&fn, count, 0};
     {
       const std::lock_guard lock(mutex_);
-      job_ = &fn;
-      count_ = count;
-      next_.store(0);
-      busy_ = threads_.size();
-      ++generation_;
+      job.generation = ++generation_ & 0xffffffffU;  // the ticket's high half
+      job_ = job;
+      done_ = 0;
+      ticket_.store(job.generation << 32);  // (generation, next task)
     }
     wake_.notify_all();
-    work(0);
+    std::size_t mine = 0;
+    for (std::size_t i; claim(job, i);) fn(i, 0), ++mine;
     std::unique_lock lock(mutex_);
-    done_.wait(lock, [this] { return busy_ == 0; });
-    job_ = nullptr;
+    done_ += mine;
+    finished_.wait(lock, [&] { return done_ == count; });
   }
 
  private:
-  void work(std::size_t worker) {
-    for (std::size_t i = next_.fetch_add(1); i < count_; i = next_.fetch_add(1)) (*job_)(i, worker);
+  struct Job {
+    const std::function<void(std::size_t, std::size_t)>* fn;
+    std::size_t count;
+    std::uint64_t generation;
+  };
+  // The next task of `job`, if any is left and job is still the current one.
+  bool claim(const Job& job, std::size_t& task) {
+    std::uint64_t t = ticket_.load();
+    for (;;) {
+      if ((t >> 32) != job.generation || (t & 0xffffffffU) >= job.count) return false;
+      if (ticket_.compare_exchange_weak(t, t + 1)) {
+        task = static_cast<std::size_t>(t & 0xffffffffU);
+        return true;
+      }
+    }
   }
   void loop(std::size_t worker) {
     std::uint64_t seen = 0;
     for (;;) {
+      Job job{};
       {
         std::unique_lock lock(mutex_);
         wake_.wait(lock, [&] { return stop_ || generation_ != seen; });
         if (stop_) return;
         seen = generation_;
+        job = job_;
       }
-      work(worker);
+      // A task claimed here belongs to a run() that is still waiting for it, so job.fn is alive.
+      std::size_t mine = 0;
+      for (std::size_t i; claim(job, i);) (*job.fn)(i, worker), ++mine;
+      if (mine == 0) continue;
       const std::lock_guard lock(mutex_);
-      if (--busy_ == 0) done_.notify_one();
+      done_ += mine;
+      if (done_ == job.count) finished_.notify_one();
     }
   }
 
   std::vector<std::thread> threads_;
   std::mutex mutex_;
-  std::condition_variable wake_, done_;
-  const std::function<void(std::size_t, std::size_t)>* job_ = nullptr;
-  std::size_t count_ = 0;
-  std::atomic<std::size_t> next_{0};
-  std::size_t busy_ = 0;
-  std::uint64_t generation_ = 0;
+  std::condition_variable wake_, finished_;
+  Job job_{};                             // the current run (under mutex_)
+  std::size_t done_ = 0;                  // its tasks finished (under mutex_)
+  std::uint64_t generation_ = 0;          // runs started (under mutex_); job_.generation its low 32 bits
+  std::atomic<std::uint64_t> ticket_{0};  // (generation << 32) | the next task to claim
   bool stop_ = false;
 };
 
@@ -365,7 +387,7 @@ void Enkf::forecast_member(model::WindFarmModel& model, std::size_t j, const mod
   iterations_[j] = model.last_solve_stats().iterations;
   const double su = std::sqrt(settings_.process_noise_u), sv = std::sqrt(settings_.process_noise_v);
   if (su > 0.0 || sv > 0.0) {
-    ZigguratStream w(settings_.seed, j, static_cast<std::uint64_t>(cycle_), Purpose::process_noise);
+    NormalStream w(settings_.seed, j, static_cast<std::uint64_t>(cycle_), Purpose::process_noise);
     for (int r = 0; r < nu_; ++r) delta[r] = su * w.next();
     for (int r = 0; r < nv_; ++r) delta[nu_ + r] = sv * w.next();
     add_to_velocities(model, mem, delta);

@@ -34,7 +34,7 @@ struct EnkfSettings {
   double initial_inflow_sigma_deg = 1.0;       ///< ... direction [deg]
   double inflow_walk_ms = 0.01;        ///< random walk of a member's inflow speed per step [m/s]
   double inflow_walk_deg = 0.02;       ///< ... direction per step [deg]
-  double member_krylov_rel_tol = 1e-9; ///< the members' GMRES tolerance (the plant's is 1e-13)
+  double member_krylov_rel_tol = 1e-5; ///< the members' GMRES tolerance (the plant's is 1e-13; docs/estimation.md: measured against the sampling error)
   int threads = 1;
   std::uint64_t seed = 1;
   friend bool operator==(const EnkfSettings&, const EnkfSettings&) = default;

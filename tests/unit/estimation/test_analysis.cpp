@@ -4,7 +4,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <vector>
 
 #include <Eigen/LU>
 
@@ -50,32 +49,6 @@ TEST(NormalStream, IsAFunctionOfItsKeyAndHasUnitVariance) {
   EXPECT_NE(NormalStream(7, 3, 11, Purpose::process_noise).next(), other_purpose.next());
   EXPECT_NEAR(s / n, 0.0, 5.0 / std::sqrt(n));
   EXPECT_NEAR(s2 / n, 1.0, 5.0 * std::sqrt(2.0 / n));
-}
-
-TEST(ZigguratStream, IsAFunctionOfItsKeyAndFollowsTheNormalDistributionIntoItsTail) {
-  ZigguratStream a(7, 3, 11, Purpose::process_noise), b(7, 3, 11, Purpose::process_noise);
-  EXPECT_NE(ZigguratStream(7, 3, 11, Purpose::process_noise).next(), ZigguratStream(7, 4, 11, Purpose::process_noise).next());
-  EXPECT_NE(ZigguratStream(7, 3, 11, Purpose::process_noise).next(), ZigguratStream(7, 3, 12, Purpose::process_noise).next());
-  // The empirical distribution function against Φ (erfc, not the code under test) at points in
-  // the base layer, the wedges and beyond the base's edge r = 3.654 (the tail branch), each
-  // within 5 binomial standard deviations; the mean, variance and fourth moment likewise.
-  const int n = 2000000;
-  const std::vector<double> at = {-4.0, -3.7, -3.0, -2.0, -1.0, -0.3, 0.0, 0.3, 1.0, 2.0, 3.0, 3.7, 4.0};
-  std::vector<double> below(at.size(), 0.0);
-  double s = 0, s2 = 0, s4 = 0;
-  for (int i = 0; i < n; ++i) {
-    const double x = a.next();
-    ASSERT_EQ(x, b.next());
-    s += x, s2 += x * x, s4 += x * x * x * x;
-    for (std::size_t k = 0; k < at.size(); ++k) below[k] += x < at[k];
-  }
-  for (std::size_t k = 0; k < at.size(); ++k) {
-    const double p = 0.5 * std::erfc(-at[k] / std::sqrt(2.0));
-    EXPECT_NEAR(below[k] / n, p, 5.0 * std::sqrt(p * (1 - p) / n) + 1e-7) << at[k];
-  }
-  EXPECT_NEAR(s / n, 0.0, 5.0 / std::sqrt(n));
-  EXPECT_NEAR(s2 / n, 1.0, 5.0 * std::sqrt(2.0 / n));
-  EXPECT_NEAR(s4 / n, 3.0, 5.0 * std::sqrt(96.0 / n));  // E x^8 - (E x^4)^2 = 105 - 9
 }
 
 namespace {

@@ -249,6 +249,22 @@ TEST(Enkf, TheNextStepRestoresTheContinuityThatTheAnalysisBreaks) {
   EXPECT_LT(before, 1e-9 * scale);
   EXPECT_GT(analysed, 1e-4 * scale);  // the analysis broke it
   EXPECT_LT(after, 1e-9 * scale) << "analysed " << analysed / scale;
+
+  // At the members' default tolerance (1e-5, docs/estimation.md) the next step restores it to
+  // that tolerance: the continuity rows are part of the residual ||b - E x|| <= 1e-5 ||b||.
+  auto loose = s;
+  loose.member_krylov_rel_tol = EnkfSettings{}.member_krylov_rel_tol;
+  Enkf g(p, options(), loose, sensors);
+  g.start(x0);
+  for (int k = 0; k < 20; ++k) g.assimilate(kGreedy, none);
+  g.analyse(kGreedy, measure(sensors, plant.model, plant.state, 0));
+  const double loose_analysed = worst_mass_imbalance(m, g.members()[0]);
+  g.assimilate(kGreedy, none);
+  const double loose_after = worst_mass_imbalance(m, g.members()[0]);
+  // Measured: 0.118 dy u_inf after the analysis, 5.2e-5 dy u_inf after the step.
+  EXPECT_GT(loose_analysed, 1e-4 * scale);
+  EXPECT_LT(loose_after, 1e-3 * loose_analysed) << loose_after / scale << " after " << loose_analysed / scale;
+  EXPECT_LT(loose_after, 2e-4 * scale);
 }
 
 TEST(Enkf, ItsMemberWiseAnalysisEqualsTheDenseMatrixFormOfAnalysisHpp) {
