@@ -49,6 +49,9 @@ struct BenchOptions {
   double duration_scale = 1.0;         // multiplies every run length (rounded to whole steps)
   std::vector<std::string> durations;  // "label=seconds" overrides, after the scale
   std::optional<std::string> scenario; // --scenario NAME: the controllers through a wind scenario
+  double optimum_every_s = 60.0;       // --optimum-every: waypoints of the quasi-static optimum [s]
+  std::vector<double> optimum_at_s;    // --optimum-at: its waypoint times instead [s]
+  bool no_optimum = false;             // --no-optimum: without it
   bool quiet = false;
   std::vector<std::string> debug_damage;  // hidden, for tests: LABEL=summary|timeseries (damage_run_output)
 };

@@ -87,9 +87,16 @@ int main(int argc, char** argv) {
   bench_cmd->add_option("--duration-scale", bench.duration_scale,
                         "Multiply every run length (greedy and ESC 40000, SFO 10000, ESC gain_yaw x10 20000, AMPC 1000 s)")->check(cli::finite_number());
   bench_cmd->add_option("--duration", bench.durations, "Run length of one run: LABEL=SECONDS (repeatable)");
-  bench_cmd->add_option("--scenario", bench.scenario,
+  auto* scenario_opt = bench_cmd->add_option("--scenario", bench.scenario,
                         "Run greedy, sfo, esc and ampc_rti through a wind scenario instead: NAME of cases/scenarios/NAME.yaml "
                         "(next to the case's folder) or a file; writes OUT/scenario_results.{json,md}");
+  bench_cmd->add_option("--optimum-every", bench.optimum_every_s,
+                        "With --scenario: waypoints of the quasi-static optimum every SECONDS (default 60; "
+                        "OUT/moving_optimum.json)")->needs(scenario_opt)->check(cli::finite_number());
+  bench_cmd->add_option("--optimum-at", bench.optimum_at_s,
+                        "With --scenario: the quasi-static optimum's waypoint times [s], comma list, instead")
+      ->needs(scenario_opt)->delimiter(',')->check(cli::finite_number());
+  bench_cmd->add_flag("--no-optimum", bench.no_optimum, "With --scenario: without the quasi-static optimum")->needs(scenario_opt);
   bench_cmd->add_flag("--quiet", bench.quiet, "No progress on stderr");
   // Fault injection for the tests (docs/testing.md), not shown by --help.
   bench_cmd->add_option("--debug-damage", bench.debug_damage, "LABEL=summary|timeseries|diverge: damage a run's output, or fail it numerically")

@@ -3,7 +3,8 @@
 // another from it, each a normal run folder under OUT/<label>/ with the scenario's inflow
 // (moved to start at the end of the spin-up); OUT/scenario_results.{json,md} with the energy
 // over the scenario against greedy, the gain in each quarter, and SFO's recovery after the wind
-// stops changing.
+// stops changing; with the quasi-static optimum (scenario_optimum.cpp) each run's energy and
+// tracking error against it.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -14,6 +15,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "scenario_optimum.hpp"
 #include "wflab/control/registry.hpp"
 #include "wflab/core/atomic_file.hpp"
 #include "wflab/core/build_info.hpp"
@@ -102,6 +104,7 @@ int scenario_bench_command(const BenchOptions& o) {
     if (r.label == "greedy" || o.only.empty() || std::find(o.only.begin(), o.only.end(), r.label) != o.only.end())
       plan.push_back(r);  // greedy always: it is the reference
   if (!o.durations.empty()) issues.push_back({"--duration", o.durations.front(), "not with --scenario (the scenario sets the length; --duration-scale scales it)"});
+  for (auto& i : check_scenario_optimum(o, static_cast<double>(steps) * dt)) issues.push_back(std::move(i));
   if (!issues.empty()) throw ConfigError(issues);
 
   const fs::path out(o.out_dir);
@@ -128,7 +131,10 @@ int scenario_bench_command(const BenchOptions& o) {
     start = harness::run_case(req, *g).final_state;
   }
 
-  // (b) every controller through the scenario, from the spin-up's state.
+  // (b) the quasi-static optimum along the scenario's wind (scenario_optimum.cpp).
+  const auto optimum = run_scenario_optimum(config, sc, static_cast<double>(steps) * dt, o, out);
+
+  // (c) every controller through the scenario, from the spin-up's state.
   io::CaseConfig scenario_case = config;
   scenario_case.model.inflow_schedule = sc.inflow_from(start.time_s);
   json runs = json::array();
@@ -165,6 +171,7 @@ int scenario_bench_command(const BenchOptions& o) {
       row["P_last_step_W"] = p.back();
       row["max_abs_yaw_deg"] = res.summary.bounds.max_abs_yaw_deg;
       row["loads"] = harness::to_json(*res.summary.loads);
+      if (optimum) row["vs_quasi_static_optimum"] = tracking_json(*optimum, res.timeseries, dt);
       if (!greedy_p.empty()) {
         const double eg = sum(greedy_p, 0, greedy_p.size());
         row["energy_gain_pct"] = 100.0 * (sum(p, 0, p.size()) / eg - 1.0);
@@ -205,6 +212,7 @@ int scenario_bench_command(const BenchOptions& o) {
                   {"machine", {{"cpu", cpu_model()}, {"logical_cores", logical_cores()}}},
                   {"wflab", {{"version", b.version}, {"git_commit", b.git_commit}, {"build_type", b.build_type}}},
                   {"runs", runs}, {"wall_s", wall.seconds()}};
+  if (optimum) results["quasi_static_optimum"] = optimum->summary;
   io::write_json(out / "scenario_results.json", results);
   std::ostringstream md;
   md << "# Scenario `" << sc.name << "`: " << sc.description << "\n\n"
@@ -242,6 +250,7 @@ int scenario_bench_command(const BenchOptions& o) {
         "totals of summary.json's loads (docs/outputs.md): DELs of the thrust and of the tower-base moment proxy by rainflow "
         "counting, m = 4, N_eq = the scenario's length in seconds; yaw travel Σ|Δγ|; yaw duty: share of steps moving more "
         "than 0.01 deg.\n";
+  md << render_tracking_markdown(results);
   write_file_atomically(out / "scenario_results.md", md.str());
   if (!o.quiet) std::fprintf(stderr, "wflab bench --scenario %s: %.1f s -> %s\n", sc.name.c_str(), wall.seconds(), (out / "scenario_results.md").c_str());
   for (const auto& r : runs)

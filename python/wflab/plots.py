@@ -39,10 +39,12 @@ import matplotlib
 if __package__:  # imported as wflab.plots: the package's modules; the caller's backend (Jupyter's) stays
     from . import records  # noqa: E402
     from . import loads_plots  # noqa: E402
+    from . import tracking_plots  # noqa: E402
 else:  # run as a script (`wflab plot`, the bench): records.py beside this file, no display
     sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
     import records  # noqa: E402
     import loads_plots  # noqa: E402
+    import tracking_plots  # noqa: E402
 
     matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402  (after the backend is chosen)
@@ -861,7 +863,9 @@ def bench(folder, out):
                      ("u fields", lambda: bench_fields(runs, os.path.join(out, "fig5_u_fields.png"))),
                      ("AMPC-RTI flow", ampc_flow), ("movie", sfo_movie),
                      ("loads", lambda: loads_plots.fig_gain_vs_loads(runs, os.path.join(out, "fig7_gain_vs_loads.png"),
-                                                                     plt, CONTROLLER_COLORS, save, note))])
+                                                                     plt, CONTROLLER_COLORS, save, note)),
+                     ("tracking", lambda: tracking_plots.fig_tracking(folder, runs, os.path.join(out, "fig8_tracking.png"),
+                                                                      plt, CONTROLLER_COLORS, save, note))])
 
 
 def fig_ampc_study(folder, path):

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -429,9 +430,35 @@ TEST_F(Cli, BenchScenarioRunsTheControllersThroughTheWindAndComparesEnergyWithGr
   EXPECT_NE(header.find("inflow_u_ms"), std::string::npos);
   EXPECT_NE(last.find(",9,0,"), std::string::npos) << last;  // t = 79 s: after the ramp
   EXPECT_TRUE(fs::exists(path("out/scenario_results.md")));
+  // The quasi-static optimum (issue 25 item 4): waypoints at 0 s and at the end (30 s, 9 m/s),
+  // each run's tracking of it; at t = 0 the scenario's wind is the case's, so its optimum is
+  // `wflab optimize`'s from greedy.
+  std::ifstream om(path("out/moving_optimum.json"));
+  const auto opt = nlohmann::json::parse(om);
+  EXPECT_EQ(opt["times_s"], nlohmann::json::parse("[0, 30]"));
+  EXPECT_EQ(opt["sfo_cost"]["waypoints"][1]["inflow_u_ms"].get<double>(), 9.0);
+  for (const auto& run : j["runs"]) {
+    ASSERT_TRUE(run.contains("vs_quasi_static_optimum")) << run.dump();
+    for (const char* objective : {"power", "sfo_cost"})
+      EXPECT_TRUE(std::isfinite(run["vs_quasi_static_optimum"][objective]["energy_pct"].get<double>()));
+  }
+  EXPECT_EQ(j["quasi_static_optimum"]["waypoints"].get<int>(), 2);
+  for (const char* objective : {"power", "sfo_cost"}) {
+    ASSERT_EQ(run_cli("optimize --case " + c + " --starts 1 --no-figure --quiet --objective " + objective + " --out " +
+                      path(std::string("opt_") + objective)).code, 0);
+    std::ifstream oj(path(std::string("opt_") + objective + "/optimum.json"));
+    const auto best = nlohmann::json::parse(oj)["best"];
+    EXPECT_EQ(opt[objective]["waypoints"][0]["ct"], best["ct"]) << objective;
+    EXPECT_EQ(opt[objective]["waypoints"][0]["yaw_deg"], best["yaw_deg"]) << objective;
+    EXPECT_EQ(opt[objective]["waypoints"][0]["farm_power_w"], best["farm_power_w"]) << objective;
+  }
   fs::remove_all(path("out"));
 
   expect_bad_input("bench --case " + c + " --scenario " + s + " --only sfoo", {"--only", "sfoo", "did you mean"});
+  expect_bad_input("bench --case " + c + " --scenario " + s + " --optimum-every 0", {"--optimum-every", "0", "> 0 s"});
+  expect_bad_input("bench --case " + c + " --scenario " + s + " --optimum-at 10,5,40",
+                   {"--optimum-at[1] = 5", "strictly increasing", "--optimum-at[2] = 40", "[0, 30]"});
+  expect_bad_input("bench --case " + c + " --optimum-every 30", {"--optimum-every", "--scenario"});
   const auto bad = write("bad.yaml", "name: bad\nduration_s: -3\ninflow:\n  schedule:\n    - {t_s: 10, u_ms: 8}\n    - {t_s: 5, u_ms: 8}\n");
   expect_bad_input("bench --case " + c + " --scenario " + bad, {"duration_s", "-3", "inflow.schedule[1].t_s", "5"});
   expect_bad_input("bench --case " + c + " --scenario no_such_scenario", {"no_such_scenario", "no such scenario file"});

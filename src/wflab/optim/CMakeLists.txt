@@ -1,1 +1,1 @@
-target_sources(wflab PRIVATE steady_optimizer.cpp)
+target_sources(wflab PRIVATE steady_optimizer.cpp moving_optimum.cpp)

@@ -165,6 +165,11 @@ std::unique_ptr<SteadyObjective> SteadyObjective::clone() const {
                                            steady_options_);
 }
 
+void SteadyObjective::reset_warm_state() {
+  warm_ = model_->initial_state();
+  warm_is_steady_ = false;
+}
+
 std::size_t SteadyObjective::num_turbines() const noexcept { return model_->num_turbines(); }
 
 Evaluation SteadyObjective::evaluate(const model::TurbineCommands& q, bool with_gradient) {
@@ -444,7 +449,8 @@ StartOutcome run_start(SteadyObjective& objective, const Start& s, const model::
 
 }  // namespace
 
-OptimumResult optimize(SteadyObjective& objective, const std::vector<Start>& starts, const OptimizerOptions& o) {
+OptimumResult optimize(SteadyObjective& objective, const std::vector<Start>& starts, const OptimizerOptions& o,
+                       const model::FlowState* reference_guess) {
   const std::size_t n = objective.num_turbines();
   if (starts.empty()) throw ConfigError("starts", "0", "at least one start");
   for (const Start& s : starts)
@@ -468,7 +474,18 @@ OptimumResult optimize(SteadyObjective& objective, const std::vector<Start>& sta
   std::optional<model::FlowState> reference;
   std::string first_failure;
   const std::unique_ptr<SteadyObjective> reference_objective = objective.clone();
+  if (reference_guess) {
+    model::TurbineCommands q = starts.front().q;
+    project(q, o.bounds);
+    reference_objective->set_warm_state(*reference_guess);
+    try {
+      reference = reference_objective->evaluate(q, false).state;
+    } catch (const NumericalError&) {
+      reference_objective->reset_warm_state();  // the cold start below, as without a guess
+    }
+  }
   for (const Start& s : starts) {
+    if (reference) break;
     model::TurbineCommands q = s.q;
     project(q, o.bounds);
     try {

@@ -132,6 +132,8 @@ class SteadyObjective {
     warm_ = state;
     warm_is_steady_ = true;
   }
+  /// Makes the next evaluation cold-start (from uniform flow), as a fresh objective's first one.
+  void reset_warm_state();
 
   static constexpr long kColdStartSteps = 20000;
   static constexpr double kColdStartSettled = 1e-3;
@@ -261,9 +263,13 @@ struct OptimumResult {
 /// is a barrier: NLopt is told an objective worse than every point seen (zero power, or twice the
 /// best J) and steps back. A start whose initial point has no steady state ends with ok = false;
 /// it never stops the other starts.
+/// With `reference_guess` (a state of the objective's grid, e.g. the steady state of a nearby
+/// problem with its inflow columns set to this case's inflow), the reference steady state is
+/// Newton's from it instead of the cold start; if that solve fails, the cold start as without it.
 /// @throws ConfigError if starts is empty, a start has the wrong number of turbines,
 ///   options.free has the wrong size or frees nothing, or options.threads < 1.
 /// @throws NumericalError if no start succeeds.
-OptimumResult optimize(SteadyObjective& objective, const std::vector<Start>& starts, const OptimizerOptions& options);
+OptimumResult optimize(SteadyObjective& objective, const std::vector<Start>& starts, const OptimizerOptions& options,
+                       const model::FlowState* reference_guess = nullptr);
 
 }  // namespace wflab::optim
