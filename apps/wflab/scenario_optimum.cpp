@@ -132,9 +132,10 @@ std::optional<ScenarioOptimum> run_scenario_optimum(const io::CaseConfig& config
     double energy = 0.0;
     for (std::size_t k = 0; k < rows; ++k) energy += mo.farm_power_at(static_cast<double>(k) * dt);
     const double energy_mwh = energy * dt / 3.6e9;
-    doc[name] = {{"waypoints", wps}, {"energy_MWh", energy_mwh}, {"seconds", mo.seconds}};
+    doc[name] = {{"waypoints", wps}, {"energy_MWh", energy_mwh}, {"seconds", mo.seconds}, {"cpu_s", mo.cpu_seconds}};
     summary[name] = {{"energy_MWh", energy_mwh},
                      {"seconds", mo.seconds},
+                     {"cpu_s", mo.cpu_seconds},
                      {"farm_power_w_first", mo.waypoints.front().farm_power_w},
                      {"farm_power_w_last", mo.waypoints.back().farm_power_w}};
   }
@@ -142,8 +143,9 @@ std::optional<ScenarioOptimum> run_scenario_optimum(const io::CaseConfig& config
   io::write_json(out / "moving_optimum.json", doc);
   res.summary = std::move(summary);
   if (!o.quiet)
-    std::fprintf(stderr, "quasi-static optimum: %.1f s (power %.1f s, sfo_cost %.1f s) -> %s\n", wall.seconds(),
-                 res.optima[0].seconds, res.optima[1].seconds, (out / "moving_optimum.json").c_str());
+    std::fprintf(stderr, "quasi-static optimum: %.1f s (power %.1f s, CPU %.1f s; sfo_cost %.1f s, CPU %.1f s) -> %s\n",
+                 wall.seconds(), res.optima[0].seconds, res.optima[0].cpu_seconds, res.optima[1].seconds,
+                 res.optima[1].cpu_seconds, (out / "moving_optimum.json").c_str());
   return res;
 }
 

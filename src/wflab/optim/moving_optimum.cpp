@@ -1,5 +1,7 @@
 #include "wflab/optim/moving_optimum.hpp"
 
+#include <time.h>
+
 #include <algorithm>
 #include <cmath>
 #include <exception>
@@ -38,6 +40,13 @@ std::pair<std::size_t, double> segment(const std::vector<Waypoint>& w, double t)
 }
 
 double lerp(double a, double b, double w) { return w == 0.0 ? a : a + w * (b - a); }
+
+// CPU time of the calling thread [s] (POSIX CLOCK_THREAD_CPUTIME_ID; 0 if unavailable).
+double thread_cpu_seconds() {
+  timespec ts{};
+  if (clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts) != 0) return 0.0;
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
 
 std::string_view kind_of(const OptimumResult& r) {
   if (!r.best_reachable_start) return "unreachable steady state";
@@ -96,6 +105,7 @@ MovingOptimum track_optimum(const model::ModelParams& params, const solver::Solv
                             const MovingOptimumOptions& options) {
   const std::vector<double> times = waypoint_times(options);
   const Stopwatch total;
+  const double cpu0 = thread_cpu_seconds();
   MovingOptimum out;
   out.objective = objective;
   const std::size_t n = params.turbines.size();
@@ -159,6 +169,7 @@ MovingOptimum track_optimum(const model::ModelParams& params, const solver::Solv
     out.waypoints.push_back(std::move(w));
   }
   out.seconds = total.seconds();
+  out.cpu_seconds = thread_cpu_seconds() - cpu0;
   return out;
 }
 

@@ -74,6 +74,7 @@ struct MovingOptimum {
   Objective objective = Objective::power;
   std::vector<Waypoint> waypoints;  ///< in time order
   double seconds = 0.0;             ///< wall time of all waypoints
+  double cpu_seconds = 0.0;         ///< CPU time of the thread that computed them (all waypoints)
 
   /// The inputs at time t [s]: linear in time between waypoints, held outside. @pre waypoints not empty.
   [[nodiscard]] model::TurbineCommands commands_at(double t) const;
