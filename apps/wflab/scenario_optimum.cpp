@@ -184,7 +184,9 @@ std::string render_tracking_markdown(const json& results) {
      << "The steady optimum of the farm power and of SFO's cost J at " << q.value("waypoints", 0)
      << " waypoints of the wind, each warm-started from the previous (`wflab optimize`'s steady model), linear in time "
         "between them ("
-     << fmt("%.1f", num(q, "wall_s")) << " s on " << q.value("threads", 1) << " threads). Its energy, "
+     << fmt("%.1f", num(q, "wall_s")) << " s on " << q.value("threads", 1) << " threads; CPU "
+     << fmt("%.1f", num(q["power"], "cpu_s")) << " s for the power, " << fmt("%.1f", num(q["sfo_cost"], "cpu_s"))
+     << " s for J). Its energy, "
      << fmt("%.4f", num(q["power"], "energy_MWh")) << " MWh (power optimum) and "
      << fmt("%.4f", num(q["sfo_cost"], "energy_MWh"))
      << " MWh (J optimum), is Σ P*(t) dt with P* the optimum's **steady** power at each moment's wind: a bound, not a "
@@ -204,7 +206,10 @@ std::string render_tracking_markdown(const json& results) {
        << fmt("%.2f", num(pw, "yaw_rms_error_deg")) << " |\n";
   }
   md << "\nRMS errors over the scenario's steps and the turbines, against the optimum's interpolated inputs at the "
-        "start of each step.\n";
+        "start of each step. The J optimum is a stationary local optimum at every waypoint; the power optimum is, on "
+        "cases whose best steady states are not reached by the time stepping (the paper case, optimum.md), the last "
+        "reachable point of each waypoint's path, which the next waypoint starts from: it depends on the waypoints "
+        "passed before (see `kind` in moving_optimum.json).\n";
   return md.str();
 }
 

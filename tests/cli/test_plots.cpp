@@ -139,3 +139,17 @@ TEST_F(Plots, ABenchFolderWithRunsWhoseOutputCannotBeReadIsStillDrawn) {
   EXPECT_NE(r.output.find("greedy/summary.json is not valid JSON"), std::string::npos) << r.output;
   expect_figures(path("fig"), {"fig2_power.png", "fig3_sfo_inputs.png"});
 }
+
+TEST_F(Plots, AScenarioBenchFolderGetsTheTrackingFigure) {
+  // `wflab bench --scenario` with its quasi-static optimum (moving_optimum.json): the loads figure
+  // and fig8_tracking.png (python/wflab/tracking_plots.py) beside the paper's.
+  std::ofstream(path("ramp.yaml")) << "name: ramp\ndescription: test\nduration_s: 20\n"
+                                      "inflow:\n  schedule:\n    - {t_s: 0, u_ms: 8}\n    - {t_s: 20, u_ms: 9}\n";
+  const Result b = wflab_cli("bench --case " + small_case() + " --scenario " + path("ramp.yaml") +
+                             " --spinup 20 --only sfo --optimum-every 10 --out " + path("b"));
+  ASSERT_EQ(b.code, 0) << b.output;
+  ASSERT_TRUE(fs::exists(path("b/moving_optimum.json")));
+  const Result r = plots("--bench " + path("b") + " --out " + path("fig"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  expect_figures(path("fig"), {"fig7_gain_vs_loads.png", "fig8_tracking.png"});
+}
