@@ -125,6 +125,7 @@ std::optional<ScenarioOptimum> run_scenario_optimum(const io::CaseConfig& config
                      {"start", w.start},
                      {"same_inflow_as_previous", w.same_inflow_as_previous},
                      {"warm_reference", w.warm_reference},
+                     {"restarted_from_first_starts_because", w.restart.empty() ? json() : json(w.restart)},
                      {"evaluations", w.evaluations},
                      {"evaluations_without_steady_state", w.failed_evaluations},
                      {"seconds", w.seconds}});

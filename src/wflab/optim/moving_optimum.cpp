@@ -6,6 +6,7 @@
 #include <cmath>
 #include <exception>
 #include <mutex>
+#include <optional>
 #include <numbers>
 #include <sstream>
 #include <thread>
@@ -135,36 +136,52 @@ MovingOptimum track_optimum(const model::ModelParams& params, const solver::Solv
     held.u_inf = w.u;
     held.v_inf = w.v;
     SteadyObjective f(held, solver, objective, weights, steady);
-    OptimumResult r;
-    try {
-      if (k == 0) {
-        r = optimize(f, first, options.optimizer);
-      } else {
-        model::FlowState guess = previous_state;
-        f.model().set_inflow(guess, w.u, w.v);
+    // From the previous optimum and its steady state; if that gives no reachable point (the
+    // previous optimum, at the edge of the reachable steady states, has no steady state at this
+    // wind, or one the time stepping does not reach), from the first waypoint's starts as the
+    // first waypoint (cold reference).
+    std::optional<OptimumResult> r;
+    std::string warm_failure;
+    if (k > 0) {
+      model::FlowState guess = previous_state;
+      f.model().set_inflow(guess, w.u, w.v);
+      try {
         r = optimize(f, {{"previous", out.waypoints.back().q}}, later, &guess);
+        if (options.optimizer.verify_steps > 0 && !r->best_reachable_start) {
+          warm_failure = "no reachable point from the previous optimum";
+          r.reset();
+        }
+      } catch (const NumericalError& e) {
+        warm_failure = e.what();
       }
-    } catch (const NumericalError& e) {
-      throw NumericalError(e.step(), e.time_s(),
-                           "quasi-static optimum at t = " + text(w.t_s) + " s (inflow u = " + text(w.u) +
-                               " m/s, v = " + text(w.v) + " m/s)",
-                           e.what());
+      w.warm_reference = r.has_value();
+      w.restart = warm_failure;
     }
-    w.q = r.best.q;
-    w.farm_power_w = r.best.farm_power_w;
-    w.power_w = r.best.power_w;
-    w.cost = r.best.cost;
-    w.objective = r.best.objective;
-    w.kkt = kkt_residual(r.best.q, r.best.gradient, options.optimizer.bounds, options.optimizer.free);
-    w.reachable = r.best_reachable_start.has_value();
-    w.kind = kind_of(r);
-    w.start = r.starts[r.best_reachable_start.value_or(r.best_start)].name;
-    w.warm_reference = k > 0;
-    for (const StartResult& s : r.starts) {
+    if (!r) {
+      try {
+        r = optimize(f, first, options.optimizer);
+      } catch (const NumericalError& e) {
+        throw NumericalError(e.step(), e.time_s(),
+                             "quasi-static optimum at t = " + text(w.t_s) + " s (inflow u = " + text(w.u) +
+                                 " m/s, v = " + text(w.v) + " m/s)",
+                             (warm_failure.empty() ? "" : "from the previous optimum: " + warm_failure + "; from the first starts: ") +
+                                 e.what());
+      }
+    }
+    w.q = r->best.q;
+    w.farm_power_w = r->best.farm_power_w;
+    w.power_w = r->best.power_w;
+    w.cost = r->best.cost;
+    w.objective = r->best.objective;
+    w.kkt = kkt_residual(r->best.q, r->best.gradient, options.optimizer.bounds, options.optimizer.free);
+    w.reachable = r->best_reachable_start.has_value();
+    w.kind = kind_of(*r);
+    w.start = r->starts[r->best_reachable_start.value_or(r->best_start)].name;
+    for (const StartResult& s : r->starts) {
       w.evaluations += s.evaluations;
       w.failed_evaluations += s.failed_evaluations;
     }
-    previous_state = std::move(r.best.state);
+    previous_state = std::move(r->best.state);
     w.seconds = sw.seconds();
     out.waypoints.push_back(std::move(w));
   }

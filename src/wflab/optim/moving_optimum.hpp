@@ -10,7 +10,10 @@
 /// a constant wind every waypoint is `wflab optimize`'s optimum. Every later waypoint has one
 /// start, the previous waypoint's optimum, and its reference steady state is Newton's from the
 /// previous optimum's steady state with the new inflow in its inflow columns (the cold start if
-/// that fails). A waypoint whose inflow equals the previous one's is the same problem and takes
+/// that fails). If that start ends without a reachable point (the previous optimum of the power,
+/// at the edge of the reachable steady states, can have no steady state at the next wind, or one
+/// the time stepping does not reach), the waypoint is optimised again from the first waypoint's
+/// starts, as the first one. A waypoint whose inflow equals the previous one's is the same problem and takes
 /// its result (a local optimiser restarted at a non-stationary reachable point would creep on,
 /// and the quasi-static optimum would change while the wind does not).
 ///
@@ -64,6 +67,9 @@ struct Waypoint {
   std::string start;               ///< the start it came from ("greedy", "previous", ...)
   bool same_inflow_as_previous = false;  ///< the previous waypoint's result, taken over (file comment)
   bool warm_reference = false;     ///< its reference steady state came from the previous waypoint's
+  /// Why the start from the previous optimum was given up for the first waypoint's starts ("" if
+  /// it was not: file comment).
+  std::string restart;
   int evaluations = 0;             ///< steady solves of its optimisation (0 if taken over)
   int failed_evaluations = 0;
   double seconds = 0.0;            ///< wall time of its optimisation
