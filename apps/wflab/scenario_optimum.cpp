@@ -83,7 +83,15 @@ std::optional<ScenarioOptimum> run_scenario_optimum(const io::CaseConfig& config
     std::fprintf(stderr, "quasi-static optimum: %zu waypoints, power and sfo_cost on %d thread%s ...\n",
                  optim::waypoint_times(m).size(), threads, threads == 1 ? "" : "s");
   ScenarioOptimum res;
-  res.optima = optim::track_optima(params, config.solver, kObjectives, weights, steady, m, threads);
+  try {
+    res.optima = optim::track_optima(params, config.solver, kObjectives, weights, steady, m, threads);
+  } catch (const NumericalError& e) {
+    // The controllers' runs do not need it: recorded, and the bench goes on without it.
+    res.summary = {{"status", "failed"}, {"error", e.what()}, {"wall_s", wall.seconds()}};
+    io::write_json(out / "moving_optimum.json", res.summary);
+    if (!o.quiet) std::fprintf(stderr, "quasi-static optimum: failed: %s\n", e.what());
+    return res;
+  }
 
   json doc = {{"definition",
                "At each waypoint t the inflow of the scenario at t is held and the case is optimised as `wflab optimize` "
@@ -101,7 +109,7 @@ std::optional<ScenarioOptimum> run_scenario_optimum(const io::CaseConfig& config
               {"times_s", optim::waypoint_times(m)},
               {"sfo_cost_weights", {{"p_ref_w", weights.p_ref_w}, {"mu", weights.mu}, {"mu_yaw_per_rad2", weights.mu_yaw}}},
               {"threads", threads}};
-  json summary = {{"file", "moving_optimum.json"}, {"waypoints", optim::waypoint_times(m).size()}, {"threads", threads}};
+  json summary = {{"status", "ok"}, {"file", "moving_optimum.json"}, {"waypoints", optim::waypoint_times(m).size()}, {"threads", threads}};
   const double dt = config.model.dt;
   const auto rows = static_cast<std::size_t>(std::llround(duration_s / dt));
   for (const optim::MovingOptimum& mo : res.optima) {
@@ -151,6 +159,7 @@ std::optional<ScenarioOptimum> run_scenario_optimum(const io::CaseConfig& config
 }
 
 json tracking_json(const ScenarioOptimum& optimum, const io::TimeseriesRecorder& ts, double dt) {
+  if (optimum.optima.empty()) return json();  // the optimum failed (its summary says why)
   const std::size_t n = ts.n_turbines(), rows = ts.n_rows();
   std::vector<double> p(rows);
   std::vector<std::vector<double>> ct(rows, std::vector<double>(n)), yaw(rows, std::vector<double>(n));
@@ -181,6 +190,8 @@ std::string render_tracking_markdown(const json& results) {
   if (!results.contains("quasi_static_optimum") || !results["quasi_static_optimum"].is_object()) return "";
   const json& q = results["quasi_static_optimum"];
   std::ostringstream md;
+  if (q.value("status", "") != "ok")
+    return "\n## Against the quasi-static optimum\n\n**Failed**: " + q.value("error", std::string()) + "\n";
   md << "\n## Against the quasi-static optimum (`moving_optimum.json`)\n\n"
      << "The steady optimum of the farm power and of SFO's cost J at " << q.value("waypoints", 0)
      << " waypoints of the wind, each warm-started from the previous (`wflab optimize`'s steady model), linear in time "
@@ -196,7 +207,8 @@ std::string render_tracking_markdown(const json& results) {
         "| C'_T RMS error vs J optimum | yaw RMS error vs J optimum [deg] | yaw RMS error vs power optimum [deg] |\n"
      << "|---|---|---|---|---|---|---|---|\n";
   for (const auto& r : results["runs"]) {
-    if (r.value("status", "") != "ok" || !r.contains("vs_quasi_static_optimum")) continue;
+    if (r.value("status", "") != "ok" || !r.contains("vs_quasi_static_optimum") || !r["vs_quasi_static_optimum"].is_object())
+      continue;
     const json& pw = r["vs_quasi_static_optimum"]["power"];
     const json& jc = r["vs_quasi_static_optimum"]["sfo_cost"];
     std::string quarters;

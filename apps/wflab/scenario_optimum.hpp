@@ -19,7 +19,7 @@ namespace wflab::cli {
 
 struct ScenarioOptimum {
   std::vector<optim::MovingOptimum> optima;  ///< power, then sfo_cost
-  nlohmann::json summary;                    ///< scenario_results.json's "quasi_static_optimum"
+  nlohmann::json summary;                    ///< scenario_results.json's "quasi_static_optimum" (status ok | failed)
 };
 
 /// The problems of --optimum-every / --optimum-at for a scenario of `duration_s` (none when
@@ -27,13 +27,15 @@ struct ScenarioOptimum {
 [[nodiscard]] std::vector<ConfigIssue> check_scenario_optimum(const BenchOptions& o, double duration_s);
 
 /// Computes the quasi-static optima (nullopt with --no-optimum) with `wflab optimize`'s steady
-/// model and defaults and SFO's default cost weights, and writes OUT/moving_optimum.json.
-/// @throws NumericalError if a waypoint has no steady state (naming its time and inflow).
+/// model and defaults and SFO's default cost weights, and writes OUT/moving_optimum.json. If a
+/// waypoint has no steady state from any start, no optima and a summary {status: failed, error}
+/// (naming its time and inflow): the runs go on without it.
 [[nodiscard]] std::optional<ScenarioOptimum> run_scenario_optimum(const io::CaseConfig& config, const io::Scenario& sc,
                                                                   double duration_s, const BenchOptions& o,
                                                                   const std::filesystem::path& out);
 
-/// A run's tracking of both optima ({"power": {...}, "sfo_cost": {...}}), from its timeseries.
+/// A run's tracking of both optima ({"power": {...}, "sfo_cost": {...}}), from its timeseries;
+/// null if the optimum failed.
 [[nodiscard]] nlohmann::json tracking_json(const ScenarioOptimum& optimum, const io::TimeseriesRecorder& ts, double dt);
 
 /// The scenario_results.md section of the runs' tracking ("" without an optimum).

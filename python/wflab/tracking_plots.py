@@ -62,7 +62,6 @@ def fig_tracking(folder, runs, path, plt, colors, save, note):
         ax_p.plot(t, p / 1e6, color=color, ls=ls, lw=1.3, marker=".", ms=3,
                   label=f"{label} (steady power, {opt[objective]['energy_MWh']:.3f} MWh)")
     ax_p.set_ylabel("farm power [MW]")
-    ax_p.set_xlabel("time since the scenario started [s]")
     ax_p.legend(loc="best", fontsize=7, ncol=2)
     ax_p.set_title(f"Scenario {opt.get('scenario', '')}: the quasi-static optimum (a bound, not a reachable "
                    "trajectory) and the controllers", fontsize=10)
