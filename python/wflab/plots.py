@@ -33,7 +33,7 @@ import traceback
 import matplotlib
 
 if __package__:  # imported as wflab.plots: the package's modules; the caller's backend (Jupyter's) stays
-    from . import estimation_plots, loads_plots, plot_bench, plot_run  # noqa: E402
+    from . import estimation_plots, loads_plots, plot_bench, plot_run, tracking_plots  # noqa: E402
     from .plot_common import CONTROLLER_COLORS, DPI, note  # noqa: E402
     from .plot_data import Field, Run, read_csv  # noqa: E402
 else:  # run as a script (`wflab plot`, the bench): the modules beside this file, no display
@@ -43,6 +43,7 @@ else:  # run as a script (`wflab plot`, the bench): the modules beside this file
     import loads_plots  # noqa: E402
     import plot_bench  # noqa: E402
     import plot_run  # noqa: E402
+    import tracking_plots  # noqa: E402
     from plot_common import CONTROLLER_COLORS, DPI, note  # noqa: E402
     from plot_data import Field, Run, read_csv  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402  (after the backend is chosen)
@@ -188,7 +189,9 @@ def bench(folder, out):
                      ("u fields", lambda: write(plot_bench.end_fields(runs), os.path.join(out, "fig5_u_fields.png"))),
                      ("AMPC-RTI flow", ampc_flow), ("movie", sfo_movie),
                      ("loads", lambda: loads_plots.fig_gain_vs_loads(runs, os.path.join(out, "fig7_gain_vs_loads.png"),
-                                                                     plt, CONTROLLER_COLORS, save, note))])
+                                                                     plt, CONTROLLER_COLORS, save, note)),
+                     ("tracking", lambda: tracking_plots.fig_tracking(folder, runs, os.path.join(out, "fig8_tracking.png"),
+                                                                      plt, CONTROLLER_COLORS, save, note))])
 
 
 def fig_ampc_study(folder, path):
