@@ -63,10 +63,15 @@ constexpr const char* kOptimum = "optimum";
 const std::vector<std::string> kAuthorRule = {"step_normalisation=shared", "init_step_ct=4",
                                               "dp_norm=0.002",            "freeze_rule=author",
                                               "ct_rate_limit_per_step=0.4", "prediction_first_step_relaxed=true"};
+/// The spec's §2.3 proposal (controllers.md; the ampc_rti defaults before issue 24), every key that
+/// differs from the defaults: separate α, δ_ν = 1, δ_γ = 10°, no freeze, no rate limit, unrelaxed
+/// first step. The same as cases/controllers/ampc_rti_spec_delta.yaml (tests/cli/test_bench.cpp).
+const std::vector<std::string> kSpecDelta = {"step_normalisation=separate", "init_step_ct=1", "init_step_yaw_deg=10",
+                                             "dp_norm=0",                   "ct_rate_limit_per_step=0",
+                                             "prediction_first_step_relaxed=false"};
 
 /// The author's rule with the settings `flip` replaced (same key) or added.
-std::vector<std::string> author_rule_with(const std::vector<std::string>& flip) {
-  std::vector<std::string> set = kAuthorRule;
+std::vector<std::string> with(std::vector<std::string> set, const std::vector<std::string>& flip) {
   for (const auto& f : flip) {
     const std::string key = f.substr(0, f.find('='));
     const auto it = std::find_if(set.begin(), set.end(), [&](const std::string& s) { return s.substr(0, s.find('=')) == key; });
@@ -74,6 +79,8 @@ std::vector<std::string> author_rule_with(const std::vector<std::string>& flip) 
   }
   return set;
 }
+std::vector<std::string> author_rule_with(const std::vector<std::string>& flip) { return with(kAuthorRule, flip); }
+std::vector<std::string> spec_delta_with(const std::vector<std::string>& flip) { return with(kSpecDelta, flip); }
 
 /// The benchmark's runs, in the order they run. Run lengths: controllers.md §4.3 (greedy over
 /// the longest horizon; ESC ×10 for 20 000 s as in §3.2's account of it).
@@ -95,14 +102,14 @@ std::vector<BenchRun> bench_plan() {
       // at 662 s, the author's rule with separate α needs 80 fallbacks; the author's rule has none.
       {"ampc_rti", "ampc_rti",
        "N_p = N_c = 200, N_r = 1, the author's rule (controllers.md §2.3a: shared α with δ_ν = 4, freeze at dp_norm "
-       "0.002, C'_T rate limit 0.4, relaxed first step), chosen by the AMPC study",
-       1000, kAuthorRule, "AMPC-RTI"},
+       "0.002, C'_T rate limit 0.4, relaxed first step), chosen by the AMPC study; the controller's defaults",
+       1000, {}, "AMPC-RTI"},
       {"ampc_rti_spec_delta", "ampc_rti",
        "sensitivity: the spec's §2.3 proposal, separate α with δ_ν = 1, δ_γ = 10° (diverges)", 1000,
-       {"init_step_ct=1", "init_step_yaw_deg=10"}, "", true, "", true},
+       kSpecDelta, "", true, "", true},
       {"ampc_rti_fixed_step", "ampc_rti",
        "step_rule = fixed (0.05 C'_T, 0.5 deg per update; controllers.md §2.3's alternative, no line search)", 1000,
-       {"step_rule=fixed"}, "", false},
+       spec_delta_with({"step_rule=fixed"}), "", false},
       // Beyond the paper (issue 10 item 4): a terminal reward, w_T = N_p = 200 steps (the steady power
       // of holding the last input counted for one more horizon), on the author's rule without the
       // freeze (which would stop the optimisation after two updates).
@@ -124,10 +131,10 @@ std::vector<BenchRun> bench_plan() {
       {"ampc_study_author_unrelaxed", "ampc_rti", "author's rule with unrelaxed first prediction steps", 1000,
        author_rule_with({"prediction_first_step_relaxed=false"}), "", false, kAmpcStudy},
       {"ampc_study_separate_yaw_1deg", "ampc_rti", "separate α, δ_ν = 1, δ_γ = 1° (no freeze, rate limit or relaxation)",
-       1000, {"init_step_ct=1", "init_step_yaw_deg=1"}, "", false, kAmpcStudy},
+       1000, spec_delta_with({"init_step_yaw_deg=1"}), "", false, kAmpcStudy},
       {"ampc_study_spec_delta", "ampc_rti",
        "spec §2.3 proposal: separate α, δ_ν = 1, δ_γ = 10° (no freeze, rate limit or relaxation)", 1000,
-       {"init_step_ct=1", "init_step_yaw_deg=10"}, "", false, kAmpcStudy, true},
+       kSpecDelta, "", false, kAmpcStudy, true},
       {"ampc_study_sfo", "sfo", "SFO, paper settings, over the study's 1000 s (reference curve)", 1000, {}, "", false,
        kAmpcStudy},
   };

@@ -1,20 +1,20 @@
-# AMPC-RTI with the paper's settings ([BENCH] §4.1) and the spec's proposals (controllers.md §2, §7).
-#   wflab run --case cases/paper_3x3.yaml --load-state SPINUP.ckp --controller ampc_rti \
-#             --controller-config cases/controllers/ampc_rti.yaml --duration 1000 --out OUT
-# `make bench`'s ampc_rti row runs the author's rule below (the AMPC study's choice, README "AMPC
-# study"); these defaults (the spec's delta proposal, separate alphas) are its ampc_rti_spec_delta row,
-# which diverges on the paper case. Every key is shown with its default. The author's rule of controllers.md §2.3a (all four candidates):
-#   --set step_normalisation=shared --set init_step_ct=4 --set dp_norm=0.002 --set freeze_rule=author
-#   --set ct_rate_limit_per_step=0.4 --set prediction_first_step_relaxed=true
+# AMPC-RTI ([BENCH] §4.1 horizons) with the author's rule of controllers.md §2.3a: the configuration
+# of `make bench`'s ampc_rti row (the AMPC study's choice, docs/reproducing-the-paper.md), so
+#   wflab run --case cases/paper_3x3.yaml --load-state SPINUP.ckp --controller ampc_rti --duration 1000 --out OUT
+# runs what the bench runs. Every key is shown with its default. The spec's §2.3 proposal (separate
+# alphas, delta_nu = 1, delta_gamma = 10 deg; it diverges on the paper case) is the named
+# configuration cases/controllers/ampc_rti_spec_delta.yaml (the bench's ampc_rti_spec_delta row).
 ampc_rti:
   horizon_steps: 200            # N_p (prediction horizon, steps of dt)
   control_horizon_steps: 200    # N_c <= N_p; inputs beyond N_c repeat the last
   receding_steps: 1             # N_r: inputs applied per optimisation
   step_rule: line_search        # line_search (the author's halving rule, §2.3) | fixed
-  init_step_ct: 1.0             # delta_nu: first C'_T step, normalised by max |gradient|
-  init_step_yaw_deg: 10.0       # delta_gamma: first yaw step [deg]
+  init_step_ct: 4.0             # delta_nu: first C'_T step, normalised by max |gradient| (4 = the author's
+                                #   alphai = 1/max|grad beta| in C'_T units)
+  init_step_yaw_deg: 10.0       # delta_gamma: first yaw step [deg] (step_normalisation: separate only; the
+                                #   spec's proposal, which diverges on the paper case; the author's unused alphai_phi is 1)
   max_trials: 20                # m_max of the line search
-  dp_norm: 0.0                  # the author's no-change shortcut (relative); 0 = off. [AMPC-code] AMPC.m:
+  dp_norm: 0.002                # the author's no-change shortcut (relative); 0 = off. [AMPC-code] AMPC.m:
                                 #   dP = |P(i,1)/P(i-1,1) - 1| of consecutive base powers, dP_norm = 0.002
                                 #   (WFAMPC_initialize.m); the line search runs only while dP > dP_norm
   freeze_rule: author           # what the shortcut does (controllers.md §2.3a item 2):
@@ -22,21 +22,22 @@ ampc_rti:
                                 #   beta(:,1)), set `constant = 1` so the next call does NOT shift the
                                 #   sequence, alphai = alphai0;
                                 #   shift = wflab's earlier rule: skip the search, alpha_0, shift as usual
-  step_normalisation: separate  # separate = the paper's Eq. (13): alpha_nu = init_step_ct / max|g_nu|,
+  step_normalisation: shared    # separate = the paper's Eq. (13): alpha_nu = init_step_ct / max|g_nu|,
                                 #   alpha_gamma = init_step_yaw_deg / max|g_gamma| (values: a spec proposal);
                                 # shared = [AMPC-code] AMPC.m: alphai = 1/max|grad| of beta (= C'_T/4) only,
                                 #   and update_Phi is called with the same alphai (alphai_phi is computed
                                 #   and never used), so in C'_T units alpha_gamma = alpha_nu / 16 and the
                                 #   author's rule is init_step_ct = 4; init_step_yaw_deg is then unused
-  ct_rate_limit_per_step: 0.0   # |C'_T(j+1) - C'_T(j)| along every trial sequence, from the input applied
+  ct_rate_limit_per_step: 0.4   # |C'_T(j+1) - C'_T(j)| along every trial sequence, from the input applied
                                 #   last; 0 = off. [AMPC-code] 469ea29 update_beta.m: |dbeta| <= dbeta_max =
                                 #   0.1 (0.4 in C'_T) step by step from beta0, then betalim.m (clip to the
                                 #   bounds, limit again). The author starts from the shifted plan's first
                                 #   input; wflab from the applied one (controllers.md §2.3a item 3)
-  prediction_first_step_relaxed: false  # true: the first step of every prediction keeps 10 % of its
+  prediction_first_step_relaxed: auto  # true: the first step of every prediction keeps 10 % of its
                                 #   solve (WFSim's k = 1 relaxation, wfsim-model.md §5.2 item 5), as in
                                 #   [AMPC-code] where every prediction is a fresh RunWFSim; the adjoint
-                                #   includes it. Needs time.start_uniform: true and solver.max_it: 1
+                                #   includes it. Needs time.start_uniform: true and solver.max_it: 1;
+                                #   auto = true on such a case (the paper's), false elsewhere
   adjoint_indexing: exact       # exact | author (the author's one-step index shift)
   convective_jacobian_at: next_state   # next_state (exact gradient) | same_state (WFSim's)
   terminal_weight: 0.0          # beyond the paper (issue 10 item 4): w_T [steps] times the first-order

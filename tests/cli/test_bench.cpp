@@ -177,7 +177,7 @@ TEST_F(Bench, SmallCaseWritesEveryOutputWithFiniteMetrics) {
   EXPECT_EQ(ampc["freeze_rule"], "author");
   EXPECT_EQ(ampc["dp_norm"], 0.002);
   EXPECT_EQ(ampc["ct_rate_limit_per_step"], 0.4);
-  EXPECT_EQ(ampc["prediction_first_step_relaxed"], true);
+  EXPECT_EQ(ampc["resolved_prediction_first_step_relaxed"], true);
   EXPECT_EQ(res["runs"][5]["paper_method"], "AMPC-RTI");
   const json spec = json::parse(std::ifstream(out() / "ampc_rti_spec_delta/summary.json"))["controller"]["config"];
   EXPECT_EQ(spec["step_normalisation"], "separate");
@@ -290,7 +290,7 @@ TEST_F(Bench, AmpcStudyGroupRunsEveryStudyRunWithItsSettingsAndTable) {
   EXPECT_EQ(author["dp_norm"], 0.002);
   EXPECT_EQ(author["freeze_rule"], "author");
   EXPECT_EQ(author["ct_rate_limit_per_step"], 0.4);
-  EXPECT_EQ(author["prediction_first_step_relaxed"], true);
+  EXPECT_EQ(author["resolved_prediction_first_step_relaxed"], true);
   EXPECT_EQ(author["horizon_steps"], 200);
   EXPECT_EQ(author["control_horizon_steps"], 200);
   EXPECT_EQ(author["receding_steps"], 1);
@@ -298,7 +298,7 @@ TEST_F(Bench, AmpcStudyGroupRunsEveryStudyRunWithItsSettingsAndTable) {
       {"ampc_study_author_separate", {"step_normalisation", "init_step_yaw_deg"}},
       {"ampc_study_author_no_freeze", {"dp_norm"}},
       {"ampc_study_author_no_rate_limit", {"ct_rate_limit_per_step"}},
-      {"ampc_study_author_unrelaxed", {"prediction_first_step_relaxed"}}};
+      {"ampc_study_author_unrelaxed", {"prediction_first_step_relaxed", "resolved_prediction_first_step_relaxed"}}};
   for (const auto& [label, keys] : flips) {
     const json c = config(label);
     for (const auto& [k, v] : author.items()) {

@@ -42,6 +42,7 @@ constexpr std::array<std::string_view, 2> kFreezeRules = {"author", "shift"};
 constexpr std::array<std::string_view, 2> kNormalisations = {"separate", "shared"};
 constexpr std::array<std::string_view, 2> kIndexings = {"exact", "author"};
 constexpr std::array<std::string_view, 2> kJacobianAt = {"next_state", "same_state"};
+constexpr std::array<std::string_view, 3> kFirstStep = {"auto", "true", "false"};
 }  // namespace
 
 std::string_view to_string(StepRule r) { return kStepRules[static_cast<std::size_t>(r)]; }
@@ -49,6 +50,7 @@ std::string_view to_string(FreezeRule r) { return kFreezeRules[static_cast<std::
 std::string_view to_string(StepNormalisation n) { return kNormalisations[static_cast<std::size_t>(n)]; }
 std::string_view to_string(AdjointIndexing i) { return kIndexings[static_cast<std::size_t>(i)]; }
 std::string_view to_string(ConvectiveJacobianAt c) { return kJacobianAt[static_cast<std::size_t>(c)]; }
+std::string_view to_string(FirstStepRelaxation r) { return kFirstStep[static_cast<std::size_t>(r)]; }
 
 AmpcRti::AmpcRti(Settings& s) {
   auto& c = config_;
@@ -63,7 +65,7 @@ AmpcRti::AmpcRti(Settings& s) {
   c.freeze_rule = read_choice(s, "freeze_rule", c.freeze_rule, kFreezeRules);
   c.step_normalisation = read_choice(s, "step_normalisation", c.step_normalisation, kNormalisations);
   c.ct_rate_limit_per_step = s.get_double("ct_rate_limit_per_step", c.ct_rate_limit_per_step);
-  c.prediction_first_step_relaxed = s.get_bool("prediction_first_step_relaxed", c.prediction_first_step_relaxed);
+  c.prediction_first_step_relaxed = read_choice(s, "prediction_first_step_relaxed", c.prediction_first_step_relaxed, kFirstStep);
   c.terminal_weight = s.get_double("terminal_weight", c.terminal_weight);
   c.adjoint_indexing = read_choice(s, "adjoint_indexing", c.adjoint_indexing, kIndexings);
   c.convective_jacobian_at = read_choice(s, "convective_jacobian_at", c.convective_jacobian_at, kJacobianAt);
@@ -105,12 +107,16 @@ void AmpcRti::reset(const ControlSetup& setup) {
   if (config_.krylov_rel_tol > 0) options.krylov_rel_tol = config_.krylov_rel_tol;
   workers_.resize(static_cast<std::size_t>(config_.threads));
   for (auto& w : workers_) w.predictor = std::make_unique<model::HorizonPredictor>(setup.model_params, options);
+  // auto: relaxed where the case's own first step is WFSim's relaxed one (HorizonPredictor's condition).
+  relaxed_first_step_ = config_.prediction_first_step_relaxed == FirstStepRelaxation::relaxed ||
+                        (config_.prediction_first_step_relaxed == FirstStepRelaxation::automatic &&
+                         setup.model_params.start_uniform && options.max_it == 1);
   for (auto& w : workers_) {
     try {
-      w.predictor->set_first_step_relaxation(config_.prediction_first_step_relaxed);
+      w.predictor->set_first_step_relaxation(relaxed_first_step_);
     } catch (const ConfigError&) {
       throw ConfigError("ampc_rti.prediction_first_step_relaxed", "true",
-                        "false for this case: the relaxed first step is WFSim's first step of a uniform start with one "
+                        "false or auto for this case: the relaxed first step is WFSim's first step of a uniform start with one "
                         "iteration (time.start_uniform: true, solver.max_it: 1)");
     }
   }
@@ -566,7 +572,8 @@ nlohmann::json AmpcRti::config_json() const {
           {"fixed_step_ct", c.fixed_step_ct}, {"fixed_step_yaw_deg", c.fixed_step_yaw_deg}, {"threads", c.threads},
           {"reject_reversed_flow", c.reject_reversed_flow}, {"freeze_rule", std::string(to_string(c.freeze_rule))},
           {"step_normalisation", std::string(to_string(c.step_normalisation))}, {"ct_rate_limit_per_step", c.ct_rate_limit_per_step},
-          {"prediction_first_step_relaxed", c.prediction_first_step_relaxed}, {"terminal_weight", c.terminal_weight},
+          {"prediction_first_step_relaxed", std::string(to_string(c.prediction_first_step_relaxed))},
+          {"resolved_prediction_first_step_relaxed", workers_.empty() ? nlohmann::json() : nlohmann::json(relaxed_first_step_)}, {"terminal_weight", c.terminal_weight},
           {"krylov_rel_tol", c.krylov_rel_tol > 0 ? c.krylov_rel_tol : setup_.solver_options.krylov_rel_tol}};
 }
 

@@ -27,6 +27,10 @@ enum class StepNormalisation { separate, shared };
 enum class AdjointIndexing { exact, author };
 /// Where the convective Jacobian of the adjoint is taken (controllers.md §2.2).
 enum class ConvectiveJacobianAt { next_state, same_state };
+/// Whether the first step of every prediction is WFSim's relaxed first step (controllers.md §2.3a
+/// item 4): auto = yes where the case's first step is that one (time.start_uniform with
+/// solver.max_it 1, as the paper case), no elsewhere; true = yes (refused on other cases); false = no.
+enum class FirstStepRelaxation { automatic, relaxed, unrelaxed };
 
 /// The config names of the choices (the YAML and --set values, config_json()).
 [[nodiscard]] std::string_view to_string(StepRule r);
@@ -34,16 +38,23 @@ enum class ConvectiveJacobianAt { next_state, same_state };
 [[nodiscard]] std::string_view to_string(StepNormalisation n);
 [[nodiscard]] std::string_view to_string(AdjointIndexing i);
 [[nodiscard]] std::string_view to_string(ConvectiveJacobianAt c);
+[[nodiscard]] std::string_view to_string(FirstStepRelaxation r);
 
+/// The defaults are the configuration of `wflab bench`'s ampc_rti row (issue 24 item 5): the
+/// author's rule of controllers.md §2.3a (one α with δ_ν = 4, the no-change freeze at dp_norm
+/// 0.002, the C'_T rate limit 0.4 per step, the relaxed first prediction step). The spec's §2.3
+/// proposal (separate α, δ_ν = 1, δ_γ = 10°, no freeze, no rate limit) is the named configuration
+/// cases/controllers/ampc_rti_spec_delta.yaml (the bench's ampc_rti_spec_delta row; it diverges on
+/// the paper case).
 struct AmpcRtiConfig {
   long horizon_steps = 200;          ///< N_p
   long control_horizon_steps = 200;  ///< N_c <= N_p; q_j = q_{Nc-1} beyond
   long receding_steps = 1;           ///< N_r: inputs applied per optimisation
   StepRule step_rule = StepRule::line_search;  ///< line_search (the author's) | fixed
-  double init_step_ct = 1.0;         ///< δ_ν: first C'_T step [-]
-  double init_step_yaw_deg = 10.0;   ///< δ_γ: first yaw step [deg]
+  double init_step_ct = 4.0;         ///< δ_ν: first C'_T step [-] (the author's α = 1/max|g̃_β|)
+  double init_step_yaw_deg = 10.0;   ///< δ_γ: first yaw step [deg] (step_normalisation separate only)
   long max_trials = 20;              ///< m_max
-  double dp_norm = 0.0;              ///< author's no-change shortcut (relative); 0 = off
+  double dp_norm = 0.002;            ///< author's no-change shortcut (relative); 0 = off
   /// What the no-change shortcut does when it fires (dp_norm > 0; controllers.md §2.3a item 2):
   /// author = [AMPC-code] AMPC.m's freeze: apply q_0 of the current sequence (held for the N_r
   /// steps), do not shift the sequence before the next call, α back to α_0; shift = hold the
@@ -53,14 +64,15 @@ struct AmpcRtiConfig {
   /// shared = [AMPC-code]'s one α (controllers.md §2.3a item 1): α_ν = δ_ν / max|g̃_ν| and
   /// α_γ = α_ν / 16 (the author steps β = C'_T/4 and the yaw in degrees with the same α; the
   /// author's α = 1/max|g̃_β| is δ_ν = 4), init_step_yaw_deg unused.
-  StepNormalisation step_normalisation = StepNormalisation::separate;
+  StepNormalisation step_normalisation = StepNormalisation::shared;
   /// |C'_T,j+1 − C'_T,j| per step along every trial sequence, from the last applied input
   /// ([AMPC-code] 469ea29 update_beta.m/betalim.m: |Δβ| <= 0.1, i.e. 0.4 in C'_T; controllers.md
   /// §2.3a item 3): clamp, clip to the bounds, clamp again. 0 = off. Not on the fallback plans.
-  double ct_rate_limit_per_step = 0.0;
+  double ct_rate_limit_per_step = 0.4;
   /// The first step of every prediction is WFSim's relaxed first step (α = 0.1), as when each
   /// prediction is a fresh WFSim run (controllers.md §2.3a item 4); the adjoint includes it.
-  bool prediction_first_step_relaxed = false;
+  /// auto: where the case's own first step is that one (FirstStepRelaxation).
+  FirstStepRelaxation prediction_first_step_relaxed = FirstStepRelaxation::automatic;
   /// Terminal reward w_T [steps] (beyond [BENCH]; issue 10 item 4): w_T times the first-order
   /// change of the steady power of holding the last input, from SFO's steady sensitivity S at the
   /// base prediction's terminal state (model/horizon.hpp set_terminal_reward). 0 = none.
@@ -193,6 +205,7 @@ class AmpcRti final : public Controller {
   std::vector<Eigen::VectorXd> grad_;                              // per decision variable (yaw per deg)
   double alpha_ct_ = 0, alpha_yaw_ = 0, alpha_ct0_ = 0, alpha_yaw0_ = 0;
   bool first_ = true;
+  bool relaxed_first_step_ = false;  // prediction_first_step_relaxed as resolved for the case at reset()
   double prev_base_ = 0;
   bool hold_next_ = false;  // an author freeze fired: do not shift before the next call
   model::TurbineCommands applied_;  // the inputs applied last (start of the C'_T rate limit)

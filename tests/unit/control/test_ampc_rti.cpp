@@ -7,6 +7,7 @@
 #include "wflab/control/ampc_rti.hpp"
 #include "wflab/control/registry.hpp"
 #include "wflab/harness/closed_loop.hpp"
+#include "wflab/io/controller_config.hpp"
 #include "wflab/model/sensitivity.hpp"
 #include "../../support/control_setup.hpp"
 #include "../../support/small_cases.hpp"
@@ -42,7 +43,21 @@ control::Measurements measurements(const model::TurbineOutputs& out, const model
   return m;
 }
 
+// The spec's §2.3 proposal (cases/controllers/ampc_rti_spec_delta.yaml; the defaults before issue
+// 24): the setting these tests were written for, so that a line search runs at every call.
+const std::vector<std::pair<std::string, std::string>> kSpecDelta = {
+    {"step_normalisation", "separate"}, {"init_step_ct", "1"},  {"init_step_yaw_deg", "10"},
+    {"dp_norm", "0"},                   {"ct_rate_limit_per_step", "0"}, {"prediction_first_step_relaxed", "false"}};
+
+// AMPC-RTI with the spec's proposal and then `kv` (later keys win).
 std::unique_ptr<control::Controller> ampc(std::vector<std::pair<std::string, std::string>> kv) {
+  control::Settings s("ampc_rti");
+  for (auto& [k, v] : kSpecDelta) s.set(k, v);
+  for (auto& [k, v] : kv) s.set(k, v);
+  return control::make_controller("ampc_rti", s);
+}
+// AMPC-RTI with the controller's own defaults and then `kv`.
+std::unique_ptr<control::Controller> ampc_defaults(std::vector<std::pair<std::string, std::string>> kv) {
   control::Settings s("ampc_rti");
   for (auto& [k, v] : kv) s.set(k, v);
   return control::make_controller("ampc_rti", s);
@@ -563,4 +578,32 @@ TEST(AmpcRti, AcceptedPlanIsNotBelowTheBaseWhenBothAreResimulatedByAFreshPredict
     out = plant.step(state, q);
   }
   EXPECT_GE(improved, 10) << "the test needs calls that change the plan";
+}
+
+// Issue 24 item 5: the defaults are the bench's ampc_rti row (the author's rule, controllers.md
+// §2.3a), ampc_rti.yaml states them, and ampc_rti_spec_delta.yaml is the spec's proposal.
+TEST(AmpcRti, DefaultsAreTheAuthorsRuleAndTheShippedFilesStateThemAndTheSpecProposal) {
+  const auto defaults = ampc_defaults({})->config_json();
+  EXPECT_EQ(defaults["step_normalisation"], "shared");
+  EXPECT_EQ(defaults["init_step_ct"], 4.0);
+  EXPECT_EQ(defaults["dp_norm"], 0.002);
+  EXPECT_EQ(defaults["freeze_rule"], "author");
+  EXPECT_EQ(defaults["ct_rate_limit_per_step"], 0.4);
+  EXPECT_EQ(defaults["prediction_first_step_relaxed"], "auto");
+  const std::string dir = std::string(WFLAB_SOURCE_DIR) + "/cases/controllers/";
+  auto shipped = io::load_controller_settings(dir + "ampc_rti.yaml", "ampc_rti");
+  EXPECT_EQ(control::make_controller("ampc_rti", shipped)->config_json(), defaults);
+  auto spec = io::load_controller_settings(dir + "ampc_rti_spec_delta.yaml", "ampc_rti");
+  EXPECT_EQ(control::make_controller("ampc_rti", spec)->config_json(), ampc({})->config_json());
+  EXPECT_NE(ampc({})->config_json(), defaults);
+  // auto: relaxed on a case whose first step is WFSim's relaxed one, not elsewhere (no error).
+  const auto p = test_support::tiny_two_turbine_case();
+  ASSERT_TRUE(p.start_uniform);
+  auto c = ampc_defaults({{"horizon_steps", "5"}, {"control_horizon_steps", "5"}});
+  c->reset(setup_for(p));
+  EXPECT_EQ(c->config_json()["resolved_prediction_first_step_relaxed"], true);
+  auto steady = p;
+  steady.start_uniform = false;
+  c->reset(setup_for(steady));
+  EXPECT_EQ(c->config_json()["resolved_prediction_first_step_relaxed"], false);
 }
