@@ -40,10 +40,30 @@ ampc_rti:
                                 #   auto = true on such a case (the paper's), false elsewhere
   adjoint_indexing: exact       # exact | author (the author's one-step index shift)
   convective_jacobian_at: next_state   # next_state (exact gradient) | same_state (WFSim's)
-  terminal_weight: 0.0          # beyond the paper (issue 10 item 4): w_T [steps] times the first-order
-                                #   change of the steady power of holding the last input, S^T 1 (q_last -
-                                #   q_ref) with SFO's steady sensitivity S at the base prediction's terminal
-                                #   state; in every trial's value and in the last input's gradient. 0 = none
+  terminal_weight: 0.0          # beyond the paper: w_T [steps], the steady operation the plan's last
+                                #   input q_N stands for; 0 = no terminal cost
+  terminal_cost: steady_power   # with terminal_weight > 0 (issue 24 item 1): steady_power = w_T P_ss(q_N),
+                                #   the farm power of the steady state of holding q_N (Newton on the steady
+                                #   equations, as wflab optimize), its exact gradient from the steady adjoint
+                                #   (SFO's S^T 1 at that steady state); in the base's and every trial's value
+                                #   (a trial whose steady solve fails is rejected);
+                                # sfo_cost = -w_T P_ref J(q_N), SFO's regularised steady cost (weights below);
+                                # first_order = issue 10's reward: w_T S^T 1 (q_N - q_ref) with S at the base
+                                #   prediction's terminal state, q_ref its last input
+  terminal_p_ref_w: 18.0e6      # sfo_cost: P_ref [W] (SFO's)
+  terminal_mu: 2.8e-3           # sfo_cost: weight of ||C'_T||^2 (SFO's)
+  terminal_mu_yaw_per_deg2: 1.5e-5  # sfo_cost: weight of ||yaw_deg||^2 [1/deg^2] (SFO's)
+  initial_guess: held           # the first plan (issue 24 item 2): held = the inputs held before t = 0
+                                #   ([BENCH] 4.1, greedy); given = the lists below (e.g. the
+                                #   best ct, yaw_deg of wflab optimize's optimum.json); steady_optimum = a local
+                                #   L-BFGS steady optimisation of the model's farm power from the inputs applied
+                                #   at the first update, run in that update (its time: initial_guess_s)
+                                # initial_guess_ct_prime, initial_guess_yaw_deg: the given plan's C'_T and
+                                #   yaw [deg], one per turbine (lists; no default, so not set here)
+  shift_fill: last              # what each shift appends at the plan's end: last = the last input repeated
+                                #   (2.4); initial_guess = the initial guess
+  iterations_per_update: 1      # gradient steps (prediction, adjoint, line search) per sampling step; RTI = 1.
+                                #   Later ones start from the accepted trial's trajectory and the last adjoint
   fixed_step_ct: 0.05           # step_rule fixed: C'_T step
   fixed_step_yaw_deg: 0.5       # step_rule fixed: yaw step [deg]
   threads: 2                    # line-search trials evaluated concurrently (1 or 2)

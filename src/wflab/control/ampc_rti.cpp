@@ -12,6 +12,7 @@
 
 #include "wflab/core/error.hpp"
 #include "wflab/core/timer.hpp"
+#include "wflab/optim/steady_optimizer.hpp"
 
 namespace wflab::control {
 
@@ -20,6 +21,12 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 // [AMPC-code] steps β = C'_T/4 and the yaw [deg] with one α: ΔC'_T = 4 α ∂J/∂β = 16 α ∂J/∂C'_T,
 // Δγ = α ∂J/∂γ, so in C'_T units α_γ = α_ν / 16 (controllers.md §2.3a item 1).
 constexpr double kSharedYawAlphaRatio = 1.0 / 16.0;
+
+std::vector<double> yaw_deg(const model::TurbineCommands& q) {
+  std::vector<double> d;
+  for (double y : q.yaw) d.push_back(y / kDeg);
+  return d;
+}
 
 double max_abs(const std::vector<Eigen::VectorXd>& g, Eigen::Index from, Eigen::Index count) {
   double m = 0;
@@ -43,6 +50,9 @@ constexpr std::array<std::string_view, 2> kNormalisations = {"separate", "shared
 constexpr std::array<std::string_view, 2> kIndexings = {"exact", "author"};
 constexpr std::array<std::string_view, 2> kJacobianAt = {"next_state", "same_state"};
 constexpr std::array<std::string_view, 3> kFirstStep = {"auto", "true", "false"};
+constexpr std::array<std::string_view, 3> kTerminalCosts = {"first_order", "steady_power", "sfo_cost"};
+constexpr std::array<std::string_view, 3> kInitialGuesses = {"held", "given", "steady_optimum"};
+constexpr std::array<std::string_view, 2> kShiftFills = {"last", "initial_guess"};
 }  // namespace
 
 std::string_view to_string(StepRule r) { return kStepRules[static_cast<std::size_t>(r)]; }
@@ -51,6 +61,9 @@ std::string_view to_string(StepNormalisation n) { return kNormalisations[static_
 std::string_view to_string(AdjointIndexing i) { return kIndexings[static_cast<std::size_t>(i)]; }
 std::string_view to_string(ConvectiveJacobianAt c) { return kJacobianAt[static_cast<std::size_t>(c)]; }
 std::string_view to_string(FirstStepRelaxation r) { return kFirstStep[static_cast<std::size_t>(r)]; }
+std::string_view to_string(TerminalCost t) { return kTerminalCosts[static_cast<std::size_t>(t)]; }
+std::string_view to_string(InitialGuess g) { return kInitialGuesses[static_cast<std::size_t>(g)]; }
+std::string_view to_string(ShiftFill f) { return kShiftFills[static_cast<std::size_t>(f)]; }
 
 AmpcRti::AmpcRti(Settings& s) {
   auto& c = config_;
@@ -67,6 +80,15 @@ AmpcRti::AmpcRti(Settings& s) {
   c.ct_rate_limit_per_step = s.get_double("ct_rate_limit_per_step", c.ct_rate_limit_per_step);
   c.prediction_first_step_relaxed = read_choice(s, "prediction_first_step_relaxed", c.prediction_first_step_relaxed, kFirstStep);
   c.terminal_weight = s.get_double("terminal_weight", c.terminal_weight);
+  c.terminal_cost = read_choice(s, "terminal_cost", c.terminal_cost, kTerminalCosts);
+  c.terminal_p_ref_w = s.get_double("terminal_p_ref_w", c.terminal_p_ref_w);
+  c.terminal_mu = s.get_double("terminal_mu", c.terminal_mu);
+  c.terminal_mu_yaw_per_deg2 = s.get_double("terminal_mu_yaw_per_deg2", c.terminal_mu_yaw_per_deg2);
+  c.initial_guess = read_choice(s, "initial_guess", c.initial_guess, kInitialGuesses);
+  c.initial_guess_ct_prime = s.get_double_list("initial_guess_ct_prime", c.initial_guess_ct_prime);
+  c.initial_guess_yaw_deg = s.get_double_list("initial_guess_yaw_deg", c.initial_guess_yaw_deg);
+  c.shift_fill = read_choice(s, "shift_fill", c.shift_fill, kShiftFills);
+  c.iterations_per_update = s.get_int("iterations_per_update", c.iterations_per_update);
   c.adjoint_indexing = read_choice(s, "adjoint_indexing", c.adjoint_indexing, kIndexings);
   c.convective_jacobian_at = read_choice(s, "convective_jacobian_at", c.convective_jacobian_at, kJacobianAt);
   c.fixed_step_ct = s.get_double("fixed_step_ct", c.fixed_step_ct);
@@ -89,6 +111,26 @@ AmpcRti::AmpcRti(Settings& s) {
                 "a C'_T change per step > 0 (the author's 0.4), or 0 for no rate limit");
   if (!(c.terminal_weight >= 0) || !std::isfinite(c.terminal_weight))
     s.add_issue("terminal_weight", str(c.terminal_weight), "a weight in steps >= 0 (0: no terminal reward)");
+  if (!(c.terminal_p_ref_w > 0) || !std::isfinite(c.terminal_p_ref_w))
+    s.add_issue("terminal_p_ref_w", str(c.terminal_p_ref_w), "a reference power > 0 [W]");
+  if (!(c.terminal_mu >= 0) || !std::isfinite(c.terminal_mu)) s.add_issue("terminal_mu", str(c.terminal_mu), "a weight >= 0");
+  if (!(c.terminal_mu_yaw_per_deg2 >= 0) || !std::isfinite(c.terminal_mu_yaw_per_deg2))
+    s.add_issue("terminal_mu_yaw_per_deg2", str(c.terminal_mu_yaw_per_deg2), "a weight >= 0 [1/deg^2]");
+  const bool lists = !c.initial_guess_ct_prime.empty() || !c.initial_guess_yaw_deg.empty();
+  if (c.initial_guess == InitialGuess::given &&
+      (c.initial_guess_ct_prime.empty() || c.initial_guess_ct_prime.size() != c.initial_guess_yaw_deg.size()))
+    s.add_issue("initial_guess", "given",
+                "given with initial_guess_ct_prime and initial_guess_yaw_deg, one value per turbine each (e.g. an "
+                "optimum.json's best ct and yaw_deg)");
+  if (c.initial_guess != InitialGuess::given && lists)
+    s.add_issue("initial_guess", std::string(to_string(c.initial_guess)),
+                "given when initial_guess_ct_prime or initial_guess_yaw_deg is set");
+  if (c.shift_fill == ShiftFill::initial_guess && c.initial_guess == InitialGuess::held)
+    s.add_issue("shift_fill", "initial_guess", "last, or initial_guess with initial_guess given or steady_optimum");
+  if (c.iterations_per_update < 1 || c.iterations_per_update > 64)
+    s.add_issue("iterations_per_update", str(c.iterations_per_update), "an integer in [1, 64] (RTI: 1)");
+  if (c.iterations_per_update > 1 && c.step_rule == StepRule::fixed)
+    s.add_issue("iterations_per_update", str(c.iterations_per_update), "1 with step_rule fixed (no line search)");
   if (!(c.fixed_step_ct >= 0)) s.add_issue("fixed_step_ct", str(c.fixed_step_ct), "a step >= 0");
   if (!(c.fixed_step_yaw_deg >= 0)) s.add_issue("fixed_step_yaw_deg", str(c.fixed_step_yaw_deg), "a step in degrees >= 0");
   if (c.threads < 1 || c.threads > 2) s.add_issue("threads", str(c.threads), "1 or 2");
@@ -125,9 +167,30 @@ void AmpcRti::reset(const ControlSetup& setup) {
                       "a case whose model has the controller's number of turbines (" +
                           std::to_string(base().num_turbines()) + ")");
   steady_.reset();
-  if (config_.terminal_weight > 0) steady_ = std::make_unique<model::SteadySensitivity>(base().model());
-  // [BENCH] §4.1: the sequence starts greedy (the inputs held before t = 0).
-  seq_.assign(static_cast<std::size_t>(config_.control_horizon_steps), setup.initial_commands);
+  const bool steady_terminal = config_.terminal_weight > 0 && config_.terminal_cost != TerminalCost::first_order;
+  if (config_.terminal_weight > 0 && !steady_terminal) steady_ = std::make_unique<model::SteadySensitivity>(base().model());
+  constexpr double kDeg2PerRad2 = (180.0 / std::numbers::pi) * (180.0 / std::numbers::pi);
+  for (auto& w : workers_)
+    w.terminal = steady_terminal ? std::make_unique<SteadyTerminalCost>(setup.model_params, options, config_.terminal_cost,
+                                                                        config_.terminal_weight, config_.terminal_p_ref_w,
+                                                                        config_.terminal_mu,
+                                                                        config_.terminal_mu_yaw_per_deg2 * kDeg2PerRad2)
+                                 : nullptr;
+  terminal_active_ = false;
+  have_anchor_ = false;
+  // [BENCH] §4.1: the sequence starts greedy (the inputs held before t = 0), unless an initial guess is given.
+  have_guess_ = false;
+  if (config_.initial_guess == InitialGuess::given) {
+    if (config_.initial_guess_ct_prime.size() != setup.n_turbines)
+      throw ConfigError("ampc_rti.initial_guess_ct_prime", std::to_string(config_.initial_guess_ct_prime.size()) + " values",
+                        "one C'_T and one yaw per turbine of the case (" + std::to_string(setup.n_turbines) + ")");
+    guess_.ct_prime = config_.initial_guess_ct_prime;
+    guess_.yaw.clear();
+    for (double y : config_.initial_guess_yaw_deg) guess_.yaw.push_back(y * kDeg);
+    project_onto_bounds(guess_, setup.bounds);
+    have_guess_ = true;
+  }
+  seq_.assign(static_cast<std::size_t>(config_.control_horizon_steps), have_guess_ ? guess_ : setup.initial_commands);
   project_onto_bounds(seq_.front(), setup.bounds);
   for (auto& q : seq_) q = seq_.front();
   base_solutions_.clear();
@@ -164,6 +227,14 @@ double AmpcRti::evaluate(Worker& w, const model::FlowState& x0, const std::vecto
       return -std::numeric_limits<double>::infinity();
     }
     solutions = w.predictor->solutions();
+    if (terminal_active_) {
+      try {
+        return j + w.terminal->evaluate(terminal_anchor_, w.full.back(), false).value;
+      } catch (const NumericalError&) {
+        ++w.terminal_failures;  // no steady state near this trial's last input: rejected
+        return -std::numeric_limits<double>::infinity();
+      }
+    }
     return j;
   } catch (const NumericalError&) {
     // A trial step so large that the predicted flow breaks down is a rejected trial, not a
@@ -273,6 +344,7 @@ void AmpcRti::finish_stats(long solves0) {
   for (auto& w : workers_) {
     stats_.failed_trials += std::exchange(w.failed_trials, 0);
     stats_.reversed_trials += std::exchange(w.reversed_trials, 0);
+    stats_.terminal_failures += std::exchange(w.terminal_failures, 0);
   }
   stats_.linear_solves = linear_solves() - solves0;
 }
@@ -302,17 +374,18 @@ double AmpcRti::predict_base(const model::FlowState& x0, const model::TurbineCom
     // (setup.initial_commands, the baseline), applied without an optimisation if even that fails.
     j0 = fall_back(x0, applied);
   }
-  stats_.krylov_forward = w.predictor->krylov_iterations() - k0;
-  stats_.forward_s = sw.seconds();
-  stats_.forward_simulations = 1;
+  stats_.krylov_forward += w.predictor->krylov_iterations() - k0;
+  stats_.forward_s += sw.seconds();
+  stats_.forward_simulations += 1;
   return j0;
 }
 
-void AmpcRti::adjoint_gradient(long k0) {
+double AmpcRti::adjoint_gradient() {
   Worker& w = workers_.front();
   const auto nt = static_cast<Eigen::Index>(setup_.n_turbines);
   const std::size_t nc = seq_.size();
   Stopwatch sw;
+  const long k0 = w.predictor->krylov_iterations();
   if (steady_) {
     // Terminal reward: SFO's steady sensitivity at the base prediction's terminal state, with its
     // last input as the reference; the gradient and every trial then include it.
@@ -327,12 +400,56 @@ void AmpcRti::adjoint_gradient(long k0) {
   }
   // The second worker, idle until the line search, assembles the adjoint's terms ahead of the sweep.
   w.predictor->gradient(w.full, adjoint_, grad_full_, workers_.size() > 1 ? workers_[1].predictor.get() : nullptr);
+  stats_.krylov_adjoint += w.predictor->krylov_iterations() - k0;
+  const double terminal = w.terminal ? steady_terminal_at_base() : 0.0;
   grad_.resize(nc);
   for (std::size_t j = 0; j < nc; ++j) grad_[j] = grad_full_[j];
   for (std::size_t j = nc; j < grad_full_.size(); ++j) grad_[nc - 1] += grad_full_[j];  // q_j = q_{Nc-1}
   for (auto& g : grad_) g.tail(nt) *= kDeg;  // yaw gradient per degree (controllers.md §0.2)
-  stats_.adjoint_s = sw.seconds();
-  stats_.krylov_adjoint = w.predictor->krylov_iterations() - k0 - stats_.krylov_forward;
+  stats_.adjoint_s += sw.seconds();
+  return terminal;
+}
+
+double AmpcRti::steady_terminal_at_base() {
+  Worker& w = workers_.front();
+  terminal_active_ = false;
+  // Newton from the previous base's steady state (a nearby input's), else from the predicted
+  // terminal state; the second if the first fails.
+  for (int attempt = have_anchor_ ? 0 : 1; attempt < 2; ++attempt) {
+    try {
+      SteadyTerminalCost::Value v =
+          w.terminal->evaluate(attempt == 0 ? terminal_anchor_ : w.predictor->terminal_state(), w.full.back(), true);
+      grad_full_.back() += v.gradient;  // ∂T/∂q_{Np−1} (yaw per radian, as grad_full_)
+      terminal_anchor_ = std::move(v.steady);
+      have_anchor_ = true;
+      terminal_active_ = true;
+      stats_.terminal_value = v.value;
+      stats_.terminal_power = v.farm_power_w;
+      return v.value;
+    } catch (const NumericalError&) {
+      ++stats_.terminal_failures;
+    }
+  }
+  return 0.0;  // no steady state found near the base's last input: no terminal cost this call
+}
+
+void AmpcRti::optimise_initial_guess(const model::TurbineCommands& applied) {
+  optim::SteadyObjective objective(setup_.model_params, base().model().solver_options(), optim::Objective::power);
+  optim::OptimizerOptions o;
+  o.bounds = setup_.bounds;
+  o.verify_steps = 0;  // a local optimum of the model; the closed loop shows whether it is reached
+  o.threads = 1;
+  model::TurbineCommands q = applied;
+  project_onto_bounds(q, setup_.bounds);
+  try {
+    const optim::OptimumResult r = optim::optimize(objective, {optim::Start{"applied", q}}, o);
+    guess_ = r.best.q;
+    project_onto_bounds(guess_, setup_.bounds);
+    have_guess_ = true;
+    for (auto& s : seq_) s = guess_;
+  } catch (const NumericalError&) {
+    // No steady optimum from here: the plan starts from the held inputs, as without a guess.
+  }
 }
 
 AmpcRti::Step AmpcRti::line_search(const model::FlowState& x0, double j0) {
@@ -391,6 +508,7 @@ AmpcRti::Step AmpcRti::line_search(const model::FlowState& x0, double j0) {
   const std::size_t width = workers_.size();
   long krylov0 = 0;
   for (auto& w : workers_) krylov0 += w.predictor->krylov_iterations();
+  const long trials_before = stats_.trials;  // of the earlier iterations of this update
   for (long m = 1; m <= m_max && stop == 0; m += static_cast<long>(width)) {
     // Trials m, m+1 (one per worker) concurrently; each is an independent prediction.
     const long last = std::min<long>(m + static_cast<long>(width) - 1, m_max);
@@ -434,7 +552,7 @@ AmpcRti::Step AmpcRti::line_search(const model::FlowState& x0, double j0) {
       if (std::isfinite(jm[static_cast<std::size_t>(t)]) && lambda0 > 0)
         known.emplace_back(t, lambda_of(t), &trial_solutions_[static_cast<std::size_t>(t)]);
     for (long t = m; t <= last; ++t) {
-      stats_.trials = t;
+      stats_.trials = trials_before + t;
       const auto ut = static_cast<std::size_t>(t);
       if (t >= 2 && jm[ut - 1] > j0 && jm[ut] < jm[ut - 1]) {
         stop = t;
@@ -444,7 +562,7 @@ AmpcRti::Step AmpcRti::line_search(const model::FlowState& x0, double j0) {
   }
   for (auto& w : workers_) stats_.krylov_trials += w.predictor->krylov_iterations();
   stats_.krylov_trials -= krylov0;
-  const long l = stats_.trials;
+  const long l = stats_.trials - trials_before;
   alpha_ct_ = a_ct * std::ldexp(1.0, static_cast<int>(-l));  // the last trial's α
   alpha_yaw_ = a_yaw * std::ldexp(1.0, static_cast<int>(-l));
   stats_.forward_simulations += evaluated;
@@ -472,61 +590,82 @@ void AmpcRti::optimise(const model::FlowState& x0, const model::TurbineCommands&
   hold_next_ = false;
   const long solves0 = linear_solves();
   const std::size_t nc = seq_.size();
-
-  // Base prediction of the shifted sequence (or of its fallback).
-  const long k0 = base().krylov_iterations();
-  const double j0 = predict_base(x0, applied, shifted, k0);
-  if (stats_.base_failures == 3) {  // nothing to optimise: greedy is applied as it is
-    warm_.clear();  // no trajectory to start the next prediction from
-    base_solutions_.clear();
-    prev_step_ = 0;
-    finish_stats(solves0);
-    return;
-  }
-  base_solutions_ = base().solutions();
-  stats_.horizon_power = j0;
-  // The no-change shortcut depends on the base's power alone; when it fires nothing uses the
-  // gradient (no line search, no step), so the adjoint is not computed then (issue 17: it was half
-  // of a frozen update). Its warm starts stay those of the last adjoint computed.
-  const bool shortcut = config_.dp_norm > 0 && !first_ && std::abs(j0 - prev_base_) <= config_.dp_norm * std::abs(prev_base_);
-  prev_base_ = j0;
-  // Its adjoint gradient, unless the shortcut fires.
-  if (!shortcut) adjoint_gradient(k0);
-  // The line search (or the fixed step), unless the no-change shortcut fires.
-  Stopwatch sw;
   Step step;
-  step.power = j0;
-  if (shortcut) {
-    // [AMPC-code] AMPC.m: no line search, α back to α_0; the author's freeze also applies q_0 for
-    // the N_r steps and does not shift before the next call.
-    alpha_ct_ = alpha_ct0_;
-    alpha_yaw_ = alpha_yaw0_;
-    stats_.frozen = 1;
-    if (config_.freeze_rule == FreezeRule::author) {
-      hold_next_ = true;
-      const std::size_t nr = std::min<std::size_t>(static_cast<std::size_t>(config_.receding_steps), nc);
-      for (std::size_t j = 1; j < nr; ++j) seq_[j] = seq_[0];
+  for (long it = 1; it <= config_.iterations_per_update; ++it) {
+    // Base prediction of the shifted sequence (or of its fallback); from the second iteration on,
+    // of the plan the last one accepted, from that trial's own trajectory (warm_: the Krylov
+    // solves start at their solutions) and the adjoint of the last sweep (unshifted warm starts).
+    const long k0 = base().krylov_iterations();
+    const double j0 = predict_base(x0, applied, it == 1 && shifted, k0);
+    stats_.iterations = it;
+    if (stats_.base_failures == 3) {  // nothing to optimise: greedy is applied as it is
+      warm_.clear();  // no trajectory to start the next prediction from
+      base_solutions_.clear();
+      prev_step_ = 0;
+      finish_stats(solves0);
+      return;
     }
-  } else {
-    step = line_search(x0, j0);
-    first_ = false;
+    base_solutions_ = base().solutions();
+    // The no-change shortcut depends on the base's power alone; when it fires nothing uses the
+    // gradient (no line search, no step), so the adjoint is not computed then (issue 17: it was half
+    // of a frozen update). Its warm starts stay those of the last adjoint computed.
+    const bool shortcut =
+        it == 1 && config_.dp_norm > 0 && !first_ && std::abs(j0 - prev_base_) <= config_.dp_norm * std::abs(prev_base_);
+    if (it == 1) prev_base_ = j0;
+    // Its adjoint gradient (and the base's steady terminal cost), unless the shortcut fires.
+    const double j0_total = shortcut ? j0 : j0 + adjoint_gradient();
+    if (it == 1) stats_.horizon_power = j0_total;
+    // The line search (or the fixed step), unless the no-change shortcut fires.
+    Stopwatch sw;
+    step = Step{};
+    step.power = j0_total;
+    if (shortcut) {
+      // [AMPC-code] AMPC.m: no line search, α back to α_0; the author's freeze also applies q_0 for
+      // the N_r steps and does not shift before the next call.
+      alpha_ct_ = alpha_ct0_;
+      alpha_yaw_ = alpha_yaw0_;
+      stats_.frozen = 1;
+      if (config_.freeze_rule == FreezeRule::author) {
+        hold_next_ = true;
+        const std::size_t nr = std::min<std::size_t>(static_cast<std::size_t>(config_.receding_steps), nc);
+        for (std::size_t j = 1; j < nr; ++j) seq_[j] = seq_[0];
+      }
+    } else {
+      if (it > 1) prev_step_ = 0;  // this base is not the previous call's accepted trial shifted: no secant
+      step = line_search(x0, j0_total);
+      first_ = false;
+    }
+    if (!step.plan.empty()) seq_ = std::move(step.plan);
+    if (!step.from_trial) warm_ = base_solutions_;
+    stats_.line_search_s += sw.seconds();
+    stats_.accepted_power = step.power;
+    if (shortcut || !step.from_trial || stats_.base_failures != 0) break;  // nothing new to iterate from
   }
-  if (!step.plan.empty()) seq_ = std::move(step.plan);
-  if (!step.from_trial) warm_ = base_solutions_;
   // Secant for the next call's first trials: only when this call's base was the shifted plan's own
   // prediction (no fallback) and a line-search step was taken.
   prev_step_ = stats_.base_failures == 0 ? step.lambda : 0.0;
   prev_base_solutions_.swap(base_solutions_);
-  stats_.accepted_power = step.power;
-  stats_.line_search_s = sw.seconds();
   finish_stats(solves0);
 }
 
 model::TurbineCommands AmpcRti::update(const Measurements& m) {
   if (since_optimise_ % config_.receding_steps == 0) {
     const bool shifted = since_optimise_ > 0 && !hold_next_;
-    if (shifted) shift(seq_, config_.receding_steps);
+    if (shifted) {
+      shift(seq_, config_.receding_steps);
+      if (config_.shift_fill == ShiftFill::initial_guess && have_guess_) {  // append the guess, not the last input
+        const std::size_t r = std::min<std::size_t>(static_cast<std::size_t>(config_.receding_steps), seq_.size());
+        for (std::size_t j = seq_.size() - r; j < seq_.size(); ++j) seq_[j] = guess_;
+      }
+    }
+    double guess_s = 0;
+    if (since_optimise_ == 0 && config_.initial_guess == InitialGuess::steady_optimum) {
+      Stopwatch sw;
+      optimise_initial_guess(m.applied ? *m.applied : seq_.front());
+      guess_s = sw.seconds();
+    }
     optimise(*m.flow_estimate, m.applied ? *m.applied : seq_.front(), shifted);
+    stats_.initial_guess_s = guess_s;
     apply_index_ = 0;
   } else {
     ++apply_index_;
@@ -541,7 +680,8 @@ model::TurbineCommands AmpcRti::update(const Measurements& m) {
 std::vector<std::string> AmpcRti::signal_names() const {
   return {"horizon_power_Wstep", "accepted_power_Wstep", "trials", "accepted_trial", "forward_simulations",
           "linear_solves", "forward_s", "adjoint_s", "line_search_s", "krylov_forward", "krylov_adjoint",
-          "krylov_trials", "failed_trials", "reversed_trials", "base_failures", "frozen"};
+          "krylov_trials", "failed_trials", "reversed_trials", "base_failures", "frozen", "iterations",
+          "terminal_Wstep", "terminal_power_W", "terminal_failures", "initial_guess_s"};
 }
 
 void AmpcRti::signals(std::span<double> out) const {
@@ -551,7 +691,8 @@ void AmpcRti::signals(std::span<double> out) const {
                       static_cast<double>(s.linear_solves), s.forward_s, s.adjoint_s, s.line_search_s,
                       static_cast<double>(s.krylov_forward), static_cast<double>(s.krylov_adjoint),
                       static_cast<double>(s.krylov_trials), static_cast<double>(s.failed_trials), static_cast<double>(s.reversed_trials),
-                      static_cast<double>(s.base_failures), static_cast<double>(s.frozen)};
+                      static_cast<double>(s.base_failures), static_cast<double>(s.frozen), static_cast<double>(s.iterations),
+                      s.terminal_value, s.terminal_power, static_cast<double>(s.terminal_failures), s.initial_guess_s};
   std::copy(v, v + std::min<std::size_t>(out.size(), std::size(v)), out.begin());
 }
 
@@ -559,6 +700,8 @@ nlohmann::json AmpcRti::stats() const {
   const auto& s = stats_;
   return {{"forward_simulations", s.forward_simulations}, {"trials", s.trials}, {"linear_solves", s.linear_solves},
           {"accepted_trial", s.accepted_trial}, {"failed_trials", s.failed_trials}, {"reversed_trials", s.reversed_trials}, {"base_failures", s.base_failures}, {"frozen", s.frozen}, {"horizon_power_Wstep", s.horizon_power},
+          {"iterations", s.iterations}, {"terminal_Wstep", s.terminal_value}, {"terminal_power_W", s.terminal_power},
+          {"terminal_failures", s.terminal_failures}, {"initial_guess_s", s.initial_guess_s},
           {"forward_s", s.forward_s}, {"adjoint_s", s.adjoint_s}, {"line_search_s", s.line_search_s}};
 }
 
@@ -574,6 +717,13 @@ nlohmann::json AmpcRti::config_json() const {
           {"step_normalisation", std::string(to_string(c.step_normalisation))}, {"ct_rate_limit_per_step", c.ct_rate_limit_per_step},
           {"prediction_first_step_relaxed", std::string(to_string(c.prediction_first_step_relaxed))},
           {"resolved_prediction_first_step_relaxed", workers_.empty() ? nlohmann::json() : nlohmann::json(relaxed_first_step_)}, {"terminal_weight", c.terminal_weight},
+          {"terminal_cost", std::string(to_string(c.terminal_cost))}, {"terminal_p_ref_w", c.terminal_p_ref_w},
+          {"terminal_mu", c.terminal_mu}, {"terminal_mu_yaw_per_deg2", c.terminal_mu_yaw_per_deg2},
+          {"initial_guess", std::string(to_string(c.initial_guess))}, {"initial_guess_ct_prime", c.initial_guess_ct_prime},
+          {"initial_guess_yaw_deg", c.initial_guess_yaw_deg}, {"shift_fill", std::string(to_string(c.shift_fill))},
+          {"iterations_per_update", c.iterations_per_update},
+          {"resolved_initial_guess", have_guess_ ? nlohmann::json{{"ct_prime", guess_.ct_prime}, {"yaw_deg", yaw_deg(guess_)}}
+                                                 : nlohmann::json()},
           {"krylov_rel_tol", c.krylov_rel_tol > 0 ? c.krylov_rel_tol : setup_.solver_options.krylov_rel_tol}};
 }
 

@@ -10,6 +10,7 @@
 #include <string_view>
 #include <vector>
 
+#include "wflab/control/ampc_terminal.hpp"
 #include "wflab/control/controller.hpp"
 #include "wflab/control/settings.hpp"
 #include "wflab/model/horizon.hpp"
@@ -31,6 +32,12 @@ enum class ConvectiveJacobianAt { next_state, same_state };
 /// item 4): auto = yes where the case's first step is that one (time.start_uniform with
 /// solver.max_it 1, as the paper case), no elsewhere; true = yes (refused on other cases); false = no.
 enum class FirstStepRelaxation { automatic, relaxed, unrelaxed };
+/// The first plan (issue 24 item 2): the inputs held before t = 0 ([BENCH] §4.1), given inputs
+/// (e.g. `wflab optimize`'s optimum.json), or a fresh local steady optimisation of the
+/// controller's model at the first update (from the inputs applied then; its time is that update's).
+enum class InitialGuess { held, given, steady_optimum };
+/// What a shift repeats at the plan's end (controllers.md §2.4): the last input, or the initial guess.
+enum class ShiftFill { last, initial_guess };
 
 /// The config names of the choices (the YAML and --set values, config_json()).
 [[nodiscard]] std::string_view to_string(StepRule r);
@@ -39,6 +46,9 @@ enum class FirstStepRelaxation { automatic, relaxed, unrelaxed };
 [[nodiscard]] std::string_view to_string(AdjointIndexing i);
 [[nodiscard]] std::string_view to_string(ConvectiveJacobianAt c);
 [[nodiscard]] std::string_view to_string(FirstStepRelaxation r);
+[[nodiscard]] std::string_view to_string(TerminalCost t);
+[[nodiscard]] std::string_view to_string(InitialGuess g);
+[[nodiscard]] std::string_view to_string(ShiftFill f);
 
 /// The defaults are the configuration of `wflab bench`'s ampc_rti row (issue 24 item 5): the
 /// author's rule of controllers.md §2.3a (one α with δ_ν = 4, the no-change freeze at dp_norm
@@ -73,10 +83,25 @@ struct AmpcRtiConfig {
   /// prediction is a fresh WFSim run (controllers.md §2.3a item 4); the adjoint includes it.
   /// auto: where the case's own first step is that one (FirstStepRelaxation).
   FirstStepRelaxation prediction_first_step_relaxed = FirstStepRelaxation::automatic;
-  /// Terminal reward w_T [steps] (beyond [BENCH]; issue 10 item 4): w_T times the first-order
-  /// change of the steady power of holding the last input, from SFO's steady sensitivity S at the
-  /// base prediction's terminal state (model/horizon.hpp set_terminal_reward). 0 = none.
+  /// Terminal cost weight w_T [steps] (beyond [BENCH]): the steps of steady operation the plan's
+  /// last input stands for. 0 = none.
   double terminal_weight = 0.0;
+  /// The terminal cost (control/ampc_terminal.hpp): steady_power = w_T P_ss(q_N), the steady farm
+  /// power of holding the last input, with its exact adjoint gradient, in the base's and every
+  /// trial's value (issue 24 item 1); sfo_cost = −w_T P_ref J(q_N), SFO's regularised steady cost;
+  /// first_order = issue 10's reward, w_T times the first-order change of the steady power from
+  /// SFO's S at the base prediction's terminal state (model/horizon.hpp set_terminal_reward).
+  TerminalCost terminal_cost = TerminalCost::steady_power;
+  double terminal_p_ref_w = 18e6;            ///< sfo_cost: P_ref [W] (SFO's)
+  double terminal_mu = 2.8e-3;               ///< sfo_cost: μ (SFO's)
+  double terminal_mu_yaw_per_deg2 = 1.5e-5;  ///< sfo_cost: μ_γ [1/deg²] (SFO's)
+  InitialGuess initial_guess = InitialGuess::held;  ///< the first plan (InitialGuess)
+  std::vector<double> initial_guess_ct_prime;       ///< initial_guess given: C'_T per turbine
+  std::vector<double> initial_guess_yaw_deg;        ///< initial_guess given: yaw per turbine [deg]
+  ShiftFill shift_fill = ShiftFill::last;           ///< initial_guess: every shift appends the guess
+  /// Gradient steps (prediction, adjoint, line search) per sampling step (RTI: 1). The later ones
+  /// start from the accepted plan's trajectory and the adjoint of the step before (warm starts).
+  long iterations_per_update = 1;
   AdjointIndexing adjoint_indexing = AdjointIndexing::exact;                       ///< exact | author
   ConvectiveJacobianAt convective_jacobian_at = ConvectiveJacobianAt::next_state;  ///< next_state | same_state
   double fixed_step_ct = 0.05;       ///< step_rule fixed: C'_T step [-]
@@ -109,6 +134,11 @@ struct AmpcRtiStats {
   long failed_trials = 0;     ///< trial predictions that broke down numerically (rejected)
   long reversed_trials = 0;   ///< trial predictions rejected for reversing a rotor's flow
   long frozen = 0;            ///< 1: the no-change shortcut fired (no line search this call)
+  long iterations = 0;        ///< gradient steps taken this update (iterations_per_update, fewer if one accepts nothing)
+  double terminal_value = 0;  ///< T(q_N) of the base plan [W·step] (steady terminal costs; 0 otherwise)
+  double terminal_power = 0;  ///< P_ss(q_N) of the base plan [W] (steady terminal costs; 0 otherwise)
+  long terminal_failures = 0; ///< steady solves of the terminal cost that failed (base: no terminal this call; trial: rejected)
+  double initial_guess_s = 0; ///< time of the steady optimisation of initial_guess steady_optimum (first update)
   long base_failures = 0;     ///< the kept plan broke down: replaced by holding the last inputs (1) or by greedy (2); 3: greedy breaks down too and is applied without an optimisation
 };
 
@@ -143,6 +173,8 @@ class AmpcRti final : public Controller {
     std::vector<Eigen::VectorXd> guess;        // the trial's initial guesses
     long failed_trials = 0;                    // this call's trials that broke the model down
     long reversed_trials = 0;                  // this call's trials that reversed a rotor's flow
+    long terminal_failures = 0;                // this call's trials whose steady terminal solve failed
+    std::unique_ptr<SteadyTerminalCost> terminal;  // the steady terminal cost (its own model)
   };
   /// What the line search (or the fixed step) decided.
   struct Step {
@@ -160,8 +192,16 @@ class AmpcRti final : public Controller {
   /// k0: worker 0's Krylov count before the call.
   double predict_base(const model::FlowState& x0, const model::TurbineCommands& applied, bool shifted, long k0);
   /// grad_ = ∂𝒥/∂q_j of the base prediction per decision variable (yaw per degree), with the
-  /// terminal reward if configured; worker 1, if any, assembles ahead of the sweep.
-  void adjoint_gradient(long k0);
+  /// terminal cost if configured; worker 1, if any, assembles ahead of the sweep. Returns the
+  /// steady terminal cost of the base plan (0 for none or first_order, or if its solve fails).
+  double adjoint_gradient();
+  /// The steady terminal cost of worker 0's plan and its gradient (into grad_full_.back()); sets
+  /// the anchor the trials' steady solves start from. 0 and no terminal this call if it fails.
+  double steady_terminal_at_base();
+  /// The first plan's inputs of initial_guess steady_optimum: a local steady optimisation of the
+  /// farm power (L-BFGS, optim::optimize as `wflab optimize`, one start: `applied`; its reference
+  /// steady state cold-started from uniform flow). Keeps the held inputs if it fails.
+  void optimise_initial_guess(const model::TurbineCommands& applied);
   /// The halving line search of §2.3 (trials two at a time on two workers), or step_rule fixed's
   /// one unsimulated step.
   Step line_search(const model::FlowState& x0, double j0);
@@ -205,6 +245,11 @@ class AmpcRti final : public Controller {
   std::vector<Eigen::VectorXd> grad_;                              // per decision variable (yaw per deg)
   double alpha_ct_ = 0, alpha_yaw_ = 0, alpha_ct0_ = 0, alpha_yaw0_ = 0;
   bool first_ = true;
+  bool terminal_active_ = false;      // this call's trials add the steady terminal cost
+  model::FlowState terminal_anchor_;  // steady state of the base plan's last input (the trials' Newton start)
+  bool have_anchor_ = false;
+  model::TurbineCommands guess_;      // the initial guess (initial_guess given / steady_optimum)
+  bool have_guess_ = false;
   bool relaxed_first_step_ = false;  // prediction_first_step_relaxed as resolved for the case at reset()
   double prev_base_ = 0;
   bool hold_next_ = false;  // an author freeze fired: do not shift before the next call

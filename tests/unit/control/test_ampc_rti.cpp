@@ -9,6 +9,7 @@
 #include "wflab/harness/closed_loop.hpp"
 #include "wflab/io/controller_config.hpp"
 #include "wflab/model/sensitivity.hpp"
+#include "wflab/optim/steady_optimizer.hpp"
 #include "../../support/control_setup.hpp"
 #include "../../support/small_cases.hpp"
 
@@ -506,7 +507,8 @@ TEST(AmpcRti, TerminalRewardAddsTheSteadySensitivityAtThePredictedTerminalStateT
   for (const auto& v : g) gmax = std::max(gmax, v.head(2).cwiseAbs().maxCoeff());
   ASSERT_GT(std::abs(w * s[0]), 0.1 * gmax) << "the test needs a terminal term that matters";
   auto c = ampc({{"horizon_steps", std::to_string(np)}, {"control_horizon_steps", std::to_string(np)},
-                 {"step_rule", "fixed"}, {"fixed_step_ct", "0.05"}, {"threads", "1"}, {"terminal_weight", "30"}});
+                 {"step_rule", "fixed"}, {"fixed_step_ct", "0.05"}, {"threads", "1"}, {"terminal_weight", "30"},
+                 {"terminal_cost", "first_order"}});
   auto& a = dynamic_cast<control::AmpcRti&>(*c);
   c->reset(setup);
   update_once(*c, plant, state, setup.initial_commands);
@@ -606,4 +608,168 @@ TEST(AmpcRti, DefaultsAreTheAuthorsRuleAndTheShippedFilesStateThemAndTheSpecProp
   steady.start_uniform = false;
   c->reset(setup_for(steady));
   EXPECT_EQ(c->config_json()["resolved_prediction_first_step_relaxed"], false);
+}
+
+// Issue 24 item 1: with terminal_cost steady_power the last input's gradient carries w_T ∇P_ss(q_N),
+// the steady adjoint at the steady state of holding q_N (one fixed step shows the gradient).
+TEST(AmpcRti, SteadyTerminalCostAddsTheSteadyPowerGradientOfTheLastInput) {
+  const auto p = test_support::tiny_two_turbine_case();
+  model::WindFarmModel plant(p, {});
+  const auto state = tiny_greedy_state(plant);
+  auto setup = setup_for(p);
+  setup.initial_commands = model::TurbineCommands::uniform(2, 1.8, 0.0);
+  const long np = 10;
+  const double w = 30.0;
+  model::HorizonPredictor h(p, {});
+  const std::vector<model::TurbineCommands> seq(np, setup.initial_commands);
+  h.simulate(state, seq, true);
+  std::vector<Eigen::VectorXd> g;
+  h.gradient(seq, {}, g);
+  control::SteadyTerminalCost t(p, {}, control::TerminalCost::steady_power, w, 1e6, 0, 0);
+  const auto tv = t.evaluate(h.terminal_state(), setup.initial_commands, true);
+  g[np - 1] += tv.gradient;
+  double gmax = 0;
+  for (const auto& v : g) gmax = std::max(gmax, v.head(2).cwiseAbs().maxCoeff());
+  ASSERT_GT(std::abs(tv.gradient[0]), 0.1 * gmax) << "the test needs a terminal term that matters";
+  auto c = ampc({{"horizon_steps", std::to_string(np)}, {"control_horizon_steps", std::to_string(np)},
+                 {"step_rule", "fixed"}, {"fixed_step_ct", "0.05"}, {"threads", "1"}, {"terminal_weight", "30"}});
+  auto& a = dynamic_cast<control::AmpcRti&>(*c);
+  c->reset(setup);
+  update_once(*c, plant, state, setup.initial_commands);
+  for (long j = 0; j < np; ++j)
+    for (int k = 0; k < 2; ++k)
+      EXPECT_NEAR(a.sequence()[static_cast<std::size_t>(j)].ct_prime[k] - 1.8, 0.05 / gmax * g[j][k], 1e-7 * 0.05)
+          << "j " << j << " turbine " << k;
+  EXPECT_NEAR(a.last_stats().terminal_power, tv.farm_power_w, 1e-9 * tv.farm_power_w);
+  EXPECT_NEAR(a.last_stats().terminal_value, w * tv.farm_power_w, 1e-9 * w * tv.farm_power_w);
+}
+
+// With the steady terminal cost in every trial, the line search still only accepts plans whose
+// value (horizon power plus terminal cost) is above the base's, and on either thread count.
+TEST(AmpcRti, SteadyTerminalCostLineSearchAcceptsOnlyImprovementsOnOneOrTwoThreads) {
+  const auto p = test_support::tiny_two_turbine_case();
+  model::WindFarmModel plant(p, {});
+  const auto s0 = tiny_greedy_state(plant);
+  for (const char* kind : {"steady_power", "sfo_cost"}) {
+    std::vector<double> power[2];
+    for (int threads = 1; threads <= 2; ++threads) {
+      auto c = ampc({{"horizon_steps", "12"}, {"control_horizon_steps", "12"}, {"threads", std::to_string(threads)},
+                     {"terminal_weight", "50"}, {"terminal_cost", kind}, {"terminal_p_ref_w", "2e6"}});
+      const auto setup = setup_for(p);
+      c->reset(setup);
+      harness::Estimator est("perfect");
+      io::TimeseriesRecorder rec(2, harness::extra_columns(*c));
+      auto s = s0;
+      power[threads - 1] = harness::run_closed_loop(plant, s, *c, est, setup, 8, rec).p_total_w;
+      const auto& names = rec.column_names();
+      auto col = [&](std::size_t k, const std::string& n) {
+        return rec.row(k)[static_cast<std::size_t>(std::find(names.begin(), names.end(), n) - names.begin())];
+      };
+      for (std::size_t k = 0; k < rec.n_rows(); ++k) {
+        EXPECT_GE(col(k, "accepted_power_Wstep"), col(k, "horizon_power_Wstep")) << kind << " call " << k;
+        EXPECT_GT(col(k, "terminal_power_W"), 0.0);
+      }
+    }
+    for (std::size_t k = 0; k < power[0].size(); ++k) EXPECT_NEAR(power[0][k], power[1][k], 1e-8 * power[0][k]) << kind;
+  }
+  EXPECT_THROW((void)ampc({{"terminal_cost", "quadratic"}}), ConfigError);
+}
+
+// Issue 24 item 3: a second gradient step per update starts from the first's accepted plan and
+// only ever adds to its value; iterations_per_update 1 is one step.
+TEST(AmpcRti, MoreIterationsPerUpdateNeverLowerTheAcceptedHorizonPower) {
+  const auto p = test_support::tiny_two_turbine_case();
+  model::WindFarmModel plant(p, {});
+  const auto state = tiny_greedy_state(plant);
+  const auto setup = setup_for(p);
+  double accepted[3] = {0, 0, 0};
+  long trials[3] = {0, 0, 0};
+  for (int it : {1, 2, 4}) {
+    auto c = ampc({{"horizon_steps", "15"}, {"control_horizon_steps", "15"}, {"iterations_per_update", std::to_string(it)}});
+    auto& a = dynamic_cast<control::AmpcRti&>(*c);
+    c->reset(setup);
+    update_once(*c, plant, state, setup.initial_commands);
+    const int i = it == 1 ? 0 : it == 2 ? 1 : 2;
+    accepted[i] = a.last_stats().accepted_power;
+    trials[i] = a.last_stats().trials;
+    EXPECT_LE(a.last_stats().iterations, it);
+    EXPECT_GE(a.last_stats().iterations, 1);
+    if (it == 1) {
+      EXPECT_EQ(a.last_stats().iterations, 1);
+    }
+  }
+  EXPECT_GE(accepted[1], accepted[0]);
+  EXPECT_GE(accepted[2], accepted[1]);
+  EXPECT_GT(trials[1], trials[0]) << "the second iteration ran a line search";
+  EXPECT_THROW((void)ampc({{"iterations_per_update", "0"}}), ConfigError);
+  EXPECT_THROW((void)ampc({{"iterations_per_update", "2"}, {"step_rule", "fixed"}}), ConfigError);
+}
+
+// Issue 24 item 2: the first plan from given inputs (an optimum.json's), or from a local steady
+// optimisation of the model (optim::optimize from the applied inputs), and shifts that append it.
+TEST(AmpcRti, InitialGuessIsTheGivenInputsOrTheModelsLocalSteadyOptimum) {
+  const auto p = test_support::tiny_two_turbine_case();
+  model::WindFarmModel plant(p, {});
+  const auto state = tiny_greedy_state(plant);
+  const auto setup = setup_for(p);
+  const std::vector<std::pair<std::string, std::string>> frozen_plan = {
+      {"horizon_steps", "6"}, {"control_horizon_steps", "6"}, {"step_rule", "fixed"}, {"fixed_step_ct", "0"},
+      {"fixed_step_yaw_deg", "0"}, {"threads", "1"}};
+  auto with = [&](std::vector<std::pair<std::string, std::string>> kv) {
+    kv.insert(kv.begin(), frozen_plan.begin(), frozen_plan.end());
+    return ampc(kv);
+  };
+  {
+    auto c = with({{"initial_guess", "given"}, {"initial_guess_ct_prime", "1.5,2.2"}, {"initial_guess_yaw_deg", "4,-3"}});
+    auto& a = dynamic_cast<control::AmpcRti&>(*c);
+    c->reset(setup);
+    for (const auto& q : a.sequence()) {
+      EXPECT_EQ(q.ct_prime, (std::vector<double>{1.5, 2.2}));
+      EXPECT_NEAR(q.yaw[0], 4 * std::numbers::pi / 180, 1e-15);
+      EXPECT_NEAR(q.yaw[1], -3 * std::numbers::pi / 180, 1e-15);
+    }
+    const auto q0 = update_once(*c, plant, state, setup.initial_commands);
+    EXPECT_EQ(q0.ct_prime, (std::vector<double>{1.5, 2.2}));
+  }
+  {
+    auto c = with({{"initial_guess", "steady_optimum"}});
+    auto& a = dynamic_cast<control::AmpcRti&>(*c);
+    c->reset(setup);
+    const auto q0 = update_once(*c, plant, state, setup.initial_commands);
+    optim::SteadyObjective f(p, {}, optim::Objective::power);
+    optim::OptimizerOptions o;
+    o.bounds = setup.bounds;
+    o.verify_steps = 0;
+    const auto best = optim::optimize(f, {optim::Start{"applied", setup.initial_commands}}, o).best.q;
+    for (int t = 0; t < 2; ++t) {
+      EXPECT_DOUBLE_EQ(q0.ct_prime[t], best.ct_prime[t]);
+      EXPECT_DOUBLE_EQ(q0.yaw[t], best.yaw[t]);
+    }
+    EXPECT_GT(a.last_stats().initial_guess_s, 0.0);
+    EXPECT_GT(best.ct_prime[0], 0.0);
+  }
+  // shift_fill initial_guess: the shifted plan's end is the guess, not the last input. Two calls with
+  // a fixed step each: with `last` the end moves twice from the guess, with `initial_guess` once.
+  double end_offset[2] = {0, 0};
+  for (int fill = 0; fill < 2; ++fill) {
+    auto c = ampc({{"horizon_steps", "6"}, {"control_horizon_steps", "6"}, {"threads", "1"}, {"step_rule", "fixed"},
+                   {"initial_guess", "given"}, {"initial_guess_ct_prime", "1.5,2.2"}, {"initial_guess_yaw_deg", "0,0"},
+                   {"shift_fill", fill == 0 ? "last" : "initial_guess"}});
+    auto& a = dynamic_cast<control::AmpcRti&>(*c);
+    c->reset(setup);
+    auto q = update_once(*c, plant, state, setup.initial_commands);
+    const double first = std::abs(a.sequence().back().ct_prime[0] - 1.5);
+    EXPECT_GT(first, 1e-6) << "the fixed step moved the last input";
+    q = update_once(*c, plant, state, q);
+    end_offset[fill] = std::abs(a.sequence().back().ct_prime[0] - 1.5);
+    if (fill == 1) {
+      EXPECT_LT(end_offset[fill], 1.5 * first);
+    }
+  }
+  EXPECT_GT(end_offset[0], 1.5 * end_offset[1]);
+  EXPECT_THROW((void)ampc({{"initial_guess", "given"}}), ConfigError);
+  EXPECT_THROW((void)ampc({{"shift_fill", "initial_guess"}}), ConfigError);
+  EXPECT_THROW((void)ampc({{"initial_guess_ct_prime", "1,2"}, {"initial_guess_yaw_deg", "0,0"}}), ConfigError);
+  auto wrong = ampc({{"initial_guess", "given"}, {"initial_guess_ct_prime", "1,2,3"}, {"initial_guess_yaw_deg", "0,0,0"}});
+  EXPECT_THROW(wrong->reset(setup), ConfigError);
 }
