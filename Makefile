@@ -5,7 +5,7 @@ ASAN      ?= build-asan
 CMAKE_ARGS ?=
 WERROR    ?= $(if $(CI),ON,OFF)
 
-.PHONY: all deps build test test-asan test-tsan bench bench-micro bench-python bench-matlab bench-scaling bench-ampc-study bench-robustness bench-speed docs clean
+.PHONY: all deps build test test-asan test-tsan bench bench-micro bench-python bench-matlab bench-scaling bench-ampc-study bench-ampc-design bench-robustness bench-speed docs clean
 
 all: build
 
@@ -60,6 +60,15 @@ bench-ampc-study: build
 	@rc=0; $(BUILD)/bin/wflab bench --case cases/paper_3x3.yaml --out bench/out/ampc_study --only ampc_study || rc=$$?; \
 	  if [ $$rc -ne 0 ] && [ $$rc -ne 3 ]; then exit $$rc; fi
 	@/usr/bin/python3 python/wflab/plots.py --ampc-study bench/out/ampc_study --out bench/out/ampc_study/figures
+
+# The AMPC design study of issue 24 (terminal cost, initial guess, horizons, iterations): every
+# configuration and SFO from the greedy spin-up, 3000 s each (SFO 10 000 s), into
+# bench/out/ampc_design/ (results.md: "AMPC design study" table, the ampc_rti_best pick), then
+# bench/out/ampc_design/figures/fig8_ampc_design.png. Not in `make bench`; about 1 hour on 2 busy cores.
+bench-ampc-design: build
+	@rc=0; $(BUILD)/bin/wflab bench --case cases/paper_3x3.yaml --out bench/out/ampc_design --only ampc_design || rc=$$?; \
+	  if [ $$rc -ne 0 ] && [ $$rc -ne 3 ]; then exit $$rc; fi
+	@/usr/bin/python3 python/wflab/ampc_design_plot.py bench/out/ampc_design --out bench/out/ampc_design/figures
 
 # Every micro-benchmark (plant incl. the 400 x 200 grid, linearization, SFO, ESC, AMPC-RTI, EnKF),
 # median of 5, into bench/out/micro/ (plant_summary.md after a `make bench`); about 15 minutes.

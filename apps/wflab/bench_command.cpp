@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_ampc_design.hpp"
 #include "bench_optimum.hpp"
 #include "bench_report.hpp"
 #include "commands.hpp"
@@ -82,12 +83,40 @@ std::vector<std::string> with(std::vector<std::string> set, const std::vector<st
 std::vector<std::string> author_rule_with(const std::vector<std::string>& flip) { return with(kAuthorRule, flip); }
 std::vector<std::string> spec_delta_with(const std::vector<std::string>& flip) { return with(kSpecDelta, flip); }
 
+/// The AMPC design study's runs (issue 24 item 4; bench_ampc_design.hpp): 3000 s each from the
+/// spin-up, on one thread (the target is R_max < 1 on one core), the author's rule without the
+/// freeze (which stops any optimisation after two updates) as the base of every choice.
+std::vector<BenchRun> ampc_design_plan() {
+  const auto design = [](std::vector<std::string> flip) {
+    flip.insert(flip.begin(), {"dp_norm=0", "threads=1"});
+    return author_rule_with(flip);
+  };
+  const auto run = [](std::string label, std::string changes, std::vector<std::string> set, bool in_group = true) {
+    return BenchRun{std::move(label), "ampc_rti", std::move(changes), 3000, std::move(set), "", false,
+                    in_group ? kAmpcDesign : ""};
+  };
+  return {
+      {kAmpcDesignSfo, "sfo", "SFO, paper settings, 10 000 s (the targets' reference: energy, final power)", 10000, {},
+       "", false, kAmpcDesign},
+      run(kAmpcDesignAuthor, "the author's rule (the bench's ampc_rti row), one thread", author_rule_with({"threads=1"})),
+      run("ampc_design_steady_200_guess", "no freeze, w_T P_ss(q_N) with w_T = 200 s, first plan and shift fill from a local steady optimum",
+          design({"terminal_weight=200", "initial_guess=steady_optimum", "shift_fill=initial_guess"})),
+      // Not in the group (each takes about 45 min on this machine's loaded cores; the group is what
+      // fits the time measured): named with --only.
+      run("ampc_design_steady_200", "no freeze, terminal cost w_T P_ss(q_N), w_T = 200 s (= N_p)", design({"terminal_weight=200"}),
+          false),
+      run("ampc_design_steady_200_nc20", "no freeze, w_T = 200 s, N_c = 20 (inputs held from step 20 to 200)",
+          design({"terminal_weight=200", "control_horizon_steps=20"}), false),
+      run("ampc_design_no_freeze", "author's rule without the freeze (dp_norm = 0), nothing added", design({}), false),
+  };
+}
+
 /// The benchmark's runs, in the order they run. Run lengths: controllers.md §4.3 (greedy over
 /// the longest horizon; ESC ×10 for 20 000 s as in §3.2's account of it).
 std::vector<BenchRun> bench_plan() {
   std::ostringstream esc_x10;
   esc_x10 << 10.0 * control::EscConfig{}.gain_yaw;
-  return {
+  std::vector<BenchRun> plan = {
       {"greedy", "greedy", "baseline: C'_T = 2, yaw = 0", 40000, {}, ""},
       {"sfo", "sfo", "paper settings (controller defaults = cases/controllers/sfo.yaml)", 10000, {}, "SFO"},
       {"sfo_step_yaw_3", "sfo", "step_yaw_deg = 3 (the author's SOWFA value; default 10)", 10000, {"step_yaw_deg=3"}, ""},
@@ -116,7 +145,7 @@ std::vector<BenchRun> bench_plan() {
       {"ampc_rti_terminal", "ampc_rti",
        "author's rule without the freeze, plus a terminal reward w_T = 200 steps from SFO's steady sensitivity at "
        "the predicted terminal state (beyond the paper)",
-       3000, author_rule_with({"dp_norm=0", "terminal_weight=200"}), "", false},
+       3000, author_rule_with({"dp_norm=0", "terminal_weight=200", "terminal_cost=first_order"}), "", false},
       // The AMPC study: every run 1000 s from the spin-up state, N_p = N_c = 200, N_r = 1 (defaults).
       {"ampc_study_author", "ampc_rti",
        "author's rule: shared α (δ_ν = 4, α_γ = α_ν/16), freeze (dp_norm 0.002), C'_T rate limit 0.4, relaxed first step",
@@ -138,6 +167,8 @@ std::vector<BenchRun> bench_plan() {
       {"ampc_study_sfo", "sfo", "SFO, paper settings, over the study's 1000 s (reference curve)", 1000, {}, "", false,
        kAmpcStudy},
   };
+  for (auto& r : ampc_design_plan()) plan.push_back(std::move(r));
+  return plan;
 }
 
 std::string text(double v) {
@@ -273,7 +304,7 @@ int bench_command(const BenchOptions& o) {
   const auto check_label = [&](const std::string& key, const std::string& label) {
     if (std::find(labels.begin(), labels.end(), label) != labels.end()) return true;
     const std::string hint = did_you_mean(label, labels);
-    issues.push_back({key, label, "one of " + join_names(labels) + (key == "--only" ? " or a group (ampc_study)" : "") +
+    issues.push_back({key, label, "one of " + join_names(labels) + (key == "--only" ? " or a group (ampc_study, ampc_design)" : "") +
                                       (hint.empty() ? "" : "; " + hint)});
     return false;
   };
@@ -441,7 +472,9 @@ int bench_command(const BenchOptions& o) {
       for (const auto& d : o.debug_damage)
         if (d.substr(0, d.find('=')) == run.label) damage_run_output(dir, d.substr(d.find('=') + 1));
       harness::BenchRecord rec = run_record(run, durations[i], dir, w.seconds());
-      if (!run.group.empty()) rec.study = study_metrics(dir / "timeseries.csv", p_greedy, dt, n_turbines);
+      const bool design = run.label.starts_with("ampc_design_");  // the design study's rows, in the group or named
+      if (!run.group.empty() || design) rec.study = study_metrics(dir / "timeseries.csv", p_greedy, dt, n_turbines);
+      if (design) rec.study["design"] = ampc_design_metrics(dir / "timeseries.csv", p_greedy, dt);
       const auto& m = std::get<harness::BenchRecord::Complete>(rec.outcome).metrics;
       print_line(o.quiet, "[%zu/%zu] %s done in %.1f s: gain %+.3f %%, update mean %.3g s\n", i + 2, total,
                  run.label.c_str(), rec.wall_s, m ? m->gain_pct : NAN, m ? m->update_s_mean : NAN);
@@ -451,7 +484,11 @@ int bench_command(const BenchOptions& o) {
       auto& failure = std::get<harness::BenchRecord::Failed>(row.outcome);
       try {  // the steps the failed run kept, if they can be read
         failure.before_failure = before_failure(dir, dt);
-        if (!run.group.empty()) row.study = study_metrics(dir / "failed_run_steps_before_failure.csv", p_greedy, dt, n_turbines);
+        const bool design = run.label.starts_with("ampc_design_");
+        if (!run.group.empty() || design)
+          row.study = study_metrics(dir / "failed_run_steps_before_failure.csv", p_greedy, dt, n_turbines);
+        if (design)
+          row.study["design"] = ampc_design_metrics(dir / "failed_run_steps_before_failure.csv", p_greedy, dt);
       } catch (const IoError& kept) {
         failure.error += std::string("; its kept steps cannot be read: ") + kept.what();
       }

@@ -1,5 +1,7 @@
 #include "bench_report.hpp"
 
+#include "bench_ampc_design.hpp"
+
 #include "bench_optimum.hpp"
 
 #include <algorithm>
@@ -348,7 +350,9 @@ std::string render_results_markdown(const json& res) {
        << " |\n";
 
   bool study = false;
-  for (const auto& r : runs) study = study || !r.study.is_null();
+  // The AMPC design study's runs (issue 24) have their own table (bench_ampc_design.cpp).
+  const auto in_study = [](const BenchRecord& r) { return !r.study.is_null() && !r.study.contains("design"); };
+  for (const auto& r : runs) study = study || in_study(r);
   if (study) {
     md << "\n## AMPC study (controllers.md §2.3a; `wflab bench --only ampc_study`)\n\n";
     md << "Every run 1000 s from the spin-up state, N_p = N_c = 200, N_r = 1. Gain at t: the power of the step "
@@ -360,7 +364,7 @@ std::string render_results_markdown(const json& res) {
           "| updates frozen | update median [s] | R_max |\n";
     md << "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     for (const auto& r : runs) {
-      if (r.study.is_null()) continue;
+      if (!in_study(r)) continue;
       const json& st = r.study;
       const auto* c = std::get_if<BenchRecord::Complete>(&r.outcome);
       const auto* f = std::get_if<BenchRecord::Failed>(&r.outcome);
@@ -382,6 +386,7 @@ std::string render_results_markdown(const json& res) {
     }
   }
 
+  md << render_ampc_design_markdown(runs);
   md << render_optimum_markdown(res);
 
   bool header = false;

@@ -15,6 +15,11 @@ SteadyTerminalCost::SteadyTerminalCost(const model::ModelParams& params, const s
   objective_ = std::make_unique<optim::SteadyObjective>(params, options,
                                                         power ? optim::Objective::power : optim::Objective::sfo_cost,
                                                         optim::CostWeights{p_ref_w, mu, mu_yaw_rad2}, steady);
+  model::SteadyOptions newton_only = steady;
+  newton_only.max_time_steps = 0;
+  trial_objective_ = std::make_unique<optim::SteadyObjective>(
+      params, options, power ? optim::Objective::power : optim::Objective::sfo_cost,
+      optim::CostWeights{p_ref_w, mu, mu_yaw_rad2}, newton_only);
   scale_ = power ? weight_steps : weight_steps * p_ref_w;
 }
 
@@ -22,8 +27,9 @@ SteadyTerminalCost::~SteadyTerminalCost() = default;
 
 SteadyTerminalCost::Value SteadyTerminalCost::evaluate(const model::FlowState& from, const model::TurbineCommands& q,
                                                        bool with_gradient) {
-  objective_->set_warm_state(from);
-  optim::Evaluation e = objective_->evaluate(q, with_gradient);
+  optim::SteadyObjective& f = with_gradient ? *objective_ : *trial_objective_;
+  f.set_warm_state(from);
+  optim::Evaluation e = f.evaluate(q, with_gradient);
   Value v;
   v.value = -scale_ * e.objective;
   if (with_gradient) v.gradient = -scale_ * e.gradient;

@@ -56,16 +56,20 @@ class SteadyTerminalCost {
     int newton_iterations = 0;
     long time_steps = 0;       ///< pseudo-transient steps of the steady solve
   };
-  /// T(q) with Newton started from `from` (a state of this case's grid, ghost-consistent).
+  /// T(q) with Newton started from `from` (a state of this case's grid, ghost-consistent). With
+  /// the gradient (the base plan's) the steady solve may time-step between Newton attempts (its
+  /// pseudo-transient continuation, kMaxTimeSteps in all); without (a line-search trial, started
+  /// from the base's steady state) Newton alone: a trial whose input has no steady state Newton
+  /// reaches from there is rejected rather than searched for (measured on the paper case: a
+  /// failed pseudo-transient search took up to 8 s of an update).
   /// @throws NumericalError if the steady solve does not converge or K is singular there.
   Value evaluate(const model::FlowState& from, const model::TurbineCommands& q, bool with_gradient);
 
-  /// Time steps the steady solve may take (its pseudo-transient continuation) before it gives up:
-  /// a trial input far from any steady state is rejected rather than searched for long.
   static constexpr long kMaxTimeSteps = 2000;
 
  private:
-  std::unique_ptr<optim::SteadyObjective> objective_;
+  std::unique_ptr<optim::SteadyObjective> objective_;        // the base's (with gradient)
+  std::unique_ptr<optim::SteadyObjective> trial_objective_;  // the trials' (Newton only)
   double scale_;  // T = −scale · f, f the objective (−P_ss or J)
 };
 
