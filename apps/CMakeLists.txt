@@ -1,5 +1,5 @@
 add_executable(wflab_cli wflab/main.cpp wflab/run_command.cpp wflab/check_config_command.cpp
-  wflab/progress.cpp wflab/bench_command.cpp wflab/bench_report.cpp wflab/bench_ampc_design.cpp wflab/scenario_bench.cpp wflab/plot_command.cpp wflab/optimize_command.cpp wflab/commands_file.cpp wflab/bench_optimum.cpp
+  wflab/progress.cpp wflab/bench_command.cpp wflab/bench_report.cpp wflab/bench_ampc_design.cpp wflab/steady_optimiser.cpp wflab/scenario_bench.cpp wflab/plot_command.cpp wflab/optimize_command.cpp wflab/commands_file.cpp wflab/bench_optimum.cpp
   wflab/reference_command.cpp wflab/sweep_command.cpp wflab/sweep_workers.cpp)
 set_target_properties(wflab_cli PROPERTIES OUTPUT_NAME wflab)
 target_link_libraries(wflab_cli PRIVATE wflab::wflab wflab_warnings CLI11::CLI11)

@@ -6,6 +6,7 @@
 
 #include "commands.hpp"
 #include "number_flags.hpp"
+#include "steady_optimiser.hpp"
 #include "wflab/core/build_info.hpp"
 #include "wflab/core/error.hpp"
 
@@ -18,6 +19,7 @@ constexpr int kExitInternal = 5;
 
 int main(int argc, char** argv) {
   using namespace wflab;
+  cli::register_steady_optimiser();  // ampc_rti's initial_guess steady_optimum
   CLI::App app{"wflab: dynamic wind-farm flow simulation (WFSim model) and closed-loop control"};
   app.require_subcommand(1);
   const wflab::BuildInfo build = wflab::build_info();

@@ -12,7 +12,6 @@
 
 #include "wflab/core/error.hpp"
 #include "wflab/core/timer.hpp"
-#include "wflab/optim/steady_optimizer.hpp"
 
 namespace wflab::control {
 
@@ -54,6 +53,16 @@ constexpr std::array<std::string_view, 3> kTerminalCosts = {"first_order", "stea
 constexpr std::array<std::string_view, 3> kInitialGuesses = {"held", "given", "steady_optimum"};
 constexpr std::array<std::string_view, 2> kShiftFills = {"last", "initial_guess"};
 }  // namespace
+
+namespace {
+SteadyOptimiser& steady_optimiser() {
+  static SteadyOptimiser f;
+  return f;
+}
+}  // namespace
+
+void set_steady_optimiser(SteadyOptimiser f) { steady_optimiser() = std::move(f); }
+bool have_steady_optimiser() { return static_cast<bool>(steady_optimiser()); }
 
 std::string_view to_string(StepRule r) { return kStepRules[static_cast<std::size_t>(r)]; }
 std::string_view to_string(FreezeRule r) { return kFreezeRules[static_cast<std::size_t>(r)]; }
@@ -190,6 +199,10 @@ void AmpcRti::reset(const ControlSetup& setup) {
     project_onto_bounds(guess_, setup.bounds);
     have_guess_ = true;
   }
+  if (config_.initial_guess == InitialGuess::steady_optimum && !have_steady_optimiser())
+    throw ConfigError("ampc_rti.initial_guess", "steady_optimum",
+                      "held or given in this program: it has no steady optimiser registered "
+                      "(control::set_steady_optimiser; the wflab CLI has one)");
   seq_.assign(static_cast<std::size_t>(config_.control_horizon_steps), have_guess_ ? guess_ : setup.initial_commands);
   project_onto_bounds(seq_.front(), setup.bounds);
   for (auto& q : seq_) q = seq_.front();
@@ -434,16 +447,10 @@ double AmpcRti::steady_terminal_at_base() {
 }
 
 void AmpcRti::optimise_initial_guess(const model::TurbineCommands& applied) {
-  optim::SteadyObjective objective(setup_.model_params, base().model().solver_options(), optim::Objective::power);
-  optim::OptimizerOptions o;
-  o.bounds = setup_.bounds;
-  o.verify_steps = 0;  // a local optimum of the model; the closed loop shows whether it is reached
-  o.threads = 1;
   model::TurbineCommands q = applied;
   project_onto_bounds(q, setup_.bounds);
   try {
-    const optim::OptimumResult r = optim::optimize(objective, {optim::Start{"applied", q}}, o);
-    guess_ = r.best.q;
+    guess_ = steady_optimiser()(setup_.model_params, base().model().solver_options(), setup_.bounds, q);
     project_onto_bounds(guess_, setup_.bounds);
     have_guess_ = true;
     for (auto& s : seq_) s = guess_;

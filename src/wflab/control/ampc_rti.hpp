@@ -5,6 +5,7 @@
 /// controller's own model from the flow estimate, get the adjoint gradient of the cumulative
 /// power (§2.2), then one projected-gradient step with the author's halving line search (§2.3),
 /// and apply the first input. One RTI iteration per sampling step.
+#include <functional>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -36,6 +37,18 @@ enum class FirstStepRelaxation { automatic, relaxed, unrelaxed };
 /// (e.g. `wflab optimize`'s optimum.json), or a fresh local steady optimisation of the
 /// controller's model at the first update (from the inputs applied then; its time is that update's).
 enum class InitialGuess { held, given, steady_optimum };
+/// The local steady optimisation of initial_guess steady_optimum: the best steady inputs of the
+/// model (params, solver options) in the bounds, from `start`. optim/ (NLopt) sits above control/
+/// in the layering (docs/architecture.md), so the program registers it: `wflab`'s main() does
+/// (apps/wflab/steady_optimiser.cpp, optim::optimize with one start). @throws NumericalError.
+using SteadyOptimiser = std::function<model::TurbineCommands(const model::ModelParams& params,
+                                                             const solver::SolverOptions& options, const Bounds& bounds,
+                                                             const model::TurbineCommands& start)>;
+/// Registers the optimiser of initial_guess steady_optimum (once, before any controller runs).
+void set_steady_optimiser(SteadyOptimiser f);
+/// Whether one is registered (initial_guess steady_optimum is refused at reset() without).
+[[nodiscard]] bool have_steady_optimiser();
+
 /// What a shift repeats at the plan's end (controllers.md §2.4): the last input, or the initial guess.
 enum class ShiftFill { last, initial_guess };
 
@@ -198,8 +211,8 @@ class AmpcRti final : public Controller {
   /// The steady terminal cost of worker 0's plan and its gradient (into grad_full_.back()); sets
   /// the anchor the trials' steady solves start from. 0 and no terminal this call if it fails.
   double steady_terminal_at_base();
-  /// The first plan's inputs of initial_guess steady_optimum: a local steady optimisation of the
-  /// farm power (L-BFGS, optim::optimize as `wflab optimize`, one start: `applied`; its reference
+  /// The first plan's inputs of initial_guess steady_optimum: the registered SteadyOptimiser from
+  /// `applied` (wflab's: L-BFGS, optim::optimize as `wflab optimize` with one start; its reference
   /// steady state cold-started from uniform flow). Keeps the held inputs if it fails.
   void optimise_initial_guess(const model::TurbineCommands& applied);
   /// The halving line search of §2.3 (trials two at a time on two workers), or step_rule fixed's

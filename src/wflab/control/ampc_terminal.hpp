@@ -11,7 +11,8 @@
 /// (seconds at dt = 1 s) of steady operation the plan's end stands for. The gradient is exact: the
 /// adjoint of the steady equations, ∇P_ss = Sᵀ1 = Bᵀλ + Dᵀ1 with Kᵀλ = Cᵀ1 at X(q) (SFO's
 /// sensitivity at a steady state, model::SteadySensitivity), ∇J = 2(P_ss − P_ref)/P_ref² Sᵀ1 + (2μν,
-/// 2μ_γγ). Both come from optim::SteadyObjective.
+/// 2μ_γγ) — the arithmetic of optim::SteadyObjective (which control/ may not include: the
+/// layering, docs/architecture.md), from model::SteadySolver and model::SteadySensitivity.
 ///
 /// Newton starts from a given state (an earlier steady state of a nearby input), so a value
 /// depends only on q and that state (to the steady solve's tolerance, ‖F_ss‖ <= 1e-12 relative).
@@ -23,9 +24,11 @@
 #include "wflab/model/turbine_commands.hpp"
 #include "wflab/solver/solver_options.hpp"
 
-namespace wflab::optim {
-class SteadyObjective;
-}
+namespace wflab::model {
+class WindFarmModel;
+class SteadySolver;
+class SteadySensitivity;
+}  // namespace wflab::model
 
 namespace wflab::control {
 
@@ -68,9 +71,13 @@ class SteadyTerminalCost {
   static constexpr long kMaxTimeSteps = 2000;
 
  private:
-  std::unique_ptr<optim::SteadyObjective> objective_;        // the base's (with gradient)
-  std::unique_ptr<optim::SteadyObjective> trial_objective_;  // the trials' (Newton only)
+  TerminalCost kind_;
+  double p_ref_w_, mu_, mu_yaw_rad2_;
   double scale_;  // T = −scale · f, f the objective (−P_ss or J)
+  std::unique_ptr<model::WindFarmModel> model_;          // stepped by the pseudo-transient phases
+  std::unique_ptr<model::SteadySolver> solver_;          // the base's (with gradient)
+  std::unique_ptr<model::SteadySolver> trial_solver_;    // the trials' (Newton only)
+  std::unique_ptr<model::SteadySensitivity> sensitivity_;
 };
 
 }  // namespace wflab::control

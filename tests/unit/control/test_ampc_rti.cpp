@@ -734,6 +734,18 @@ TEST(AmpcRti, InitialGuessIsTheGivenInputsOrTheModelsLocalSteadyOptimum) {
   {
     auto c = with({{"initial_guess", "steady_optimum"}});
     auto& a = dynamic_cast<control::AmpcRti&>(*c);
+    // optim/ is above control/: the program registers the optimiser (as wflab's main() does).
+    control::set_steady_optimiser(nullptr);
+    EXPECT_THROW(c->reset(setup), ConfigError);
+    control::set_steady_optimiser([](const model::ModelParams& params, const solver::SolverOptions& options,
+                                     const control::Bounds& bounds, const model::TurbineCommands& start) {
+      optim::SteadyObjective objective(params, options, optim::Objective::power);
+      optim::OptimizerOptions o;
+      o.bounds = bounds;
+      o.verify_steps = 0;
+      o.threads = 1;
+      return optim::optimize(objective, {optim::Start{"applied", start}}, o).best.q;
+    });
     c->reset(setup);
     const auto q0 = update_once(*c, plant, state, setup.initial_commands);
     optim::SteadyObjective f(p, {}, optim::Objective::power);
