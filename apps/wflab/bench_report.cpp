@@ -1,5 +1,6 @@
 #include "bench_report.hpp"
 
+#include "bench_ampc_design.hpp"
 #include "bench_optimum.hpp"
 
 #include <algorithm>
@@ -395,7 +396,9 @@ std::string study_row_markdown(const BenchRecord& r) {
 std::string render_ampc_study_markdown(const std::vector<BenchRecord>& runs) {
   std::ostringstream md;
   bool study = false;
-  for (const auto& r : runs) study = study || !r.study.is_null();
+  // The AMPC design study's runs (issue 24) have their own table (bench_ampc_design.cpp).
+  const auto in_study = [](const BenchRecord& r) { return !r.study.is_null() && !r.study.contains("design"); };
+  for (const auto& r : runs) study = study || in_study(r);
   if (!study) return "";
   md << "\n## AMPC study (controllers.md §2.3a; `wflab bench --only ampc_study`)\n\n";
   md << "Every run 1000 s from the spin-up state, N_p = N_c = 200, N_r = 1. Gain at t: the power of the step "
@@ -407,7 +410,7 @@ std::string render_ampc_study_markdown(const std::vector<BenchRecord>& runs) {
         "| updates frozen | update median [s] | R_max |\n";
   md << "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& r : runs)
-    if (!r.study.is_null()) md << study_row_markdown(r);
+    if (in_study(r)) md << study_row_markdown(r);
   return md.str();
 }
 
@@ -451,7 +454,7 @@ std::string render_results_markdown(const json& res) {
   const std::vector<BenchRecord> runs = harness::bench_records_from_results(res, "results.json");
   return render_header_markdown(res) + render_runs_markdown(runs) + render_loads_markdown(runs) +
          render_settling_markdown(runs) + render_paper_markdown(res) + render_ampc_study_markdown(runs) +
-         render_optimum_markdown(res) + render_failed_runs_markdown(runs);
+         render_ampc_design_markdown(runs) + render_optimum_markdown(res) + render_failed_runs_markdown(runs);
 }
 
 }  // namespace wflab::cli
