@@ -15,6 +15,9 @@ struct CholmodFactor::Impl {
   // precision, and the fill-reducing permutation.
   std::vector<int> col, row, perm;
   std::vector<float> val;
+  // The strictly lower part of L by rows as well, for the forward sweep (gathers).
+  std::vector<int> lrow_start, lrow_col;
+  std::vector<float> lrow_val;
   std::vector<double> inv_diag, work;
 
   Impl() {
@@ -91,6 +94,21 @@ bool CholmodFactor::factorize(const SparseMatrix& a) {
   m.val.resize(static_cast<std::size_t>(p[n]));
   for (int k = 0; k < p[n]; ++k) m.val[static_cast<std::size_t>(k)] = static_cast<float>(x[k]);
   m.perm.assign(fp, fp + n);
+  m.lrow_start.assign(n + 1, 0);
+  for (std::size_t j = 0; j < n; ++j)
+    for (int k = p[j] + 1; k < p[j + 1]; ++k) ++m.lrow_start[static_cast<std::size_t>(i[k]) + 1];
+  for (std::size_t r = 0; r < n; ++r) m.lrow_start[r + 1] += m.lrow_start[r];
+  m.lrow_col.resize(static_cast<std::size_t>(m.lrow_start[n]));
+  m.lrow_val.resize(static_cast<std::size_t>(m.lrow_start[n]));
+  {
+    std::vector<int> next(m.lrow_start.begin(), m.lrow_start.end() - 1);
+    for (std::size_t j = 0; j < n; ++j)  // columns in order: each row's columns come out sorted
+      for (int k = p[j] + 1; k < p[j + 1]; ++k) {
+        const auto e = static_cast<std::size_t>(next[static_cast<std::size_t>(i[k])]++);
+        m.lrow_col[e] = static_cast<int>(j);
+        m.lrow_val[e] = static_cast<float>(x[k]);
+      }
+  }
   m.inv_diag.resize(n);
   for (std::size_t j = 0; j < n; ++j) m.inv_diag[j] = 1.0 / x[p[j]];
   m.work.resize(n);
@@ -98,8 +116,8 @@ bool CholmodFactor::factorize(const SparseMatrix& a) {
 }
 
 void CholmodFactor::solve(const double* b, double* x) {
-  // A = Pᵀ L Lᵀ P: y = P b, L z = y (columns scattered), Lᵀ w = z (columns gathered, two partial
-  // sums), x = Pᵀ w. The factor's values are floats (the solve is bound by reading them), the
+  // A = Pᵀ L Lᵀ P: y = P b, L z = y (rows gathered), Lᵀ w = z (columns gathered; both with two
+  // partial sums), x = Pᵀ w. The factor's values are floats (the solve is bound by reading them), the
   // vectors and sums doubles.
   Impl& m = *impl_;
   const int n = static_cast<int>(m.perm.size());
@@ -109,10 +127,19 @@ void CholmodFactor::solve(const double* b, double* x) {
   const double* inv = m.inv_diag.data();
   double* y = m.work.data();
   for (int k = 0; k < n; ++k) y[k] = b[m.perm[static_cast<std::size_t>(k)]];
-  for (int j = 0; j < n; ++j) {
-    const double yj = y[j] * inv[j];
-    y[j] = yj;
-    for (int k = cp[j] + 1; k < cp[j + 1]; ++k) y[ri[k]] -= static_cast<double>(lv[k]) * yj;
+  const int* rs = m.lrow_start.data();
+  const int* rc = m.lrow_col.data();
+  const float* rv = m.lrow_val.data();
+  for (int i = 0; i < n; ++i) {
+    double s0 = y[i], s1 = 0.0;
+    int k = rs[i];
+    const int end = rs[i + 1];
+    for (; k + 1 < end; k += 2) {
+      s0 -= static_cast<double>(rv[k]) * y[rc[k]];
+      s1 -= static_cast<double>(rv[k + 1]) * y[rc[k + 1]];
+    }
+    if (k < end) s0 -= static_cast<double>(rv[k]) * y[rc[k]];
+    y[i] = (s0 + s1) * inv[i];
   }
   for (int j = n - 1; j >= 0; --j) {
     double s0 = y[j], s1 = 0.0;

@@ -84,6 +84,18 @@ void GmresBlockSolver::analyze(const SparseMatrix& reference, const SaddlePointB
       }
     }
   }
+  // G and H by rows as well, for their forward products in the preconditioners (gathers).
+  g_rows_ = g_;
+  h_rows_ = h_;
+  auto row_slots = [&](const RowMatrix& m, int row_offset, int col_offset) {
+    std::vector<int> from;
+    for (int r = 0; r < m.rows(); ++r)
+      for (int k = m.outerIndexPtr()[r]; k < m.outerIndexPtr()[r + 1]; ++k)
+        from.push_back(find_slot(pattern, r + row_offset, m.innerIndexPtr()[k] + col_offset));
+    return from;
+  };
+  g_rows_from_ = row_slots(g_rows_, 0, nvel_);
+  h_rows_from_ = row_slots(h_rows_, nvel_, 0);
   s_.resize(npres_, npres_);
   s_.setFromTriplets(s_trip.begin(), s_trip.end());
   schur_terms_.clear();
@@ -100,12 +112,43 @@ void GmresBlockSolver::analyze(const SparseMatrix& reference, const SaddlePointB
   fallback_factorized_ = false;
 
   // The matrix by rows for E x (a row-wise product gathers; the column-wise one scatters and was
-  // a quarter slower): the pattern once, and where each value comes from.
-  rows_ = pattern;
-  rows_from_.resize(static_cast<std::size_t>(rows_.nonZeros()));
-  for (int r = 0; r < n; ++r)
-    for (int k = rows_.outerIndexPtr()[r]; k < rows_.outerIndexPtr()[r + 1]; ++k)
-      rows_from_[static_cast<std::size_t>(k)] = find_slot(pattern, r, rows_.innerIndexPtr()[k]);
+  // a quarter slower), in two segments, velocity and pressure rows, each padded to its longest
+  // row (zeros at a column of the row): fixed-length rows, no branch on a row's length (the
+  // product's rows hold 2–7 entries here). The pattern once, and where each value comes from.
+  {
+    const SparseMatrix::Index nn = n;
+    Eigen::SparseMatrix<double, Eigen::RowMajor, int> by_rows = pattern;
+    ell_.clear();
+    ell_pos_.clear();
+    ell_slot_.clear();
+    std::size_t base = 0;
+    for (const auto& [lo, hi] : {std::pair<int, int>{0, nvel_}, std::pair<int, int>{nvel_, static_cast<int>(nn)}}) {
+      EllSegment seg{lo, hi, 0, base};
+      for (int r = lo; r < hi; ++r)
+        seg.width = std::max(seg.width, by_rows.outerIndexPtr()[r + 1] - by_rows.outerIndexPtr()[r]);
+      ell_.push_back(seg);
+      base += static_cast<std::size_t>(hi - lo) * static_cast<std::size_t>(seg.width);
+    }
+    ell_col_.assign(base, 0);
+    ell_val_.assign(base, 0.0);
+    for (const EllSegment& seg : ell_)
+      for (int r = seg.first_row; r < seg.end_row; ++r) {
+        const std::size_t e0 = seg.offset + static_cast<std::size_t>(r - seg.first_row) * static_cast<std::size_t>(seg.width);
+        const int k0 = by_rows.outerIndexPtr()[r];
+        const int len = by_rows.outerIndexPtr()[r + 1] - k0;
+        for (int q = 0; q < seg.width; ++q) {
+          const std::size_t e = e0 + static_cast<std::size_t>(q);
+          if (q < len) {
+            const int c = by_rows.innerIndexPtr()[k0 + q];
+            ell_col_[e] = c;
+            ell_pos_.push_back(static_cast<int>(e));
+            ell_slot_.push_back(find_slot(pattern, r, c));
+          } else {
+            ell_col_[e] = len > 0 ? by_rows.innerIndexPtr()[k0] : r;  // value 0
+          }
+        }
+      }
+  }
 
   const int m = std::max(2, restart_);
   basis_.resize(n, m + 1);
@@ -138,10 +181,16 @@ void GmresBlockSolver::factorize(const SparseMatrix& a) {
   a_ = &a;
   fallback_factorized_ = false;
   preconditioner_ready_ = false;
+  diagonal_ready_ = false;
   rows_ready_ = false;
 }
 
 void GmresBlockSolver::build_preconditioner() {
+  build_diagonal();
+  build_velocity_solve();
+}
+
+void GmresBlockSolver::build_diagonal() {
   const SparseMatrix& a = *a_;
   const double* av = a.valuePtr();
   for (int r = 0; r < nvel_; ++r) {
@@ -153,6 +202,14 @@ void GmresBlockSolver::build_preconditioner() {
   }
   for (std::size_t k = 0; k < g_from_.size(); ++k) g_.valuePtr()[k] = av[g_from_[k]];
   for (std::size_t k = 0; k < h_from_.size(); ++k) h_.valuePtr()[k] = av[h_from_[k]];
+  for (std::size_t k = 0; k < g_rows_from_.size(); ++k) g_rows_.valuePtr()[k] = av[g_rows_from_[k]];
+  for (std::size_t k = 0; k < h_rows_from_.size(); ++k) h_rows_.valuePtr()[k] = av[h_rows_from_[k]];
+  diagonal_ready_ = true;
+}
+
+void GmresBlockSolver::build_velocity_solve() {
+  const SparseMatrix& a = *a_;
+  const double* av = a.valuePtr();
   if (kind_ == KrylovPreconditioner::lsc_ilu0 && !ilu_.factor(a)) {  // a zero pivot: KLU instead
     preconditioner_ready_ = false;
     return;
@@ -193,7 +250,7 @@ void GmresBlockSolver::lsc_schur_solve(Eigen::VectorXd& bx, bool transposed) {
   if (transposed)
     tmp_u2_.noalias() = h_.transpose() * bx;
   else
-    tmp_u2_.noalias() = g_ * bx;
+    multiply_rows(g_rows_, bx, tmp_u2_);
   tmp_u2_.array() *= dref_inv_.array();
   if (transposed)
     ilu_.multiply_transposed(tmp_u2_.data(), tmp_u3_.data());
@@ -203,29 +260,38 @@ void GmresBlockSolver::lsc_schur_solve(Eigen::VectorXd& bx, bool transposed) {
   if (transposed)
     bx.noalias() = g_.transpose() * tmp_u3_;
   else
-    bx.noalias() = h_ * tmp_u3_;
+    multiply_rows(h_rows_, tmp_u3_, bx);
   schur_solve(bx, bx);
 }
 
 void GmresBlockSolver::apply_preconditioner(Eigen::Ref<const Eigen::VectorXd> r, Eigen::Ref<Eigen::VectorXd> z) {
   if (kind_ == KrylovPreconditioner::simple) {
     tmp_u_ = dinv_.cwiseProduct(r.head(nvel_));
-    tmp_p_.noalias() = h_ * tmp_u_;
+    multiply_rows(h_rows_, tmp_u_, tmp_p_);
     tmp_p_ -= r.tail(npres_);
     schur_solve(tmp_p_, tmp_p_);
     z.tail(npres_) = tmp_p_;
-    z.head(nvel_).noalias() = g_ * z.tail(npres_);
+    multiply_rows(g_rows_, z.tail(npres_), z.head(nvel_));
     z.head(nvel_) = tmp_u_ - dinv_.cwiseProduct(z.head(nvel_));
     return;
   }
   ilu_.solve(r.data(), tmp_u_.data());  // z* = F̃⁻¹ r_u
-  tmp_p_.noalias() = h_ * tmp_u_;
+  multiply_rows(h_rows_, tmp_u_, tmp_p_);
   tmp_p_ -= r.tail(npres_);
   lsc_schur_solve(tmp_p_, false);  // z_p
   z.tail(npres_) = tmp_p_;
-  tmp_u2_.noalias() = g_ * tmp_p_;
+  multiply_rows(g_rows_, tmp_p_, tmp_u2_);
   ilu_.solve(tmp_u2_.data(), tmp_u2_.data());
   z.head(nvel_) = tmp_u_ - tmp_u2_;
+}
+
+void GmresBlockSolver::apply_final_preconditioner(Eigen::Ref<const Eigen::VectorXd> r, Eigen::Ref<Eigen::VectorXd> z) {
+  // P = [[D, G], [0, −S_ref]]: z_p = −S_ref⁻¹ r_p, z_u = D⁻¹ (r_u − G z_p).
+  tmp_p_ = -r.tail(npres_);
+  schur_solve(tmp_p_, tmp_p_);
+  z.tail(npres_) = tmp_p_;
+  multiply_rows(g_rows_, tmp_p_, tmp_u_);
+  z.head(nvel_) = dinv_.cwiseProduct(r.head(nvel_) - tmp_u_);
 }
 
 void GmresBlockSolver::apply_transposed_preconditioner(Eigen::Ref<const Eigen::VectorXd> r, Eigen::Ref<Eigen::VectorXd> z) {
@@ -266,11 +332,16 @@ void GmresBlockSolver::multiply(const SparseMatrix& a, Eigen::Ref<const Eigen::V
   if (transposed)  // column-major storage of a is the row-major storage of aᵀ
     multiply_rows(a.outerIndexPtr(), a.innerIndexPtr(), a.valuePtr(), static_cast<int>(a.cols()), x, y);
   else  // the copy by rows of a (krylov_solve fills it)
-    multiply_rows(rows_.outerIndexPtr(), rows_.innerIndexPtr(), rows_.valuePtr(), static_cast<int>(rows_.rows()), x, y);
+    multiply_ell(x, y);
+}
+
+void GmresBlockSolver::multiply_rows(const RowMatrix& m, Eigen::Ref<const Eigen::VectorXd> x,
+                                     Eigen::Ref<Eigen::VectorXd> y) {
+  multiply_rows(m.outerIndexPtr(), m.innerIndexPtr(), m.valuePtr(), static_cast<int>(m.rows()), x, y);
 }
 
 void GmresBlockSolver::multiply_rows(const int* outer, const int* inner, const double* val, int n,
-                                     Eigen::Ref<const Eigen::VectorXd> x, Eigen::VectorXd& y) {
+                                     Eigen::Ref<const Eigen::VectorXd> x, Eigen::Ref<Eigen::VectorXd> y) {
   // Row-wise with two partial sums per row (rows hold 4–7 entries here; one running sum, as in
   // Eigen's product, chains them on the add latency).
   const double* xv = x.data();
@@ -285,6 +356,38 @@ void GmresBlockSolver::multiply_rows(const int* outer, const int* inner, const d
     }
     if (k < end) s0 += val[k] * xv[inner[k]];
     yv[r] = s0 + s1;
+  }
+}
+
+namespace {
+// y[r] = Σ_q val[q] x[col[q]] over rows of `width` entries (two partial sums).
+template <int W>
+void ell_rows(const int* col, const double* val, int rows, int width, const double* x, double* y) {
+  const int w = W > 0 ? W : width;
+  for (int r = 0; r < rows; ++r, col += w, val += w) {
+    double s0 = 0.0, s1 = 0.0;
+    int q = 0;
+    for (; q + 1 < w; q += 2) {
+      s0 += val[q] * x[col[q]];
+      s1 += val[q + 1] * x[col[q + 1]];
+    }
+    if (q < w) s0 += val[q] * x[col[q]];
+    y[r] = s0 + s1;
+  }
+}
+}  // namespace
+
+void GmresBlockSolver::multiply_ell(Eigen::Ref<const Eigen::VectorXd> x, Eigen::VectorXd& y) const {
+  for (const EllSegment& seg : ell_) {
+    const int* col = ell_col_.data() + seg.offset;
+    const double* val = ell_val_.data() + seg.offset;
+    const int rows = seg.end_row - seg.first_row;
+    double* out = y.data() + seg.first_row;
+    switch (seg.width) {  // the paper grid's widths, unrolled
+      case 7: ell_rows<7>(col, val, rows, 7, x.data(), out); break;
+      case 4: ell_rows<4>(col, val, rows, 4, x.data(), out); break;
+      default: ell_rows<0>(col, val, rows, seg.width, x.data(), out); break;
+    }
   }
 }
 
@@ -309,6 +412,7 @@ void GmresBlockSolver::fallback_solve(const Eigen::VectorXd& b, Eigen::VectorXd&
 
 void GmresBlockSolver::krylov_solve(const Eigen::VectorXd& b, Eigen::VectorXd& x, bool transposed) {
   stats_ = {};
+  light_iterations_ = 0;
   const SparseMatrix& a = *a_;
   const int n = nvel_ + npres_;
   if (x.size() != n) x.setZero(n);
@@ -321,8 +425,8 @@ void GmresBlockSolver::krylov_solve(const Eigen::VectorXd& b, Eigen::VectorXd& x
   const int m = static_cast<int>(hess_.cols());
   if (!transposed && !rows_ready_) {
     const double* av = a.valuePtr();
-    double* rv = rows_.valuePtr();
-    for (std::size_t k = 0; k < rows_from_.size(); ++k) rv[k] = av[rows_from_[k]];
+    double* ev = ell_val_.data();
+    for (std::size_t k = 0; k < ell_pos_.size(); ++k) ev[ell_pos_[k]] = av[ell_slot_[k]];
     rows_ready_ = true;
   }
 
@@ -330,14 +434,15 @@ void GmresBlockSolver::krylov_solve(const Eigen::VectorXd& b, Eigen::VectorXd& x
   r_ = b - r_;
   double beta = r_.norm();
   int total = 0;
-  if (beta > target && !preconditioner_ready_) {
-    build_preconditioner();
-    if (!preconditioner_ready_) {  // a zero ILU(0) pivot: direct path
-      fallback_solve(b, x, transposed);
-      stats_.fell_back = true;
-      return;
-    }
-  }
+  int light = 0;
+  // The last decades of a solve with lsc_ilu0 (forward): an iteration that starts within
+  // kFinalRatio of the target uses the block-triangular preconditioner (one S_ref solve, no
+  // F̃ solve), which brings it there as well in most steps: after the full iterations, the
+  // Krylov space already holds the slow directions. The choice depends only on the residual
+  // estimates, so a solve still depends on (A, b, x0) alone.
+  const bool mixed = !transposed && kind_ == KrylovPreconditioner::lsc_ilu0;
+  const double light_above = mixed ? kFinalRatio * target : 0.0;
+  if (beta > target && !diagonal_ready_) build_diagonal();
   while (beta > target && total < max_iter_) {
     basis_.col(0) = r_ / beta;
     g_rhs_.setZero();
@@ -346,7 +451,22 @@ void GmresBlockSolver::krylov_solve(const Eigen::VectorXd& b, Eigen::VectorXd& x
     for (int j = 0; j < m && total < max_iter_; ++j) {
       // Flexible form: keep z_j = P⁻¹ v_j, so the update below needs no further preconditioning
       // (the same iterates as right-preconditioned GMRES with a fixed P).
-      precondition(basis_.col(j), zbasis_.col(j), transposed);
+      if (std::abs(g_rhs_[j]) <= light_above) {
+        apply_final_preconditioner(basis_.col(j), zbasis_.col(j));
+        ++light;
+      } else {
+        if (!preconditioner_ready_) {
+          build_velocity_solve();
+          if (!preconditioner_ready_) {  // a zero ILU(0) pivot: direct path
+            fallback_solve(b, x, transposed);
+            stats_.iterations = total;
+            light_iterations_ = light;
+            stats_.fell_back = true;
+            return;
+          }
+        }
+        precondition(basis_.col(j), zbasis_.col(j), transposed);
+      }
       multiply(a, zbasis_.col(j), w_, transposed);
       for (int i = 0; i <= j; ++i) {  // modified Gram–Schmidt
         const double hij = w_.dot(basis_.col(i));
@@ -384,6 +504,7 @@ void GmresBlockSolver::krylov_solve(const Eigen::VectorXd& b, Eigen::VectorXd& x
     beta = r_.norm();
   }
   stats_.iterations = total;
+  light_iterations_ = light;
   stats_.rel_residual = beta / bnorm;
   if (!(beta <= target)) {  // includes NaN
     fallback_solve(b, x, transposed);

@@ -22,8 +22,18 @@
 ///   H F⁻¹ G. Two Cholesky and two ILU solves per application; 3 to 8 iterations over the same
 ///   grids (docs/performance.md).
 ///
-/// The preconditioner depends only on the reference and the current matrix, never on earlier
-/// steps (a run resumed from a checkpoint is bit-identical to an uninterrupted one).
+/// The forward solve with lsc_ilu0 is flexible GMRES with two preconditioners: an iteration that
+/// starts with the residual within kFinalRatio of the target uses the block-triangular
+/// P_final = [[D, G], [0, −S_ref]] (one S_ref solve and a product with G: a quarter of the cost of
+/// lsc_ilu0's application), the others lsc_ilu0. Each full iteration takes the residual down
+/// about three decades on the paper grid, so a solve that needs a little more than a multiple of
+/// that finished with a full iteration for less than two decades; the light one gets those two
+/// in most steps (docs/performance.md, issue 28). ILU(0) of F is built only when a full iteration
+/// needs it. The transposed solve uses the full preconditioner throughout.
+///
+/// The preconditioner depends only on the reference and the current matrix, and the choice
+/// between the two only on the solve's own residual estimates, never on earlier steps (a run
+/// resumed from a checkpoint is bit-identical to an uninterrupted one).
 ///
 /// The Krylov iteration starts from the caller's x (the previous step's solution) and stops at
 /// ||b − E x|| <= tol·||b|| (the true residual, checked after each restart cycle). If it does not
@@ -61,6 +71,8 @@ class GmresBlockSolver final : public LinearSolver {
   void solve_transposed(const Eigen::VectorXd& b, Eigen::VectorXd& x) override;
   [[nodiscard]] std::string_view name() const override { return "gmres"; }
   [[nodiscard]] SolveStats last_stats() const override { return stats_; }
+  /// Of last_stats().iterations, those with apply_final_preconditioner.
+  [[nodiscard]] int last_light_iterations() const { return light_iterations_; }
   /// Builds D⁻¹ for the recorded matrix (and, inside analyze(), S_ref and its Cholesky factor);
   /// solve() calls it when needed; public for benchmarks.
   /// @throws LinearSolverFailure on a zero or non-finite diagonal.
@@ -68,6 +80,14 @@ class GmresBlockSolver final : public LinearSolver {
   /// z = P⁻¹ r with the block preconditioner (public for benchmarks and tests).
   /// @pre build_preconditioner() was called for the current matrix.
   void apply_preconditioner(Eigen::Ref<const Eigen::VectorXd> r, Eigen::Ref<Eigen::VectorXd> z);
+  /// z = P_final⁻¹ r with P_final = [[D, G], [0, −S_ref]] (D = diag(F)), the preconditioner of
+  /// the last iterations of a forward lsc_ilu0 solve (public for benchmarks and tests).
+  /// @pre build_preconditioner() was called for the current matrix.
+  void apply_final_preconditioner(Eigen::Ref<const Eigen::VectorXd> r, Eigen::Ref<Eigen::VectorXd> z);
+  /// A forward lsc_ilu0 iteration whose starting residual is at most kFinalRatio times the
+  /// target uses apply_final_preconditioner (measured best of 10, 30, 100 and 300 on the paper
+  /// case's transients, docs/performance.md).
+  static constexpr double kFinalRatio = 100.0;
   /// z = P⁻ᵀ r, the transpose of apply_preconditioner (public for tests).
   /// @pre build_preconditioner() was called for the current matrix.
   void apply_transposed_preconditioner(Eigen::Ref<const Eigen::VectorXd> r, Eigen::Ref<Eigen::VectorXd> z);
@@ -86,15 +106,23 @@ class GmresBlockSolver final : public LinearSolver {
   [[nodiscard]] const SparseMatrix& schur_matrix() const { return s_; }
 
  private:
+  /// D⁻¹ and the values of G and H for the recorded matrix (all P_final needs).
+  void build_diagonal();
+  /// The rest of build_preconditioner(): ILU(0) of F (and, inside analyze(), S_ref).
+  void build_velocity_solve();
   void fallback_solve(const Eigen::VectorXd& b, Eigen::VectorXd& x, bool transposed);
   void krylov_solve(const Eigen::VectorXd& b, Eigen::VectorXd& x, bool transposed);
   /// x = S̃⁻¹ b (or S̃⁻ᵀ b) of the LSC preconditioner; x may alias b.
   void lsc_schur_solve(Eigen::VectorXd& bx, bool transposed);
   void precondition(Eigen::Ref<const Eigen::VectorXd> r, Eigen::Ref<Eigen::VectorXd> z, bool transposed);
   void multiply(const SparseMatrix& a, Eigen::Ref<const Eigen::VectorXd> x, Eigen::VectorXd& y, bool transposed);
+  using RowMatrix = Eigen::SparseMatrix<double, Eigen::RowMajor, int>;
   /// y = M x for M stored by rows (outer: n + 1 row starts; inner: column indices).
   static void multiply_rows(const int* outer, const int* inner, const double* val, int n,
-                            Eigen::Ref<const Eigen::VectorXd> x, Eigen::VectorXd& y);
+                            Eigen::Ref<const Eigen::VectorXd> x, Eigen::Ref<Eigen::VectorXd> y);
+  static void multiply_rows(const RowMatrix& m, Eigen::Ref<const Eigen::VectorXd> x, Eigen::Ref<Eigen::VectorXd> y);
+  /// y = A x with the padded row copy of the recorded matrix.
+  void multiply_ell(Eigen::Ref<const Eigen::VectorXd> x, Eigen::VectorXd& y) const;
 
   double tol_;
   int max_iter_;
@@ -106,6 +134,10 @@ class GmresBlockSolver final : public LinearSolver {
   const SparseMatrix* a_ = nullptr;  // the matrix of the last factorize() (owned by the caller)
   SparseMatrix g_;                   // G = E[vel, pres] (constant pattern)
   SparseMatrix h_;                   // H = E[pres, vel]
+  RowMatrix g_rows_;                 // G and H by rows (their forward products)
+  RowMatrix h_rows_;
+  std::vector<int> g_rows_from_;     // matrix value of each entry of g_rows_
+  std::vector<int> h_rows_from_;     // matrix value of each entry of h_rows_
   SparseMatrix s_;                   // reference Schur complement H D_ref⁻¹ G
   Eigen::VectorXd dinv_;             // 1 / diag(F)
   Eigen::VectorXd dref_inv_;         // 1 / diag(F) of the reference matrix (LSC's scaling)
@@ -118,8 +150,10 @@ class GmresBlockSolver final : public LinearSolver {
   bool fallback_analyzed_ = false;  // KLU analyses on the first fallback only
   bool fallback_factorized_ = false;
   bool preconditioner_ready_ = false;
+  bool diagonal_ready_ = false;  // build_diagonal() done for the recorded matrix
   bool build_schur_ = false;  // true only while analyze() builds S_ref
   SolveStats stats_;
+  int light_iterations_ = 0;
   // Assembly plans from the analysed pattern: which value of the matrix feeds which block entry.
   struct SchurTerm {
     int s_slot;   // entry of s_
@@ -136,9 +170,17 @@ class GmresBlockSolver final : public LinearSolver {
   Eigen::MatrixXd zbasis_;  // P⁻¹ times each basis vector (flexible GMRES storage)
   Eigen::MatrixXd hess_;
   Eigen::VectorXd cs_, sn_, g_rhs_, y_, w_, r_, tmp_u_, tmp_u2_, tmp_u3_, tmp_p_, schur_work_, schur_work2_;
-  Eigen::SparseMatrix<double, Eigen::RowMajor, int> rows_;  // the recorded matrix by rows (forward products)
-  std::vector<int> rows_from_;  // value of rows_ entry k = value rows_from_[k] of the matrix
-  bool rows_ready_ = false;     // rows_ holds the values of the recorded matrix
+  // The recorded matrix by rows for its forward products: segments of rows padded to one width.
+  struct EllSegment {
+    int first_row, end_row, width;
+    std::size_t offset;  // of the segment's first entry in ell_col_ / ell_val_
+  };
+  std::vector<EllSegment> ell_;
+  std::vector<int> ell_col_;
+  std::vector<double> ell_val_;  // padding entries stay 0
+  std::vector<int> ell_pos_;     // the real entries' positions in ell_val_ ...
+  std::vector<int> ell_slot_;    // ... and their values' positions in the matrix
+  bool rows_ready_ = false;      // ell_val_ holds the values of the recorded matrix
 };
 
 }  // namespace wflab::solver

@@ -6,6 +6,34 @@
 
 namespace wflab::solver {
 
+namespace {
+// The sweeps are chains of dependent multiply-adds (each row waits for the rows before it). With
+// two uncoupled blocks, rows [0, s) and [s, n), one row of each is processed per loop step: two
+// independent chains, which the core overlaps (latency, not bandwidth, bounds these loops). Each
+// block still sees its rows in order, so its result is that of the block alone, bit for bit.
+template <typename Row>
+void rows_ascending(int s, int n, Row&& row) {
+  const int m = std::min(s, n - s);
+  for (int i = 0; i < m; ++i) {
+    row(i);
+    row(s + i);
+  }
+  for (int r = m; r < s; ++r) row(r);
+  for (int r = s + m; r < n; ++r) row(r);
+}
+
+template <typename Row>
+void rows_descending(int s, int n, Row&& row) {
+  const int m = std::min(s, n - s);
+  for (int r = n - 1; r >= s + m; --r) row(r);
+  for (int r = s - 1; r >= m; --r) row(r);
+  for (int i = m - 1; i >= 0; --i) {
+    row(s + i);
+    row(i);
+  }
+}
+}  // namespace
+
 void Ilu0::analyze(const SparseMatrix& a, int n) {
   n_ = n;
   // The block by rows: count, then fill (columns come out sorted because columns are visited in
@@ -36,11 +64,13 @@ void Ilu0::analyze(const SparseMatrix& a, int n) {
   // where (k, j) is in the pattern.
   pivots_.clear();
   terms_.clear();
+  row_pivots_.assign(static_cast<std::size_t>(n) + 1, 0);
   for (int i = 0; i < n; ++i) {
+    row_pivots_[static_cast<std::size_t>(i)] = static_cast<int>(pivots_.size());
     const int row_end = outer_[static_cast<std::size_t>(i) + 1];
     for (int ik = outer_[static_cast<std::size_t>(i)]; ik < diag_[static_cast<std::size_t>(i)]; ++ik) {
       const int k = inner_[static_cast<std::size_t>(ik)];
-      pivots_.push_back({ik, diag_[static_cast<std::size_t>(k)], static_cast<int>(terms_.size())});
+      pivots_.push_back({ik, k, static_cast<int>(terms_.size())});
       const int* kbegin = inner_.data() + diag_[static_cast<std::size_t>(k)] + 1;
       const int* kend = inner_.data() + outer_[static_cast<std::size_t>(k) + 1];
       for (int ij = ik + 1; ij < row_end; ++ij) {
@@ -50,6 +80,9 @@ void Ilu0::analyze(const SparseMatrix& a, int n) {
       }
     }
   }
+  row_pivots_[static_cast<std::size_t>(n)] = static_cast<int>(pivots_.size());
+  // A sentinel pivot ends the last one's terms.
+  pivots_.push_back({0, 0, static_cast<int>(terms_.size())});
   a_.assign(inner_.size(), 0.0);
   lu_.assign(inner_.size(), 0.0);
   inv_diag_.assign(static_cast<std::size_t>(n), 0.0);
@@ -71,59 +104,59 @@ void Ilu0::analyze(const SparseMatrix& a, int n) {
     if (max_before[static_cast<std::size_t>(r)] < r && min_after[static_cast<std::size_t>(r)] >= r &&
         std::abs(2 * r - n) < std::abs(2 * split_ - n))
       split_ = r;
+  // Level schedules. Row i of the factorization and of L y = b needs the rows k < i of its lower
+  // entries finished, row i of U x = y the rows k > i of its upper ones: its level is one more
+  // than theirs. Rows of one level are independent, so visiting the rows level by level (in
+  // increasing row order within a level) gives the core many dependency chains at once instead
+  // of one (on a 5-point stencil a level is an anti-diagonal of the grid), with the arithmetic of
+  // every row, and so the result, that of the plain row order.
+  auto schedule = [n](const std::vector<int>& level) {
+    int depth = 0;
+    for (int l : level) depth = std::max(depth, l + 1);
+    std::vector<int> start(static_cast<std::size_t>(depth) + 1, 0);
+    for (int l : level) ++start[static_cast<std::size_t>(l) + 1];
+    for (int l = 0; l < depth; ++l) start[static_cast<std::size_t>(l) + 1] += start[static_cast<std::size_t>(l)];
+    Rows order(static_cast<std::size_t>(n));
+    for (int r = 0; r < n; ++r) order[static_cast<std::size_t>(start[static_cast<std::size_t>(level[static_cast<std::size_t>(r)])]++)] = r;
+    return order;
+  };
+  std::vector<int> level(static_cast<std::size_t>(n), 0);
+  for (int r = 0; r < n; ++r)
+    for (int k = outer_[static_cast<std::size_t>(r)]; k < diag_[static_cast<std::size_t>(r)]; ++k)
+      level[static_cast<std::size_t>(r)] = std::max(level[static_cast<std::size_t>(r)], level[static_cast<std::size_t>(inner_[static_cast<std::size_t>(k)])] + 1);
+  lower_order_ = schedule(level);
+  std::fill(level.begin(), level.end(), 0);
+  for (int r = n - 1; r >= 0; --r)
+    for (int k = diag_[static_cast<std::size_t>(r)] + 1; k < outer_[static_cast<std::size_t>(r) + 1]; ++k)
+      level[static_cast<std::size_t>(r)] = std::max(level[static_cast<std::size_t>(r)], level[static_cast<std::size_t>(inner_[static_cast<std::size_t>(k)])] + 1);
+  upper_order_ = schedule(level);
 }
 
 bool Ilu0::factor(const SparseMatrix& a) {
   const double* av = a.valuePtr();
-  for (std::size_t e = 0; e < from_.size(); ++e) a_[e] = av[from_[e]];
-  lu_ = a_;
   double* v = lu_.data();
-  // Rows are eliminated in order, so U_kk is final before row i > k divides by it.
-  const std::size_t np = pivots_.size();
-  for (std::size_t p = 0; p < np; ++p) {
-    const Pivot& pv = pivots_[p];
-    const double d = v[pv.diag];
-    if (!(std::abs(d) > 0) || !std::isfinite(d)) return false;
-    const double l = v[pv.lower] / d;
-    v[pv.lower] = l;
-    const auto end = p + 1 < np ? static_cast<std::size_t>(pivots_[p + 1].first_term) : terms_.size();
-    for (auto t = static_cast<std::size_t>(pv.first_term); t < end; ++t) v[terms_[t].target] -= l * v[terms_[t].upper];
+  for (std::size_t e = 0; e < from_.size(); ++e) v[e] = a_[e] = av[from_[e]];
+  const Pivot* pivots = pivots_.data();
+  const Term* terms = terms_.data();
+  const int* first = row_pivots_.data();
+  bool ok = true;
+  // Rows in the level schedule: row k of U and 1 / U_kk are final before row i uses them. One
+  // division per row (1 / U_ii, as the U sweep multiplies by it), not one per pivot.
+  double* inv = inv_diag_.data();
+  for (const int i : lower_order_) {
+    for (int p = first[i]; p < first[i + 1]; ++p) {
+      const Pivot& pv = pivots[p];
+      const double l = v[pv.lower] * inv[pv.row];
+      v[pv.lower] = l;
+      for (int t = pv.first_term; t < pivots[p + 1].first_term; ++t) v[terms[t].target] -= l * v[terms[t].upper];
+    }
+    const double d = v[diag_[static_cast<std::size_t>(i)]];
+    if (!(std::abs(d) > 0) || !std::isfinite(d)) ok = false;
+    inv[i] = 1.0 / d;
   }
-  for (int r = 0; r < n_; ++r) {
-    const double d = v[diag_[static_cast<std::size_t>(r)]];
-    if (!(std::abs(d) > 0) || !std::isfinite(d)) return false;
-    inv_diag_[static_cast<std::size_t>(r)] = 1.0 / d;
-  }
-  return true;
+  return ok;
 }
 
-namespace {
-// The sweeps are chains of dependent multiply-adds (each row waits for the rows before it). With
-// two uncoupled blocks, rows [0, s) and [s, n), one row of each is processed per loop step: two
-// independent chains, which the core overlaps (latency, not bandwidth, bounds these loops). Each
-// block still sees its rows in order, so its result is that of the block alone, bit for bit.
-template <typename Row>
-void rows_ascending(int s, int n, Row&& row) {
-  const int m = std::min(s, n - s);
-  for (int i = 0; i < m; ++i) {
-    row(i);
-    row(s + i);
-  }
-  for (int r = m; r < s; ++r) row(r);
-  for (int r = s + m; r < n; ++r) row(r);
-}
-
-template <typename Row>
-void rows_descending(int s, int n, Row&& row) {
-  const int m = std::min(s, n - s);
-  for (int r = n - 1; r >= s + m; --r) row(r);
-  for (int r = s - 1; r >= m; --r) row(r);
-  for (int i = m - 1; i >= 0; --i) {
-    row(s + i);
-    row(i);
-  }
-}
-}  // namespace
 
 void Ilu0::solve(const double* b, double* x) const {
   const int* o = outer_.data();
@@ -131,16 +164,16 @@ void Ilu0::solve(const double* b, double* x) const {
   const int* dg = diag_.data();
   const double* v = lu_.data();
   const double* inv = inv_diag_.data();
-  rows_ascending(split_, n_, [&](int r) {  // L y = b (unit diagonal)
+  for (const int r : lower_order_) {  // L y = b (unit diagonal), in the level schedule
     double acc = b[r];
     for (int k = o[r]; k < dg[r]; ++k) acc -= v[k] * x[in[k]];
     x[r] = acc;
-  });
-  rows_descending(split_, n_, [&](int r) {  // U x = y
+  }
+  for (const int r : upper_order_) {  // U x = y
     double acc = x[r];
     for (int k = dg[r] + 1; k < o[r + 1]; ++k) acc -= v[k] * x[in[k]];
     x[r] = acc * inv[r];
-  });
+  }
 }
 
 void Ilu0::solve_transposed(const double* b, double* x) const {

@@ -42,21 +42,24 @@ class Ilu0 {
   Rows inner_;            // column of each entry, sorted within a row
   Rows diag_;             // entry of the diagonal of each row
   Rows from_;             // entry of `a`'s values feeding each entry
+  Rows lower_order_;      // the rows level by level for the factorization and L y = b
+  Rows upper_order_;      // the same for U x = y
   std::vector<double> a_;   // the block's values
   std::vector<double> lu_;  // L (strictly lower, unit diagonal implied) and U, in the same pattern
   std::vector<double> inv_diag_;  // 1 / U_ii
-  // Elimination plan, row by row (IKJ order): for each strictly lower entry (i, k), divide it by
-  // U_kk, then subtract l_ik u_kj from every (i, j), j > k, in the pattern.
+  // Elimination plan, row by row (IKJ order): for each strictly lower entry (i, k), multiply it by
+  // 1 / U_kk, then subtract l_ik u_kj from every (i, j), j > k, in the pattern.
   struct Pivot {
     int lower;       // entry (i, k)
-    int diag;        // entry (k, k)
+    int row;         // k
     int first_term;  // its updates: terms_[first_term .. next pivot's first_term)
   };
   struct Term {
     int target;  // entry (i, j)
     int upper;   // entry (k, j)
   };
-  std::vector<Pivot> pivots_;
+  std::vector<Pivot> pivots_;  // in row order, then a sentinel whose first_term ends the last
+  Rows row_pivots_;            // row i's pivots: pivots_[row_pivots_[i] .. row_pivots_[i + 1])
   std::vector<Term> terms_;
 };
 

@@ -185,3 +185,55 @@ TEST(LinearSolvers, GmresSchurSolveInvertsTheReferenceSchurComplement) {
   gmres.schur_solve(in_place, in_place);
   EXPECT_EQ((in_place - x).cwiseAbs().maxCoeff(), 0.0);
 }
+
+// The last iterations of a forward lsc_ilu0 solve use P_final = [[D, G], [0, −S_ref]] (issue 28).
+// Its application must invert that block triangle: D z_u + G z_p = r_u to rounding, and
+// −S_ref z_p = r_p to the single-precision factor's accuracy.
+TEST(LinearSolvers, GmresFinalPreconditionerInvertsTheBlockTriangle) {
+  System sys;
+  const auto& a = sys.disc.matrix();
+  const auto blocks = sys.disc.blocks();
+  const int nv = blocks.n_velocity;
+  const int np = blocks.n_pressure;
+  solver::GmresBlockSolver gmres(gmres_with(solver::KrylovPreconditioner::lsc_ilu0));
+  gmres.analyze(a, blocks);
+  gmres.factorize(a);
+  gmres.build_preconditioner();
+  const Eigen::VectorXd r = Eigen::VectorXd::LinSpaced(a.rows(), 0.0, 9.0).array().sin();
+  Eigen::VectorXd z(a.rows());
+  gmres.apply_final_preconditioner(r, z);
+  const Eigen::VectorXd d = a.diagonal().head(nv);
+  const solver::SparseMatrix g = a.block(0, nv, nv, np);
+  const Eigen::VectorXd du = d.cwiseProduct(z.head(nv));
+  const Eigen::VectorXd gp = g * z.tail(np);
+  EXPECT_LT((du + gp - r.head(nv)).norm(), 1e-14 * (du.norm() + gp.norm()));  // rounding of the sum
+  const Eigen::VectorXd rp = -(gmres.schur_matrix() * z.tail(np));
+  EXPECT_LT((rp - r.tail(np)).norm(), 1e-4 * r.tail(np).norm());
+}
+
+// A guess within kFinalRatio of the tolerance is finished with P_final alone (no ILU(0) of F),
+// and still to ||r|| <= 1e-13 ||b||; from a zero guess the full preconditioner does the bulk.
+TEST(LinearSolvers, GmresFinishesANearlyConvergedSolveWithTheLightPreconditioner) {
+  System sys;
+  const auto& a = sys.disc.matrix();
+  solver::GmresBlockSolver gmres(gmres_with(solver::KrylovPreconditioner::lsc_ilu0));
+  gmres.analyze(a, sys.disc.blocks());
+  gmres.factorize(a);
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(a.rows());
+  gmres.solve(sys.b, x);
+  ASSERT_FALSE(gmres.last_stats().fell_back);
+  EXPECT_LT(gmres.last_light_iterations(), gmres.last_stats().iterations);
+  EXPECT_LE((a * x - sys.b).norm(), 1e-13 * sys.b.norm());
+  // x moved so that its residual is 30 x the target: a smooth perturbation of the solution.
+  const Eigen::VectorXd dx = Eigen::VectorXd::LinSpaced(a.rows(), 0.0, 5.0).array().sin();
+  const double scale = 30.0 * 1e-13 * sys.b.norm() / (a * dx).norm();
+  Eigen::VectorXd near = x + scale * dx;
+  ASSERT_GT((a * near - sys.b).norm(), 10.0 * 1e-13 * sys.b.norm());
+  gmres.factorize(a);
+  gmres.solve(sys.b, near);
+  ASSERT_FALSE(gmres.last_stats().fell_back);
+  EXPECT_GE(gmres.last_stats().iterations, 1);
+  EXPECT_EQ(gmres.last_light_iterations(), gmres.last_stats().iterations);
+  EXPECT_FALSE(gmres.preconditioner_ready());  // ILU(0) of F never built
+  EXPECT_LE((a * near - sys.b).norm(), 1e-13 * sys.b.norm());
+}
