@@ -2,6 +2,7 @@
 
 #include <cholmod.h>
 
+#include <algorithm>
 #include <vector>
 
 namespace wflab::solver {
@@ -18,6 +19,9 @@ struct CholmodFactor::Impl {
   // The strictly lower part of L by rows as well, for the forward sweep (gathers).
   std::vector<int> lrow_start, lrow_col;
   std::vector<float> lrow_val;
+  // Level schedules of the two sweeps (rows of one level are independent: many dependency chains
+  // at once), computed once from the symbolic factor.
+  std::vector<int> forward_order, backward_order;
   std::vector<double> inv_diag, work;
 
   Impl() {
@@ -65,6 +69,7 @@ CholmodFactor::~CholmodFactor() = default;
 void CholmodFactor::analyze(const SparseMatrix& a) {
   Impl& m = *impl_;
   m.release();
+  m.forward_order.clear();  // the level schedules follow the new pattern's factor
   m.lower = a.triangularView<Eigen::Lower>();
   m.lower.makeCompressed();
   m.refresh_view();
@@ -100,6 +105,29 @@ bool CholmodFactor::factorize(const SparseMatrix& a) {
   for (std::size_t r = 0; r < n; ++r) m.lrow_start[r + 1] += m.lrow_start[r];
   m.lrow_col.resize(static_cast<std::size_t>(m.lrow_start[n]));
   m.lrow_val.resize(static_cast<std::size_t>(m.lrow_start[n]));
+  if (m.forward_order.size() != n) {  // the pattern is fixed from analyze() on
+    auto schedule = [n](const std::vector<int>& level) {
+      int depth = 0;
+      for (int l : level) depth = std::max(depth, l + 1);
+      std::vector<int> start(static_cast<std::size_t>(depth) + 1, 0);
+      for (int l : level) ++start[static_cast<std::size_t>(l) + 1];
+      for (int l = 0; l < depth; ++l) start[static_cast<std::size_t>(l) + 1] += start[static_cast<std::size_t>(l)];
+      std::vector<int> order(n);
+      for (std::size_t r = 0; r < n; ++r)
+        order[static_cast<std::size_t>(start[static_cast<std::size_t>(level[r])]++)] = static_cast<int>(r);
+      return order;
+    };
+    std::vector<int> level(n, 0);
+    for (std::size_t j = 0; j < n; ++j)  // row i of L z = y waits for the columns j < i of its entries
+      for (int k = p[j] + 1; k < p[j + 1]; ++k)
+        level[static_cast<std::size_t>(i[k])] = std::max(level[static_cast<std::size_t>(i[k])], level[j] + 1);
+    m.forward_order = schedule(level);
+    std::fill(level.begin(), level.end(), 0);
+    for (std::size_t j = n; j-- > 0;)  // row j of Lᵀ w = z waits for the rows i > j of column j
+      for (int k = p[j] + 1; k < p[j + 1]; ++k)
+        level[j] = std::max(level[j], level[static_cast<std::size_t>(i[k])] + 1);
+    m.backward_order = schedule(level);
+  }
   {
     std::vector<int> next(m.lrow_start.begin(), m.lrow_start.end() - 1);
     for (std::size_t j = 0; j < n; ++j)  // columns in order: each row's columns come out sorted
@@ -117,7 +145,7 @@ bool CholmodFactor::factorize(const SparseMatrix& a) {
 
 void CholmodFactor::solve(const double* b, double* x) {
   // A = Pᵀ L Lᵀ P: y = P b, L z = y (rows gathered), Lᵀ w = z (columns gathered; both with two
-  // partial sums), x = Pᵀ w. The factor's values are floats (the solve is bound by reading them), the
+  // partial sums, in level schedules: every row after those it reads), x = Pᵀ w. The factor's values are floats (the solve is bound by reading them), the
   // vectors and sums doubles.
   Impl& m = *impl_;
   const int n = static_cast<int>(m.perm.size());
@@ -130,7 +158,7 @@ void CholmodFactor::solve(const double* b, double* x) {
   const int* rs = m.lrow_start.data();
   const int* rc = m.lrow_col.data();
   const float* rv = m.lrow_val.data();
-  for (int i = 0; i < n; ++i) {
+  for (const int i : m.forward_order) {
     double s0 = y[i], s1 = 0.0;
     int k = rs[i];
     const int end = rs[i + 1];
@@ -141,7 +169,7 @@ void CholmodFactor::solve(const double* b, double* x) {
     if (k < end) s0 -= static_cast<double>(rv[k]) * y[rc[k]];
     y[i] = (s0 + s1) * inv[i];
   }
-  for (int j = n - 1; j >= 0; --j) {
+  for (const int j : m.backward_order) {
     double s0 = y[j], s1 = 0.0;
     int k = cp[j] + 1;
     const int end = cp[j + 1];

@@ -182,12 +182,21 @@ void GmresBlockSolver::factorize(const SparseMatrix& a) {
   fallback_factorized_ = false;
   preconditioner_ready_ = false;
   diagonal_ready_ = false;
+  column_blocks_ready_ = false;
   rows_ready_ = false;
 }
 
 void GmresBlockSolver::build_preconditioner() {
   build_diagonal();
+  build_column_blocks();
   build_velocity_solve();
+}
+
+void GmresBlockSolver::build_column_blocks() {
+  const double* av = a_->valuePtr();
+  for (std::size_t k = 0; k < g_from_.size(); ++k) g_.valuePtr()[k] = av[g_from_[k]];
+  for (std::size_t k = 0; k < h_from_.size(); ++k) h_.valuePtr()[k] = av[h_from_[k]];
+  column_blocks_ready_ = true;
 }
 
 void GmresBlockSolver::build_diagonal() {
@@ -200,8 +209,6 @@ void GmresBlockSolver::build_diagonal() {
                                 std::to_string(r));
     dinv_[r] = 1.0 / d;
   }
-  for (std::size_t k = 0; k < g_from_.size(); ++k) g_.valuePtr()[k] = av[g_from_[k]];
-  for (std::size_t k = 0; k < h_from_.size(); ++k) h_.valuePtr()[k] = av[h_from_[k]];
   for (std::size_t k = 0; k < g_rows_from_.size(); ++k) g_rows_.valuePtr()[k] = av[g_rows_from_[k]];
   for (std::size_t k = 0; k < h_rows_from_.size(); ++k) h_rows_.valuePtr()[k] = av[h_rows_from_[k]];
   diagonal_ready_ = true;
@@ -443,6 +450,7 @@ void GmresBlockSolver::krylov_solve(const Eigen::VectorXd& b, Eigen::VectorXd& x
   const bool mixed = !transposed && kind_ == KrylovPreconditioner::lsc_ilu0;
   const double light_above = mixed ? kFinalRatio * target : 0.0;
   if (beta > target && !diagonal_ready_) build_diagonal();
+  if (beta > target && transposed && !column_blocks_ready_) build_column_blocks();  // Gᵀ, Hᵀ products
   while (beta > target && total < max_iter_) {
     basis_.col(0) = r_ / beta;
     g_rhs_.setZero();

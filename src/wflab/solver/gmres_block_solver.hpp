@@ -106,8 +106,10 @@ class GmresBlockSolver final : public LinearSolver {
   [[nodiscard]] const SparseMatrix& schur_matrix() const { return s_; }
 
  private:
-  /// D⁻¹ and the values of G and H for the recorded matrix (all P_final needs).
+  /// D⁻¹ and the values of G and H by rows for the recorded matrix (all P_final needs).
   void build_diagonal();
+  /// The values of g_ and h_ (by columns: the transposed products) for the recorded matrix.
+  void build_column_blocks();
   /// The rest of build_preconditioner(): ILU(0) of F (and, inside analyze(), S_ref).
   void build_velocity_solve();
   void fallback_solve(const Eigen::VectorXd& b, Eigen::VectorXd& x, bool transposed);
@@ -151,6 +153,7 @@ class GmresBlockSolver final : public LinearSolver {
   bool fallback_factorized_ = false;
   bool preconditioner_ready_ = false;
   bool diagonal_ready_ = false;  // build_diagonal() done for the recorded matrix
+  bool column_blocks_ready_ = false;  // build_column_blocks() done for it
   bool build_schur_ = false;  // true only while analyze() builds S_ref
   SolveStats stats_;
   int light_iterations_ = 0;
