@@ -112,43 +112,12 @@ void GmresBlockSolver::analyze(const SparseMatrix& reference, const SaddlePointB
   fallback_factorized_ = false;
 
   // The matrix by rows for E x (a row-wise product gathers; the column-wise one scatters and was
-  // a quarter slower), in two segments, velocity and pressure rows, each padded to its longest
-  // row (zeros at a column of the row): fixed-length rows, no branch on a row's length (the
-  // product's rows hold 2–7 entries here). The pattern once, and where each value comes from.
-  {
-    const SparseMatrix::Index nn = n;
-    Eigen::SparseMatrix<double, Eigen::RowMajor, int> by_rows = pattern;
-    ell_.clear();
-    ell_pos_.clear();
-    ell_slot_.clear();
-    std::size_t base = 0;
-    for (const auto& [lo, hi] : {std::pair<int, int>{0, nvel_}, std::pair<int, int>{nvel_, static_cast<int>(nn)}}) {
-      EllSegment seg{lo, hi, 0, base};
-      for (int r = lo; r < hi; ++r)
-        seg.width = std::max(seg.width, by_rows.outerIndexPtr()[r + 1] - by_rows.outerIndexPtr()[r]);
-      ell_.push_back(seg);
-      base += static_cast<std::size_t>(hi - lo) * static_cast<std::size_t>(seg.width);
-    }
-    ell_col_.assign(base, 0);
-    ell_val_.assign(base, 0.0);
-    for (const EllSegment& seg : ell_)
-      for (int r = seg.first_row; r < seg.end_row; ++r) {
-        const std::size_t e0 = seg.offset + static_cast<std::size_t>(r - seg.first_row) * static_cast<std::size_t>(seg.width);
-        const int k0 = by_rows.outerIndexPtr()[r];
-        const int len = by_rows.outerIndexPtr()[r + 1] - k0;
-        for (int q = 0; q < seg.width; ++q) {
-          const std::size_t e = e0 + static_cast<std::size_t>(q);
-          if (q < len) {
-            const int c = by_rows.innerIndexPtr()[k0 + q];
-            ell_col_[e] = c;
-            ell_pos_.push_back(static_cast<int>(e));
-            ell_slot_.push_back(find_slot(pattern, r, c));
-          } else {
-            ell_col_[e] = len > 0 ? by_rows.innerIndexPtr()[k0] : r;  // value 0
-          }
-        }
-      }
-  }
+  // a quarter slower): the pattern once, and where each value comes from.
+  rows_ = pattern;
+  rows_from_.resize(static_cast<std::size_t>(rows_.nonZeros()));
+  for (int r = 0; r < n; ++r)
+    for (int k = rows_.outerIndexPtr()[r]; k < rows_.outerIndexPtr()[r + 1]; ++k)
+      rows_from_[static_cast<std::size_t>(k)] = find_slot(pattern, r, rows_.innerIndexPtr()[k]);
 
   const int m = std::max(2, restart_);
   basis_.resize(n, m + 1);
@@ -339,7 +308,7 @@ void GmresBlockSolver::multiply(const SparseMatrix& a, Eigen::Ref<const Eigen::V
   if (transposed)  // column-major storage of a is the row-major storage of aᵀ
     multiply_rows(a.outerIndexPtr(), a.innerIndexPtr(), a.valuePtr(), static_cast<int>(a.cols()), x, y);
   else  // the copy by rows of a (krylov_solve fills it)
-    multiply_ell(x, y);
+    multiply_rows(rows_, x, y);
 }
 
 void GmresBlockSolver::multiply_rows(const RowMatrix& m, Eigen::Ref<const Eigen::VectorXd> x,
@@ -363,38 +332,6 @@ void GmresBlockSolver::multiply_rows(const int* outer, const int* inner, const d
     }
     if (k < end) s0 += val[k] * xv[inner[k]];
     yv[r] = s0 + s1;
-  }
-}
-
-namespace {
-// y[r] = Σ_q val[q] x[col[q]] over rows of `width` entries (two partial sums).
-template <int W>
-void ell_rows(const int* col, const double* val, int rows, int width, const double* x, double* y) {
-  const int w = W > 0 ? W : width;
-  for (int r = 0; r < rows; ++r, col += w, val += w) {
-    double s0 = 0.0, s1 = 0.0;
-    int q = 0;
-    for (; q + 1 < w; q += 2) {
-      s0 += val[q] * x[col[q]];
-      s1 += val[q + 1] * x[col[q + 1]];
-    }
-    if (q < w) s0 += val[q] * x[col[q]];
-    y[r] = s0 + s1;
-  }
-}
-}  // namespace
-
-void GmresBlockSolver::multiply_ell(Eigen::Ref<const Eigen::VectorXd> x, Eigen::VectorXd& y) const {
-  for (const EllSegment& seg : ell_) {
-    const int* col = ell_col_.data() + seg.offset;
-    const double* val = ell_val_.data() + seg.offset;
-    const int rows = seg.end_row - seg.first_row;
-    double* out = y.data() + seg.first_row;
-    switch (seg.width) {  // the paper grid's widths, unrolled
-      case 7: ell_rows<7>(col, val, rows, 7, x.data(), out); break;
-      case 4: ell_rows<4>(col, val, rows, 4, x.data(), out); break;
-      default: ell_rows<0>(col, val, rows, seg.width, x.data(), out); break;
-    }
   }
 }
 
@@ -432,8 +369,8 @@ void GmresBlockSolver::krylov_solve(const Eigen::VectorXd& b, Eigen::VectorXd& x
   const int m = static_cast<int>(hess_.cols());
   if (!transposed && !rows_ready_) {
     const double* av = a.valuePtr();
-    double* ev = ell_val_.data();
-    for (std::size_t k = 0; k < ell_pos_.size(); ++k) ev[ell_pos_[k]] = av[ell_slot_[k]];
+    double* rv = rows_.valuePtr();
+    for (std::size_t k = 0; k < rows_from_.size(); ++k) rv[k] = av[rows_from_[k]];
     rows_ready_ = true;
   }
 
@@ -442,13 +379,13 @@ void GmresBlockSolver::krylov_solve(const Eigen::VectorXd& b, Eigen::VectorXd& x
   double beta = r_.norm();
   int total = 0;
   int light = 0;
-  // The last decades of a solve with lsc_ilu0 (forward): an iteration that starts within
-  // kFinalRatio of the target uses the block-triangular preconditioner (one S_ref solve, no
+  // The last decades of a solve with lsc_ilu0 (forward), if set_final_ratio() enabled it: an
+  // iteration that starts within final_ratio_ of the target uses the block-triangular preconditioner (one S_ref solve, no
   // F̃ solve), which brings it there as well in most steps: after the full iterations, the
   // Krylov space already holds the slow directions. The choice depends only on the residual
   // estimates, so a solve still depends on (A, b, x0) alone.
   const bool mixed = !transposed && kind_ == KrylovPreconditioner::lsc_ilu0;
-  const double light_above = mixed ? kFinalRatio * target : 0.0;
+  const double light_above = mixed ? final_ratio_ * target : 0.0;
   if (beta > target && !diagonal_ready_) build_diagonal();
   if (beta > target && transposed && !column_blocks_ready_) build_column_blocks();  // Gᵀ, Hᵀ products
   while (beta > target && total < max_iter_) {

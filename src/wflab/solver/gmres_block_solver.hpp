@@ -22,14 +22,15 @@
 ///   H F⁻¹ G. Two Cholesky and two ILU solves per application; 3 to 8 iterations over the same
 ///   grids (docs/performance.md).
 ///
-/// The forward solve with lsc_ilu0 is flexible GMRES with two preconditioners: an iteration that
-/// starts with the residual within kFinalRatio of the target uses the block-triangular
-/// P_final = [[D, G], [0, −S_ref]] (one S_ref solve and a product with G: a quarter of the cost of
-/// lsc_ilu0's application), the others lsc_ilu0. Each full iteration takes the residual down
-/// about three decades on the paper grid, so a solve that needs a little more than a multiple of
-/// that finished with a full iteration for less than two decades; the light one gets those two
-/// in most steps (docs/performance.md, issue 28). ILU(0) of F is built only when a full iteration
-/// needs it. The transposed solve uses the full preconditioner throughout.
+/// Optionally (set_final_ratio(), off by default) the forward solve with lsc_ilu0 is flexible
+/// GMRES with two preconditioners: an iteration that starts with the residual within that ratio
+/// of the target uses the block-triangular P_final = [[D, G], [0, −S_ref]] (one S_ref solve and a
+/// product with G: a quarter of the cost of lsc_ilu0's application), the others lsc_ilu0. It
+/// meets the same tolerance in fewer full iterations, but stops just below it where a full
+/// iteration overshoots it by decades: its solutions differ from a direct solve's 10 x more
+/// (2.5e-10 against 2.3e-11 relative after the yaw step), and the powers of AMPC-RTI's replayed
+/// inputs drift 2.5e-9 from f1e7234's, so it is not the default (docs/performance.md, issue 28).
+/// ILU(0) of F is built only when a full iteration needs it. Transposed solves never use it.
 ///
 /// The preconditioner depends only on the reference and the current matrix, and the choice
 /// between the two only on the solve's own residual estimates, never on earlier steps (a run
@@ -84,10 +85,10 @@ class GmresBlockSolver final : public LinearSolver {
   /// the last iterations of a forward lsc_ilu0 solve (public for benchmarks and tests).
   /// @pre build_preconditioner() was called for the current matrix.
   void apply_final_preconditioner(Eigen::Ref<const Eigen::VectorXd> r, Eigen::Ref<Eigen::VectorXd> z);
-  /// A forward lsc_ilu0 iteration whose starting residual is at most kFinalRatio times the
-  /// target uses apply_final_preconditioner (measured best of 10, 30, 100 and 300 on the paper
-  /// case's transients, docs/performance.md).
-  static constexpr double kFinalRatio = 100.0;
+  /// A forward lsc_ilu0 iteration whose starting residual is at most `ratio` times the target
+  /// uses apply_final_preconditioner; 0 (the default) never. 100 was the fastest of 10, 30, 100,
+  /// 300 on the paper case's transients (docs/performance.md).
+  void set_final_ratio(double ratio) { final_ratio_ = ratio; }
   /// z = P⁻ᵀ r, the transpose of apply_preconditioner (public for tests).
   /// @pre build_preconditioner() was called for the current matrix.
   void apply_transposed_preconditioner(Eigen::Ref<const Eigen::VectorXd> r, Eigen::Ref<Eigen::VectorXd> z);
@@ -123,8 +124,6 @@ class GmresBlockSolver final : public LinearSolver {
   static void multiply_rows(const int* outer, const int* inner, const double* val, int n,
                             Eigen::Ref<const Eigen::VectorXd> x, Eigen::Ref<Eigen::VectorXd> y);
   static void multiply_rows(const RowMatrix& m, Eigen::Ref<const Eigen::VectorXd> x, Eigen::Ref<Eigen::VectorXd> y);
-  /// y = A x with the padded row copy of the recorded matrix.
-  void multiply_ell(Eigen::Ref<const Eigen::VectorXd> x, Eigen::VectorXd& y) const;
 
   double tol_;
   int max_iter_;
@@ -157,6 +156,7 @@ class GmresBlockSolver final : public LinearSolver {
   bool build_schur_ = false;  // true only while analyze() builds S_ref
   SolveStats stats_;
   int light_iterations_ = 0;
+  double final_ratio_ = 0.0;  // set_final_ratio()
   // Assembly plans from the analysed pattern: which value of the matrix feeds which block entry.
   struct SchurTerm {
     int s_slot;   // entry of s_
@@ -173,17 +173,9 @@ class GmresBlockSolver final : public LinearSolver {
   Eigen::MatrixXd zbasis_;  // P⁻¹ times each basis vector (flexible GMRES storage)
   Eigen::MatrixXd hess_;
   Eigen::VectorXd cs_, sn_, g_rhs_, y_, w_, r_, tmp_u_, tmp_u2_, tmp_u3_, tmp_p_, schur_work_, schur_work2_;
-  // The recorded matrix by rows for its forward products: segments of rows padded to one width.
-  struct EllSegment {
-    int first_row, end_row, width;
-    std::size_t offset;  // of the segment's first entry in ell_col_ / ell_val_
-  };
-  std::vector<EllSegment> ell_;
-  std::vector<int> ell_col_;
-  std::vector<double> ell_val_;  // padding entries stay 0
-  std::vector<int> ell_pos_;     // the real entries' positions in ell_val_ ...
-  std::vector<int> ell_slot_;    // ... and their values' positions in the matrix
-  bool rows_ready_ = false;      // ell_val_ holds the values of the recorded matrix
+  RowMatrix rows_;               // the recorded matrix by rows (forward products)
+  std::vector<int> rows_from_;   // value of rows_ entry k = value rows_from_[k] of the matrix
+  bool rows_ready_ = false;      // rows_ holds the values of the recorded matrix
 };
 
 }  // namespace wflab::solver

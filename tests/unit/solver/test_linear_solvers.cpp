@@ -211,12 +211,23 @@ TEST(LinearSolvers, GmresFinalPreconditionerInvertsTheBlockTriangle) {
   EXPECT_LT((rp - r.tail(np)).norm(), 1e-4 * r.tail(np).norm());
 }
 
-// A guess within kFinalRatio of the tolerance is finished with P_final alone (no ILU(0) of F),
-// and still to ||r|| <= 1e-13 ||b||; from a zero guess the full preconditioner does the bulk.
+// With set_final_ratio(100), a guess within 100x of the tolerance is finished with P_final alone
+// (no ILU(0) of F), and still to ||r|| <= 1e-13 ||b||; from a zero guess the full preconditioner
+// does the bulk. By default no iteration is light.
 TEST(LinearSolvers, GmresFinishesANearlyConvergedSolveWithTheLightPreconditioner) {
   System sys;
   const auto& a = sys.disc.matrix();
+  {
+    solver::GmresBlockSolver plain(gmres_with(solver::KrylovPreconditioner::lsc_ilu0));
+    plain.analyze(a, sys.disc.blocks());
+    plain.factorize(a);
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(a.rows());
+    plain.solve(sys.b, x);
+    EXPECT_GT(plain.last_stats().iterations, 0);
+    EXPECT_EQ(plain.last_light_iterations(), 0);
+  }
   solver::GmresBlockSolver gmres(gmres_with(solver::KrylovPreconditioner::lsc_ilu0));
+  gmres.set_final_ratio(100.0);
   gmres.analyze(a, sys.disc.blocks());
   gmres.factorize(a);
   Eigen::VectorXd x = Eigen::VectorXd::Zero(a.rows());
