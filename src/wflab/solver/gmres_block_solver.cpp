@@ -84,6 +84,18 @@ void GmresBlockSolver::analyze(const SparseMatrix& reference, const SaddlePointB
       }
     }
   }
+  // G and H by rows as well, for their forward products in the preconditioners (gathers).
+  g_rows_ = g_;
+  h_rows_ = h_;
+  auto row_slots = [&](const RowMatrix& m, int row_offset, int col_offset) {
+    std::vector<int> from;
+    for (int r = 0; r < m.rows(); ++r)
+      for (int k = m.outerIndexPtr()[r]; k < m.outerIndexPtr()[r + 1]; ++k)
+        from.push_back(find_slot(pattern, r + row_offset, m.innerIndexPtr()[k] + col_offset));
+    return from;
+  };
+  g_rows_from_ = row_slots(g_rows_, 0, nvel_);
+  h_rows_from_ = row_slots(h_rows_, nvel_, 0);
   s_.resize(npres_, npres_);
   s_.setFromTriplets(s_trip.begin(), s_trip.end());
   schur_terms_.clear();
@@ -138,10 +150,25 @@ void GmresBlockSolver::factorize(const SparseMatrix& a) {
   a_ = &a;
   fallback_factorized_ = false;
   preconditioner_ready_ = false;
+  diagonal_ready_ = false;
+  column_blocks_ready_ = false;
   rows_ready_ = false;
 }
 
 void GmresBlockSolver::build_preconditioner() {
+  build_diagonal();
+  build_column_blocks();
+  build_velocity_solve();
+}
+
+void GmresBlockSolver::build_column_blocks() {
+  const double* av = a_->valuePtr();
+  for (std::size_t k = 0; k < g_from_.size(); ++k) g_.valuePtr()[k] = av[g_from_[k]];
+  for (std::size_t k = 0; k < h_from_.size(); ++k) h_.valuePtr()[k] = av[h_from_[k]];
+  column_blocks_ready_ = true;
+}
+
+void GmresBlockSolver::build_diagonal() {
   const SparseMatrix& a = *a_;
   const double* av = a.valuePtr();
   for (int r = 0; r < nvel_; ++r) {
@@ -151,8 +178,14 @@ void GmresBlockSolver::build_preconditioner() {
                                 std::to_string(r));
     dinv_[r] = 1.0 / d;
   }
-  for (std::size_t k = 0; k < g_from_.size(); ++k) g_.valuePtr()[k] = av[g_from_[k]];
-  for (std::size_t k = 0; k < h_from_.size(); ++k) h_.valuePtr()[k] = av[h_from_[k]];
+  for (std::size_t k = 0; k < g_rows_from_.size(); ++k) g_rows_.valuePtr()[k] = av[g_rows_from_[k]];
+  for (std::size_t k = 0; k < h_rows_from_.size(); ++k) h_rows_.valuePtr()[k] = av[h_rows_from_[k]];
+  diagonal_ready_ = true;
+}
+
+void GmresBlockSolver::build_velocity_solve() {
+  const SparseMatrix& a = *a_;
+  const double* av = a.valuePtr();
   if (kind_ == KrylovPreconditioner::lsc_ilu0 && !ilu_.factor(a)) {  // a zero pivot: KLU instead
     preconditioner_ready_ = false;
     return;
@@ -193,7 +226,7 @@ void GmresBlockSolver::lsc_schur_solve(Eigen::VectorXd& bx, bool transposed) {
   if (transposed)
     tmp_u2_.noalias() = h_.transpose() * bx;
   else
-    tmp_u2_.noalias() = g_ * bx;
+    multiply_rows(g_rows_, bx, tmp_u2_);
   tmp_u2_.array() *= dref_inv_.array();
   if (transposed)
     ilu_.multiply_transposed(tmp_u2_.data(), tmp_u3_.data());
@@ -203,29 +236,38 @@ void GmresBlockSolver::lsc_schur_solve(Eigen::VectorXd& bx, bool transposed) {
   if (transposed)
     bx.noalias() = g_.transpose() * tmp_u3_;
   else
-    bx.noalias() = h_ * tmp_u3_;
+    multiply_rows(h_rows_, tmp_u3_, bx);
   schur_solve(bx, bx);
 }
 
 void GmresBlockSolver::apply_preconditioner(Eigen::Ref<const Eigen::VectorXd> r, Eigen::Ref<Eigen::VectorXd> z) {
   if (kind_ == KrylovPreconditioner::simple) {
     tmp_u_ = dinv_.cwiseProduct(r.head(nvel_));
-    tmp_p_.noalias() = h_ * tmp_u_;
+    multiply_rows(h_rows_, tmp_u_, tmp_p_);
     tmp_p_ -= r.tail(npres_);
     schur_solve(tmp_p_, tmp_p_);
     z.tail(npres_) = tmp_p_;
-    z.head(nvel_).noalias() = g_ * z.tail(npres_);
+    multiply_rows(g_rows_, z.tail(npres_), z.head(nvel_));
     z.head(nvel_) = tmp_u_ - dinv_.cwiseProduct(z.head(nvel_));
     return;
   }
   ilu_.solve(r.data(), tmp_u_.data());  // z* = F̃⁻¹ r_u
-  tmp_p_.noalias() = h_ * tmp_u_;
+  multiply_rows(h_rows_, tmp_u_, tmp_p_);
   tmp_p_ -= r.tail(npres_);
   lsc_schur_solve(tmp_p_, false);  // z_p
   z.tail(npres_) = tmp_p_;
-  tmp_u2_.noalias() = g_ * tmp_p_;
+  multiply_rows(g_rows_, tmp_p_, tmp_u2_);
   ilu_.solve(tmp_u2_.data(), tmp_u2_.data());
   z.head(nvel_) = tmp_u_ - tmp_u2_;
+}
+
+void GmresBlockSolver::apply_final_preconditioner(Eigen::Ref<const Eigen::VectorXd> r, Eigen::Ref<Eigen::VectorXd> z) {
+  // P = [[D, G], [0, −S_ref]]: z_p = −S_ref⁻¹ r_p, z_u = D⁻¹ (r_u − G z_p).
+  tmp_p_ = -r.tail(npres_);
+  schur_solve(tmp_p_, tmp_p_);
+  z.tail(npres_) = tmp_p_;
+  multiply_rows(g_rows_, tmp_p_, tmp_u_);
+  z.head(nvel_) = dinv_.cwiseProduct(r.head(nvel_) - tmp_u_);
 }
 
 void GmresBlockSolver::apply_transposed_preconditioner(Eigen::Ref<const Eigen::VectorXd> r, Eigen::Ref<Eigen::VectorXd> z) {
@@ -266,11 +308,16 @@ void GmresBlockSolver::multiply(const SparseMatrix& a, Eigen::Ref<const Eigen::V
   if (transposed)  // column-major storage of a is the row-major storage of aᵀ
     multiply_rows(a.outerIndexPtr(), a.innerIndexPtr(), a.valuePtr(), static_cast<int>(a.cols()), x, y);
   else  // the copy by rows of a (krylov_solve fills it)
-    multiply_rows(rows_.outerIndexPtr(), rows_.innerIndexPtr(), rows_.valuePtr(), static_cast<int>(rows_.rows()), x, y);
+    multiply_rows(rows_, x, y);
+}
+
+void GmresBlockSolver::multiply_rows(const RowMatrix& m, Eigen::Ref<const Eigen::VectorXd> x,
+                                     Eigen::Ref<Eigen::VectorXd> y) {
+  multiply_rows(m.outerIndexPtr(), m.innerIndexPtr(), m.valuePtr(), static_cast<int>(m.rows()), x, y);
 }
 
 void GmresBlockSolver::multiply_rows(const int* outer, const int* inner, const double* val, int n,
-                                     Eigen::Ref<const Eigen::VectorXd> x, Eigen::VectorXd& y) {
+                                     Eigen::Ref<const Eigen::VectorXd> x, Eigen::Ref<Eigen::VectorXd> y) {
   // Row-wise with two partial sums per row (rows hold 4–7 entries here; one running sum, as in
   // Eigen's product, chains them on the add latency).
   const double* xv = x.data();
@@ -309,6 +356,7 @@ void GmresBlockSolver::fallback_solve(const Eigen::VectorXd& b, Eigen::VectorXd&
 
 void GmresBlockSolver::krylov_solve(const Eigen::VectorXd& b, Eigen::VectorXd& x, bool transposed) {
   stats_ = {};
+  light_iterations_ = 0;
   const SparseMatrix& a = *a_;
   const int n = nvel_ + npres_;
   if (x.size() != n) x.setZero(n);
@@ -330,14 +378,16 @@ void GmresBlockSolver::krylov_solve(const Eigen::VectorXd& b, Eigen::VectorXd& x
   r_ = b - r_;
   double beta = r_.norm();
   int total = 0;
-  if (beta > target && !preconditioner_ready_) {
-    build_preconditioner();
-    if (!preconditioner_ready_) {  // a zero ILU(0) pivot: direct path
-      fallback_solve(b, x, transposed);
-      stats_.fell_back = true;
-      return;
-    }
-  }
+  int light = 0;
+  // The last decades of a solve with lsc_ilu0 (forward), if set_final_ratio() enabled it: an
+  // iteration that starts within final_ratio_ of the target uses the block-triangular preconditioner (one S_ref solve, no
+  // F̃ solve), which brings it there as well in most steps: after the full iterations, the
+  // Krylov space already holds the slow directions. The choice depends only on the residual
+  // estimates, so a solve still depends on (A, b, x0) alone.
+  const bool mixed = !transposed && kind_ == KrylovPreconditioner::lsc_ilu0;
+  const double light_above = mixed ? final_ratio_ * target : 0.0;
+  if (beta > target && !diagonal_ready_) build_diagonal();
+  if (beta > target && transposed && !column_blocks_ready_) build_column_blocks();  // Gᵀ, Hᵀ products
   while (beta > target && total < max_iter_) {
     basis_.col(0) = r_ / beta;
     g_rhs_.setZero();
@@ -346,7 +396,22 @@ void GmresBlockSolver::krylov_solve(const Eigen::VectorXd& b, Eigen::VectorXd& x
     for (int j = 0; j < m && total < max_iter_; ++j) {
       // Flexible form: keep z_j = P⁻¹ v_j, so the update below needs no further preconditioning
       // (the same iterates as right-preconditioned GMRES with a fixed P).
-      precondition(basis_.col(j), zbasis_.col(j), transposed);
+      if (std::abs(g_rhs_[j]) <= light_above) {
+        apply_final_preconditioner(basis_.col(j), zbasis_.col(j));
+        ++light;
+      } else {
+        if (!preconditioner_ready_) {
+          build_velocity_solve();
+          if (!preconditioner_ready_) {  // a zero ILU(0) pivot: direct path
+            fallback_solve(b, x, transposed);
+            stats_.iterations = total;
+            light_iterations_ = light;
+            stats_.fell_back = true;
+            return;
+          }
+        }
+        precondition(basis_.col(j), zbasis_.col(j), transposed);
+      }
       multiply(a, zbasis_.col(j), w_, transposed);
       for (int i = 0; i <= j; ++i) {  // modified Gram–Schmidt
         const double hij = w_.dot(basis_.col(i));
@@ -384,6 +449,7 @@ void GmresBlockSolver::krylov_solve(const Eigen::VectorXd& b, Eigen::VectorXd& x
     beta = r_.norm();
   }
   stats_.iterations = total;
+  light_iterations_ = light;
   stats_.rel_residual = beta / bnorm;
   if (!(beta <= target)) {  // includes NaN
     fallback_solve(b, x, transposed);
