@@ -5,6 +5,8 @@
 #   fig1..fig6, sfo_u_field.mp4   bench/out/paper/figures/       (make bench)
 #   fig7_ampc_study.png           bench/out/ampc_study/figures/  (make bench-ampc-study)
 #   robustness_paper.png          bench/out/robustness_paper/robustness.png (make bench-robustness)
+#   fig8_ampc_design.png          bench/out/ampc_design/figures/ (make bench-ampc-design)
+#   estimation_study.png          bench/out/estimation_study/figures/ (make bench-estimation)
 # A figure that was not made there is kept as committed, and named. Each copy is written beside
 # its target and renamed (a half copy never replaces a good figure).
 #   bash scripts/copy_doc_figures.sh [REPO_ROOT]
@@ -17,6 +19,8 @@ for target in "$dest"/*; do
   case "$name" in
     fig7_ampc_study.png) src="$root/bench/out/ampc_study/figures/$name" ;;
     robustness_paper.png) src="$root/bench/out/robustness_paper/robustness.png" ;;
+    fig8_ampc_design.png) src="$root/bench/out/ampc_design/figures/$name" ;;
+    estimation_study.png) src="$root/bench/out/estimation_study/figures/$name" ;;
     *) src="$root/bench/out/paper/figures/$name" ;;
   esac
   if [ -f "$src" ]; then

@@ -46,6 +46,16 @@ def write_atomically(path, text_or_fig):
     print(f"estimation_study: wrote {path}")
 
 
+def kept(r, p, key):
+    """The share of the perfect-estimator run's gain `key` that run r keeps, as text; '–' without a
+    perfect run, 'n/a' when the perfect run's gain is within ±1 % of greedy (a ratio of noise)."""
+    if p is None or p["status"] != "ok" or p.get(key) is None or r.get(key) is None:
+        return "–"
+    if abs(p[key]) < 1.0:
+        return "n/a"
+    return f"{100.0 * r[key] / p[key]:.0f} %"
+
+
 def table(rows):
     by = {}
     for r in rows:
@@ -53,24 +63,22 @@ def table(rows):
     lines = []
     for key, title in SITUATIONS:
         lines += [f"### ({key}) {title}", "",
-                  "| run | status | energy vs greedy [%] | final gain [%] | kept of perfect's final gain | "
+                  "| run | status | energy vs greedy [%] | kept of perfect's | final gain [%] | kept of perfect's | "
                   "RMSE u (run mean) [m/s] | RMSE u (last quarter) [m/s] | update median [ms] |",
-                  "|---|---|---|---|---|---|---|---|"]
+                  "|---|---|---|---|---|---|---|---|---|"]
         for label in RUNS:
             r = by.get((key, label))
             if r is None:
-                lines.append(f"| {label} | not in the results | | | | | | |")
+                lines.append(f"| {label} | not in the results | | | | | | | |")
                 continue
             if r["status"] != "ok":
-                lines.append(f"| {label} | failed: {r.get('error', '').replace('|', ' ')[:120]} | | | | | | |")
+                lines.append(f"| {label} | failed: {r.get('error', '').replace('|', ' ')[:120]} | | | | | | | |")
                 continue
-            kept = None
             p = by.get((key, perfect_of(label))) if perfect_of(label) else None
-            if p is not None and p["status"] == "ok" and p.get("gain_pct"):
-                kept = 100.0 * r["gain_pct"] / p["gain_pct"]
+            kept_e, kept_f = kept(r, p, "energy_gain_pct"), kept(r, p, "gain_pct")
             upd = r.get("update_s_median")
-            lines.append(f"| {label} | ok | {fmt(r.get('energy_gain_pct'))} | {fmt(r.get('gain_pct'))} | "
-                         f"{fmt(kept, 0) + ' %' if kept is not None else '–'} | {fmt(r.get('est_rmse_u_ms_mean'), 3)} | "
+            lines.append(f"| {label} | ok | {fmt(r.get('energy_gain_pct'))} | {kept_e} | {fmt(r.get('gain_pct'))} | "
+                         f"{kept_f} | {fmt(r.get('est_rmse_u_ms_mean'), 3)} | "
                          f"{fmt(r.get('est_rmse_u_ms_last_quarter'), 3)} | {fmt(1e3 * upd if upd is not None else None, 3)} |")
         lines.append("")
     return "\n".join(lines), by
@@ -93,7 +101,7 @@ def figure(by, path):
             x = i + (j - (len(RUNS) - 1) / 2) * width
             ax.bar(x, r["gain_pct"], width, color=colors[label], edgecolor="0.3", lw=0.5, label=label if i == 0 else None)
             p = by.get((key, perfect_of(label))) if perfect_of(label) else None
-            if p is not None and p["status"] == "ok" and p.get("gain_pct"):
+            if p is not None and p["status"] == "ok" and p.get("gain_pct") and abs(p["gain_pct"]) >= 1.0:
                 ax.annotate(f"{100 * r['gain_pct'] / p['gain_pct']:.0f}%", (x, r["gain_pct"]), ha="center", va="bottom",
                             fontsize=6, rotation=90, xytext=(0, 2), textcoords="offset points")
     ax.axhline(0, color="0.4", lw=0.8)
@@ -101,7 +109,7 @@ def figure(by, path):
     ax.set_xticklabels([f"({k}) {t}" for k, t in SITUATIONS], fontsize=8)
     ax.set_ylabel("final gain over greedy [%]")
     ax.set_title("Final gain on the plant's state (perfect) and on the EnKF's estimate; % = share of perfect's kept")
-    ax.legend(fontsize=7, ncol=4, loc="upper right")
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.0, 1.0))
     fig.tight_layout()
     write_atomically(path, fig)
     plt.close(fig)
@@ -122,8 +130,8 @@ def main(argv):
     head = (f"# Estimation study\n\n`{doc['sweep']['file']}`, wflab {doc['wflab']['version']} ({doc['wflab']['git_commit']}), "
             f"{doc['machine']['cpu']}; {doc['scenarios']} runs, {doc['failed']} failed. Gains: final-window mean power "
             "against greedy from the same state under the same wind and trip (controllers.md §5); energy: over the whole "
-            "run; kept: the run's final gain over that of the same controller on the plant's state; RMSE: the estimate's "
-            "u against the plant's on the controller's grid.\n\n")
+            "run; kept: the run's gain over that of the same controller on the plant's state (n/a where that is within "
+            "±1 % of greedy); RMSE: the estimate's u against the plant's on the controller's grid.\n\n")
     write_atomically(os.path.join(out, "study.md"), head + text)
     os.makedirs(os.path.join(out, "figures"), exist_ok=True)
     figure(by, os.path.join(out, "figures", "estimation_study.png"))
