@@ -11,7 +11,14 @@ function [ts, summary, final] = wflab_run(c, varargin)
 %                       (nested structs for dotted keys), as `--set key=value`
 %     'state'           where the run starts: [] (uniform flow, default), a simulator handle
 %                       (its current state; the simulator is not changed) or a checkpoint file
-%     'estimator'       flow estimator of model-based controllers (default 'perfect')
+%     'estimator'       flow estimator of model-based controllers (default 'perfect';
+%                       'open_loop', 'enkf': docs/estimation.md)
+%     'estimator_config' its settings, as `--estimator-config`: a YAML file name or a struct
+%                       of the same shape, e.g. struct('enkf', struct('members', 50),
+%                       'measurements', struct('power', struct('sigma_w', 2e4)), 'warmup_s', 300)
+%     'faults'          sensor drop-outs, stuck sensors and turbine trips, as `--faults`: a
+%                       YAML file name or a struct array, e.g.
+%                       struct('type', 'trip', 'turbine', 5, 'from_s', 600, 'to_s', 1200)
 %     'compare_greedy'  also run greedy from the same state for the metrics (default true)
 %     'out'             a folder to write the CLI's result files into (timeseries.csv,
 %                       fields.csv, summary.json), after a complete run

@@ -89,7 +89,7 @@ if(WFLAB_HAVE_MEX AND WFLAB_OCTAVE_CLI)
   if(WFLAB_BUILD_PYTHON)
     string(APPEND mex_env ";WFLAB_PYTHON=${WFLAB_PYTHON};PYTHONPATH=${CMAKE_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1")
   endif()
-  foreach(name test_mex_timeseries test_mex_checkpoint test_mex_wp test_mex_handles test_mex_memory test_mex_help test_mex_steady)
+  foreach(name test_mex_timeseries test_mex_checkpoint test_mex_wp test_mex_handles test_mex_memory test_mex_help test_mex_steady test_mex_estimation)
     add_test(NAME matlab_${name} COMMAND ${WFLAB_OCTAVE_CLI} --no-gui --norc --quiet --eval
       "addpath('${CMAKE_BINARY_DIR}/matlab'); addpath('${CMAKE_CURRENT_SOURCE_DIR}/matlab'); ${name}")
     set_tests_properties(matlab_${name} PROPERTIES LABELS quick TIMEOUT 300 ENVIRONMENT "${mex_env}")

@@ -32,6 +32,8 @@
 #include "wflab/harness/run.hpp"
 #include "wflab/io/case_json.hpp"
 #include "wflab/io/checkpoint.hpp"
+#include "wflab/io/estimator_config.hpp"
+#include "wflab/io/fault_config.hpp"
 #include "wflab/io/input_schedule.hpp"
 
 namespace wflab::mex {
@@ -211,14 +213,17 @@ bool get_flag(const mxArray* v, const std::string& key) {
 // wflab_run(case, name, value, ...): a registered controller through harness::run_case, as
 // `wflab run --controller` and wflab.run_closed_loop do.
 void cmd_run(const Args& a) {
-  const std::vector<std::string> options = {"controller", "duration", "state",        "settings",     "estimator",
-                                            "out",        "save_state", "compare_greedy", "snapshot_every"};
+  const std::vector<std::string> options = {"controller", "duration",   "state",          "settings",       "estimator",
+                                            "estimator_config", "faults", "out", "save_state", "compare_greedy",
+                                            "snapshot_every"};
   harness::RunRequest req;
   req.config = case_from(a.arg(1), "case");
   req.controller_name = "greedy";
   std::optional<double> duration;
   const mxArray* settings = nullptr;
   const mxArray* state = nullptr;
+  const mxArray* estimator_config = nullptr;
+  const mxArray* faults = nullptr;
   if ((a.nrhs - 2) % 2 != 0)
     throw ConfigError("wflab_run", describe(a.arg(a.nrhs - 1)), "name, value pairs after the case");
   for (int k = 2; k + 1 < a.nrhs; k += 2) {
@@ -229,6 +234,8 @@ void cmd_run(const Args& a) {
     else if (name == "state") state = v;
     else if (name == "settings") settings = v;
     else if (name == "estimator") req.estimator.name = get_string(v, name);
+    else if (name == "estimator_config") estimator_config = v;
+    else if (name == "faults") faults = v;
     else if (name == "out") req.out_dir = std::filesystem::path(get_string(v, name));
     else if (name == "save_state") req.save_state = std::filesystem::path(get_string(v, name));
     else if (name == "compare_greedy") req.compare_with_greedy = get_flag(v, name);
@@ -252,6 +259,29 @@ void cmd_run(const Args& a) {
   }
   auto controller = control::make_controller(req.controller_name, s, "controller");
   harness::Estimator check_estimator(req.estimator);  // an unknown name fails before anything runs (default settings)
+  if (estimator_config != nullptr) {  // as `--estimator-config`: a YAML file, or its content as a struct
+    if (mxIsChar(estimator_config))
+      req.estimator = io::load_estimator_settings(get_string(estimator_config, "estimator_config"), req.estimator.name);
+    else if (mxIsStruct(estimator_config) && mxGetNumberOfElements(estimator_config) == 1)
+      req.estimator = io::estimator_settings_from_json(nlohmann::ordered_json(to_json(estimator_config, "estimator_config")),
+                                                       req.estimator.name, "estimator_config");
+    else
+      throw ConfigError("estimator_config", describe(estimator_config),
+                        "a struct of the estimator's settings (the shape of an --estimator-config file) or a YAML file name");
+  }
+  if (faults != nullptr) {  // as `--faults`: a YAML file, or its faults: list as a struct array
+    if (mxIsChar(faults)) {
+      req.perturb.faults = io::load_faults_file(get_string(faults, "faults"));
+    } else if (mxIsStruct(faults)) {
+      nlohmann::ordered_json list(to_json(faults, "faults"));
+      if (list.is_object()) list = nlohmann::ordered_json::array({list});  // one fault: a 1x1 struct
+      std::vector<ConfigIssue> issues;
+      req.perturb.faults = io::read_faults(list, "faults", "faults", issues);
+      if (!issues.empty()) throw ConfigError(std::move(issues));
+    } else {
+      throw ConfigError("faults", describe(faults), "a struct array of faults (type, turbine, from_s, to_s, ...) or a YAML file name");
+    }
+  }
   if (state != nullptr && mxIsChar(state)) {
     const std::string path = get_string(state, "state");
     const model::Grid g(req.config.model.length_x, req.config.model.length_y, req.config.model.nx, req.config.model.ny);

@@ -51,6 +51,9 @@ def fig_estimation(run, path, plt, save, note):
     ax = axes[0]
     ax.semilogy(t, ts["est_rmse_u_ms"], color="tab:blue", label="RMSE of u")
     ax.semilogy(t, ts["est_rmse_v_ms"], color="tab:orange", label="RMSE of v")
+    spread = ts.get("est_spread_u_ms")
+    if spread is not None and np.any(np.asarray(spread) > 0):  # an ensemble: what it believes its error is
+        ax.semilogy(t, spread, color="tab:blue", ls="--", lw=1.0, label="ensemble spread of u")
     ax.set_ylabel("RMSE over the domain [m/s]")
     ax.set_title(f"{run.title}: {name} against the plant")
 

@@ -73,7 +73,7 @@ TEST_F(EstimationCli, AnEnkfRunRecordsTheEstimateAndTheMeasurementsAndSaysWhatIt
   std::ifstream ts(path("out") + "/timeseries.csv");
   std::string header;
   std::getline(ts, header);
-  for (const char* c : {"meas_P_1_W", "meas_U_2_ms", "meas_probe_1_v_ms", "probe_1_v_ms", "est_rmse_u_ms", "est_rmse_v_ms",
+  for (const char* c : {"meas_P_1_W", "meas_U_2_ms", "meas_probe_1_v_ms", "probe_1_v_ms", "est_rmse_u_ms", "est_rmse_v_ms", "est_spread_u_ms",
                         "est_U_1_ms", "est_U_2_ms", "est_inflow_u_ms", "est_inflow_v_ms", "estimator_s"})
     EXPECT_NE(header.find(c), std::string::npos) << c;
   const auto s = nlohmann::json::parse(std::ifstream(path("out") + "/summary.json"));
@@ -162,4 +162,56 @@ TEST_F(EstimationCli, BadFaultsAreRefusedBeforeAnythingRuns) {
   std::ofstream(path("f.yaml")) << "fault: []\n";
   expect_refused(run("perfect", "--faults " + path("f.yaml")), {"fault", "did you mean", "faults"});
   expect_refused(run("perfect", "--faults " + path("nope.yaml")), {"--faults", "nope.yaml"});
+}
+
+TEST_F(EstimationCli, AWarmUpHoldsTheInitialInputsAndCallsTheControllerOnlyAfterIt) {
+  // SFO on an EnKF with an 8 s warm-up (dt = 1 s): for its first 8 steps the farm runs the initial
+  // (greedy) inputs, so those steps are the greedy run's on the same estimator, bit for bit, and
+  // the controller takes no time; from step 8 SFO moves the inputs.
+  const std::string est = "enkf: {members: 4, initial_inflow_u_ms: 7.0}\n";
+  auto r = run_cli(run("enkf", "--estimator-config " + config("warmup_s: 8\n" + est)));
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto w = read_columns(path("out") + "/timeseries.csv");
+  r = run_cli("run --case " + path("case.yaml") + " --duration 20 --controller greedy --estimator enkf --estimator-config " +
+              config(est) + " --out " + path("greedy") + " --quiet");
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto g = read_columns(path("greedy") + "/timeseries.csv");
+  const std::size_t hold = 8;
+  for (const char* c : {"CT_1", "CT_2", "yaw_1_deg", "P_total_W", "est_rmse_u_ms", "est_inflow_u_ms"})
+    for (std::size_t k = 0; k < hold; ++k) EXPECT_EQ(w.at(c)[k], g.at(c)[k]) << c << " at row " << k;
+  for (std::size_t k = 0; k < hold; ++k) EXPECT_EQ(w.at("update_s")[k], 0.0) << k;
+  EXPECT_GT(w.at("update_s")[hold], 0.0);
+  bool moved = false;
+  for (std::size_t k = hold; k < w.at("CT_1").size(); ++k)
+    moved = moved || w.at("CT_1")[k] != g.at("CT_1")[k] || w.at("yaw_1_deg")[k] != g.at("yaw_1_deg")[k];
+  EXPECT_TRUE(moved) << "SFO never acted after its warm-up";
+  const auto s = nlohmann::json::parse(std::ifstream(path("out") + "/summary.json"));
+  EXPECT_EQ(s["estimation"]["settings"]["warmup_s"], 8.0);
+
+  fs::remove_all(path("out"));
+  expect_refused(run("enkf", "--estimator-config " + config("warmup_s: -1\n")), {"warmup_s", "-1", ">= 0 s"});
+  expect_refused(run("perfect", "--estimator-config " + config("warmup_s: 5\n")), {"warmup_s", "5", "perfect"});
+}
+
+TEST_F(EstimationCli, TheSpreadColumnIsTheEnsemblesAndZeroWhenEveryMemberIsTheSame) {
+  // An ensemble with spread reports it; one whose members start equal and are never perturbed
+  // (no initial spread, no noise, no measurements) has identical members, so exactly 0; the open
+  // loop, a single estimate, reports 0 too.
+  const std::string greedy = "run --case " + path("case.yaml") + " --duration 10 --controller greedy --quiet ";
+  auto r = run_cli(greedy + "--estimator enkf --estimator-config " + config("enkf: {members: 4}\n") + " --out " + path("e"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto e = read_columns(path("e") + "/timeseries.csv");  // kept: at() of a temporary would dangle
+  for (double s : e.at("est_spread_u_ms")) EXPECT_GT(s, 0.0);
+  r = run_cli(greedy + "--estimator enkf --estimator-config " +
+              config("enkf: {members: 4, initial_variance_u: 0, initial_variance_v: 0, initial_inflow_sigma_ms: 0,\n"
+                     "       initial_inflow_sigma_deg: 0, inflow_walk_ms: 0, inflow_walk_deg: 0, process_noise_u: 0,\n"
+                     "       process_noise_v: 0}\nmeasurements: {power: false}\n") +
+              " --out " + path("same"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto same = read_columns(path("same") + "/timeseries.csv");
+  for (double s : same.at("est_spread_u_ms")) EXPECT_EQ(s, 0.0);
+  r = run_cli(greedy + "--estimator open_loop --out " + path("ol"));
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto ol = read_columns(path("ol") + "/timeseries.csv");
+  for (double s : ol.at("est_spread_u_ms")) EXPECT_EQ(s, 0.0);
 }

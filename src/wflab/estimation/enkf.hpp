@@ -60,6 +60,7 @@ class Enkf final : public FlowEstimator {
   void analyse(const model::TurbineCommands& q, const Observation& y);
   /// The members (for tests and diagnostics).
   [[nodiscard]] const std::vector<model::FlowState>& members() const noexcept { return members_; }
+  [[nodiscard]] const std::vector<model::FlowState>* ensemble() const override { return &members_; }
   /// Members' inflow speed [m/s] and direction [rad].
   [[nodiscard]] const std::vector<double>& inflow_speeds() const noexcept { return speed_; }
   [[nodiscard]] const std::vector<double>& inflow_directions() const noexcept { return direction_; }

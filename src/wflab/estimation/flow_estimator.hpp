@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <string_view>
 #include <utility>
+#include <vector>
 
 #include "wflab/estimation/sensors.hpp"
 #include "wflab/model/flow_state.hpp"
@@ -34,6 +35,8 @@ class FlowEstimator {
   /// inflow columns at inflow().
   [[nodiscard]] virtual const model::FlowState& estimate() const = 0;
   [[nodiscard]] virtual InflowEstimate inflow() const = 0;
+  /// The members of an ensemble estimator (for its spread); nullptr for a single estimate.
+  [[nodiscard]] virtual const std::vector<model::FlowState>* ensemble() const { return nullptr; }
   /// Every setting, resolved (for the summary).
   [[nodiscard]] virtual nlohmann::json config_json() const = 0;
 };

@@ -32,6 +32,10 @@ struct EstimatorSettings {
   std::optional<double> initial_inflow_direction_deg;  ///< default: the plant's inflow direction at the start
   /// Default: perfect with the `perfect` estimator, persistence with any other.
   std::optional<WindPreview> wind_preview;
+  /// The estimator's warm-up [s]: for the run's first warmup_s a model-based controller is not
+  /// called and the run's initial inputs are held, while the estimate converges from its start (a
+  /// farm does not hand its controller an estimator that has just been switched on). 0 = none.
+  double warmup_s = 0.0;
   EnkfSettings enkf;
   MeasurementSettings measurements;
 

@@ -96,6 +96,12 @@ ClosedLoopRecord run_closed_loop(model::WindFarmModel& plant, model::FlowState& 
   const auto tell = [&] { faults.filter_powers(perturb.noisy() ? std::span<const double>(measured) : std::span<const double>(out.power), told); };
   if (!faults.empty()) tell();  // P_{-1}: no fault is active before the run
   const bool wants_estimate = controller.needs_flow_estimate();
+  // The estimator's warm-up: a model-based controller is first called at step warmup_steps; until
+  // then the run's initial inputs are held (a trip still overrides them below).
+  const long warmup_steps =
+      wants_estimate && estimator.active()
+          ? static_cast<long>(std::ceil(estimator.settings().warmup_s / plant.params().dt - 1e-9))
+          : 0;
   for (long k = 0; k < steps; ++k) {
     control::Measurements m;
     m.k = k;
@@ -104,19 +110,20 @@ ClosedLoopRecord run_closed_loop(model::WindFarmModel& plant, model::FlowState& 
                 : perturb.noisy() ? std::span<const double>(measured)
                                   : std::span<const double>(out.power);
     m.applied = &prev;
-    m.flow_estimate = wants_estimate ? &estimator.estimate(state) : nullptr;
+    const bool held = k < warmup_steps;
+    m.flow_estimate = wants_estimate && !held ? &estimator.estimate(state) : nullptr;
 
     const Stopwatch sw;
     model::TurbineCommands q;
     try {
-      q = controller.update(m);
+      q = held ? setup.initial_commands : controller.update(m);
     } catch (const NumericalError& e) {  // inside the controller's own model: say so, at plant time
       std::ostringstream where;
       where << "controller " << controller.name() << " (its own prediction, at predicted step " << e.step()
             << ", t = " << e.time_s() << " s: " << e.where() << ")";
       throw NumericalError(state.step + 1, state.time_s + plant.params().dt, where.str(), e.detail());
     }
-    const double update_s = sw.seconds();
+    const double update_s = held ? 0.0 : sw.seconds();  // no controller ran while held
 
     if (q.ct_prime.size() != n || q.yaw.size() != n) {
       throw ConfigError("controller " + std::string(controller.name()), std::to_string(q.ct_prime.size()) + " commands",

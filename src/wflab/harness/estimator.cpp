@@ -182,6 +182,7 @@ std::vector<std::string> Estimator::columns() const {
     if (s.kind == estimation::SensorKind::probe_u || s.kind == estimation::SensorKind::probe_v) c.push_back(s.name + "_" + s.unit);
   c.push_back("est_rmse_u_ms");
   c.push_back("est_rmse_v_ms");
+  c.push_back("est_spread_u_ms");
   for (std::size_t t = 1; t <= target_->num_turbines(); ++t) c.push_back("est_U_" + std::to_string(t) + "_ms");
   c.push_back("est_inflow_u_ms");
   c.push_back("est_inflow_v_ms");
@@ -219,6 +220,23 @@ void Estimator::record(const model::FlowState& plant_after, const model::Turbine
     }
   recorded_.rmse_u_ms = out[c++] = std::sqrt(su / g.nu());
   recorded_.rmse_v_ms = out[c++] = std::sqrt(sv / g.nv());
+  // The ensemble's spread over the same u unknowns: the RMS of the members' standard deviation
+  // (sample variance, N - 1), what the filter believes its error to be; 0 for a single estimate.
+  double spread = 0;
+  if (const auto* members = impl_->ensemble(); members != nullptr && members->size() > 1) {
+    const double n_members = static_cast<double>(members->size());
+    for (int i = 3; i <= g.nx() - 1; ++i)
+      for (int j = 2; j <= g.ny() - 1; ++j) {
+        const auto f = static_cast<std::size_t>(g.field(i, j));
+        double mean = 0, sq = 0;
+        for (const auto& m : *members) mean += m.u[f];
+        mean /= n_members;
+        for (const auto& m : *members) sq += (m.u[f] - mean) * (m.u[f] - mean);
+        spread += sq / (n_members - 1.0);
+      }
+    spread = std::sqrt(spread / g.nu());
+  }
+  out[c++] = spread;
   const auto o = target_->outputs(est, q);
   for (double u : o.rotor_u) out[c++] = u;
   const auto in = impl_->inflow();
@@ -237,6 +255,7 @@ nlohmann::json Estimator::describe() const {
   settings["initial_inflow_direction_deg"] =
       settings_.initial_inflow_direction_deg ? nlohmann::json(*settings_.initial_inflow_direction_deg) : nlohmann::json();
   settings["measurement_seed"] = settings_.measurements.seed;
+  settings["warmup_s"] = settings_.warmup_s;
   nlohmann::json sensors = nlohmann::json::array();
   for (const auto& s : plant_sensors_)
     sensors.push_back({{"name", s.name}, {"sigma", s.sigma}, {"unit", s.unit}, {"every_steps", s.every_steps},

@@ -130,7 +130,7 @@ estimation::EstimatorSettings estimator_settings_from_json(const Json& doc, cons
   if (doc.is_null()) return s;
   std::vector<ConfigIssue> issues;
   Reader rd(source, issues);
-  std::vector<std::string> top{"measurements", "wind_preview"};
+  std::vector<std::string> top{"measurements", "wind_preview", "warmup_s"};
   top.insert(top.end(), names.begin(), names.end());
   if (rd.check_keys(doc, "", top)) {
     for (const auto& n : names)
@@ -145,6 +145,10 @@ estimation::EstimatorSettings estimator_settings_from_json(const Json& doc, cons
       if (it == wp.end()) rd.issue("wind_preview", json_text(v), "one of " + join_names(wp));
       else s.wind_preview = static_cast<estimation::WindPreview>(it - wp.begin());
     }
+    rd.read(doc, "", "warmup_s", s.warmup_s, 0.0, false, kInf,
+            "a warm-up >= 0 s (the controller waits that long for the estimate; 0 = none)");
+    if (estimator == "perfect" && s.warmup_s > 0)
+      rd.issue("warmup_s", text_of(s.warmup_s), "0 with the perfect estimator (it has nothing to converge)");
   }
   if (estimator == "enkf") {
     if (s.measurements.power && !(s.measurements.power_sigma_w > 0))

@@ -67,7 +67,7 @@ class Reader {
   void read(const Json& map, const std::string& where, const std::string& key, double& out, double lo, bool lo_open,
             double hi, const std::string& allowed) {
     if (!map.contains(key)) return;
-    const std::string k = where + "." + key;
+    const std::string k = where.empty() ? key : where + "." + key;
     const auto v = number(map.at(key), k);
     if (!v) return;
     if (*v < lo || (lo_open && *v == lo) || *v > hi) {
@@ -80,7 +80,7 @@ class Reader {
   void read_int(const Json& map, const std::string& where, const std::string& key, long& out, long lo, long hi,
                 const std::string& allowed) {
     if (!map.contains(key)) return;
-    const std::string k = where + "." + key;
+    const std::string k = where.empty() ? key : where + "." + key;
     const Json& v = map.at(key);
     std::optional<long> n;
     if (v.is_number_integer()) n = v.get<long>();
