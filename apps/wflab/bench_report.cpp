@@ -135,7 +135,10 @@ const PaperTiming* paper_timing(const std::string& method) {
   return nullptr;
 }
 
-json compare_with_paper(const std::vector<BenchRecord>& runs) {
+namespace {
+/// The paper's numbers next to wflab's: per-update times, cumulative times and updates to settle,
+/// the ratios between methods, SFO's largest yaw.
+json paper_quantities(const std::vector<BenchRecord>& runs) {
   json quantities = json::array();
   const auto add = [&](const std::string& quantity, const std::string& unit, const MethodRun& run, double paper,
                        double wflab, const std::string& note) {
@@ -182,8 +185,13 @@ json compare_with_paper(const std::vector<BenchRecord>& runs) {
   add("SFO max |yaw|", "deg", sfo, kPaperSfoMaxYawDeg,
       sfo ? std::get<BenchRecord::Complete>(sfo.record->outcome).max_abs_yaw_deg : kMissing,
       "[BENCH] §4.1; with exact sensitivities the fixed point has T2, T3 at the 30° bound (controllers.md §1.3)");
+  return quantities;
+}
 
+/// The paper's claims without a number in its text, each with what wflab shows and whether it agrees.
+json paper_claims(const std::vector<BenchRecord>& runs) {
   json qualitative = json::array();
+  const MethodRun sfo = run_of_method(runs, "SFO");
   const MethodRun esc = run_of_method(runs, "ESC");
   const MethodRun ampc = run_of_method(runs, "AMPC-RTI");
   const auto gain = [&](const MethodRun& r) { return r ? r.metrics->gain_pct : kMissing; };
@@ -231,10 +239,15 @@ json compare_with_paper(const std::vector<BenchRecord>& runs) {
                          {"paper", "only in the panels of [BENCH] Fig. 2, not in its text (controllers.md §6)"},
                          {"wflab", nullptr},
                          {"agrees", nullptr}});
+  return qualitative;
+}
+}  // namespace
+
+json compare_with_paper(const std::vector<BenchRecord>& runs) {
   return {{"source", "[BENCH] = ../shared/paper/sfo-ampc-esc-benchmark.tex §4; numbers as in controllers.md §6"},
           {"paper_hardware", kPaperHardware},
-          {"quantities", quantities},
-          {"qualitative", qualitative}};
+          {"quantities", paper_quantities(runs)},
+          {"qualitative", paper_claims(runs)}};
 }
 
 namespace {

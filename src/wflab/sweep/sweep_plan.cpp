@@ -396,17 +396,9 @@ SweepPlan load_sweep_file(const std::string& path) {
 }
 
 namespace {
-SweepPlan read_sweep_file(const std::string& path) {
-  if (!fs::is_regular_file(path)) throw ConfigError(path, "", "no such sweep file (or it cannot be read)");
-  const ordered_json root = io::load_yaml_as_json(path);
-  if (!root.is_object()) throw ConfigError(path, as_text(root), "a sweep is a mapping with the keys " + join_names(kTopKeys));
-
-  SweepPlan plan;
-  plan.file = path;
-  plan.name = fs::path(path).stem().string();
-  std::vector<ConfigIssue> issues;
-  Resolver r;
-  r.sweep_dir = fs::path(path).parent_path();
+/// The top-level keys that are not the scenarios: every key known, the name, description,
+/// base_case (into the resolver) and the durations (into the plan and the resolver).
+void read_top_keys(const ordered_json& root, SweepPlan& plan, Resolver& r, std::vector<ConfigIssue>& issues) {
   auto top_number = [&](const char* key, bool required, double& out) {
     if (!root.contains(key)) return;
     const ordered_json& j = root[key];
@@ -431,21 +423,32 @@ SweepPlan read_sweep_file(const std::string& path) {
   if (root.contains("duration_s") && plan.duration_s == 0) issues.push_back({"duration_s", "0", "a run length in seconds > 0"});
   r.duration_s = plan.duration_s;
   r.spinup_s = plan.spinup_s;
+}
 
+using Dimensions = std::vector<std::pair<std::string, std::vector<ordered_json>>>;
+
+/// What the file lists: the fixed assignments, and either dimensions (their product) or an
+/// explicit list of scenarios (nullptr: none).
+struct Listing {
   Assignments fixed;
+  Dimensions dims;
+  const ordered_json* list = nullptr;
+};
+
+/// `fixed`, `dimensions` (their keys into plan.dimension_keys) and `scenarios`, with the
+/// problems of their shapes.
+Listing read_listing(const ordered_json& root, SweepPlan& plan, std::vector<ConfigIssue>& issues) {
+  Listing l;
   if (root.contains("fixed")) {
     const ordered_json& f = root["fixed"];
     if (!f.is_object()) issues.push_back({"fixed", as_text(f), "a mapping of key: value"});
-    else for (const auto& [k, v] : f.items()) fixed.emplace_back(k, v);
+    else for (const auto& [k, v] : f.items()) l.fixed.emplace_back(k, v);
   }
-  std::vector<std::pair<std::string, std::vector<ordered_json>>> dims;
   const bool has_d = root.contains("dimensions"), has_list = root.contains("scenarios");
-  static const ordered_json none;
-  const ordered_json& d = has_d ? root["dimensions"] : none;
-  const ordered_json& list = has_list ? root["scenarios"] : none;
   if (has_d && has_list) issues.push_back({"scenarios", "", "either dimensions (their product) or an explicit list of scenarios, not both"});
   if (!has_d && !has_list) issues.push_back({"dimensions", "", "a mapping of key: [values] (or an explicit list under scenarios)"});
   if (has_d) {
+    const ordered_json& d = root["dimensions"];
     if (!d.is_object()) {
       issues.push_back({"dimensions", as_text(d), "a mapping of key: [values, ...]"});
     } else {
@@ -454,67 +457,82 @@ SweepPlan read_sweep_file(const std::string& path) {
           issues.push_back({"dimensions." + k, as_text(v), "a non-empty list of values"});
           continue;
         }
-        dims.emplace_back(k, std::vector<ordered_json>(v.begin(), v.end()));
+        l.dims.emplace_back(k, std::vector<ordered_json>(v.begin(), v.end()));
         plan.dimension_keys.push_back(k);
       }
     }
   }
-  if (has_list && (!list.is_array() || list.empty())) issues.push_back({"scenarios", as_text(list), "a non-empty list of mappings"});
-  if (!issues.empty()) throw ConfigError(dedupe(std::move(issues)));
+  if (has_list) {
+    l.list = &root["scenarios"];
+    if (!l.list->is_array() || l.list->empty()) issues.push_back({"scenarios", as_text(*l.list), "a non-empty list of mappings"});
+  }
+  return l;
+}
 
-  // Each value alone first (with the first value of every other dimension), so a bad value is
-  // named by its place in the file, not by the scenarios it spoils.
+/// The scenarios' assignments, each with its place in the file for the problems.
+struct Expansion {
   std::vector<Assignments> all;
   std::vector<std::string> wheres;
-  if (has_d) {
-    for (std::size_t di = 0; di < dims.size(); ++di) {
-      for (std::size_t vi = 0; vi < dims[di].second.size(); ++vi) {
-        Assignments a = fixed;
-        for (std::size_t o = 0; o < dims.size(); ++o) a.emplace_back(dims[o].first, o == di ? dims[o].second[vi] : dims[o].second[0]);
-        (void)r.resolve(a, "dimensions." + dims[di].first + "[" + std::to_string(vi) + "]", issues);
-      }
+};
+
+/// The product of the dimensions (the last one fastest). Each value is resolved alone first
+/// (with the first value of every other dimension), so a bad value is named by its place in the
+/// file, not by the scenarios it spoils. @throws ConfigError with the problems of those values.
+Expansion product_of_dimensions(const Listing& l, const Resolver& r, std::vector<ConfigIssue>& issues) {
+  const Dimensions& dims = l.dims;
+  for (std::size_t di = 0; di < dims.size(); ++di) {
+    for (std::size_t vi = 0; vi < dims[di].second.size(); ++vi) {
+      Assignments a = l.fixed;
+      for (std::size_t o = 0; o < dims.size(); ++o) a.emplace_back(dims[o].first, o == di ? dims[o].second[vi] : dims[o].second[0]);
+      (void)r.resolve(a, "dimensions." + dims[di].first + "[" + std::to_string(vi) + "]", issues);
     }
-    if (!issues.empty()) throw ConfigError(dedupe(std::move(issues)));
-    std::vector<std::size_t> idx(dims.size(), 0);
-    for (bool more = true; more;) {
-      Assignments a = fixed;
-      std::string where;
-      for (std::size_t o = 0; o < dims.size(); ++o) {
-        a.emplace_back(dims[o].first, dims[o].second[idx[o]]);
-        where += (o ? ", " : "scenario with ") + dims[o].first + " = " + as_text(dims[o].second[idx[o]]);
-      }
-      all.push_back(a);
-      wheres.push_back(where);
-      more = false;
-      for (std::size_t o = dims.size(); o-- > 0;) {
-        if (++idx[o] < dims[o].second.size()) { more = true; break; }
-        idx[o] = 0;
-      }
-    }
-  } else {
-    std::set<std::string> keys;
-    for (std::size_t i = 0; i < list.size(); ++i) {
-      if (!list[i].is_object()) {
-        issues.push_back({"scenarios[" + std::to_string(i) + "]", as_text(list[i]), "a mapping of key: value"});
-        continue;
-      }
-      Assignments a = fixed;
-      for (const auto& [k, v] : list[i].items()) {
-        a.emplace_back(k, v);
-        if (keys.insert(k).second) plan.dimension_keys.push_back(k);
-      }
-      all.push_back(a);
-      wheres.push_back("scenarios[" + std::to_string(i) + "]");
-    }
-  }
-  for (std::size_t i = 0; i < all.size(); ++i) {
-    auto s = r.resolve(all[i], wheres[i], issues);
-    if (!s) continue;
-    s->index = plan.scenarios.size();
-    plan.scenarios.push_back(std::move(*s));
   }
   if (!issues.empty()) throw ConfigError(dedupe(std::move(issues)));
+  Expansion e;
+  std::vector<std::size_t> idx(dims.size(), 0);
+  for (bool more = true; more;) {
+    Assignments a = l.fixed;
+    std::string where;
+    for (std::size_t o = 0; o < dims.size(); ++o) {
+      a.emplace_back(dims[o].first, dims[o].second[idx[o]]);
+      where += (o ? ", " : "scenario with ") + dims[o].first + " = " + as_text(dims[o].second[idx[o]]);
+    }
+    e.all.push_back(a);
+    e.wheres.push_back(where);
+    more = false;
+    for (std::size_t o = dims.size(); o-- > 0;) {
+      if (++idx[o] < dims[o].second.size()) { more = true; break; }
+      idx[o] = 0;
+    }
+  }
+  return e;
+}
 
+/// The explicit list of scenarios, each over the fixed assignments; every key met goes into
+/// plan.dimension_keys (first seen first).
+Expansion explicit_list(const Listing& l, SweepPlan& plan, std::vector<ConfigIssue>& issues) {
+  Expansion e;
+  const ordered_json& list = *l.list;
+  std::set<std::string> keys;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    if (!list[i].is_object()) {
+      issues.push_back({"scenarios[" + std::to_string(i) + "]", as_text(list[i]), "a mapping of key: value"});
+      continue;
+    }
+    Assignments a = l.fixed;
+    for (const auto& [k, v] : list[i].items()) {
+      a.emplace_back(k, v);
+      if (keys.insert(k).second) plan.dimension_keys.push_back(k);
+    }
+    e.all.push_back(a);
+    e.wheres.push_back("scenarios[" + std::to_string(i) + "]");
+  }
+  return e;
+}
+
+/// Every scenario's id (sN_<label>_<fingerprint>) and the plan's fingerprint; a scenario that
+/// repeats an earlier one is a problem.
+void name_scenarios(SweepPlan& plan, std::vector<ConfigIssue>& issues) {
   const int width = static_cast<int>(std::to_string(plan.scenarios.size() - 1).size());
   std::string all_fp = plan.name;
   std::set<std::string> fps;
@@ -526,8 +544,34 @@ SweepPlan read_sweep_file(const std::string& path) {
     if (!fps.insert(s.fingerprint).second)
       issues.push_back({"scenario " + s.id, s.values.dump(), "scenarios that differ (this one repeats an earlier scenario)"});
   }
-  if (!issues.empty()) throw ConfigError(dedupe(std::move(issues)));
   plan.fingerprint = hex(io::fingerprint_bytes(all_fp));
+}
+
+SweepPlan read_sweep_file(const std::string& path) {
+  if (!fs::is_regular_file(path)) throw ConfigError(path, "", "no such sweep file (or it cannot be read)");
+  const ordered_json root = io::load_yaml_as_json(path);
+  if (!root.is_object()) throw ConfigError(path, as_text(root), "a sweep is a mapping with the keys " + join_names(kTopKeys));
+
+  SweepPlan plan;
+  plan.file = path;
+  plan.name = fs::path(path).stem().string();
+  std::vector<ConfigIssue> issues;
+  Resolver r;
+  r.sweep_dir = fs::path(path).parent_path();
+  read_top_keys(root, plan, r, issues);
+  const Listing listing = read_listing(root, plan, issues);
+  if (!issues.empty()) throw ConfigError(dedupe(std::move(issues)));
+
+  const Expansion e = listing.list ? explicit_list(listing, plan, issues) : product_of_dimensions(listing, r, issues);
+  for (std::size_t i = 0; i < e.all.size(); ++i) {
+    auto s = r.resolve(e.all[i], e.wheres[i], issues);
+    if (!s) continue;
+    s->index = plan.scenarios.size();
+    plan.scenarios.push_back(std::move(*s));
+  }
+  if (!issues.empty()) throw ConfigError(dedupe(std::move(issues)));
+  name_scenarios(plan, issues);
+  if (!issues.empty()) throw ConfigError(dedupe(std::move(issues)));
   return plan;
 }
 }  // namespace
