@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "commands.hpp"
+#include "report_numbers.hpp"
 #include "wflab/core/error.hpp"
 #include "wflab/harness/run_summary.hpp"
 
@@ -29,16 +30,8 @@ std::vector<std::string> sfo_end_points(const fs::path& out, const json& runs) {
   return dirs;
 }
 
-std::string fmt(const char* format, double v) {
-  if (!std::isfinite(v)) return "—";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, format, v);
-  return buf;
-}
-
-double num(const json& j, const char* key) {
-  return j.is_object() && j.contains(key) && j[key].is_number() ? j[key].get<double>() : NAN;
-}
+using report_numbers::fmt;
+using report_numbers::num;
 }  // namespace
 
 json run_bench_optimum(const std::string& case_file, const fs::path& out, json& runs, bool quiet) {

@@ -10,6 +10,7 @@
 #include <sstream>
 #include <thread>
 
+#include "report_numbers.hpp"
 #include "wflab/control/sfo.hpp"
 #include "wflab/core/timer.hpp"
 
@@ -33,16 +34,8 @@ optim::MovingOptimumOptions moving_options(const BenchOptions& o, double duratio
   return m;
 }
 
-std::string fmt(const char* format, double v) {
-  if (!std::isfinite(v)) return "—";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, format, v);
-  return buf;
-}
-
-double num(const json& j, const char* key) {
-  return j.is_object() && j.contains(key) && j[key].is_number() ? j[key].get<double>() : NAN;
-}
+using report_numbers::fmt;
+using report_numbers::num;
 }  // namespace
 
 std::vector<ConfigIssue> check_scenario_optimum(const BenchOptions& o, double duration_s) {

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "../support/run_process.hpp"
+#include "../support/small_case_cli.hpp"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -26,24 +27,9 @@ using wflab::test_support::run_cli;
 const std::vector<std::string> kLabels = {"greedy", "sfo", "sfo_step_yaw_3", "esc", "esc_gain_yaw_x10", "ampc_rti",
                                           "ampc_rti_spec_delta", "ampc_rti_fixed_step"};
 
-class Bench : public ::testing::Test {
+// The two-turbine case of test_cli.cpp: a 30 x 16 grid, runs in milliseconds per step.
+class Bench : public wflab::test_support::SmallCaseCliTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("wflab_bench_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-    // The two-turbine case of test_cli.cpp: a 30 x 16 grid, runs in milliseconds per step.
-    std::ofstream(case_file()) << "name: small\n"
-                                  "domain: {length_x_m: 1500, length_y_m: 800, nx: 30, ny: 16}\n"
-                                  "inflow: {u_ms: 8.0}\n"
-                                  "turbine: {diameter_m: 100}\n"
-                                  "solver: {linear_solver: gmres}\n"
-                                  "farm:\n  turbines:\n    - {x_m: 300, y_m: 420}\n    - {x_m: 800, y_m: 380}\n";
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string case_file() const { return (dir_ / "case.yaml").string(); }
-  fs::path out() const { return dir_ / "out"; }
   std::string bench_args() const { return "bench --case " + case_file() + " --out " + out().string() + " --quiet"; }
 
   void expect_bad_option(const std::string& extra, const std::vector<std::string>& fragments) {
@@ -52,7 +38,6 @@ class Bench : public ::testing::Test {
     for (const auto& f : fragments) EXPECT_NE(r.output.find(f), std::string::npos) << "missing '" << f << "' in:\n" << r.output;
     EXPECT_FALSE(fs::exists(out())) << extra << ": a bad option must write nothing";
   }
-  fs::path dir_;
 };
 
 long csv_rows(const fs::path& csv) {
@@ -63,24 +48,7 @@ long csv_rows(const fs::path& csv) {
   return rows;
 }
 
-// The column `name` of a CSV file with a header row, as numbers.
-std::vector<double> csv_column(const fs::path& csv, const std::string& name) {
-  std::ifstream in(csv);
-  std::string line, cell;
-  std::getline(in, line);
-  std::istringstream header(line);
-  long col = -1;
-  for (long c = 0; std::getline(header, cell, ','); ++c)
-    if (cell == name) col = c;
-  std::vector<double> v;
-  if (col < 0) return v;
-  while (std::getline(in, line)) {
-    std::istringstream row(line);
-    for (long c = 0; std::getline(row, cell, ','); ++c)
-      if (c == col) v.push_back(std::stod(cell));
-  }
-  return v;
-}
+using wflab::test_support::csv_column;
 
 void expect_finite_number(const json& j, const std::string& what) {
   ASSERT_TRUE(j.is_number()) << what << " = " << j.dump();

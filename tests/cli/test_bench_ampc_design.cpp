@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "../support/run_process.hpp"
+#include "../support/small_case_cli.hpp"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -20,44 +21,12 @@ namespace {
 using wflab::test_support::run_cli;
 using Result = wflab::test_support::ProcessResult;
 
-class Bench : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / "wflab_bench_ampc_design";
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-    std::ofstream(case_file()) << "name: small\n"
-                                  "domain: {length_x_m: 1500, length_y_m: 800, nx: 30, ny: 16}\n"
-                                  "inflow: {u_ms: 8.0}\n"
-                                  "turbine: {diameter_m: 100}\n"
-                                  "solver: {linear_solver: gmres}\n"
-                                  "farm:\n  turbines:\n    - {x_m: 300, y_m: 420}\n    - {x_m: 800, y_m: 380}\n";
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string case_file() const { return (dir_ / "case.yaml").string(); }
-  fs::path out() const { return dir_ / "out"; }
-  std::string bench_args() const { return "bench --case " + case_file() + " --out " + out().string() + " --quiet"; }
-  fs::path dir_;
-};
+using wflab::test_support::csv_column;
 
-// The column `name` of a CSV file with a header row, as numbers.
-std::vector<double> csv_column(const fs::path& csv, const std::string& name) {
-  std::ifstream in(csv);
-  std::string line, cell;
-  std::getline(in, line);
-  std::istringstream header(line);
-  long col = -1;
-  for (long c = 0; std::getline(header, cell, ','); ++c)
-    if (cell == name) col = c;
-  std::vector<double> v;
-  if (col < 0) return v;
-  while (std::getline(in, line)) {
-    std::istringstream row(line);
-    for (long c = 0; std::getline(row, cell, ','); ++c)
-      if (c == col) v.push_back(std::stod(cell));
-  }
-  return v;
-}
+class Bench : public wflab::test_support::SmallCaseCliTest {
+ protected:
+  std::string bench_args() const { return "bench --case " + case_file() + " --out " + out().string() + " --quiet"; }
+};
 }  // namespace
 
 // Issue 24 item 4: the design study's group, its numbers from each run's own timeseries, its

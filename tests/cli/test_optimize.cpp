@@ -7,29 +7,16 @@
 #include <nlohmann/json.hpp>
 
 #include "../support/run_process.hpp"
+#include "../support/small_case_cli.hpp"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
 using wflab::test_support::run_cli;
 
 namespace {
-class Optimize : public ::testing::Test {
+class Optimize : public wflab::test_support::SmallCaseCliTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("wflab_optimize_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-    std::ofstream(case_file()) << "name: small\n"
-                                  "domain: {length_x_m: 1500, length_y_m: 800, nx: 30, ny: 16}\n"
-                                  "inflow: {u_ms: 8.0}\n"
-                                  "turbine: {diameter_m: 100}\n"
-                                  "solver: {linear_solver: klu}\n"
-                                  "farm:\n  turbines:\n    - {x_m: 300, y_m: 420}\n    - {x_m: 800, y_m: 380}\n";
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string case_file() const { return (dir_ / "case.yaml").string(); }
-  fs::path out() const { return dir_ / "out"; }
+  Optimize() : SmallCaseCliTest("klu") {}
   std::string args() const { return "optimize --case " + case_file() + " --out " + out().string() + " --quiet"; }
   void expect_bad(const std::string& extra, const std::vector<std::string>& fragments) {
     const auto r = run_cli(args() + " " + extra);
@@ -37,7 +24,6 @@ class Optimize : public ::testing::Test {
     for (const auto& f : fragments) EXPECT_NE(r.output.find(f), std::string::npos) << "missing '" << f << "' in:\n" << r.output;
     EXPECT_FALSE(fs::exists(out() / "optimum.json")) << extra;
   }
-  fs::path dir_;
 };
 }  // namespace
 

@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <vector>
 
+#include "wflab/solver/level_schedule.hpp"
+
 namespace wflab::solver {
 
 struct CholmodFactor::Impl {
@@ -106,27 +108,16 @@ bool CholmodFactor::factorize(const SparseMatrix& a) {
   m.lrow_col.resize(static_cast<std::size_t>(m.lrow_start[n]));
   m.lrow_val.resize(static_cast<std::size_t>(m.lrow_start[n]));
   if (m.forward_order.size() != n) {  // the pattern is fixed from analyze() on
-    auto schedule = [n](const std::vector<int>& level) {
-      int depth = 0;
-      for (int l : level) depth = std::max(depth, l + 1);
-      std::vector<int> start(static_cast<std::size_t>(depth) + 1, 0);
-      for (int l : level) ++start[static_cast<std::size_t>(l) + 1];
-      for (int l = 0; l < depth; ++l) start[static_cast<std::size_t>(l) + 1] += start[static_cast<std::size_t>(l)];
-      std::vector<int> order(n);
-      for (std::size_t r = 0; r < n; ++r)
-        order[static_cast<std::size_t>(start[static_cast<std::size_t>(level[r])]++)] = static_cast<int>(r);
-      return order;
-    };
     std::vector<int> level(n, 0);
     for (std::size_t j = 0; j < n; ++j)  // row i of L z = y waits for the columns j < i of its entries
       for (int k = p[j] + 1; k < p[j + 1]; ++k)
         level[static_cast<std::size_t>(i[k])] = std::max(level[static_cast<std::size_t>(i[k])], level[j] + 1);
-    m.forward_order = schedule(level);
+    m.forward_order = rows_by_level(level);
     std::fill(level.begin(), level.end(), 0);
     for (std::size_t j = n; j-- > 0;)  // row j of Lᵀ w = z waits for the rows i > j of column j
       for (int k = p[j] + 1; k < p[j + 1]; ++k)
         level[j] = std::max(level[j], level[static_cast<std::size_t>(i[k])] + 1);
-    m.backward_order = schedule(level);
+    m.backward_order = rows_by_level(level);
   }
   {
     std::vector<int> next(m.lrow_start.begin(), m.lrow_start.end() - 1);

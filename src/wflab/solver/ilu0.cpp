@@ -4,6 +4,8 @@
 #include <cmath>
 #include <string>
 
+#include "wflab/solver/level_schedule.hpp"
+
 namespace wflab::solver {
 
 namespace {
@@ -110,26 +112,16 @@ void Ilu0::analyze(const SparseMatrix& a, int n) {
   // increasing row order within a level) gives the core many dependency chains at once instead
   // of one (on a 5-point stencil a level is an anti-diagonal of the grid), with the arithmetic of
   // every row, and so the result, that of the plain row order.
-  auto schedule = [n](const std::vector<int>& level) {
-    int depth = 0;
-    for (int l : level) depth = std::max(depth, l + 1);
-    std::vector<int> start(static_cast<std::size_t>(depth) + 1, 0);
-    for (int l : level) ++start[static_cast<std::size_t>(l) + 1];
-    for (int l = 0; l < depth; ++l) start[static_cast<std::size_t>(l) + 1] += start[static_cast<std::size_t>(l)];
-    Rows order(static_cast<std::size_t>(n));
-    for (int r = 0; r < n; ++r) order[static_cast<std::size_t>(start[static_cast<std::size_t>(level[static_cast<std::size_t>(r)])]++)] = r;
-    return order;
-  };
   std::vector<int> level(static_cast<std::size_t>(n), 0);
   for (int r = 0; r < n; ++r)
     for (int k = outer_[static_cast<std::size_t>(r)]; k < diag_[static_cast<std::size_t>(r)]; ++k)
       level[static_cast<std::size_t>(r)] = std::max(level[static_cast<std::size_t>(r)], level[static_cast<std::size_t>(inner_[static_cast<std::size_t>(k)])] + 1);
-  lower_order_ = schedule(level);
+  lower_order_ = rows_by_level(level);
   std::fill(level.begin(), level.end(), 0);
   for (int r = n - 1; r >= 0; --r)
     for (int k = diag_[static_cast<std::size_t>(r)] + 1; k < outer_[static_cast<std::size_t>(r) + 1]; ++k)
       level[static_cast<std::size_t>(r)] = std::max(level[static_cast<std::size_t>(r)], level[static_cast<std::size_t>(inner_[static_cast<std::size_t>(k)])] + 1);
-  upper_order_ = schedule(level);
+  upper_order_ = rows_by_level(level);
 }
 
 bool Ilu0::factor(const SparseMatrix& a) {

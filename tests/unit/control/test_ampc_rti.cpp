@@ -11,6 +11,7 @@
 #include "wflab/model/sensitivity.hpp"
 #include "wflab/optim/steady_optimizer.hpp"
 #include "../../support/control_setup.hpp"
+#include "../../support/recorded_loop.hpp"
 #include "../../support/small_cases.hpp"
 
 using namespace wflab;
@@ -20,11 +21,7 @@ namespace {
 control::ControlSetup setup_for(const model::ModelParams& p) { return test_support::greedy_setup_for(p); }
 
 // The tiny case's greedy steady state.
-model::FlowState tiny_greedy_state(model::WindFarmModel& plant) {
-  auto state = plant.initial_state();
-  for (int k = 0; k < 300; ++k) plant.step(state, model::TurbineCommands::uniform(2, 2.0, 0.0));
-  return state;
-}
+model::FlowState tiny_greedy_state(model::WindFarmModel& plant, int steps = 300) { return test_support::greedy_state(plant, steps); }
 
 // Bounds up to C'_T = 10 and a kept plan of C'_T = 10: it reverses the flow, then breaks down.
 control::ControlSetup setup_with_ct10_plan(const model::ModelParams& p) {
@@ -81,21 +78,16 @@ TEST(AmpcRti, ShiftDropsTheFirstInputsAndRepeatsTheLast) {
 TEST(AmpcRti, AcceptedSequencesNeverLowerThePredictedHorizonPowerAndStayInBounds) {
   const auto p = test_support::tiny_two_turbine_case();
   model::WindFarmModel plant(p, {});
-  auto state = plant.initial_state();
-  for (int k = 0; k < 300; ++k) plant.step(state, model::TurbineCommands::uniform(2, 2.0, 0.0));  // greedy steady
+  auto state = tiny_greedy_state(plant);
   auto c = ampc({{"horizon_steps", "25"}, {"control_horizon_steps", "25"}});
   auto& a = dynamic_cast<control::AmpcRti&>(*c);
   const auto setup = setup_for(p);
   c->reset(setup);
-  harness::Estimator est("perfect");
-  io::TimeseriesRecorder rec(2, harness::extra_columns(*c));
-  const auto r = harness::run_closed_loop(plant, state, *c, est, setup, 40, rec);
-  for (std::size_t k = 0; k < rec.n_rows(); ++k) {
-    const auto row = rec.row(k);
-    const auto& names = rec.column_names();
-    auto col = [&](const std::string& n) { return row[static_cast<std::size_t>(std::find(names.begin(), names.end(), n) - names.begin())]; };
-    EXPECT_GE(col("accepted_power_Wstep"), col("horizon_power_Wstep")) << "call " << k;
-    EXPECT_GE(col("trials"), 1.0);
+  const auto run = test_support::run_recorded(plant, state, *c, setup, 40);
+  const auto& r = run.result;
+  for (std::size_t k = 0; k < run.rec.n_rows(); ++k) {
+    EXPECT_GE(run.at(k, "accepted_power_Wstep"), run.at(k, "horizon_power_Wstep")) << "call " << k;
+    EXPECT_GE(run.at(k, "trials"), 1.0);
   }
   for (const auto& q : a.sequence()) {
     for (double ct : q.ct_prime) EXPECT_TRUE(ct >= setup.bounds.ct_min && ct <= setup.bounds.ct_max);
@@ -107,17 +99,13 @@ TEST(AmpcRti, AcceptedSequencesNeverLowerThePredictedHorizonPowerAndStayInBounds
 TEST(AmpcRti, PowerRisesWithinTheHorizonFromTheGreedySteadyState) {
   const auto p = test_support::tiny_two_turbine_case();
   model::WindFarmModel plant(p, {});
-  auto state = plant.initial_state();
-  const auto greedy = model::TurbineCommands::uniform(2, 2.0, 0.0);
-  for (int k = 0; k < 300; ++k) plant.step(state, greedy);
-  const double p_greedy = plant.outputs(state, greedy).total_power();
+  auto state = tiny_greedy_state(plant);
+  const double p_greedy = plant.outputs(state, model::TurbineCommands::uniform(2, 2.0, 0.0)).total_power();
   const long np = 30;
   auto c = ampc({{"horizon_steps", std::to_string(np)}, {"control_horizon_steps", std::to_string(np)}});
   const auto setup = setup_for(p);
   c->reset(setup);
-  harness::Estimator est("perfect");
-  io::TimeseriesRecorder rec(2, harness::extra_columns(*c));
-  const auto r = harness::run_closed_loop(plant, state, *c, est, setup, np, rec);
+  const auto r = test_support::run_recorded(plant, state, *c, setup, np).result;
   double best = 0;
   for (double pt : r.p_total_w) best = std::max(best, pt);
   EXPECT_GT(best, p_greedy * 1.001) << "greedy " << p_greedy;
@@ -127,8 +115,7 @@ TEST(AmpcRti, PowerRisesWithinTheHorizonFromTheGreedySteadyState) {
 TEST(AmpcRti, ShorterControlHorizonAndFixedStepRuleRun) {
   const auto p = test_support::tiny_two_turbine_case();
   model::WindFarmModel plant(p, {});
-  auto state = plant.initial_state();
-  for (int k = 0; k < 200; ++k) plant.step(state, model::TurbineCommands::uniform(2, 2.0, 0.0));
+  const auto state = tiny_greedy_state(plant, 200);
   for (auto kv : std::vector<std::vector<std::pair<std::string, std::string>>>{
            {{"horizon_steps", "20"}, {"control_horizon_steps", "8"}},
            {{"horizon_steps", "20"}, {"control_horizon_steps", "20"}, {"step_rule", "fixed"}},
@@ -136,10 +123,8 @@ TEST(AmpcRti, ShorterControlHorizonAndFixedStepRuleRun) {
     auto c = ampc(kv);
     const auto setup = setup_for(p);
     c->reset(setup);
-    harness::Estimator est("perfect");
-    io::TimeseriesRecorder rec(2, harness::extra_columns(*c));
     auto s = state;
-    const auto r = harness::run_closed_loop(plant, s, *c, est, setup, 10, rec);
+    const auto r = test_support::run_recorded(plant, s, *c, setup, 10).result;
     EXPECT_EQ(r.p_total_w.size(), 10u);
     EXPECT_EQ(r.violations_ct + r.violations_yaw, 0);
   }
@@ -148,17 +133,14 @@ TEST(AmpcRti, ShorterControlHorizonAndFixedStepRuleRun) {
 TEST(AmpcRti, TwoThreadsGiveTheSameTrajectoryAsOne) {
   const auto p = test_support::tiny_two_turbine_case();
   model::WindFarmModel plant(p, {});
-  auto s0 = plant.initial_state();
-  for (int k = 0; k < 200; ++k) plant.step(s0, model::TurbineCommands::uniform(2, 2.0, 0.0));
+  const auto s0 = tiny_greedy_state(plant, 200);
   std::vector<double> power[2];
   for (int threads = 1; threads <= 2; ++threads) {
     auto c = ampc({{"horizon_steps", "15"}, {"control_horizon_steps", "15"}, {"threads", std::to_string(threads)}});
     const auto setup = setup_for(p);
     c->reset(setup);
-    harness::Estimator est("perfect");
-    io::TimeseriesRecorder rec(2, harness::extra_columns(*c));
     auto s = s0;
-    power[threads - 1] = harness::run_closed_loop(plant, s, *c, est, setup, 12, rec).p_total_w;
+    power[threads - 1] = test_support::run_recorded(plant, s, *c, setup, 12).result.p_total_w;
   }
   EXPECT_EQ(power[0], power[1]);
 }
@@ -657,17 +639,12 @@ TEST(AmpcRti, SteadyTerminalCostLineSearchAcceptsOnlyImprovementsOnOneOrTwoThrea
                      {"terminal_weight", "50"}, {"terminal_cost", kind}, {"terminal_p_ref_w", "2e6"}});
       const auto setup = setup_for(p);
       c->reset(setup);
-      harness::Estimator est("perfect");
-      io::TimeseriesRecorder rec(2, harness::extra_columns(*c));
       auto s = s0;
-      power[threads - 1] = harness::run_closed_loop(plant, s, *c, est, setup, 8, rec).p_total_w;
-      const auto& names = rec.column_names();
-      auto col = [&](std::size_t k, const std::string& n) {
-        return rec.row(k)[static_cast<std::size_t>(std::find(names.begin(), names.end(), n) - names.begin())];
-      };
-      for (std::size_t k = 0; k < rec.n_rows(); ++k) {
-        EXPECT_GE(col(k, "accepted_power_Wstep"), col(k, "horizon_power_Wstep")) << kind << " call " << k;
-        EXPECT_GT(col(k, "terminal_power_W"), 0.0);
+      const auto run = test_support::run_recorded(plant, s, *c, setup, 8);
+      power[threads - 1] = run.result.p_total_w;
+      for (std::size_t k = 0; k < run.rec.n_rows(); ++k) {
+        EXPECT_GE(run.at(k, "accepted_power_Wstep"), run.at(k, "horizon_power_Wstep")) << kind << " call " << k;
+        EXPECT_GT(run.at(k, "terminal_power_W"), 0.0);
       }
     }
     for (std::size_t k = 0; k < power[0].size(); ++k) EXPECT_NEAR(power[0][k], power[1][k], 1e-8 * power[0][k]) << kind;
