@@ -19,3 +19,5 @@ target_link_libraries(esc_benchmark PRIVATE wflab::wflab wflab_warnings benchmar
 add_executable(estimation_benchmark micro/estimation_benchmark.cpp)
 target_link_libraries(estimation_benchmark PRIVATE wflab::wflab wflab_warnings benchmark::benchmark)
 target_include_directories(estimation_benchmark PRIVATE ${CMAKE_SOURCE_DIR}/tests)
+add_executable(sweep_results_benchmark micro/sweep_results_benchmark.cpp)
+target_link_libraries(sweep_results_benchmark PRIVATE wflab::wflab wflab_warnings benchmark::benchmark)

@@ -236,6 +236,45 @@ class Progress {
   std::set<std::size_t> pending_;                          // scenarios not yet done
   std::map<std::string, std::pair<double, double>> cost_;  // controller -> (wall s, steps)
 };
+
+/// OUT/results.{json,csv,md} while the sweep runs: written before the first task and again as
+/// rows come in, each file atomically (temporary file, rename; no fsync: the final write makes
+/// them durable, each row.json is), so that a sweep killed at any moment (SIGKILL: the OOM
+/// killer, mpirun's second signal) leaves a complete,
+/// valid results file with a row for every scenario: the rows done so far, every other one a
+/// failed row "not run: ..." (not written to its folder: a rerun runs it). A rewrite waits until
+/// kSpacing times the last one's own wall time has passed since it, so rewriting costs at most
+/// about 1/kSpacing of the sweep's time whatever its number of rows (docs/sweeps.md).
+class ResultsSoFar {
+ public:
+  ResultsSoFar(const sweep::SweepPlan& plan, const fs::path& out, const std::vector<json>& rows)
+      : plan_(plan), out_(out), rows_(rows) {}
+
+  /// Rewrites the files now.
+  void write() {
+    const Stopwatch sw;
+    std::vector<json> rows = rows_;
+    for (const auto& s : plan_.scenarios)
+      if (rows[s.index].is_null())
+        rows[s.index] = sweep::failed_row(s, "not run: the sweep had not finished this scenario when this file was "
+                                             "written (it is still running, or it was stopped)");
+    sweep::write_results(plan_, rows, out_, Durability::process_kill);  // the final write fsyncs
+    last_cost_s_ = sw.seconds();
+    since_.restart();
+  }
+  /// Rewrites the files unless the last rewrite was less than kSpacing times its own cost ago.
+  void update() {
+    if (since_.seconds() >= kSpacing * last_cost_s_) write();
+  }
+
+ private:
+  static constexpr double kSpacing = 50;  // rewriting costs at most about 2 % of the sweep's wall time
+  const sweep::SweepPlan& plan_;
+  const fs::path out_;
+  const std::vector<json>& rows_;
+  double last_cost_s_ = 0;
+  Stopwatch since_;
+};
 }  // namespace
 
 int sweep_command(const SweepOptions& o) {
@@ -269,14 +308,21 @@ int sweep_command(const SweepOptions& o) {
 
     SweepDispatchStats stats;
     Progress progress(plan, tasks, workers, rows, o.quiet);
-    const SweepDone on_done = [&progress](const SweepTask& t, const std::string& text) { progress.done(t, text); };
+    ResultsSoFar so_far(plan, out, rows);
+    so_far.write();  // from here on a results file says what happened to every scenario
+    const SweepDone on_done = [&progress, &so_far](const SweepTask& t, const std::string& text) {
+      progress.done(t, text);
+      if (t.kind == 1) so_far.update();
+    };
     auto run_phase = [&](const std::vector<SweepTask>& phase) {
       if (use_mpi) run_tasks_mpi(mpi.world, phase, on_done, stats);
       else if (o.jobs > 1) run_tasks_forked(phase, o.jobs, work, on_done, stats);
       else run_tasks_serial(phase, work, on_done, stats);
     };
     run_phase(tasks.spinups);
-    run_phase(progress.runnable(tasks.scenarios));
+    const std::vector<SweepTask> runnable = progress.runnable(tasks.scenarios);
+    if (runnable.size() < tasks.scenarios.size()) so_far.write();  // the rows of failed spin-ups
+    run_phase(runnable);
     stop_workers();
 
     sweep::write_results(plan, rows, out);

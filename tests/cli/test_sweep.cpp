@@ -3,9 +3,11 @@
 // scenarios; a bad sweep file is exit 2 before anything runs, naming the key and the value.
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -162,7 +164,16 @@ TEST_F(Sweep, AKilledSweepResumesWithoutRedoingFinishedScenarios) {
     return n;
   };
   ASSERT_EQ(rows_done(), 2);
-  EXPECT_FALSE(fs::exists(path("out") + "/results.csv"));
+  // The results file left by the kill has a row for every scenario: s0 and s1 done (or, if they
+  // finished within the wait between two rewrites, still "not run"), the other four not run.
+  const json at_kill = json::parse(read(path("out") + "/results.json"));
+  ASSERT_EQ(at_kill["rows"].size(), 6u);
+  for (int i = 0; i < 6; ++i) {
+    const json& row = at_kill["rows"][i];
+    if (i < 2 && row["status"] == "ok") continue;
+    EXPECT_EQ(row["status"], "failed") << row.dump();
+    EXPECT_EQ(row["error"].get<std::string>().rfind("not run: ", 0), 0u) << row.dump();
+  }
   std::map<std::string, std::string> before;
   for (const auto& e : fs::directory_iterator(path("out")))
     if (fs::exists(e.path() / "row.json")) before[e.path().filename()] = read(e.path() / "row.json");
@@ -174,6 +185,97 @@ TEST_F(Sweep, AKilledSweepResumesWithoutRedoingFinishedScenarios) {
   const json res = json::parse(read(path("out") + "/results.json"));
   ASSERT_EQ(res["rows"].size(), 6u);
   for (const auto& row : res["rows"]) EXPECT_EQ(row["status"], "ok") << row.dump();
+}
+
+namespace {
+// Starts `cmd` (sh -c) in a process group of its own, output to `log`; the group's id.
+pid_t start_group(const std::string& cmd, const std::string& log) {
+  std::fflush(nullptr);
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::setpgid(0, 0);
+    const std::string line = cmd + " >'" + log + "' 2>&1";
+    ::execl("/bin/sh", "sh", "-c", line.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  if (pid > 0) ::setpgid(pid, pid);  // also here: the group exists before the kill, whoever runs first
+  return pid;
+}
+
+// Kills (SIGKILL) and reaps a process group when it goes out of scope (also on a failed ASSERT).
+struct GroupKiller {
+  pid_t group;
+  ~GroupKiller() { kill_now(); }
+  void kill_now() {
+    if (group <= 0) return;
+    ::kill(-group, SIGKILL);
+    int status = 0;
+    ::waitpid(group, &status, 0);
+    group = 0;
+  }
+};
+
+// The rows of a results.json: (ok, "not run") counts; a failure for any other row.
+std::pair<int, int> ok_and_not_run(const json& res) {
+  int ok = 0, not_run = 0;
+  for (const json& row : res["rows"]) {
+    if (row["status"] == "ok") {
+      ++ok;
+    } else {
+      EXPECT_EQ(row["status"], "failed") << row.dump();
+      EXPECT_EQ(row.value("error", "").rfind("not run: ", 0), 0u) << row.dump();
+      ++not_run;
+    }
+  }
+  return {ok, not_run};
+}
+}  // namespace
+
+TEST_F(Sweep, ASweepKilledAtAnyMomentLeavesAValidResultsFileWithARowForEveryScenario) {
+  // SIGKILL (the OOM killer, a scheduler, mpirun's second signal) gives no process a chance to
+  // write anything: the results file is rewritten (atomically) as rows finish, every scenario not
+  // finished a failed row "not run". Before, results.json was written only at the end. Serial and
+  // with --jobs 2, the whole process group is killed as soon as results.json shows a finished
+  // row; every version of the file read while the sweep runs is complete and valid.
+  const std::string f = six_scenarios("sweep.yaml", 20);
+  for (const char* j : {"1", "2"}) {
+    const std::string jobs = j;
+    SCOPED_TRACE("--jobs " + jobs);
+    const std::string out = path("out" + jobs);
+    GroupKiller sweep{start_group(std::string(WFLAB_CLI) + " sweep " + f + " --out " + out + " --no-figures --jobs " + jobs,
+                                  path("log" + jobs))};
+    ASSERT_GT(sweep.group, 0);
+    int ok_seen = 0, reads = 0;
+    const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(300);
+    while (ok_seen == 0 && std::chrono::steady_clock::now() < give_up) {
+      if (fs::exists(out + "/results.json")) {
+        const json res = json::parse(read(out + "/results.json"), nullptr, false);
+        ASSERT_FALSE(res.is_discarded()) << "a results.json that does not parse, read " << reads << " times before";
+        ASSERT_EQ(res["rows"].size(), 6u);
+        ok_seen = ok_and_not_run(res).first;
+        ++reads;
+      }
+      if (ok_seen == 0) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    sweep.kill_now();
+    ASSERT_GT(ok_seen, 0) << "no finished row in results.json within 300 s:\n" << read(path("log" + jobs));
+
+    const json res = json::parse(read(out + "/results.json"));
+    ASSERT_EQ(res["rows"].size(), 6u);
+    const auto [ok, not_run] = ok_and_not_run(res);
+    EXPECT_GE(ok, 1);
+    EXPECT_GE(not_run, 1) << "killed as soon as the first row was done, the sweep cannot have finished the others";
+    EXPECT_EQ(res["failed"], not_run);
+    for (const json& row : res["rows"]) {  // a row shown done is done in its folder (a rerun keeps it)
+      if (row["status"] == "ok") {
+        EXPECT_TRUE(fs::exists(out + "/" + row["id"].get<std::string>() + "/row.json")) << row.dump();
+      }
+    }
+    // The rerun keeps what was done and runs the rest.
+    const auto again = run_cli("sweep " + f + " --out " + out + " --no-figures --jobs " + jobs);
+    EXPECT_EQ(again.code, 0) << again.output;
+    EXPECT_EQ(ok_and_not_run(json::parse(read(out + "/results.json"))), std::make_pair(6, 0));
+  }
 }
 
 TEST_F(Sweep, WorkersThatDieAreReplacedAndEveryScenarioGetsARow) {

@@ -179,7 +179,7 @@ const std::filesystem::path& AtomicFileWriter::path() const {
   return impl_->target;
 }
 
-void AtomicFileWriter::commit() {
+void AtomicFileWriter::commit(Durability durability) {
   WFLAB_DEMAND(impl_ && impl_->open);
   Impl& w = *impl_;
   w.os.flush();
@@ -188,7 +188,7 @@ void AtomicFileWriter::commit() {
     w.discard();
     fail(w.target, "writing the temporary file " + quoted(w.temp) + " failed", err);
   }
-  if (::fsync(w.fd) != 0) {
+  if (durability == Durability::power_loss && ::fsync(w.fd) != 0) {
     const int err = errno;
     w.discard();
     fail(w.target, "fsync of the temporary file " + quoted(w.temp) + " failed", err);
@@ -205,13 +205,13 @@ void AtomicFileWriter::commit() {
     fail(w.target, "renaming the temporary file " + quoted(w.temp) + " over it failed", err);
   }
   w.open = false;
-  fsync_directory(w.target.parent_path());
+  if (durability == Durability::power_loss) fsync_directory(w.target.parent_path());
 }
 
-void write_file_atomically(const std::filesystem::path& path, std::string_view contents) {
+void write_file_atomically(const std::filesystem::path& path, std::string_view contents, Durability durability) {
   AtomicFileWriter writer(path);
   writer.stream().write(contents.data(), static_cast<std::streamsize>(contents.size()));
-  writer.commit();
+  writer.commit(durability);
 }
 
 }  // namespace wflab

@@ -13,13 +13,23 @@
 
 namespace wflab {
 
-/// Writes `contents` to `path` atomically: temporary file in the same folder, write, fsync,
-/// rename over `path` (replacing an existing file). The new file gets mode 0666 minus the umask.
+/// What an atomic write survives. Both leave, under the target name, the old content or the new
+/// one and never a half file if the process is killed at any moment (the rename is atomic).
+/// `power_loss` also fsyncs the file before the rename and its folder after it, so that a crash
+/// of the machine does not lose or truncate it; `process_kill` skips the two fsyncs (each can take
+/// milliseconds): for a file rewritten often while a program runs (a sweep's results so far),
+/// whose last version is written with `power_loss`.
+enum class Durability { power_loss, process_kill };
+
+/// Writes `contents` to `path` atomically: temporary file in the same folder, write, fsync
+/// (unless `durability` is process_kill), rename over `path` (replacing an existing file). The
+/// new file gets mode 0666 minus the umask.
 ///
 /// @throws IoError (the path, the step that failed and the
 ///         OS error, e.g. "No such file or directory") if the folder is missing or not writable,
 ///         the disk is full, or `path` is an existing folder. The temporary file is removed.
-void write_file_atomically(const std::filesystem::path& path, std::string_view contents);
+void write_file_atomically(const std::filesystem::path& path, std::string_view contents,
+                           Durability durability = Durability::power_loss);
 
 /// Streaming variant of write_file_atomically() for files too large to build in memory:
 ///
@@ -47,13 +57,14 @@ class AtomicFileWriter {
   /// @pre the writer is open (not moved from, commit() not called yet).
   [[nodiscard]] std::ostream& stream();
 
-  /// Flushes, fsyncs and closes the temporary file, then renames it over the target.
+  /// Flushes, fsyncs (unless `durability` is process_kill) and closes the temporary file, then
+  /// renames it over the target (and fsyncs its folder, unless process_kill).
   /// Afterwards the writer is closed whether or not this succeeded.
   /// @pre the writer is open (commit() may be called only once).
   /// @throws IoError (the target path, the failed step and
   ///         the OS error) if any write, the fsync or the rename failed; the temporary file is
   ///         removed and the target is left untouched.
-  void commit();
+  void commit(Durability durability = Durability::power_loss);
 
   /// The target path given to the constructor.
   [[nodiscard]] const std::filesystem::path& path() const;

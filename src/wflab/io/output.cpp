@@ -153,10 +153,10 @@ void write_fields_csv(const std::filesystem::path& path, const model::Grid& grid
   writer.commit();
 }
 
-void write_json(const std::filesystem::path& path, const nlohmann::json& doc) {
+void write_json(const std::filesystem::path& path, const nlohmann::json& doc, Durability durability) {
   std::string text = doc.dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
   text += '\n';
-  write_file_atomically(path, text);
+  write_file_atomically(path, text, durability);
 }
 
 }  // namespace wflab::io

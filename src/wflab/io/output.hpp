@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "wflab/core/atomic_file.hpp"
+
 namespace wflab::model {
 class Grid;
 struct FlowState;
@@ -96,7 +98,8 @@ void write_fields_csv(const std::filesystem::path& path, const model::Grid& grid
 /// Writes `doc` as pretty-printed JSON (2-space indent, trailing newline), atomically.
 /// Invalid UTF-8 in strings is replaced by U+FFFD rather than failing the whole file; NaN and Inf
 /// numbers are written as null (JSON has no representation for them).
+/// `durability`: see write_file_atomically.
 /// @throws IoError if the file cannot be written.
-void write_json(const std::filesystem::path& path, const nlohmann::json& doc);
+void write_json(const std::filesystem::path& path, const nlohmann::json& doc, Durability durability = Durability::power_loss);
 
 }  // namespace wflab::io

@@ -234,7 +234,7 @@ json run_scenario(const SweepPlan& plan, const ScenarioSpec& s, const fs::path& 
   return row;
 }
 
-void write_results(const SweepPlan& plan, const std::vector<json>& rows, const fs::path& out) {
+void write_results(const SweepPlan& plan, const std::vector<json>& rows, const fs::path& out, Durability durability) {
   std::vector<std::string> dims;  // the controller has its own column (its label)
   for (const auto& k : plan.dimension_keys)
     if (k != "controller") dims.push_back(k);
@@ -256,7 +256,7 @@ void write_results(const SweepPlan& plan, const std::vector<json>& rows, const f
     failed += r["status"] != "ok";
     doc_rows.push_back(r);
   }
-  write_file_atomically(out / "results.csv", csv.str());
+  write_file_atomically(out / "results.csv", csv.str(), durability);
 
   const BuildInfo b = build_info();
   io::write_json(out / "results.json", {{"schema_version", kSweepResultsVersion},
@@ -265,7 +265,8 @@ void write_results(const SweepPlan& plan, const std::vector<json>& rows, const f
                                                    {"spinup_s", plan.spinup_s}, {"duration_s", plan.duration_s}}},
                                         {"wflab", {{"version", b.version}, {"git_commit", b.git_commit}, {"build_type", b.build_type}}},
                                         {"machine", {{"cpu", cpu_model()}, {"logical_cores", logical_cores()}}},
-                                        {"scenarios", rows.size()}, {"failed", failed}, {"rows", doc_rows}});
+                                        {"scenarios", rows.size()}, {"failed", failed}, {"rows", doc_rows}},
+                durability);
 
   std::ostringstream md;
   md << "# Sweep `" << plan.name << "`" << (plan.description.empty() ? "" : ": " + plan.description) << "\n\n"
@@ -300,7 +301,7 @@ void write_results(const SweepPlan& plan, const std::vector<json>& rows, const f
   md << "\ngain: final-window mean power against greedy from the same state (controllers.md §5); energy: Σ P dt over "
         "the whole run against greedy's; farm DEL moment: the sum over the turbines of the DEL of thrust x hub height "
         "(rainflow, m = 4, N_eq = the run's seconds), and the greedy baseline's (docs/outputs.md, loads).\n";
-  write_file_atomically(out / "results.md", md.str());
+  write_file_atomically(out / "results.md", md.str(), durability);
 }
 
 }  // namespace wflab::sweep

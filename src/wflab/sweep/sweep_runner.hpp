@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "wflab/core/atomic_file.hpp"
 #include "wflab/sweep/sweep_plan.hpp"
 
 namespace wflab::sweep {
@@ -63,8 +64,10 @@ void run_spinup(const ScenarioSpec& s, const std::filesystem::path& out);
 /// Columns of results.csv whose values are wall-clock timings (they differ between runs).
 [[nodiscard]] const std::vector<std::string>& timing_columns();
 
-/// Writes OUT/results.csv, results.json and results.md from one row per scenario (in plan order).
+/// Writes OUT/results.csv, results.json and results.md from one row per scenario (in plan order),
+/// each atomically with `durability` (process_kill for the rewrites while the sweep runs).
 /// @pre rows.size() == plan.scenarios.size()
-void write_results(const SweepPlan& plan, const std::vector<nlohmann::json>& rows, const std::filesystem::path& out);
+void write_results(const SweepPlan& plan, const std::vector<nlohmann::json>& rows, const std::filesystem::path& out,
+                   Durability durability = Durability::power_loss);
 
 }  // namespace wflab::sweep

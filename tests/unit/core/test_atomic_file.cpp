@@ -65,6 +65,20 @@ TEST_F(AtomicFile, ReplacesExistingContent) {
   EXPECT_EQ(entries(), std::vector<std::string>{"out.txt"});
 }
 
+TEST_F(AtomicFile, WithoutTheFsyncsItStillReplacesTheContentWhole) {
+  // Durability::process_kill (a sweep's results while it runs) skips only the fsyncs: the same
+  // temporary file and rename, so the target holds the old or the new content, never a mix.
+  const fs::path target = dir_ / "results.json";
+  write_file_atomically(target, "old content that is longer than the new one");
+  write_file_atomically(target, "new", wflab::Durability::process_kill);
+  EXPECT_EQ(read(target), "new");
+  AtomicFileWriter w(target);
+  w.stream() << "streamed";
+  w.commit(wflab::Durability::process_kill);
+  EXPECT_EQ(read(target), "streamed");
+  EXPECT_EQ(entries(), std::vector<std::string>{"results.json"});
+}
+
 TEST_F(AtomicFile, WritesBinaryAndEmptyContent) {
   const std::string binary("a\0b\r\n\xff", 6);
   write_file_atomically(dir_ / "bin", binary);
