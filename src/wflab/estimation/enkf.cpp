@@ -183,8 +183,6 @@ void Enkf::add_to_velocities(model::WindFarmModel& model, model::FlowState& s, c
   // extrapolation of the unperturbed trajectory plus the same change.
   if (s.x_prev.size() == s.x.size()) s.x_prev.head(nvel) += delta;
   if (s.x_prev2.size() == s.x.size()) s.x_prev2.head(nvel) += delta;
-  for (auto& o : s.x_older)
-    if (o.size() == s.x.size()) o.head(nvel) += delta;
   model.fields_from_solution(s);
 }
 

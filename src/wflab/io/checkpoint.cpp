@@ -112,12 +112,6 @@ std::optional<std::string> first_non_finite(const model::FlowState& s) {
   for (Eigen::Index k = 0; k < s.x_prev2.size(); ++k) {
     if (!std::isfinite(s.x_prev2[k])) return "x_prev2[" + std::to_string(k) + "] = " + number(s.x_prev2[k]);
   }
-  for (std::size_t j = 0; j < s.x_older.size(); ++j) {
-    for (Eigen::Index k = 0; k < s.x_older[j].size(); ++k) {
-      if (!std::isfinite(s.x_older[j][k]))
-        return "x_older[" + std::to_string(j) + "][" + std::to_string(k) + "] = " + number(s.x_older[j][k]);
-    }
-  }
   return std::nullopt;
 }
 
@@ -171,19 +165,9 @@ void save_checkpoint(const std::filesystem::path& path, const model::FlowState& 
                              path.string() + "'");
   }
 
-  // The earlier solutions the state knows, of the length of x, newest first and without a gap:
-  // x_prev, x_prev2, then x_older's (at most kMaxEarlierSolutions).
+  // The earlier solutions the state knows, of the length of x: none, x_prev, or x_prev and x_prev2.
   const Eigen::Index len = state.x.size();
-  std::vector<const Eigen::VectorXd*> earlier_x;
-  if (len > 0) {
-    std::vector<const Eigen::VectorXd*> all{&state.x_prev, &state.x_prev2};
-    for (const auto& o : state.x_older) all.push_back(&o);
-    for (const auto* e : all) {
-      if (e->size() != len || earlier_x.size() == kMaxEarlierSolutions) break;
-      earlier_x.push_back(e);
-    }
-  }
-  const std::size_t earlier = earlier_x.size();
+  const std::size_t earlier = len == 0 || state.x_prev.size() != len ? 0 : state.x_prev2.size() == len ? 2 : 1;
   const auto n = static_cast<std::size_t>(len);
   std::string out;
   out.reserve(kHeaderBytes + 8 * (3 * cells + n) + 8 + 8 * earlier * n + kChecksumBytes);
@@ -201,7 +185,8 @@ void save_checkpoint(const std::filesystem::path& path, const model::FlowState& 
   put_f64s(out, state.p);
   put_f64s(out, std::span<const double>(state.x.data(), static_cast<std::size_t>(state.x.size())));
   put_u64(out, earlier);
-  for (const auto* e : earlier_x) put_f64s(out, std::span<const double>(e->data(), n));
+  if (earlier >= 1) put_f64s(out, std::span<const double>(state.x_prev.data(), n));
+  if (earlier >= 2) put_f64s(out, std::span<const double>(state.x_prev2.data(), n));
   put_u64(out, fnv1a(out));
   write_file_atomically(path, out);
 }
@@ -236,9 +221,9 @@ model::FlowState load_checkpoint(const std::filesystem::path& path, int expected
                  std::to_string(kHeaderBytes + kChecksumBytes));
   }
   const std::uint32_t version = get_u32(in, kVersionOffset);
-  if (version < 1 || version > kCheckpointFormatVersion) {
+  if (version != kCheckpointFormatVersion && version != 1) {
     throw refuse("checkpoint format version " + std::to_string(version) +
-                 " is not supported (this wflab reads versions 1 to " +
+                 " is not supported (this wflab reads versions 1 and " +
                  std::to_string(kCheckpointFormatVersion) + ")");
   }
   if (in.size() < kHeaderBytes + kChecksumBytes) {
@@ -257,8 +242,7 @@ model::FlowState load_checkpoint(const std::filesystem::path& path, int expected
     throw refuse("corrupt checkpoint: impossible grid " + std::to_string(nx) + "x" +
                  std::to_string(ny) + " with n = " + std::to_string(n) + " in the header");
   }
-  // Since version 2: after x the number of earlier solutions (version 2: 0, 1 or 2; version 3:
-  // up to kMaxEarlierSolutions), then x_prev, x_prev2 and x_older's.
+  // Version 2: after x the number of earlier solutions (0, 1 or 2), then x_prev and x_prev2.
   std::uint64_t earlier = 0;
   const std::uint64_t x_end = kHeaderBytes + 8 * (3 * cells + n);
   if (version >= 2) {
@@ -269,10 +253,9 @@ model::FlowState load_checkpoint(const std::filesystem::path& path, int expected
                    std::to_string(in.size()) + " bytes");
     }
     earlier = get_u64(in, static_cast<std::size_t>(x_end));
-    const std::uint64_t most = version == 2 ? 2 : kMaxEarlierSolutions;
-    if (earlier > most) {
+    if (earlier > 2) {
       throw refuse("corrupt checkpoint: it announces " + std::to_string(earlier) +
-                   " earlier solutions, at most " + std::to_string(most) + " are stored");
+                   " earlier solutions, at most 2 are stored");
     }
   }
   const std::uint64_t expected_size =
@@ -336,10 +319,6 @@ model::FlowState load_checkpoint(const std::filesystem::path& path, int expected
     if (earlier >= 2) {
       s.x_prev2.resize(static_cast<Eigen::Index>(n));
       read_doubles(n, s.x_prev2.data());
-    }
-    for (std::uint64_t j = 2; j < earlier; ++j) {
-      s.x_older.emplace_back(static_cast<Eigen::Index>(n));
-      read_doubles(n, s.x_older.back().data());
     }
   }
   WFLAB_DEMAND(at == body);

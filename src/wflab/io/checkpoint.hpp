@@ -12,16 +12,12 @@
 /// lower-order guess, converged solves that can differ from the uninterrupted run's in the last
 /// bits).
 ///
-/// Version 3 (issue 28) holds as many earlier solutions as the state knows, up to
-/// kMaxEarlierSolutions (x_prev, x_prev2, then FlowState::x_older's): the step's guess combines
-/// them. Version 2 files (two at most) still load.
-///
-/// Format (version 3), all integers and doubles little-endian, doubles as their IEEE-754 bits:
+/// Format (version 2), all integers and doubles little-endian, doubles as their IEEE-754 bits:
 ///
 /// | offset | size | content |
 /// |---|---|---|
 /// | 0 | 8 | magic "WFLABCKP" |
-/// | 8 | 4 | format version, uint32 (= 3; 1 and 2 are read too) |
+/// | 8 | 4 | format version, uint32 (= 2; 1 is read too) |
 /// | 12 | 4 | nx, uint32 |
 /// | 16 | 4 | ny, uint32 |
 /// | 20 | 4 | n = length of x, uint32 |
@@ -30,8 +26,8 @@
 /// | 40 | 8 | case fingerprint, uint64 |
 /// | 48 | 8·nx·ny each | u, v, p (field order of model::Grid::field) |
 /// | … | 8·n | x |
-/// | … | 8 | m = number of earlier solutions, uint64 (0 … kMaxEarlierSolutions; in version 2 at most 2; absent in version 1) |
-/// | … | 8·n·m | x_prev if m >= 1, then x_prev2 if m >= 2, then x_older[0 … m−3] (absent in version 1) |
+/// | … | 8 | m = number of earlier solutions, uint64 (0, 1 or 2; absent in version 1) |
+/// | … | 8·n·m | x_prev if m >= 1, then x_prev2 if m = 2 (absent in version 1) |
 /// | end−8 | 8 | FNV-1a 64 checksum of every byte before it, uint64 |
 #include <cstdint>
 #include <filesystem>
@@ -41,10 +37,8 @@
 
 namespace wflab::io {
 
-/// Version written by save_checkpoint(); load_checkpoint() reads it and versions 1 and 2.
-inline constexpr std::uint32_t kCheckpointFormatVersion = 3;
-/// The most earlier solutions a checkpoint holds.
-inline constexpr std::uint64_t kMaxEarlierSolutions = 7;
+/// Version written by save_checkpoint(); load_checkpoint() reads it and version 1.
+inline constexpr std::uint32_t kCheckpointFormatVersion = 2;
 
 /// FNV-1a 64-bit hash of `bytes`, the hash that also checksums checkpoint files. Callers use it
 /// to fingerprint a canonical text of the case (physics parameters, grid, turbine layout), so a

@@ -20,12 +20,9 @@ struct FlowState {
   /// x of the state one and two steps earlier (set by WindFarmModel::step; empty when unknown: the
   /// initial state, a state built from a vector, a version-1 checkpoint). Only initial guesses:
   /// the next step's iterative solve starts from their extrapolation in time (issue 17) where
-  /// they move smoothly, else from x (issue 28), or from their combination with x_older's.
+  /// they move smoothly, else from x (issue 28).
   Eigen::VectorXd x_prev;
   Eigen::VectorXd x_prev2;
-  /// x of the states three, four, … steps earlier, newest first (as far as known; the iterative
-  /// solve's guess projects on the span of the last solutions, issue 28).
-  std::vector<Eigen::VectorXd> x_older;
   double time_s = 0.0;    ///< simulated time of the fields [s]
   long step = 0;          ///< number of steps done since the uniform start (spec §5.1 numbering)
 };

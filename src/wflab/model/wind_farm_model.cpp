@@ -1,7 +1,6 @@
 #include "wflab/model/wind_farm_model.hpp"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <cstring>
 #include <sstream>
@@ -18,13 +17,12 @@ struct FlowStateMembers {
   int nx, ny;
   std::vector<double> u, v, p;
   Eigen::VectorXd x, x_prev, x_prev2;
-  std::vector<Eigen::VectorXd> x_older;
   double time_s;
   long step;
 };
 static_assert(sizeof(FlowState) == sizeof(FlowStateMembers), "FlowState has a new member: copy it in copy_for_step()");
 
-// to = from, but for x_prev, x_prev2 and x_older, which the end of a step takes over from the old state:
+// to = from, but for x_prev and x_prev2, which the end of a step takes over from the old state:
 // two vector copies fewer (2 x 26 kB on the paper grid, 3 % of a step at a steady state).
 void copy_for_step(const FlowState& from, FlowState& to) {
   to.nx = from.nx;
@@ -291,31 +289,14 @@ TurbineOutputs WindFarmModel::step(FlowState& state, const TurbineCommands& comm
   // gives X_k without the norms, as the test would unless X_{k−2} = X_k too (then the
   // extrapolation is X_k). The test is scale-free and uses only what the state holds, so a resumed
   // run is bit-identical to an uninterrupted one. The result is a converged solve either way.
-  //
-  // With GMRES and at least kGuessSolutions solutions known, the guess is instead their
-  // combination with the smallest residual in this step's system (solver::SolutionProjection,
-  // issue 28 item 3), or X_k where X_k meets the tolerance (a steady state then becomes
-  // stationary bit for bit, as above). Its residual is at most the extrapolation's and X_k's,
-  // so it needs no smoothness test; it costs one pass over E with the q vectors.
   const Eigen::Index n = state.x.size();
   int known = first || initial_guess || state.x_prev.size() != n ? 0 : state.x_prev2.size() == n ? 2 : 1;
-  std::array<const Eigen::VectorXd*, kGuessSolutions> guess_from{};
-  bool project = false;
   if (known == 2) {
     const auto bytes = sizeof(double) * static_cast<std::size_t>(n);
     const bool stationary = std::memcmp(state.x.data(), state.x_prev.data(), bytes) == 0;
-    project = !stationary && state.x_older.size() >= kGuessSolutions - 3;
-    for (int j = 3; project && j < kGuessSolutions; ++j)
-      project = state.x_older[static_cast<std::size_t>(j - 3)].size() == n;
-    if (project) {
-      guess_from[0] = &state.x;
-      guess_from[1] = &state.x_prev;
-      guess_from[2] = &state.x_prev2;
-      for (int j = 3; j < kGuessSolutions; ++j) guess_from[static_cast<std::size_t>(j)] = &state.x_older[static_cast<std::size_t>(j - 3)];
-    } else if (stationary || !((state.x - 2.0 * state.x_prev + state.x_prev2).squaredNorm() <=
-                               0.25 * (state.x - state.x_prev).squaredNorm())) {
+    if (stationary || !((state.x - 2.0 * state.x_prev + state.x_prev2).squaredNorm() <=
+                        0.25 * (state.x - state.x_prev).squaredNorm()))
       known = 0;
-    }
   }
   const std::vector<double>& ut = max_it > 1 ? u_time_ : state.u;
   const std::vector<double>& vt = max_it > 1 ? v_time_ : state.v;
@@ -329,17 +310,14 @@ TurbineOutputs WindFarmModel::step(FlowState& state, const TurbineCommands& comm
     check_system(k, t_next);
     try {
       solver_->factorize(disc_.matrix());
-      if (it == 1 && initial_guess) {  // for iterative backends
+      if (it == 1 && initial_guess)  // for iterative backends
         solution_ = *initial_guess;
-      } else if (it == 1 && project && solver_->guess_from(disc_.rhs(), guess_from, solution_)) {
-        // the combination of the last solutions (issue 28)
-      } else if (it == 1 && known == 2) {
+      else if (it == 1 && known == 2)
         solution_ = 3.0 * (work.x - state.x_prev) + state.x_prev2;
-      } else if (it == 1 && known == 1) {
+      else if (it == 1 && known == 1)
         solution_ = 2.0 * work.x - state.x_prev;
-      } else {
+      else
         solution_ = work.x;
-      }
       solver_->solve(disc_.rhs(), solution_);
     } catch (const solver::LinearSolverFailure& e) {
       throw NumericalError(k, t_next, "linear solve (" + std::string(solver_->name()) + ")", e.what());
@@ -366,14 +344,6 @@ TurbineOutputs WindFarmModel::step(FlowState& state, const TurbineCommands& comm
   work.step = k;
   // The new state's earlier solutions are the old state's x_prev and x; `state` becomes the
   // scratch copy below, so its buffers are taken over (swapped), not copied.
-  // x_older: the old x_prev2 in front of the old x_older, the oldest dropped past
-  // kGuessSolutions − 3 (its buffer is reused).
-  work.x_older.swap(state.x_older);
-  if (kGuessSolutions > 3) {
-    if (work.x_older.size() < static_cast<std::size_t>(kGuessSolutions - 3)) work.x_older.emplace_back();
-    std::rotate(work.x_older.rbegin(), work.x_older.rbegin() + 1, work.x_older.rend());
-    work.x_older.front().swap(state.x_prev2);
-  }
   work.x_prev2.swap(state.x_prev);
   work.x_prev.swap(state.x);
   std::swap(state, work);

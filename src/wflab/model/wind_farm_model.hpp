@@ -62,15 +62,8 @@ class WindFarmModel {
   /// warm-started from a nearby trajectory); otherwise, not on the first step, from
   /// 3 (state.x − state.x_prev) + state.x_prev2 when the state knows both earlier solutions and
   /// they move smoothly (‖Δ_k − Δ_{k−1}‖ <= ½ ‖Δ_k‖, Δ_k = state.x − state.x_prev), from
-  /// 2 state.x − state.x_prev when it knows one, else from state.x; with GMRES and at least
-  /// kGuessSolutions solutions known (x, x_prev, x_prev2, x_older), from their combination with
-  /// the smallest residual (solver::SolutionProjection), or from state.x where that meets the
-  /// tolerance. Direct backends ignore it.
-  /// Afterwards state.x_prev is the x the step started from, state.x_prev2 its x_prev, and
-  /// state.x_older starts with its x_prev2 (kGuessSolutions − 3 of them at most).
-  /// The number of earlier solutions a step's initial guess combines (issue 28: 4 and 5 measured
-  /// against the quadratic extrapolation, docs/performance.md).
-  static constexpr int kGuessSolutions = 4;
+  /// 2 state.x − state.x_prev when it knows one, else from state.x. Direct backends ignore it.
+  /// Afterwards state.x_prev is the x the step started from, state.x_prev2 its x_prev.
   TurbineOutputs step(FlowState& state, const TurbineCommands& commands,
                       const Eigen::VectorXd* initial_guess = nullptr);
 

@@ -1,7 +1,5 @@
 #include "wflab/solver/gmres_block_solver.hpp"
 
-#include "wflab/core/assert.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -356,22 +354,6 @@ void GmresBlockSolver::fallback_solve(const Eigen::VectorXd& b, Eigen::VectorXd&
     fallback_->solve(b, x);
 }
 
-void GmresBlockSolver::ensure_rows() {
-  if (rows_ready_) return;
-  const double* av = a_->valuePtr();
-  double* rv = rows_.valuePtr();
-  for (std::size_t k = 0; k < rows_from_.size(); ++k) rv[k] = av[rows_from_[k]];
-  rows_ready_ = true;
-}
-
-bool GmresBlockSolver::guess_from(const Eigen::VectorXd& b, std::span<const Eigen::VectorXd* const> solutions,
-                                  Eigen::VectorXd& x) {
-  WFLAB_DEMAND(a_ != nullptr);
-  ensure_rows();
-  projection_.guess(rows_, b, solutions, tol_, x);
-  return true;
-}
-
 void GmresBlockSolver::krylov_solve(const Eigen::VectorXd& b, Eigen::VectorXd& x, bool transposed) {
   stats_ = {};
   light_iterations_ = 0;
@@ -385,7 +367,12 @@ void GmresBlockSolver::krylov_solve(const Eigen::VectorXd& b, Eigen::VectorXd& x
   }
   const double target = tol_ * bnorm;
   const int m = static_cast<int>(hess_.cols());
-  if (!transposed) ensure_rows();
+  if (!transposed && !rows_ready_) {
+    const double* av = a.valuePtr();
+    double* rv = rows_.valuePtr();
+    for (std::size_t k = 0; k < rows_from_.size(); ++k) rv[k] = av[rows_from_[k]];
+    rows_ready_ = true;
+  }
 
   multiply(a, x, r_, transposed);
   r_ = b - r_;

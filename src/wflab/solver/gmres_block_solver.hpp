@@ -51,7 +51,6 @@
 #include "wflab/solver/cholmod_factor.hpp"
 #include "wflab/solver/ilu0.hpp"
 #include "wflab/solver/linear_solver.hpp"
-#include "wflab/solver/solution_projection.hpp"
 #include "wflab/solver/solver_options.hpp"
 
 namespace wflab::solver {
@@ -73,10 +72,6 @@ class GmresBlockSolver final : public LinearSolver {
   void solve_transposed(const Eigen::VectorXd& b, Eigen::VectorXd& x) override;
   [[nodiscard]] std::string_view name() const override { return "gmres"; }
   [[nodiscard]] SolveStats last_stats() const override { return stats_; }
-  /// The combination of `solutions` with the smallest residual ‖b − A x‖ (SolutionProjection,
-  /// with A by rows and this solver's tolerance); true.
-  bool guess_from(const Eigen::VectorXd& b, std::span<const Eigen::VectorXd* const> solutions,
-                  Eigen::VectorXd& x) override;
   /// Of last_stats().iterations, those with apply_final_preconditioner.
   [[nodiscard]] int last_light_iterations() const { return light_iterations_; }
   /// Builds D⁻¹ for the recorded matrix (and, inside analyze(), S_ref and its Cholesky factor);
@@ -118,8 +113,6 @@ class GmresBlockSolver final : public LinearSolver {
   void build_column_blocks();
   /// The rest of build_preconditioner(): ILU(0) of F (and, inside analyze(), S_ref).
   void build_velocity_solve();
-  /// rows_ holds the recorded matrix's values (copied once per matrix).
-  void ensure_rows();
   void fallback_solve(const Eigen::VectorXd& b, Eigen::VectorXd& x, bool transposed);
   void krylov_solve(const Eigen::VectorXd& b, Eigen::VectorXd& x, bool transposed);
   /// x = S̃⁻¹ b (or S̃⁻ᵀ b) of the LSC preconditioner; x may alias b.
@@ -183,7 +176,6 @@ class GmresBlockSolver final : public LinearSolver {
   RowMatrix rows_;               // the recorded matrix by rows (forward products)
   std::vector<int> rows_from_;   // value of rows_ entry k = value rows_from_[k] of the matrix
   bool rows_ready_ = false;      // rows_ holds the values of the recorded matrix
-  SolutionProjection projection_;  // guess_from()
 };
 
 }  // namespace wflab::solver

@@ -4,7 +4,6 @@
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 #include <memory>
-#include <span>
 #include <stdexcept>
 #include <string_view>
 
@@ -54,16 +53,6 @@ class LinearSolver {
   virtual void solve_transposed(const Eigen::VectorXd& b, Eigen::VectorXd& x) = 0;
   [[nodiscard]] virtual std::string_view name() const = 0;
   [[nodiscard]] virtual SolveStats last_stats() const { return {}; }
-  /// Iterative backends: x = the initial guess for solve(b, ·) with the last factorized A
-  /// combined from earlier solutions of nearby systems, newest first (4 to 8 of b's size;
-  /// solver::SolutionProjection), and true. Direct backends return false and leave x alone.
-  virtual bool guess_from(const Eigen::VectorXd& b, std::span<const Eigen::VectorXd* const> solutions,
-                          Eigen::VectorXd& x) {
-    (void)b;
-    (void)solutions;
-    (void)x;
-    return false;
-  }
 };
 
 /// The backend selected by options.linear_solver.

@@ -21,7 +21,6 @@ namespace fs = std::filesystem;
 using wflab::ConfigError;
 using wflab::NumericalError;
 using wflab::io::fingerprint_bytes;
-using wflab::io::kMaxEarlierSolutions;
 using wflab::io::load_checkpoint;
 using wflab::io::save_checkpoint;
 using wflab::model::FlowState;
@@ -187,39 +186,17 @@ TEST_F(Checkpoint, Version1FileStillLoadsWithoutAPreviousSolution) {
   EXPECT_EQ(r.step, s.step);
 }
 
-TEST_F(Checkpoint, MoreEarlierSolutionsThanTheVersionHoldsAreRefusedAsCorrupt) {
+TEST_F(Checkpoint, MoreThanTwoEarlierSolutionsAreRefusedAsCorrupt) {
   FlowState s = make_state();
   s.x_prev = s.x;
   save_checkpoint(file_, s, kFingerprint);
   std::string bytes = read_bytes(file_);
   const std::size_t x_end = kHeaderBytes + 8 * (3 * kNx * kNy + static_cast<std::size_t>(case_n()));
-  const auto refix = [&] {
-    const std::size_t body = bytes.size() - 8;
-    put_u64_le(bytes, body, fingerprint_bytes(std::string_view(bytes).substr(0, body)));
-    write_bytes(file_, bytes);
-  };
-  put_u64_le(bytes, x_end, kMaxEarlierSolutions + 1);
-  refix();
-  expect_refused({"corrupt", "announces 8 earlier solutions", "at most 7"});
-  bytes[8] = 2;  // version 2 held two at most
   put_u64_le(bytes, x_end, 3);
-  refix();
-  expect_refused({"corrupt", "announces 3 earlier solutions", "at most 2"});
-}
-
-TEST_F(Checkpoint, RoundTripKeepsTheOlderSolutionsBitIdentically) {
-  FlowState s = make_state();
-  s.x_prev = s.x * -0.3;
-  s.x_prev2 = s.x * 0.7;
-  s.x_older = {s.x * 0.11, s.x * -0.5, Eigen::VectorXd(), s.x};
-  save_checkpoint(file_, s, kFingerprint);
-  const FlowState r = load_checkpoint(file_, kNx, kNy, case_n(), kFingerprint);
-  // Up to the first gap: the two before it, not the one after.
-  ASSERT_EQ(r.x_older.size(), 2U);
-  const auto bytes = static_cast<std::size_t>(s.x.size()) * 8;
-  EXPECT_EQ(std::memcmp(r.x_older[0].data(), s.x_older[0].data(), bytes), 0);
-  EXPECT_EQ(std::memcmp(r.x_older[1].data(), s.x_older[1].data(), bytes), 0);
-  EXPECT_EQ(std::memcmp(r.x_prev2.data(), s.x_prev2.data(), bytes), 0);
+  const std::size_t body = bytes.size() - 8;
+  put_u64_le(bytes, body, fingerprint_bytes(std::string_view(bytes).substr(0, body)));
+  write_bytes(file_, bytes);
+  expect_refused({"corrupt", "announces 3 earlier solutions"});
 }
 
 TEST_F(Checkpoint, FileHasTheDocumentedLayoutAndNoTemporaryFile) {
@@ -232,7 +209,7 @@ TEST_F(Checkpoint, FileHasTheDocumentedLayoutAndNoTemporaryFile) {
   const auto n = static_cast<std::size_t>(case_n());
   EXPECT_EQ(bytes.size(), kHeaderBytes + 8 * (3 * cells + n) + 8 + 2 * 8 * n + 8);
   EXPECT_EQ(bytes.substr(0, 8), "WFLABCKP");
-  EXPECT_EQ(bytes.substr(8, 4), std::string("\x03\x00\x00\x00", 4));  // version 3, little-endian
+  EXPECT_EQ(bytes.substr(8, 4), std::string("\x02\x00\x00\x00", 4));  // version 2, little-endian
   std::string len(8, '\0');
   put_u64_le(len, 0, 2);
   EXPECT_EQ(bytes.substr(kHeaderBytes + 8 * (3 * cells + n), 8), len);  // two earlier solutions
@@ -315,9 +292,9 @@ TEST_F(Checkpoint, TextFileIsRefusedAsNotACheckpoint) {
 TEST_F(Checkpoint, OtherFormatVersionIsRefused) {
   save_checkpoint(file_, make_state(), kFingerprint);
   std::string bytes = read_bytes(file_);
-  bytes[8] = 4;
+  bytes[8] = 3;
   write_bytes(file_, bytes);
-  expect_refused({"format version 4 is not supported", "reads versions 1 to 3"});
+  expect_refused({"format version 3 is not supported", "reads versions 1 and 2"});
 }
 
 TEST_F(Checkpoint, OtherGridIsRefused) {

@@ -82,17 +82,15 @@ TEST(WindFarmModel, ARunawayFlowIsReportedAsADivergenceWithStepAndCell) {
 TEST(WindFarmModel, ATransientStepStartsFromTheExtrapolationOfTheLastSolutions) {
   // Issue 17: without an initial guess the iterative solve starts from 3 X_k − 3 X_{k−1} + X_{k−2}
   // (2 X_k − X_{k−1} while only one earlier solution is known): fewer Krylov iterations in a
-  // transient than the linear extrapolation, and that fewer than from X_k. Issue 28: with one
-  // more earlier solution (x_older) from the combination of the last four with the smallest
-  // residual, fewer again. The same converged solution from each. The transients: the first 100
-  // steps from uniform flow, then 60 steps after the front row was yawed and derated.
+  // transient than the linear extrapolation, and that fewer than from X_k; the same converged
+  // solution. The transients: the first 100 steps from uniform flow, then 60 steps after the
+  // front row was yawed and derated.
   const auto p = test_support::paper_params();
   const auto o = test_support::solver_options(solver::LinearSolverKind::gmres);
-  model::WindFarmModel a(p, o), b(p, o), c(p, o), d(p, o);
+  model::WindFarmModel a(p, o), b(p, o), c(p, o);
   auto s = a.initial_state();
   EXPECT_EQ(s.x_prev.size(), 0);
   EXPECT_EQ(s.x_prev2.size(), 0);
-  EXPECT_TRUE(s.x_older.empty());
   const auto greedy = model::TurbineCommands::uniform(9, 2.0, 0.0);
   auto yawed = greedy;
   for (int t = 0; t < 3; ++t) {
@@ -100,35 +98,27 @@ TEST(WindFarmModel, ATransientStepStartsFromTheExtrapolationOfTheLastSolutions) 
     yawed.yaw[static_cast<std::size_t>(t)] = 0.4;
   }
   a.step(s, greedy);
-  long projected = 0, quadratic = 0, linear = 0, none = 0;
+  long quadratic = 0, linear = 0, none = 0;
   double worst = 0;
   for (int k = 1; k <= 160; ++k) {
     const auto& cmd = k <= 100 ? greedy : yawed;
-    auto e = s;
-    e.x_older.clear();  // as a state that knows two earlier solutions
-    auto l = e;
-    l.x_prev2.resize(0);  // one
+    auto l = s;
+    l.x_prev2.resize(0);  // as a state that knows one earlier solution
     auto z = l;
     z.x_prev.resize(0);  // and none
-    const Eigen::VectorXd before = s.x, before_prev = s.x_prev, before_prev2 = s.x_prev2;
+    const Eigen::VectorXd before = s.x, before_prev = s.x_prev;
     a.step(s, cmd);
-    if (k > 3) projected += a.last_solve_stats().iterations;
-    d.step(e, cmd);
-    if (k > 3) quadratic += d.last_solve_stats().iterations;
+    quadratic += a.last_solve_stats().iterations;
     b.step(l, cmd);
     linear += b.last_solve_stats().iterations;
     c.step(z, cmd);
     none += c.last_solve_stats().iterations;
     ASSERT_TRUE(same_bits(s.x_prev, before)) << "step " << k;
     ASSERT_TRUE(same_bits(s.x_prev2, before_prev)) << "step " << k;
-    ASSERT_EQ(s.x_older.size(), 1U) << "step " << k;
-    ASSERT_TRUE(same_bits(s.x_older[0], before_prev2)) << "step " << k;
-    for (const auto* t : {&e, &l, &z})
+    for (const auto* t : {&l, &z})
       worst = std::max(worst, (s.x - t->x).lpNorm<Eigen::Infinity>() / t->x.lpNorm<Eigen::Infinity>());
   }
-  std::printf("Krylov iterations over 160 steps: linear %ld, from X_k %ld; steps 4-160: projection %ld, quadratic %ld\n",
-              linear, none, projected, quadratic);
-  EXPECT_LT(projected, quadratic);
+  std::printf("Krylov iterations over 160 steps: quadratic %ld, linear %ld, from X_k %ld\n", quadratic, linear, none);
   EXPECT_LT(quadratic, linear);
   EXPECT_LT(linear, none);
   EXPECT_LT(worst, 1e-10);
