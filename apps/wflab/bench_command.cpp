@@ -102,6 +102,13 @@ std::vector<BenchRun> ampc_design_plan() {
       run(kAmpcDesignAuthor, "the author's rule (the bench's ampc_rti row), one thread", author_rule_with({"threads=1"})),
       run("ampc_design_steady_200_guess", "no freeze, w_T P_ss(q_N) with w_T = 200 s, first plan and shift fill from a local steady optimum",
           design({"terminal_weight=200", "initial_guess=steady_optimum", "shift_fill=initial_guess"})),
+      // The same with a guess the flow reaches: SFO's cost J as the terminal cost and as the steady
+      // objective of the guess, its optimum checked by 3000 time steps (docs/optimum.md: the power's
+      // steady optima of the paper case are unreachable, J's are reached).
+      run("ampc_design_j_200_guess_reachable",
+          "no freeze, w_T (-P_ref J(q_N)) with w_T = 200 s, first plan and shift fill from the reachable local J optimum",
+          design({"terminal_weight=200", "terminal_cost=sfo_cost", "initial_guess=steady_optimum",
+                  "initial_guess_objective=sfo_cost", "initial_guess_verify_steps=3000", "shift_fill=initial_guess"})),
       // Not in the group (each takes about 45 min on this machine's loaded cores; the group is what
       // fits the time measured): named with --only.
       run("ampc_design_steady_200", "no freeze, terminal cost w_T P_ss(q_N), w_T = 200 s (= N_p)", design({"terminal_weight=200"}),

@@ -56,8 +56,13 @@ ampc_rti:
   initial_guess: held           # the first plan (issue 24 item 2): held = the inputs held before t = 0
                                 #   ([BENCH] 4.1, greedy); given = the lists below (e.g. the
                                 #   best ct, yaw_deg of wflab optimize's optimum.json); steady_optimum = a local
-                                #   L-BFGS steady optimisation of the model's farm power from the inputs applied
-                                #   at the first update, run in that update (its time: initial_guess_s)
+                                #   L-BFGS steady optimisation of the model (initial_guess_objective) from the
+                                #   inputs applied at the first update, run in that update (its time: initial_guess_s)
+  initial_guess_objective: power  # steady_optimum: power = the farm power; sfo_cost = SFO's J (the terminal_
+                                #   weights above)
+  initial_guess_verify_steps: 0 # steady_optimum: time steps of the reachability check from the steady state of
+                                #   the applied inputs (docs/optimum.md); 0 = none (the local optimum, reached or
+                                #   not); > 0 = the best reachable point of the optimiser's path
                                 # initial_guess_ct_prime, initial_guess_yaw_deg: the given plan's C'_T and
                                 #   yaw [deg], one per turbine (lists; no default, so not set here)
   shift_fill: last              # what each shift appends at the plan's end: last = the last input repeated

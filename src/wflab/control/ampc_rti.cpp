@@ -52,6 +52,7 @@ constexpr std::array<std::string_view, 3> kFirstStep = {"auto", "true", "false"}
 constexpr std::array<std::string_view, 3> kTerminalCosts = {"first_order", "steady_power", "sfo_cost"};
 constexpr std::array<std::string_view, 3> kInitialGuesses = {"held", "given", "steady_optimum"};
 constexpr std::array<std::string_view, 2> kShiftFills = {"last", "initial_guess"};
+constexpr std::array<std::string_view, 2> kGuessObjectives = {"power", "sfo_cost"};
 }  // namespace
 
 namespace {
@@ -73,6 +74,7 @@ std::string_view to_string(FirstStepRelaxation r) { return kFirstStep[static_cas
 std::string_view to_string(TerminalCost t) { return kTerminalCosts[static_cast<std::size_t>(t)]; }
 std::string_view to_string(InitialGuess g) { return kInitialGuesses[static_cast<std::size_t>(g)]; }
 std::string_view to_string(ShiftFill f) { return kShiftFills[static_cast<std::size_t>(f)]; }
+std::string_view to_string(GuessObjective o) { return kGuessObjectives[static_cast<std::size_t>(o)]; }
 
 AmpcRti::AmpcRti(Settings& s) {
   auto& c = config_;
@@ -97,6 +99,8 @@ AmpcRti::AmpcRti(Settings& s) {
   c.initial_guess_ct_prime = s.get_double_list("initial_guess_ct_prime", c.initial_guess_ct_prime);
   c.initial_guess_yaw_deg = s.get_double_list("initial_guess_yaw_deg", c.initial_guess_yaw_deg);
   c.shift_fill = read_choice(s, "shift_fill", c.shift_fill, kShiftFills);
+  c.initial_guess_objective = read_choice(s, "initial_guess_objective", c.initial_guess_objective, kGuessObjectives);
+  c.initial_guess_verify_steps = s.get_int("initial_guess_verify_steps", c.initial_guess_verify_steps);
   c.iterations_per_update = s.get_int("iterations_per_update", c.iterations_per_update);
   c.adjoint_indexing = read_choice(s, "adjoint_indexing", c.adjoint_indexing, kIndexings);
   c.convective_jacobian_at = read_choice(s, "convective_jacobian_at", c.convective_jacobian_at, kJacobianAt);
@@ -136,6 +140,13 @@ AmpcRti::AmpcRti(Settings& s) {
                 "given when initial_guess_ct_prime or initial_guess_yaw_deg is set");
   if (c.shift_fill == ShiftFill::initial_guess && c.initial_guess == InitialGuess::held)
     s.add_issue("shift_fill", "initial_guess", "last, or initial_guess with initial_guess given or steady_optimum");
+  if (c.initial_guess_verify_steps < 0)
+    s.add_issue("initial_guess_verify_steps", str(c.initial_guess_verify_steps),
+                "an integer >= 0 (time steps of the reachability check; 0: none)");
+  const bool optimum_keys = c.initial_guess_objective != GuessObjective::power || c.initial_guess_verify_steps != 0;
+  if (optimum_keys && c.initial_guess != InitialGuess::steady_optimum)
+    s.add_issue("initial_guess", std::string(to_string(c.initial_guess)),
+                "steady_optimum when initial_guess_objective or initial_guess_verify_steps is set");
   if (c.iterations_per_update < 1 || c.iterations_per_update > 64)
     s.add_issue("iterations_per_update", str(c.iterations_per_update), "an integer in [1, 64] (RTI: 1)");
   if (c.iterations_per_update > 1 && c.step_rule == StepRule::fixed)
@@ -450,7 +461,11 @@ void AmpcRti::optimise_initial_guess(const model::TurbineCommands& applied) {
   model::TurbineCommands q = applied;
   project_onto_bounds(q, setup_.bounds);
   try {
-    guess_ = steady_optimiser()(setup_.model_params, base().model().solver_options(), setup_.bounds, q);
+    constexpr double kDeg2PerRad2 = (180.0 / std::numbers::pi) * (180.0 / std::numbers::pi);
+    const SteadyOptimumRequest request{config_.initial_guess_objective, config_.terminal_p_ref_w, config_.terminal_mu,
+                                       config_.terminal_mu_yaw_per_deg2 * kDeg2PerRad2,
+                                       config_.initial_guess_verify_steps};
+    guess_ = steady_optimiser()(setup_.model_params, base().model().solver_options(), setup_.bounds, q, request);
     project_onto_bounds(guess_, setup_.bounds);
     have_guess_ = true;
     for (auto& s : seq_) s = guess_;
@@ -728,6 +743,8 @@ nlohmann::json AmpcRti::config_json() const {
           {"terminal_mu", c.terminal_mu}, {"terminal_mu_yaw_per_deg2", c.terminal_mu_yaw_per_deg2},
           {"initial_guess", std::string(to_string(c.initial_guess))}, {"initial_guess_ct_prime", c.initial_guess_ct_prime},
           {"initial_guess_yaw_deg", c.initial_guess_yaw_deg}, {"shift_fill", std::string(to_string(c.shift_fill))},
+          {"initial_guess_objective", std::string(to_string(c.initial_guess_objective))},
+          {"initial_guess_verify_steps", c.initial_guess_verify_steps},
           {"iterations_per_update", c.iterations_per_update},
           {"resolved_initial_guess", have_guess_ ? nlohmann::json{{"ct_prime", guess_.ct_prime}, {"yaw_deg", yaw_deg(guess_)}}
                                                  : nlohmann::json()},

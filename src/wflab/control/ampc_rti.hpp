@@ -37,13 +37,28 @@ enum class FirstStepRelaxation { automatic, relaxed, unrelaxed };
 /// (e.g. `wflab optimize`'s optimum.json), or a fresh local steady optimisation of the
 /// controller's model at the first update (from the inputs applied then; its time is that update's).
 enum class InitialGuess { held, given, steady_optimum };
+/// The steady objective of initial_guess steady_optimum: the farm power, or SFO's regularised cost J
+/// (controllers.md §1.1, the weights terminal_p_ref_w, terminal_mu, terminal_mu_yaw_per_deg2).
+enum class GuessObjective { power, sfo_cost };
+/// What the steady optimiser of initial_guess steady_optimum is asked for.
+struct SteadyOptimumRequest {
+  GuessObjective objective = GuessObjective::power;
+  double p_ref_w = 18e6;       ///< sfo_cost: P_ref [W]
+  double mu = 2.8e-3;          ///< sfo_cost: μ
+  double mu_yaw_per_rad2 = 0;  ///< sfo_cost: μ_γ [1/rad²]
+  /// Time steps of the reachability check (docs/optimum.md) from the steady state of `start`: 0 =
+  /// none (the local optimum, reachable or not); > 0: the best reachable point of the optimiser's
+  /// path (its optimum if reachable, else the last reachable point of the path by bisection).
+  long verify_steps = 0;
+};
 /// The local steady optimisation of initial_guess steady_optimum: the best steady inputs of the
 /// model (params, solver options) in the bounds, from `start`. optim/ (NLopt) sits above control/
 /// in the layering (docs/architecture.md), so the program registers it: `wflab`'s main() does
-/// (apps/wflab/steady_optimiser.cpp, optim::optimize with one start). @throws NumericalError.
-using SteadyOptimiser = std::function<model::TurbineCommands(const model::ModelParams& params,
-                                                             const solver::SolverOptions& options, const Bounds& bounds,
-                                                             const model::TurbineCommands& start)>;
+/// (apps/wflab/steady_optimiser.cpp, optim::optimize with one start). @throws NumericalError (also
+/// when verify_steps > 0 and no point of the path is reachable).
+using SteadyOptimiser = std::function<model::TurbineCommands(
+    const model::ModelParams& params, const solver::SolverOptions& options, const Bounds& bounds,
+    const model::TurbineCommands& start, const SteadyOptimumRequest& request)>;
 /// Registers the optimiser of initial_guess steady_optimum (once, before any controller runs).
 void set_steady_optimiser(SteadyOptimiser f);
 /// Whether one is registered (initial_guess steady_optimum is refused at reset() without).
@@ -62,6 +77,7 @@ enum class ShiftFill { last, initial_guess };
 [[nodiscard]] std::string_view to_string(TerminalCost t);
 [[nodiscard]] std::string_view to_string(InitialGuess g);
 [[nodiscard]] std::string_view to_string(ShiftFill f);
+[[nodiscard]] std::string_view to_string(GuessObjective o);
 
 /// The defaults are the configuration of `wflab bench`'s ampc_rti row (issue 24 item 5): the
 /// author's rule of controllers.md §2.3a (one α with δ_ν = 4, the no-change freeze at dp_norm
@@ -112,6 +128,11 @@ struct AmpcRtiConfig {
   std::vector<double> initial_guess_ct_prime;       ///< initial_guess given: C'_T per turbine
   std::vector<double> initial_guess_yaw_deg;        ///< initial_guess given: yaw per turbine [deg]
   ShiftFill shift_fill = ShiftFill::last;           ///< initial_guess: every shift appends the guess
+  /// initial_guess steady_optimum: what the steady optimisation maximises (power) or minimises
+  /// (sfo_cost: J with the terminal_p_ref_w, terminal_mu, terminal_mu_yaw_per_deg2 weights).
+  GuessObjective initial_guess_objective = GuessObjective::power;
+  /// initial_guess steady_optimum: the reachability check's time steps (SteadyOptimumRequest); 0 = none.
+  long initial_guess_verify_steps = 0;
   /// Gradient steps (prediction, adjoint, line search) per sampling step (RTI: 1). The later ones
   /// start from the accepted plan's trajectory and the adjoint of the step before (warm starts).
   long iterations_per_update = 1;

@@ -738,7 +738,8 @@ TEST(AmpcRti, InitialGuessIsTheGivenInputsOrTheModelsLocalSteadyOptimum) {
     control::set_steady_optimiser(nullptr);
     EXPECT_THROW(c->reset(setup), ConfigError);
     control::set_steady_optimiser([](const model::ModelParams& params, const solver::SolverOptions& options,
-                                     const control::Bounds& bounds, const model::TurbineCommands& start) {
+                                     const control::Bounds& bounds, const model::TurbineCommands& start,
+                                     const control::SteadyOptimumRequest&) {
       optim::SteadyObjective objective(params, options, optim::Objective::power);
       optim::OptimizerOptions o;
       o.bounds = bounds;
@@ -784,4 +785,77 @@ TEST(AmpcRti, InitialGuessIsTheGivenInputsOrTheModelsLocalSteadyOptimum) {
   EXPECT_THROW((void)ampc({{"initial_guess_ct_prime", "1,2"}, {"initial_guess_yaw_deg", "0,0"}}), ConfigError);
   auto wrong = ampc({{"initial_guess", "given"}, {"initial_guess_ct_prime", "1,2,3"}, {"initial_guess_yaw_deg", "0,0,0"}});
   EXPECT_THROW(wrong->reset(setup), ConfigError);
+}
+
+// initial_guess_objective and initial_guess_verify_steps reach the registered steady optimiser as
+// its request (the SFO weights converted to per rad²), the guess it returns is the first plan, a
+// guess it cannot find (NumericalError) leaves the held inputs, and the keys are refused without
+// steady_optimum. (wflab's own optimiser with these requests: tests/cli/test_ampc_initial_guess.cpp.)
+TEST(AmpcRti, SteadyOptimumGuessPassesItsObjectiveAndReachabilityCheckToTheOptimiser) {
+  const auto p = test_support::tiny_two_turbine_case();
+  model::WindFarmModel plant(p, {});
+  const auto state = tiny_greedy_state(plant);
+  const auto setup = setup_for(p);
+  std::vector<control::SteadyOptimumRequest> seen;
+  bool fail = false;
+  control::set_steady_optimiser([&](const model::ModelParams&, const solver::SolverOptions&, const control::Bounds&,
+                                    const model::TurbineCommands& start, const control::SteadyOptimumRequest& r) {
+    seen.push_back(r);
+    if (fail) throw NumericalError(0, 0.0, "test optimiser", "no reachable point");
+    model::TurbineCommands q = start;
+    q.ct_prime = {1.25, 1.75};
+    q.yaw = {0.1, -0.05};
+    return q;
+  });
+  const std::vector<std::pair<std::string, std::string>> frozen_plan = {
+      {"horizon_steps", "6"}, {"control_horizon_steps", "6"}, {"step_rule", "fixed"}, {"fixed_step_ct", "0"},
+      {"fixed_step_yaw_deg", "0"}, {"threads", "1"}, {"initial_guess", "steady_optimum"}};
+  auto with = [&](std::vector<std::pair<std::string, std::string>> kv) {
+    kv.insert(kv.begin(), frozen_plan.begin(), frozen_plan.end());
+    return ampc(kv);
+  };
+  {
+    auto c = with({});  // the defaults: the farm power, no check (the guess as before these keys)
+    c->reset(setup);
+    (void)update_once(*c, plant, state, setup.initial_commands);
+    ASSERT_EQ(seen.size(), 1u);
+    EXPECT_EQ(seen[0].objective, control::GuessObjective::power);
+    EXPECT_EQ(seen[0].verify_steps, 0);
+  }
+  {
+    auto c = with({{"initial_guess_objective", "sfo_cost"}, {"initial_guess_verify_steps", "700"},
+                   {"terminal_p_ref_w", "4e6"}, {"terminal_mu", "0.01"}, {"terminal_mu_yaw_per_deg2", "2e-5"}});
+    auto& a = dynamic_cast<control::AmpcRti&>(*c);
+    c->reset(setup);
+    const auto q0 = update_once(*c, plant, state, setup.initial_commands);
+    ASSERT_EQ(seen.size(), 2u);
+    EXPECT_EQ(seen[1].objective, control::GuessObjective::sfo_cost);
+    EXPECT_EQ(seen[1].verify_steps, 700);
+    EXPECT_EQ(seen[1].p_ref_w, 4e6);
+    EXPECT_EQ(seen[1].mu, 0.01);
+    EXPECT_NEAR(seen[1].mu_yaw_per_rad2, 2e-5 * (180 / std::numbers::pi) * (180 / std::numbers::pi), 1e-15);
+    EXPECT_EQ(q0.ct_prime, (std::vector<double>{1.25, 1.75}));
+    EXPECT_EQ(q0.yaw, (std::vector<double>{0.1, -0.05}));
+    const auto cfg = a.config_json();
+    EXPECT_EQ(cfg["initial_guess_objective"], "sfo_cost");
+    EXPECT_EQ(cfg["initial_guess_verify_steps"], 700);
+    EXPECT_EQ(cfg["resolved_initial_guess"]["ct_prime"], (std::vector<double>{1.25, 1.75}));
+  }
+  {
+    fail = true;  // nothing reachable: the plan starts from the held inputs, no guess is reported
+    auto c = with({{"initial_guess_verify_steps", "700"}});
+    auto& a = dynamic_cast<control::AmpcRti&>(*c);
+    c->reset(setup);
+    const auto q0 = update_once(*c, plant, state, setup.initial_commands);
+    EXPECT_EQ(q0.ct_prime, setup.initial_commands.ct_prime);
+    EXPECT_EQ(q0.yaw, setup.initial_commands.yaw);
+    EXPECT_TRUE(a.config_json()["resolved_initial_guess"].is_null());
+  }
+  control::set_steady_optimiser(nullptr);
+  EXPECT_THROW((void)ampc({{"initial_guess_verify_steps", "10"}}), ConfigError);
+  EXPECT_THROW((void)ampc({{"initial_guess_objective", "sfo_cost"}}), ConfigError);
+  EXPECT_THROW((void)ampc({{"initial_guess", "given"}, {"initial_guess_ct_prime", "1,2"}, {"initial_guess_yaw_deg", "0,0"},
+                           {"initial_guess_verify_steps", "10"}}), ConfigError);
+  EXPECT_THROW((void)ampc({{"initial_guess", "steady_optimum"}, {"initial_guess_verify_steps", "-1"}}), ConfigError);
+  EXPECT_THROW((void)ampc({{"initial_guess", "steady_optimum"}, {"initial_guess_objective", "energy"}}), ConfigError);
 }
