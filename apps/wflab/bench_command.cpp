@@ -116,6 +116,16 @@ std::vector<BenchRun> ampc_design_plan() {
       run("ampc_design_steady_200_nc20", "no freeze, w_T = 200 s, N_c = 20 (inputs held from step 20 to 200)",
           design({"terminal_weight=200", "control_horizon_steps=20"}), false),
       run("ampc_design_no_freeze", "author's rule without the freeze (dp_norm = 0), nothing added", design({}), false),
+      run("ampc_design_j_200_guess_reachable_it2", "ampc_design_j_200_guess_reachable with 2 gradient steps per update",
+          design({"terminal_weight=200", "terminal_cost=sfo_cost", "initial_guess=steady_optimum",
+                  "initial_guess_objective=sfo_cost", "initial_guess_verify_steps=3000", "shift_fill=initial_guess",
+                  "iterations_per_update=2"}),
+          false),
+      run("ampc_design_j_200_guess_reachable_np400", "ampc_design_j_200_guess_reachable with N_p = N_c = 400",
+          design({"terminal_weight=200", "terminal_cost=sfo_cost", "initial_guess=steady_optimum",
+                  "initial_guess_objective=sfo_cost", "initial_guess_verify_steps=3000", "shift_fill=initial_guess",
+                  "horizon_steps=400", "control_horizon_steps=400"}),
+          false),
   };
 }
 
