@@ -58,11 +58,11 @@ ampc_rti:
                                 #   best ct, yaw_deg of wflab optimize's optimum.json); steady_optimum = a local
                                 #   L-BFGS steady optimisation of the model (initial_guess_objective) from the
                                 #   inputs applied at the first update, run in that update (its time: initial_guess_s)
-  initial_guess_objective: power  # steady_optimum: power = the farm power; sfo_cost = SFO's J (the terminal_
-                                #   weights above)
-  initial_guess_verify_steps: 0 # steady_optimum: time steps of the reachability check from the steady state of
-                                #   the applied inputs (docs/optimum.md); 0 = none (the local optimum, reached or
-                                #   not); > 0 = the best reachable point of the optimiser's path
+  initial_guess_objective: power  # steady_optimum's objective: power (farm power) or sfo_cost (SFO's J)
+                                #   (sfo_cost: with the terminal_p_ref_w, terminal_mu, terminal_mu_yaw weights)
+  initial_guess_verify_steps: 0 # steady_optimum: reachability check [time steps]; 0 = none (reached or not)
+                                #   N > 0: the best point of the optimiser's path that N steps from the steady
+                                #   state of the applied inputs reach (docs/optimum.md); none: the held inputs
                                 # initial_guess_ct_prime, initial_guess_yaw_deg: the given plan's C'_T and
                                 #   yaw [deg], one per turbine (lists; no default, so not set here)
   shift_fill: last              # what each shift appends at the plan's end: last = the last input repeated
