@@ -187,10 +187,11 @@ std::vector<BenchRun> bench_plan() {
   };
   for (auto& r : ampc_design_plan()) plan.push_back(std::move(r));
   // The AMPC design study's pick by its rule (docs/reproducing-the-paper.md, "AMPC design study"):
-  // ampc_design_steady_200_guess, measured in bench/out/ampc_design. Not in `make bench` (45 min here).
+  // ampc_design_j_200_guess_reachable (3 of the 4 targets), measured in bench/out/ampc_design_c. Not in
+  // `make bench` (66 min here).
   for (const auto& r : ampc_design_plan())
-    if (r.label == "ampc_design_steady_200_guess")
-      plan.push_back({"ampc_rti_best", "ampc_rti", "the AMPC design study's pick (ampc_design_steady_200_guess): " + r.changes,
+    if (r.label == "ampc_design_j_200_guess_reachable")
+      plan.push_back({"ampc_rti_best", "ampc_rti", "the AMPC design study's pick (ampc_design_j_200_guess_reachable): " + r.changes,
                       3000, r.set, "", false});
   return plan;
 }
