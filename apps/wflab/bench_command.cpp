@@ -102,6 +102,13 @@ std::vector<BenchRun> ampc_design_plan() {
       run(kAmpcDesignAuthor, "the author's rule (the bench's ampc_rti row), one thread", author_rule_with({"threads=1"})),
       run("ampc_design_steady_200_guess", "no freeze, w_T P_ss(q_N) with w_T = 200 s, first plan and shift fill from a local steady optimum",
           design({"terminal_weight=200", "initial_guess=steady_optimum", "shift_fill=initial_guess"})),
+      // The same with a guess the flow reaches: SFO's cost J as the terminal cost and as the steady
+      // objective of the guess, its optimum checked by 3000 time steps (docs/optimum.md: the power's
+      // steady optima of the paper case are unreachable, J's are reached).
+      run("ampc_design_j_200_guess_reachable",
+          "no freeze, w_T (-P_ref J(q_N)) with w_T = 200 s, first plan and shift fill from the reachable local J optimum",
+          design({"terminal_weight=200", "terminal_cost=sfo_cost", "initial_guess=steady_optimum",
+                  "initial_guess_objective=sfo_cost", "initial_guess_verify_steps=3000", "shift_fill=initial_guess"})),
       // Not in the group (each takes about 45 min on this machine's loaded cores; the group is what
       // fits the time measured): named with --only.
       run("ampc_design_steady_200", "no freeze, terminal cost w_T P_ss(q_N), w_T = 200 s (= N_p)", design({"terminal_weight=200"}),
@@ -109,6 +116,16 @@ std::vector<BenchRun> ampc_design_plan() {
       run("ampc_design_steady_200_nc20", "no freeze, w_T = 200 s, N_c = 20 (inputs held from step 20 to 200)",
           design({"terminal_weight=200", "control_horizon_steps=20"}), false),
       run("ampc_design_no_freeze", "author's rule without the freeze (dp_norm = 0), nothing added", design({}), false),
+      run("ampc_design_j_200_guess_reachable_it2", "ampc_design_j_200_guess_reachable with 2 gradient steps per update",
+          design({"terminal_weight=200", "terminal_cost=sfo_cost", "initial_guess=steady_optimum",
+                  "initial_guess_objective=sfo_cost", "initial_guess_verify_steps=3000", "shift_fill=initial_guess",
+                  "iterations_per_update=2"}),
+          false),
+      run("ampc_design_j_200_guess_reachable_np400", "ampc_design_j_200_guess_reachable with N_p = N_c = 400",
+          design({"terminal_weight=200", "terminal_cost=sfo_cost", "initial_guess=steady_optimum",
+                  "initial_guess_objective=sfo_cost", "initial_guess_verify_steps=3000", "shift_fill=initial_guess",
+                  "horizon_steps=400", "control_horizon_steps=400"}),
+          false),
   };
 }
 
@@ -170,10 +187,11 @@ std::vector<BenchRun> bench_plan() {
   };
   for (auto& r : ampc_design_plan()) plan.push_back(std::move(r));
   // The AMPC design study's pick by its rule (docs/reproducing-the-paper.md, "AMPC design study"):
-  // ampc_design_steady_200_guess, measured in bench/out/ampc_design. Not in `make bench` (45 min here).
+  // ampc_design_j_200_guess_reachable (3 of the 4 targets), measured in bench/out/ampc_design_c. Not in
+  // `make bench` (66 min here).
   for (const auto& r : ampc_design_plan())
-    if (r.label == "ampc_design_steady_200_guess")
-      plan.push_back({"ampc_rti_best", "ampc_rti", "the AMPC design study's pick (ampc_design_steady_200_guess): " + r.changes,
+    if (r.label == "ampc_design_j_200_guess_reachable")
+      plan.push_back({"ampc_rti_best", "ampc_rti", "the AMPC design study's pick (ampc_design_j_200_guess_reachable): " + r.changes,
                       3000, r.set, "", false});
   return plan;
 }
