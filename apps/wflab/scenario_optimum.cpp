@@ -77,8 +77,11 @@ std::optional<ScenarioOptimum> run_scenario_optimum(const io::CaseConfig& config
   steady.max_time_steps = defaults.max_time_steps;
   model::ModelParams params = config.model;
   params.inflow_schedule = sc.inflow;  // times from the start of the scenario
-  const optim::MovingOptimumOptions m = moving_options(o, duration_s);
   const int threads = static_cast<int>(std::clamp<long>(static_cast<long>(std::thread::hardware_concurrency()), 1, 2));
+  optim::MovingOptimumOptions m = moving_options(o, duration_s);
+  // The J chain ends long before the power chain: its thread then checks the power chain's
+  // bisection points beside it (the results do not depend on it).
+  m.optimizer.check_threads = threads;
   if (!o.quiet)
     std::fprintf(stderr, "quasi-static optimum: %zu waypoints, power and sfo_cost on %d thread%s ...\n",
                  optim::waypoint_times(m).size(), threads, threads == 1 ? "" : "s");
@@ -136,7 +139,13 @@ std::optional<ScenarioOptimum> run_scenario_optimum(const io::CaseConfig& config
                      {"restarted_from_first_starts_because", w.restart.empty() ? json() : json(w.restart)},
                      {"evaluations", w.evaluations},
                      {"evaluations_without_steady_state", w.failed_evaluations},
-                     {"seconds", w.seconds}});
+                     {"seconds", w.seconds},
+                     {"search_s", w.search_seconds},
+                     {"failed_steady_solves_s", w.failed_solve_seconds},
+                     {"reachability_s", w.reachability_seconds},
+                     {"reachability_checks", w.reachability_checks},
+                     {"reachability_checks_run", w.checks_run},
+                     {"reachability_steps_at_fixed_point", w.skipped_time_steps}});
     }
     double energy = 0.0;
     for (std::size_t k = 0; k < rows; ++k) energy += mo.farm_power_at(static_cast<double>(k) * dt);

@@ -102,3 +102,34 @@ TEST(MovingOptimum, AWarmStartedWaypointIsTheOptimumOfItsOwnWind) {
   EXPECT_GT(w.farm_power_w, 1.1 * m.waypoints[0].farm_power_w);
 }
 
+
+TEST(MovingOptimumThreads, ChecksOnTwoThreadsGiveTheSameWaypoints) {
+  // The power along a moving wind with reachability checks that bisect (200 steps do not settle
+  // every point of the small case), the checks one and two at a time (with the first midpoint
+  // beside the end point's check where the previous waypoint bisected): the same waypoints.
+  model::ModelParams p = test_support::small_two_turbine_case();
+  p.inflow_schedule.points = {{0, 8.0, 0.0}, {2, 8.4, 0.2}};
+  optim::MovingOptimumOptions m = moving(2, 1);
+  m.optimizer.max_evaluations = 6;
+  m.optimizer.verify_steps = 200;
+    const optim::MovingOptimum one = optim::track_optimum(p, klu(), optim::Objective::power, {}, {}, m);
+  m.optimizer.check_threads = 2;
+  const optim::MovingOptimum two = optim::track_optimum(p, klu(), optim::Objective::power, {}, {}, m);
+  ASSERT_EQ(one.waypoints.size(), 3u);
+  ASSERT_EQ(two.waypoints.size(), 3u);
+  int checks = 0, run = 0;
+  for (std::size_t w = 0; w < 3; ++w) {
+    SCOPED_TRACE(w);
+    const optim::Waypoint &a = one.waypoints[w], &b = two.waypoints[w];
+    EXPECT_EQ(a.q.ct_prime, b.q.ct_prime);
+    EXPECT_EQ(a.q.yaw, b.q.yaw);
+    EXPECT_EQ(a.farm_power_w, b.farm_power_w);
+    EXPECT_EQ(a.kind, b.kind);
+    EXPECT_EQ(a.evaluations, b.evaluations);
+    EXPECT_EQ(a.reachability_checks, b.reachability_checks);
+    checks += a.reachability_checks;
+    run += b.checks_run;
+  }
+  EXPECT_GT(checks, 3);    // the checks bisected
+  EXPECT_GT(run, checks);  // and ran two at a time
+}

@@ -142,11 +142,24 @@ MovingOptimum track_optimum(const model::ModelParams& params, const solver::Solv
     // first waypoint (cold reference).
     std::optional<OptimumResult> r;
     std::string warm_failure;
+    const auto account = [&w](const OptimumResult& res) {
+      for (const StartResult& s : res.starts) {
+        w.search_seconds += s.search_seconds;
+        w.failed_solve_seconds += s.failed_solve_seconds;
+        w.reachability_seconds += s.reachability_seconds;
+        w.reachability_checks += s.reachability_checks;
+        w.checks_run += s.checks_run;
+        w.skipped_time_steps += s.skipped_time_steps;
+      }
+    };
     if (k > 0) {
       model::FlowState guess = previous_state;
       f.model().set_inflow(guess, w.u, w.v);
       try {
+        // The previous waypoint ended on the bisection of its path: this one likely does too.
+        later.speculate_bisection = options.optimizer.check_threads > 1 && out.waypoints.back().reachability_checks > 1;
         r = optimize(f, {{"previous", out.waypoints.back().q}}, later, &guess);
+        account(*r);
         if (options.optimizer.verify_steps > 0 && !r->best_reachable_start) {
           warm_failure = "no reachable point from the previous optimum";
           r.reset();
@@ -160,6 +173,7 @@ MovingOptimum track_optimum(const model::ModelParams& params, const solver::Solv
     if (!r) {
       try {
         r = optimize(f, first, options.optimizer);
+        account(*r);
       } catch (const NumericalError& e) {
         throw NumericalError(e.step(), e.time_s(),
                              "quasi-static optimum at t = " + text(w.t_s) + " s (inflow u = " + text(w.u) +

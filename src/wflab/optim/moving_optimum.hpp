@@ -42,7 +42,9 @@ struct MovingOptimumOptions {
   double duration_s = 0.0;      ///< the scenario's length [s]: waypoints in [0, duration_s]
   double every_s = 60.0;        ///< waypoint spacing [s] (0, every_s, 2 every_s, ..., and duration_s)
   std::vector<double> times_s;  ///< if not empty: the waypoint times [s] instead (increasing, in [0, duration_s])
-  /// The optimiser of every waypoint (its `threads` only for the first waypoint's starts).
+  /// The optimiser of every waypoint (its `threads` only for the first waypoint's starts; its
+  /// `check_threads` for every waypoint, with speculate_bisection where the previous waypoint
+  /// bisected its path: the results do not depend on either).
   OptimizerOptions optimizer;
   /// The first waypoint's starts; empty: greedy (C'_T 2, yaw 0), as `wflab optimize --starts 1`.
   std::vector<Start> first_starts;
@@ -73,6 +75,15 @@ struct Waypoint {
   int evaluations = 0;             ///< steady solves of its optimisation (0 if taken over)
   int failed_evaluations = 0;
   double seconds = 0.0;            ///< wall time of its optimisation
+  /// Where `seconds` went, summed over its optimisations (the warm start and, if it was
+  /// restarted, the first starts'): StartResult's search (NLopt and the evaluations), of it the
+  /// evaluations without a steady state, and the reachability checks and bisection.
+  double search_seconds = 0.0;
+  double failed_solve_seconds = 0.0;
+  double reachability_seconds = 0.0;
+  int reachability_checks = 0;     ///< time-stepped checks (OptimizerOptions::verify_steps each)
+  int checks_run = 0;              ///< with the checks run beside them for nothing (check_threads)
+  long skipped_time_steps = 0;     ///< of the checks' steps: at a fixed point, not computed
 };
 
 /// The quasi-static optimum of one objective along the wind.

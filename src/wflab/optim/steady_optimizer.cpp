@@ -5,8 +5,10 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstring>
 #include <exception>
 #include <limits>
+#include <map>
 #include <random>
 #include <thread>
 
@@ -232,13 +234,34 @@ std::optional<SteadyObjective::TimeStepped> SteadyObjective::time_step(const mod
                                                                        const model::TurbineCommands& q, long steps) {
   model::FlowState s = from;
   std::vector<double> p;
-  p.reserve(static_cast<std::size_t>(steps));
+  p.reserve(static_cast<std::size_t>(std::max(steps, 0L)));
+  TimeStepped t;
+  // A held inflow: a step depends on the state (fields, x, x_prev, x_prev2) and q only. A step
+  // from x = x_prev (bit for bit) starts its solve from x and ignores x_prev2; if it returns x
+  // again, the next step gets the same input and returns the same: the time stepping is at a
+  // fixed point and every later step gives this state and this power (time and step count aside).
+  const bool held = model_->params().inflow_schedule.empty();
+  const auto same = [](const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+    return a.size() == b.size() &&
+           std::memcmp(a.data(), b.data(), sizeof(double) * static_cast<std::size_t>(a.size())) == 0;
+  };
   try {
-    for (long k = 0; k < steps; ++k) p.push_back(model_->step(s, q).total_power());
+    for (long k = 0; k < steps; ++k) {
+      const bool from_rest = held && s.step > 0 && same(s.x, s.x_prev);
+      p.push_back(model_->step(s, q).total_power());
+      if (from_rest && same(s.x, s.x_prev)) {
+        t.skipped_steps = steps - 1 - k;
+        for (long j = k + 1; j < steps; ++j) {  // what the steps left would do to the state
+          p.push_back(p.back());
+          s.time_s = s.time_s + model_->params().dt;
+          ++s.step;
+        }
+        break;
+      }
+    }
   } catch (const NumericalError&) {
     return std::nullopt;
   }
-  TimeStepped t;
   t.farm_power_w = model_->outputs(s, q).total_power();
   for (std::size_t k = p.size() > 100 ? p.size() - 100 : 0; k < p.size(); ++k)
     t.last_100_rel_change = std::max(t.last_100_rel_change, std::abs(p[k] - t.farm_power_w) / std::abs(t.farm_power_w));
@@ -290,26 +313,109 @@ struct StartOutcome {
 };
 
 // The reachability check of one point: time-stepping from `reference` with q held reaches the
-// steady power `steady_power` (OptimizerOptions::verify_steps and verify_rel_tol).
-bool reaches(SteadyObjective& objective, const model::FlowState& reference, const model::TurbineCommands& q,
-             double steady_power, const OptimizerOptions& o, StartResult& r, std::string& note,
-             std::optional<double>& stepped, std::optional<model::FlowState>& reached) {
+// steady power `steady_power` (OptimizerOptions::verify_steps and verify_rel_tol). Its outcome
+// depends on nothing but its arguments (the time stepping of a held case is a function of the
+// state and q), so checks can run on any objective of the case, on any thread.
+struct Check {
+  bool reachable = false;
+  std::string note;
+  std::optional<double> stepped;
+  std::optional<model::FlowState> reached;
+  double seconds = 0.0;
+  long skipped_steps = 0;
+};
+
+Check reaches(SteadyObjective& objective, const model::FlowState& reference, const model::TurbineCommands& q,
+              double steady_power, const OptimizerOptions& o) {
   const Stopwatch sw;
+  Check c;
   auto t = objective.time_step(reference, q, o.verify_steps);
-  r.time_step_seconds += sw.seconds();
-  ++r.reachability_checks;
+  c.seconds = sw.seconds();
   if (!t) {
-    note = "the time stepping diverges";
-    return false;
+    c.note = "the time stepping diverges";
+    return c;
   }
-  stepped = t->farm_power_w;
+  c.stepped = t->farm_power_w;
+  c.skipped_steps = t->skipped_steps;
   const double diff = std::abs(t->farm_power_w - steady_power) / std::abs(steady_power);
   const bool settled = t->last_100_rel_change < 1e-6, same = diff < o.verify_rel_tol;
-  if (!settled) note = "the time stepping has not settled";
-  else if (!same) note = "the time stepping settles at another state";
-  if (settled && same) reached = std::move(t->state);
-  return settled && same;
+  if (!settled) c.note = "the time stepping has not settled";
+  else if (!same) c.note = "the time stepping settles at another state";
+  c.reachable = settled && same;
+  if (c.reachable) c.reached = std::move(t->state);
+  return c;
 }
+
+// The checks of one start's end point and the bisection of its path, run by up to
+// OptimizerOptions::check_threads at once. The sequence of checks whose outcome is used is the
+// sequential one (the end point, then the midpoints of the bisection); with more threads, the
+// checks the next step may need are run beside it (the first midpoint beside the end point, the
+// midpoint of the upper half beside each midpoint) and their outcome is used only if the
+// sequential bisection asks for that point. So the result does not depend on the thread count.
+class PathChecks {
+ public:
+  PathChecks(SteadyObjective& objective, const model::FlowState& reference, const OptimizerOptions& o,
+             StartResult& r)
+      : reference_(reference), o_(o), r_(r) {
+    objectives_.push_back(&objective);
+  }
+
+  struct Point {
+    std::ptrdiff_t key;  // a path index, or -2 for the end point
+    const model::TurbineCommands* q;
+    double power;
+  };
+
+  // The checks of `points` not yet run, at once (one thread each, up to check_threads).
+  void run(const std::vector<Point>& points) {
+    std::vector<Point> todo;
+    for (const Point& p : points)
+      if (!done_.count(p.key)) todo.push_back(p);
+    const std::size_t width = std::min(todo.size(), static_cast<std::size_t>(std::max(o_.check_threads, 1)));
+    for (std::size_t k = 0; k < todo.size(); k += width) {
+      const std::size_t m = std::min(width, todo.size() - k);
+      while (objectives_.size() < m) {
+        owned_.push_back(objectives_.front()->clone());
+        objectives_.push_back(owned_.back().get());
+      }
+      std::vector<Check> out(m);
+      std::vector<std::exception_ptr> errors(m);
+      const auto one = [&](std::size_t j) {
+        try {
+          out[j] = reaches(*objectives_[j], reference_, *todo[k + j].q, todo[k + j].power, o_);
+        } catch (...) {
+          errors[j] = std::current_exception();
+        }
+      };
+      std::vector<std::thread> threads;
+      for (std::size_t j = 1; j < m; ++j) threads.emplace_back(one, j);
+      one(0);
+      for (std::thread& t : threads) t.join();
+      for (const std::exception_ptr& e : errors)
+        if (e) std::rethrow_exception(e);
+      for (std::size_t j = 0; j < m; ++j) {
+        r_.time_step_seconds += out[j].seconds;
+        r_.skipped_time_steps += out[j].skipped_steps;
+        ++r_.checks_run;
+        done_.emplace(todo[k + j].key, std::move(out[j]));
+      }
+    }
+  }
+
+  // The outcome of a point's check (run() first), counted as one of the start's checks.
+  Check& use(std::ptrdiff_t key) {
+    ++r_.reachability_checks;
+    return done_.at(key);
+  }
+
+ private:
+  const model::FlowState& reference_;
+  const OptimizerOptions& o_;
+  StartResult& r_;
+  std::vector<SteadyObjective*> objectives_;
+  std::vector<std::unique_ptr<SteadyObjective>> owned_;
+  std::map<std::ptrdiff_t, Check> done_;
+};
 
 // Everything of one start, on `objective` alone, from `reference`: the initial point, NLopt, the
 // best point re-evaluated, its reachability check and, if it is not reachable, the bisection of
@@ -404,25 +510,38 @@ StartOutcome run_start(SteadyObjective& objective, const Start& s, const model::
   // Reachability: time-step from the reference steady state with the result held.
   const Stopwatch sw_reach;
   r.verified = true;
-  std::optional<model::FlowState> reached;
-  r.reachable = reaches(objective, reference, r.best, r.farm_power_w, o, r, r.verify_note, r.time_stepped_farm_power_w,
-                        reached);
+  PathChecks checks(objective, reference, o, r);
+  constexpr std::ptrdiff_t kEnd = -2;
+  // Bisection over the path for its last reachable point (reachability assumed to hold up to
+  // some point of the path and fail after it): lo reachable (or -1), hi unreachable (checked).
+  // Each point is checked against the steady power the optimiser saw there: no steady solve, and
+  // no risk of a Newton solve from elsewhere landing on another steady state of the same inputs.
+  std::ptrdiff_t lo = -1, hi = static_cast<std::ptrdiff_t>(path.size()) - 1;
+  const auto point = [&](std::ptrdiff_t i) {
+    const StartRun::PathPoint& p = path[static_cast<std::size_t>(i)];
+    return PathChecks::Point{i, &p.q, p.farm_power_w};
+  };
+  {
+    std::vector<PathChecks::Point> first{{kEnd, &r.best, r.farm_power_w}};
+    if (o.check_threads > 1 && o.speculate_bisection && hi - lo > 1) first.push_back(point((lo + hi) / 2));
+    checks.run(first);
+  }
+  {
+    const Check& end = checks.use(kEnd);
+    r.reachable = end.reachable;
+    r.verify_note = end.note;
+    r.time_stepped_farm_power_w = end.stepped;
+  }
   if (!r.reachable) {
-    // Bisection over the path for its last reachable point (reachability assumed to hold up to
-    // some point of the path and fail after it). Each point is checked against the steady power
-    // the optimiser saw there: no steady solve, and no risk of a Newton solve from elsewhere
-    // landing on another steady state of the same inputs.
-    std::ptrdiff_t lo = -1, hi = static_cast<std::ptrdiff_t>(path.size()) - 1;  // hi: unreachable (checked)
     std::optional<model::FlowState> reached_lo;
     while (hi - lo > 1) {
       const std::ptrdiff_t mid = (lo + hi) / 2;
-      const StartRun::PathPoint& p = path[static_cast<std::size_t>(mid)];
-      std::string note;
-      std::optional<double> stepped;
-      std::optional<model::FlowState> reached_mid;
-      const bool ok_mid = reaches(objective, reference, p.q, p.farm_power_w, o, r, note, stepped, reached_mid);
-      if (ok_mid) reached_lo = std::move(reached_mid);
-      (ok_mid ? lo : hi) = mid;
+      std::vector<PathChecks::Point> next{point(mid)};
+      if (o.check_threads > 1 && hi - mid > 1) next.push_back(point((mid + hi) / 2));  // if mid is reachable
+      checks.run(next);
+      Check& c = checks.use(mid);
+      if (c.reachable) reached_lo = std::move(c.reached);
+      (c.reachable ? lo : hi) = mid;
     }
     if (lo >= 0) {
       // Re-evaluated from the state its time stepping reached, so that its steady state (the
@@ -461,6 +580,7 @@ OptimumResult optimize(SteadyObjective& objective, const std::vector<Start>& sta
   if (!o.free.empty() && o.free.size() != 2 * n)
     throw ConfigError("free", std::to_string(o.free.size()) + " entries", std::to_string(2 * n) + " (C'_T, then yaw)");
   if (o.threads < 1) throw ConfigError("threads", std::to_string(o.threads), "at least 1");
+  if (o.check_threads < 1) throw ConfigError("check_threads", std::to_string(o.check_threads), "at least 1");
   std::vector<std::size_t> index;
   for (std::size_t i = 0; i < 2 * n; ++i)
     if (is_free(o.free, i)) index.push_back(i);

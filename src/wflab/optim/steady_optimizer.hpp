@@ -118,10 +118,14 @@ class SteadyObjective {
   /// The farm power after time-stepping the model `steps` steps from `from` with q held, and the
   /// largest relative change of the farm power over the last 100 of them; nullopt if a step
   /// fails (the flow diverges). Whether the plant reaches a steady state of q from `from`.
+  /// With a constant inflow, once a step from x = x_prev returns x bit for bit (a fixed point of
+  /// the time stepping: every later step would return it again), the steps left are not computed:
+  /// the result is that of all `steps` steps bit for bit (state, time, step count, powers).
   struct TimeStepped {
     double farm_power_w = 0.0;
     double last_100_rel_change = 0.0;
     model::FlowState state;  ///< after the last step
+    long skipped_steps = 0;  ///< steps at the fixed point not computed (see above)
   };
   [[nodiscard]] std::optional<TimeStepped> time_step(const model::FlowState& from, const model::TurbineCommands& q,
                                                      long steps);
@@ -173,6 +177,13 @@ struct OptimizerOptions {
   /// unstable equilibrium): the paper case has such states above the reachable optimum.
   long verify_steps = 3000;
   double verify_rel_tol = 1e-4;
+  /// Reachability checks of a start run at once, one thread each (the end point's, the
+  /// bisection's midpoints and the ones the bisection may ask for next: optimize()); the result
+  /// does not depend on it, only the wall time (and the checks run for nothing) do.
+  int check_threads = 1;
+  /// With check_threads > 1: run the bisection's first midpoint beside the end point's check
+  /// (worth it where the end points are expected unreachable; wasted where they are reachable).
+  bool speculate_bisection = false;
 };
 
 /// The result of one start.
@@ -222,7 +233,9 @@ struct StartResult {
   double reachable_farm_power_w = 0.0;
   double reachable_cost = 0.0;
   double reachable_kkt = 0.0;
-  int reachability_checks = 0;
+  int reachability_checks = 0;  ///< checks the result used (the end point's and the bisection's)
+  int checks_run = 0;           ///< checks run, with the ones run beside them and not needed
+  long skipped_time_steps = 0;  ///< steps of the checks at a fixed point, not computed (time_step())
 };
 
 struct OptimumResult {
@@ -267,7 +280,7 @@ struct OptimumResult {
 /// problem with its inflow columns set to this case's inflow), the reference steady state is
 /// Newton's from it instead of the cold start; if that solve fails, the cold start as without it.
 /// @throws ConfigError if starts is empty, a start has the wrong number of turbines,
-///   options.free has the wrong size or frees nothing, or options.threads < 1.
+///   options.free has the wrong size or frees nothing, options.threads < 1 or options.check_threads < 1.
 /// @throws NumericalError if no start succeeds.
 OptimumResult optimize(SteadyObjective& objective, const std::vector<Start>& starts, const OptimizerOptions& options,
                        const model::FlowState* reference_guess = nullptr);

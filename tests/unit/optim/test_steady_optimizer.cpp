@@ -2,11 +2,14 @@
 // number of threads the starts run on, nor on which other starts run.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <numbers>
 
 #include "../../support/paper_case.hpp"
 #include "../../support/small_cases.hpp"
 #include "wflab/core/error.hpp"
+#include "wflab/model/wind_farm_model.hpp"
 #include "wflab/optim/steady_optimizer.hpp"
 
 using namespace wflab;
@@ -109,4 +112,73 @@ TEST(SteadyOptimizerThreads, FewerThanOneThreadIsAConfigError) {
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("threads"), std::string::npos) << e.what();
   }
+}
+
+TEST(SteadyOptimizerThreads, ResultIsTheSameWithOneAndTwoCheckThreads) {
+  // The reachability checks of a start on two threads (the next midpoint beside each one, the
+  // first beside the end point's): the checks used, and so the result, are the sequential ones.
+  const model::ModelParams p = test_support::small_two_turbine_case();
+  optim::SteadyObjective f1(p, klu(), optim::Objective::power), f2(p, klu(), optim::Objective::power);
+  optim::OptimizerOptions two = quick_options(1);
+  two.check_threads = 2;
+  two.speculate_bisection = true;
+  const std::vector<optim::Start> greedy{starts().front()};  // one start: quick under the sanitizers
+  const optim::OptimumResult a = optim::optimize(f1, greedy, quick_options(1));
+  const optim::OptimumResult b = optim::optimize(f2, greedy, two);
+  ASSERT_EQ(b.starts.size(), 1u);
+  int checks = 0, run = 0;
+  for (std::size_t k = 0; k < a.starts.size(); ++k) {
+    expect_same_start(a.starts[k], b.starts[k]);
+    EXPECT_EQ(a.starts[k].checks_run, a.starts[k].reachability_checks);  // one thread: none for nothing
+    EXPECT_GE(b.starts[k].checks_run, b.starts[k].reachability_checks);
+    checks += a.starts[k].reachability_checks;
+    run += b.starts[k].checks_run;
+  }
+  EXPECT_GT(checks, 2);     // the check bisected
+  EXPECT_GT(run, checks);   // and the second thread ran checks beside
+  EXPECT_EQ(a.best_reachable_start, b.best_reachable_start);
+  expect_same_commands(a.best.q, b.best.q, "best");
+  EXPECT_EQ(a.best.farm_power_w, b.best.farm_power_w);
+  EXPECT_EQ(a.best.state.x, b.best.state.x);
+  optim::OptimizerOptions none = quick_options(1);
+  none.check_threads = 0;
+  EXPECT_THROW((void)optim::optimize(f1, greedy, none), ConfigError);
+}
+
+TEST(SteadyObjectiveTimeStep, StopsAtAFixedPointWithTheResultOfEveryStep) {
+  // From greedy's steady state with other inputs held: the time stepping settles on a fixed
+  // point (a step returns its state bit for bit) and time_step() leaves the steps after it out.
+  // Its state, time, step count and power equal those of the model stepped every step. GMRES:
+  // a solve whose initial guess meets the tolerance returns it (a direct solve's rounding never
+  // repeats a state bit for bit, so with KLU no step is left out).
+  const model::ModelParams p = test_support::small_two_turbine_case();
+  const solver::SolverOptions gmres = test_support::solver_options(solver::LinearSolverKind::gmres);
+  optim::SteadyObjective f(p, gmres, optim::Objective::power);
+  const optim::Evaluation e = f.evaluate(TurbineCommands::uniform(2, 2.0, 0.0), false);
+  TurbineCommands q = TurbineCommands::uniform(2, 1.6, 0.0);
+  q.yaw[0] = 20.0 * std::numbers::pi / 180.0;
+  constexpr long kSteps = 4000;
+  const auto t = f.time_step(e.state, q, kSteps);
+  ASSERT_TRUE(t.has_value());
+  EXPECT_GT(t->skipped_steps, 100);  // it did stop early
+
+  model::WindFarmModel m(p, gmres);
+  model::FlowState s = e.state;
+  std::vector<double> power;
+  for (long k = 0; k < kSteps; ++k) power.push_back(m.step(s, q).total_power());
+  EXPECT_EQ(t->state.x, s.x);
+  EXPECT_EQ(t->state.x_prev, s.x_prev);
+  EXPECT_EQ(t->state.x_prev2, s.x_prev2);
+  EXPECT_EQ(t->state.u, s.u);
+  EXPECT_EQ(t->state.v, s.v);
+  EXPECT_EQ(t->state.p, s.p);
+  EXPECT_EQ(t->state.time_s, s.time_s);
+  EXPECT_EQ(t->state.step, s.step);
+  const double final_power = m.outputs(s, q).total_power();
+  EXPECT_EQ(t->farm_power_w, final_power);
+  double change = 0.0;
+  for (long k = kSteps - 100; k < kSteps; ++k)
+    change = std::max(change, std::abs(power[static_cast<std::size_t>(k)] - final_power) / final_power);
+  EXPECT_EQ(t->last_100_rel_change, change);
+  EXPECT_GT(std::abs(final_power - e.farm_power_w), 1e-3 * e.farm_power_w);  // the inputs did change the flow
 }
