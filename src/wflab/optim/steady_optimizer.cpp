@@ -6,9 +6,12 @@
 #include <atomic>
 #include <cmath>
 #include <cstring>
+#include <condition_variable>
 #include <exception>
+#include <functional>
 #include <limits>
 #include <map>
+#include <mutex>
 #include <random>
 #include <thread>
 
@@ -62,6 +65,7 @@ struct StartRun {
     double farm_power_w = 0.0;  // of the steady state the optimiser saw there
   };
   std::vector<PathPoint> improving;  // every evaluation that improved on the best, in order
+  std::function<void(const PathPoint&)> on_improving;  // told of each (PathChecks' prober)
   nlopt_opt opt = nullptr;
 
   void set_from(const double* z) {
@@ -104,6 +108,7 @@ double nlopt_callback(unsigned nz, const double* z, double* grad, void* data) {
       run.best_f = e.objective;
       run.best_q = run.q;
       run.improving.push_back({run.q, e.farm_power_w});
+      if (run.on_improving) run.on_improving(run.improving.back());
     }
     if (grad != nullptr) {
       const std::size_t n = run.q.ct_prime.size();
@@ -402,6 +407,21 @@ class PathChecks {
     }
   }
 
+  // Outcomes of checks run elsewhere (PathProber), keyed by path index.
+  void take(std::map<std::ptrdiff_t, Check> done) {
+    for (auto& [key, c] : done) {
+      r_.time_step_seconds += c.seconds;
+      r_.skipped_time_steps += c.skipped_steps;
+      ++r_.checks_run;
+      done_.emplace(key, std::move(c));
+    }
+  }
+
+  [[nodiscard]] const Check* known(std::ptrdiff_t key) const {
+    const auto it = done_.find(key);
+    return it == done_.end() ? nullptr : &it->second;
+  }
+
   // The outcome of a point's check (run() first), counted as one of the start's checks.
   Check& use(std::ptrdiff_t key) {
     ++r_.reachability_checks;
@@ -415,6 +435,91 @@ class PathChecks {
   std::vector<SteadyObjective*> objectives_;
   std::vector<std::unique_ptr<SteadyObjective>> owned_;
   std::map<std::ptrdiff_t, Check> done_;
+};
+
+// While NLopt searches, one thread checks the points of the path the bisection would check if
+// the search ended now (its end point unreachable), on its own objective: the checks of a path
+// index do not change as the path grows, so each outcome is kept for the bisection after the
+// search, which uses those it asks for (PathChecks::take()). Where the end points are reachable
+// (no bisection) these checks are wasted, so it runs only with speculate_bisection.
+class PathProber {
+ public:
+  PathProber(const SteadyObjective& objective, const model::FlowState& reference, const OptimizerOptions& o,
+             const model::TurbineCommands& initial, double initial_power)
+      : objective_(objective.clone()), reference_(reference), o_(o) {
+    points_.push_back({initial, initial_power});
+    thread_ = std::thread([this] { loop(); });
+  }
+  ~PathProber() { halt(); }
+  PathProber(const PathProber&) = delete;
+  PathProber& operator=(const PathProber&) = delete;
+
+  void add(const StartRun::PathPoint& p) {
+    {
+      const std::lock_guard<std::mutex> g(lock_);
+      points_.push_back(p);
+    }
+    wake_.notify_one();
+  }
+  // Ends the thread after its current check; the outcomes by path index (rethrows a check's error).
+  std::map<std::ptrdiff_t, Check> stop() {
+    halt();
+    if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
+    return std::move(done_);
+  }
+
+ private:
+  // The next check of the bisection of the current path (hi = its last point, taken as
+  // unreachable; lo = −1), going by the outcomes known; −1 if it needs none.
+  std::ptrdiff_t next() const {
+    std::ptrdiff_t lo = -1, hi = static_cast<std::ptrdiff_t>(points_.size()) - 1;
+    while (hi - lo > 1) {
+      const std::ptrdiff_t mid = (lo + hi) / 2;
+      const auto it = done_.find(mid);
+      if (it == done_.end()) return mid;
+      (it->second.reachable ? lo : hi) = mid;
+    }
+    return -1;
+  }
+  void halt() {
+    {
+      const std::lock_guard<std::mutex> g(lock_);
+      stop_ = true;
+    }
+    wake_.notify_one();
+    if (thread_.joinable()) thread_.join();
+  }
+  void loop() {
+    std::unique_lock<std::mutex> g(lock_);
+    for (;;) {
+      std::ptrdiff_t k = -1;
+      wake_.wait(g, [&] { return stop_ || (k = next()) >= 0; });
+      if (stop_) return;
+      const StartRun::PathPoint p = points_[static_cast<std::size_t>(k)];
+      g.unlock();
+      Check c;
+      try {
+        c = reaches(*objective_, reference_, p.q, p.farm_power_w, o_);
+      } catch (...) {
+        g.lock();
+        error_ = std::current_exception();
+        return;
+      }
+      g.lock();
+      done_.emplace(k, std::move(c));
+    }
+  }
+
+  std::unique_ptr<SteadyObjective> objective_;
+  const model::FlowState& reference_;
+  const OptimizerOptions& o_;
+  std::mutex lock_;
+  std::condition_variable wake_;
+  std::vector<StartRun::PathPoint> points_;  // the path so far (index 0: the initial point)
+  std::map<std::ptrdiff_t, Check> done_;
+  std::exception_ptr error_;
+  bool stop_ = false;
+  std::thread thread_;
 };
 
 // Everything of one start, on `objective` alone, from `reference`: the initial point, NLopt, the
@@ -431,6 +536,7 @@ StartOutcome run_start(SteadyObjective& objective, const Start& s, const model::
   project(r.initial, o.bounds);
   const Stopwatch sw;
   objective.set_warm_state(reference);
+  std::unique_ptr<PathProber> prober;  // checks of the path while NLopt searches (PathProber)
   StartRun run;
   run.objective = &objective;
   run.options = &o;
@@ -449,6 +555,10 @@ StartOutcome run_start(SteadyObjective& objective, const Start& s, const model::
     run.best_f = e0.objective;
     run.best_q = r.initial;
     run.f_scale = std::abs(e0.objective) > 0 ? std::abs(e0.objective) : 1.0;
+    if (o.verify_steps > 0 && o.check_threads > 1 && o.speculate_bisection) {
+      prober = std::make_unique<PathProber>(objective, reference, o, r.initial, r.initial_farm_power_w);
+      run.on_improving = [&prober](const StartRun::PathPoint& p) { prober->add(p); };
+    }
   } catch (const std::exception& e) {
     r.ok = false;
     r.failure = std::string("at the start: ") + e.what();
@@ -511,6 +621,7 @@ StartOutcome run_start(SteadyObjective& objective, const Start& s, const model::
   const Stopwatch sw_reach;
   r.verified = true;
   PathChecks checks(objective, reference, o, r);
+  if (prober) checks.take(prober->stop());
   constexpr std::ptrdiff_t kEnd = -2;
   // Bisection over the path for its last reachable point (reachability assumed to hold up to
   // some point of the path and fail after it): lo reachable (or -1), hi unreachable (checked).
@@ -521,9 +632,23 @@ StartOutcome run_start(SteadyObjective& objective, const Start& s, const model::
     const StartRun::PathPoint& p = path[static_cast<std::size_t>(i)];
     return PathChecks::Point{i, &p.q, p.farm_power_w};
   };
+  // The first point the bisection from (a, b) checks that has no outcome yet, going by the known
+  // ones and taking `assumed` as reachable: the check to run beside the one needed now; -1 if none.
+  const auto ahead = [&](std::ptrdiff_t a, std::ptrdiff_t b, std::ptrdiff_t assumed) -> std::ptrdiff_t {
+    while (b - a > 1) {
+      const std::ptrdiff_t mid = (a + b) / 2;
+      const Check* c = mid == assumed ? nullptr : checks.known(mid);
+      if (mid != assumed && !c) return mid;
+      (mid == assumed || c->reachable ? a : b) = mid;
+    }
+    return -1;
+  };
   {
     std::vector<PathChecks::Point> first{{kEnd, &r.best, r.farm_power_w}};
-    if (o.check_threads > 1 && o.speculate_bisection && hi - lo > 1) first.push_back(point((lo + hi) / 2));
+    if (o.check_threads > 1 && o.speculate_bisection) {
+      const std::ptrdiff_t k = ahead(lo, hi, kEnd);
+      if (k >= 0) first.push_back(point(k));
+    }
     checks.run(first);
   }
   {
@@ -536,9 +661,12 @@ StartOutcome run_start(SteadyObjective& objective, const Start& s, const model::
     std::optional<model::FlowState> reached_lo;
     while (hi - lo > 1) {
       const std::ptrdiff_t mid = (lo + hi) / 2;
-      std::vector<PathChecks::Point> next{point(mid)};
-      if (o.check_threads > 1 && hi - mid > 1) next.push_back(point((mid + hi) / 2));  // if mid is reachable
-      checks.run(next);
+      if (!checks.known(mid)) {
+        std::vector<PathChecks::Point> next{point(mid)};
+        const std::ptrdiff_t k = o.check_threads > 1 ? ahead(lo, hi, mid) : -1;  // next if mid is reachable
+        if (k >= 0) next.push_back(point(k));
+        checks.run(next);
+      }
       Check& c = checks.use(mid);
       if (c.reachable) reached_lo = std::move(c.reached);
       (c.reachable ? lo : hi) = mid;
