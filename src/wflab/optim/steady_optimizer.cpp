@@ -5,8 +5,13 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstring>
+#include <condition_variable>
 #include <exception>
+#include <functional>
 #include <limits>
+#include <map>
+#include <mutex>
 #include <random>
 #include <thread>
 
@@ -60,6 +65,7 @@ struct StartRun {
     double farm_power_w = 0.0;  // of the steady state the optimiser saw there
   };
   std::vector<PathPoint> improving;  // every evaluation that improved on the best, in order
+  std::function<void(const PathPoint&)> on_improving;  // told of each (PathChecks' prober)
   nlopt_opt opt = nullptr;
 
   void set_from(const double* z) {
@@ -102,6 +108,7 @@ double nlopt_callback(unsigned nz, const double* z, double* grad, void* data) {
       run.best_f = e.objective;
       run.best_q = run.q;
       run.improving.push_back({run.q, e.farm_power_w});
+      if (run.on_improving) run.on_improving(run.improving.back());
     }
     if (grad != nullptr) {
       const std::size_t n = run.q.ct_prime.size();
@@ -232,13 +239,34 @@ std::optional<SteadyObjective::TimeStepped> SteadyObjective::time_step(const mod
                                                                        const model::TurbineCommands& q, long steps) {
   model::FlowState s = from;
   std::vector<double> p;
-  p.reserve(static_cast<std::size_t>(steps));
+  p.reserve(static_cast<std::size_t>(std::max(steps, 0L)));
+  TimeStepped t;
+  // A held inflow: a step depends on the state (fields, x, x_prev, x_prev2) and q only. A step
+  // from x = x_prev (bit for bit) starts its solve from x and ignores x_prev2; if it returns x
+  // again, the next step gets the same input and returns the same: the time stepping is at a
+  // fixed point and every later step gives this state and this power (time and step count aside).
+  const bool held = model_->params().inflow_schedule.empty();
+  const auto same = [](const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+    return a.size() == b.size() &&
+           std::memcmp(a.data(), b.data(), sizeof(double) * static_cast<std::size_t>(a.size())) == 0;
+  };
   try {
-    for (long k = 0; k < steps; ++k) p.push_back(model_->step(s, q).total_power());
+    for (long k = 0; k < steps; ++k) {
+      const bool from_rest = held && s.step > 0 && same(s.x, s.x_prev);
+      p.push_back(model_->step(s, q).total_power());
+      if (from_rest && same(s.x, s.x_prev)) {
+        t.skipped_steps = steps - 1 - k;
+        for (long j = k + 1; j < steps; ++j) {  // what the steps left would do to the state
+          p.push_back(p.back());
+          s.time_s = s.time_s + model_->params().dt;
+          ++s.step;
+        }
+        break;
+      }
+    }
   } catch (const NumericalError&) {
     return std::nullopt;
   }
-  TimeStepped t;
   t.farm_power_w = model_->outputs(s, q).total_power();
   for (std::size_t k = p.size() > 100 ? p.size() - 100 : 0; k < p.size(); ++k)
     t.last_100_rel_change = std::max(t.last_100_rel_change, std::abs(p[k] - t.farm_power_w) / std::abs(t.farm_power_w));
@@ -290,26 +318,209 @@ struct StartOutcome {
 };
 
 // The reachability check of one point: time-stepping from `reference` with q held reaches the
-// steady power `steady_power` (OptimizerOptions::verify_steps and verify_rel_tol).
-bool reaches(SteadyObjective& objective, const model::FlowState& reference, const model::TurbineCommands& q,
-             double steady_power, const OptimizerOptions& o, StartResult& r, std::string& note,
-             std::optional<double>& stepped, std::optional<model::FlowState>& reached) {
+// steady power `steady_power` (OptimizerOptions::verify_steps and verify_rel_tol). Its outcome
+// depends on nothing but its arguments (the time stepping of a held case is a function of the
+// state and q), so checks can run on any objective of the case, on any thread.
+struct Check {
+  bool reachable = false;
+  std::string note;
+  std::optional<double> stepped;
+  std::optional<model::FlowState> reached;
+  double seconds = 0.0;
+  long skipped_steps = 0;
+};
+
+Check reaches(SteadyObjective& objective, const model::FlowState& reference, const model::TurbineCommands& q,
+              double steady_power, const OptimizerOptions& o) {
   const Stopwatch sw;
+  Check c;
   auto t = objective.time_step(reference, q, o.verify_steps);
-  r.time_step_seconds += sw.seconds();
-  ++r.reachability_checks;
+  c.seconds = sw.seconds();
   if (!t) {
-    note = "the time stepping diverges";
-    return false;
+    c.note = "the time stepping diverges";
+    return c;
   }
-  stepped = t->farm_power_w;
+  c.stepped = t->farm_power_w;
+  c.skipped_steps = t->skipped_steps;
   const double diff = std::abs(t->farm_power_w - steady_power) / std::abs(steady_power);
   const bool settled = t->last_100_rel_change < 1e-6, same = diff < o.verify_rel_tol;
-  if (!settled) note = "the time stepping has not settled";
-  else if (!same) note = "the time stepping settles at another state";
-  if (settled && same) reached = std::move(t->state);
-  return settled && same;
+  if (!settled) c.note = "the time stepping has not settled";
+  else if (!same) c.note = "the time stepping settles at another state";
+  c.reachable = settled && same;
+  if (c.reachable) c.reached = std::move(t->state);
+  return c;
 }
+
+// The checks of one start's end point and the bisection of its path, run by up to
+// OptimizerOptions::check_threads at once. The sequence of checks whose outcome is used is the
+// sequential one (the end point, then the midpoints of the bisection); with more threads, the
+// checks the next step may need are run beside it (the first midpoint beside the end point, the
+// midpoint of the upper half beside each midpoint) and their outcome is used only if the
+// sequential bisection asks for that point. So the result does not depend on the thread count.
+class PathChecks {
+ public:
+  PathChecks(SteadyObjective& objective, const model::FlowState& reference, const OptimizerOptions& o,
+             StartResult& r)
+      : reference_(reference), o_(o), r_(r) {
+    objectives_.push_back(&objective);
+  }
+
+  struct Point {
+    std::ptrdiff_t key;  // a path index, or -2 for the end point
+    const model::TurbineCommands* q;
+    double power;
+  };
+
+  // The checks of `points` not yet run, at once (one thread each, up to check_threads).
+  void run(const std::vector<Point>& points) {
+    std::vector<Point> todo;
+    for (const Point& p : points)
+      if (!done_.count(p.key)) todo.push_back(p);
+    const std::size_t width = std::min(todo.size(), static_cast<std::size_t>(std::max(o_.check_threads, 1)));
+    for (std::size_t k = 0; k < todo.size(); k += width) {
+      const std::size_t m = std::min(width, todo.size() - k);
+      while (objectives_.size() < m) {
+        owned_.push_back(objectives_.front()->clone());
+        objectives_.push_back(owned_.back().get());
+      }
+      std::vector<Check> out(m);
+      std::vector<std::exception_ptr> errors(m);
+      const auto one = [&](std::size_t j) {
+        try {
+          out[j] = reaches(*objectives_[j], reference_, *todo[k + j].q, todo[k + j].power, o_);
+        } catch (...) {
+          errors[j] = std::current_exception();
+        }
+      };
+      std::vector<std::thread> threads;
+      for (std::size_t j = 1; j < m; ++j) threads.emplace_back(one, j);
+      one(0);
+      for (std::thread& t : threads) t.join();
+      for (const std::exception_ptr& e : errors)
+        if (e) std::rethrow_exception(e);
+      for (std::size_t j = 0; j < m; ++j) {
+        r_.time_step_seconds += out[j].seconds;
+        r_.skipped_time_steps += out[j].skipped_steps;
+        ++r_.checks_run;
+        done_.emplace(todo[k + j].key, std::move(out[j]));
+      }
+    }
+  }
+
+  // Outcomes of checks run elsewhere (PathProber), keyed by path index.
+  void take(std::map<std::ptrdiff_t, Check> done) {
+    for (auto& [key, c] : done) {
+      r_.time_step_seconds += c.seconds;
+      r_.skipped_time_steps += c.skipped_steps;
+      ++r_.checks_run;
+      done_.emplace(key, std::move(c));
+    }
+  }
+
+  [[nodiscard]] const Check* known(std::ptrdiff_t key) const {
+    const auto it = done_.find(key);
+    return it == done_.end() ? nullptr : &it->second;
+  }
+
+  // The outcome of a point's check (run() first), counted as one of the start's checks.
+  Check& use(std::ptrdiff_t key) {
+    ++r_.reachability_checks;
+    return done_.at(key);
+  }
+
+ private:
+  const model::FlowState& reference_;
+  const OptimizerOptions& o_;
+  StartResult& r_;
+  std::vector<SteadyObjective*> objectives_;
+  std::vector<std::unique_ptr<SteadyObjective>> owned_;
+  std::map<std::ptrdiff_t, Check> done_;
+};
+
+// While NLopt searches, one thread checks the points of the path the bisection would check if
+// the search ended now (its end point unreachable), on its own objective: the checks of a path
+// index do not change as the path grows, so each outcome is kept for the bisection after the
+// search, which uses those it asks for (PathChecks::take()). Where the end points are reachable
+// (no bisection) these checks are wasted, so it runs only with speculate_bisection.
+class PathProber {
+ public:
+  PathProber(const SteadyObjective& objective, const model::FlowState& reference, const OptimizerOptions& o,
+             const model::TurbineCommands& initial, double initial_power)
+      : objective_(objective.clone()), reference_(reference), o_(o) {
+    points_.push_back({initial, initial_power});
+    thread_ = std::thread([this] { loop(); });
+  }
+  ~PathProber() { halt(); }
+  PathProber(const PathProber&) = delete;
+  PathProber& operator=(const PathProber&) = delete;
+
+  void add(const StartRun::PathPoint& p) {
+    {
+      const std::lock_guard<std::mutex> g(lock_);
+      points_.push_back(p);
+    }
+    wake_.notify_one();
+  }
+  // Ends the thread after its current check; the outcomes by path index (rethrows a check's error).
+  std::map<std::ptrdiff_t, Check> stop() {
+    halt();
+    if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
+    return std::move(done_);
+  }
+
+ private:
+  // The next check of the bisection of the current path (hi = its last point, taken as
+  // unreachable; lo = −1), going by the outcomes known; −1 if it needs none.
+  std::ptrdiff_t next() const {
+    std::ptrdiff_t lo = -1, hi = static_cast<std::ptrdiff_t>(points_.size()) - 1;
+    while (hi - lo > 1) {
+      const std::ptrdiff_t mid = (lo + hi) / 2;
+      const auto it = done_.find(mid);
+      if (it == done_.end()) return mid;
+      (it->second.reachable ? lo : hi) = mid;
+    }
+    return -1;
+  }
+  void halt() {
+    {
+      const std::lock_guard<std::mutex> g(lock_);
+      stop_ = true;
+    }
+    wake_.notify_one();
+    if (thread_.joinable()) thread_.join();
+  }
+  void loop() {
+    std::unique_lock<std::mutex> g(lock_);
+    for (;;) {
+      std::ptrdiff_t k = -1;
+      wake_.wait(g, [&] { return stop_ || (k = next()) >= 0; });
+      if (stop_) return;
+      const StartRun::PathPoint p = points_[static_cast<std::size_t>(k)];
+      g.unlock();
+      Check c;
+      try {
+        c = reaches(*objective_, reference_, p.q, p.farm_power_w, o_);
+      } catch (...) {
+        g.lock();
+        error_ = std::current_exception();
+        return;
+      }
+      g.lock();
+      done_.emplace(k, std::move(c));
+    }
+  }
+
+  std::unique_ptr<SteadyObjective> objective_;
+  const model::FlowState& reference_;
+  const OptimizerOptions& o_;
+  std::mutex lock_;
+  std::condition_variable wake_;
+  std::vector<StartRun::PathPoint> points_;  // the path so far (index 0: the initial point)
+  std::map<std::ptrdiff_t, Check> done_;
+  std::exception_ptr error_;
+  bool stop_ = false;
+  std::thread thread_;
+};
 
 // Everything of one start, on `objective` alone, from `reference`: the initial point, NLopt, the
 // best point re-evaluated, its reachability check and, if it is not reachable, the bisection of
@@ -325,6 +536,7 @@ StartOutcome run_start(SteadyObjective& objective, const Start& s, const model::
   project(r.initial, o.bounds);
   const Stopwatch sw;
   objective.set_warm_state(reference);
+  std::unique_ptr<PathProber> prober;  // checks of the path while NLopt searches (PathProber)
   StartRun run;
   run.objective = &objective;
   run.options = &o;
@@ -343,6 +555,10 @@ StartOutcome run_start(SteadyObjective& objective, const Start& s, const model::
     run.best_f = e0.objective;
     run.best_q = r.initial;
     run.f_scale = std::abs(e0.objective) > 0 ? std::abs(e0.objective) : 1.0;
+    if (o.verify_steps > 0 && o.check_threads > 1 && o.speculate_bisection) {
+      prober = std::make_unique<PathProber>(objective, reference, o, r.initial, r.initial_farm_power_w);
+      run.on_improving = [&prober](const StartRun::PathPoint& p) { prober->add(p); };
+    }
   } catch (const std::exception& e) {
     r.ok = false;
     r.failure = std::string("at the start: ") + e.what();
@@ -404,25 +620,56 @@ StartOutcome run_start(SteadyObjective& objective, const Start& s, const model::
   // Reachability: time-step from the reference steady state with the result held.
   const Stopwatch sw_reach;
   r.verified = true;
-  std::optional<model::FlowState> reached;
-  r.reachable = reaches(objective, reference, r.best, r.farm_power_w, o, r, r.verify_note, r.time_stepped_farm_power_w,
-                        reached);
+  PathChecks checks(objective, reference, o, r);
+  if (prober) checks.take(prober->stop());
+  constexpr std::ptrdiff_t kEnd = -2;
+  // Bisection over the path for its last reachable point (reachability assumed to hold up to
+  // some point of the path and fail after it): lo reachable (or -1), hi unreachable (checked).
+  // Each point is checked against the steady power the optimiser saw there: no steady solve, and
+  // no risk of a Newton solve from elsewhere landing on another steady state of the same inputs.
+  std::ptrdiff_t lo = -1, hi = static_cast<std::ptrdiff_t>(path.size()) - 1;
+  const auto point = [&](std::ptrdiff_t i) {
+    const StartRun::PathPoint& p = path[static_cast<std::size_t>(i)];
+    return PathChecks::Point{i, &p.q, p.farm_power_w};
+  };
+  // The first point the bisection from (a, b) checks that has no outcome yet, going by the known
+  // ones and taking `assumed` as reachable: the check to run beside the one needed now; -1 if none.
+  const auto ahead = [&](std::ptrdiff_t a, std::ptrdiff_t b, std::ptrdiff_t assumed) -> std::ptrdiff_t {
+    while (b - a > 1) {
+      const std::ptrdiff_t mid = (a + b) / 2;
+      const Check* c = mid == assumed ? nullptr : checks.known(mid);
+      if (mid != assumed && !c) return mid;
+      (mid == assumed || c->reachable ? a : b) = mid;
+    }
+    return -1;
+  };
+  {
+    std::vector<PathChecks::Point> first{{kEnd, &r.best, r.farm_power_w}};
+    if (o.check_threads > 1 && o.speculate_bisection) {
+      const std::ptrdiff_t k = ahead(lo, hi, kEnd);
+      if (k >= 0) first.push_back(point(k));
+    }
+    checks.run(first);
+  }
+  {
+    const Check& end = checks.use(kEnd);
+    r.reachable = end.reachable;
+    r.verify_note = end.note;
+    r.time_stepped_farm_power_w = end.stepped;
+  }
   if (!r.reachable) {
-    // Bisection over the path for its last reachable point (reachability assumed to hold up to
-    // some point of the path and fail after it). Each point is checked against the steady power
-    // the optimiser saw there: no steady solve, and no risk of a Newton solve from elsewhere
-    // landing on another steady state of the same inputs.
-    std::ptrdiff_t lo = -1, hi = static_cast<std::ptrdiff_t>(path.size()) - 1;  // hi: unreachable (checked)
     std::optional<model::FlowState> reached_lo;
     while (hi - lo > 1) {
       const std::ptrdiff_t mid = (lo + hi) / 2;
-      const StartRun::PathPoint& p = path[static_cast<std::size_t>(mid)];
-      std::string note;
-      std::optional<double> stepped;
-      std::optional<model::FlowState> reached_mid;
-      const bool ok_mid = reaches(objective, reference, p.q, p.farm_power_w, o, r, note, stepped, reached_mid);
-      if (ok_mid) reached_lo = std::move(reached_mid);
-      (ok_mid ? lo : hi) = mid;
+      if (!checks.known(mid)) {
+        std::vector<PathChecks::Point> next{point(mid)};
+        const std::ptrdiff_t k = o.check_threads > 1 ? ahead(lo, hi, mid) : -1;  // next if mid is reachable
+        if (k >= 0) next.push_back(point(k));
+        checks.run(next);
+      }
+      Check& c = checks.use(mid);
+      if (c.reachable) reached_lo = std::move(c.reached);
+      (c.reachable ? lo : hi) = mid;
     }
     if (lo >= 0) {
       // Re-evaluated from the state its time stepping reached, so that its steady state (the
@@ -461,6 +708,7 @@ OptimumResult optimize(SteadyObjective& objective, const std::vector<Start>& sta
   if (!o.free.empty() && o.free.size() != 2 * n)
     throw ConfigError("free", std::to_string(o.free.size()) + " entries", std::to_string(2 * n) + " (C'_T, then yaw)");
   if (o.threads < 1) throw ConfigError("threads", std::to_string(o.threads), "at least 1");
+  if (o.check_threads < 1) throw ConfigError("check_threads", std::to_string(o.check_threads), "at least 1");
   std::vector<std::size_t> index;
   for (std::size_t i = 0; i < 2 * n; ++i)
     if (is_free(o.free, i)) index.push_back(i);
